@@ -1,0 +1,236 @@
+// armlab-cli run / compare / presets: dynamic-control experiments (chapters 2, 4, 5).
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "armlab/control/registry.hpp"
+#include "armlab/scenario/presets.hpp"
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/util/error.hpp"
+#include "cli_command.hpp"
+
+namespace armlab::cli {
+namespace {
+
+struct RunOptions {
+  std::string scenarioPath;
+  std::string preset;
+  std::string csvPath;
+  bool json = false;
+  bool timing = false;
+  std::vector<std::string> controllers;  // compare: kinds to run instead of the scenario's list
+  std::string saveScenarioPath;
+};
+
+std::vector<std::string> splitComma(const std::string& text) {
+  std::vector<std::string> parts;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ','))
+    if (!part.empty()) parts.push_back(part);
+  return parts;
+}
+
+RunOptions parseRunOptions(const std::vector<std::string>& args, bool allowControllers) {
+  RunOptions options;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      require(i + 1 < args.size(), "option " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--csv") options.csvPath = value();
+    else if (a == "--json") options.json = true;
+    else if (a == "--timing") options.timing = true;
+    else if (a == "--preset") options.preset = value();
+    else if (a == "--save-scenario") options.saveScenarioPath = value();
+    else if (allowControllers && a == "--controllers") options.controllers = splitComma(value());
+    else if (!a.empty() && a[0] == '-') throw InputError("unknown option " + a);
+    else {
+      require(options.scenarioPath.empty(), "only one scenario file may be given (got " + a + ")");
+      options.scenarioPath = a;
+    }
+  }
+  require(options.scenarioPath.empty() != options.preset.empty(),
+          "give exactly one of SCENARIO.json or --preset NAME (see 'armlab-cli presets')");
+  return options;
+}
+
+std::string slug(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (std::isalnum(static_cast<unsigned char>(c))) out += static_cast<char>(std::tolower(c));
+    else if (!out.empty() && out.back() != '-') out += '-';
+  }
+  while (!out.empty() && out.back() == '-') out.pop_back();
+  return out.empty() ? "run" : out;
+}
+
+std::string csvPathFor(const std::string& base, const std::string& label, std::size_t count) {
+  if (count == 1) return base;
+  const auto dot = base.rfind('.');
+  const auto slash = base.rfind('/');
+  const bool hasExtension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  const std::string stem = hasExtension ? base.substr(0, dot) : base;
+  const std::string extension = hasExtension ? base.substr(dot) : ".csv";
+  return stem + "-" + slug(label) + extension;
+}
+
+nlohmann::ordered_json metricsJson(const RunResult& run) {
+  nlohmann::ordered_json joints = nlohmann::ordered_json::array();
+  for (const auto& joint : run.metrics.joints) {
+    nlohmann::ordered_json entry;
+    for (const auto& d : metricDescriptors()) {
+      const double value = joint.*(d.member);
+      entry[d.key] = std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+    }
+    joints.push_back(entry);
+  }
+  return joints;
+}
+
+std::string formatValue(double value) {
+  if (!std::isfinite(value)) return "never";
+  std::ostringstream out;
+  out << std::setprecision(4) << std::defaultfloat << value;
+  return out.str();
+}
+
+void printTable(const Scenario& scenario, const std::vector<RunResult>& runs) {
+  std::cout << "scenario: " << scenario.name << '\n';
+  if (!scenario.description.empty()) std::cout << scenario.description << '\n';
+  constexpr int labelWidth = 26, cellWidth = 13;
+  std::cout << std::left << std::setw(labelWidth) << "metric";
+  for (const auto& run : runs)
+    for (std::size_t j = 0; j < run.metrics.joints.size(); ++j) {
+      std::string head = run.label.substr(0, cellWidth - 4) + " j" + std::to_string(j + 1);
+      std::cout << std::right << std::setw(cellWidth) << head;
+    }
+  std::cout << '\n';
+  for (const auto& d : metricDescriptors()) {
+    std::cout << std::left << std::setw(labelWidth) << (std::string(d.key) + " [" + d.unit + "]");
+    for (const auto& run : runs)
+      for (const auto& joint : run.metrics.joints)
+        std::cout << std::right << std::setw(cellWidth) << formatValue(joint.*(d.member));
+    std::cout << '\n';
+  }
+}
+
+int executeRuns(Scenario scenario, const RunOptions& options) {
+  if (!options.controllers.empty()) {
+    scenario.controllers.clear();
+    for (const auto& kind : options.controllers) {
+      ControllerSpec spec;
+      spec.kind = kind;
+      scenario.controllers.push_back(spec);
+    }
+    scenario = parseScenario(serializeScenario(scenario));  // validates the new list
+  }
+  if (!options.saveScenarioPath.empty()) saveScenario(scenario, options.saveScenarioPath);
+  std::vector<RunResult> runs;
+  int exitCode = 0;
+  for (std::size_t i = 0; i < scenario.controllers.size(); ++i) {
+    runs.push_back(runScenario(scenario, static_cast<int>(i)));
+    const RunResult& run = runs.back();
+    if (run.status != SimulationStatus::Finished) {
+      std::cerr << "armlab-cli: " << run.label << ": " << run.message << '\n';
+      exitCode = 3;
+    }
+  }
+  if (exitCode == 0 && !options.csvPath.empty())
+    for (const auto& run : runs) writeCsvAtomically(run.recording, csvPathFor(options.csvPath, run.label, runs.size()));
+  if (options.json) {
+    nlohmann::ordered_json out;
+    out["scenario"] = scenario.name;
+    out["runs"] = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const RunResult& run = runs[i];
+      nlohmann::ordered_json entry = {{"label", run.label},
+                                      {"kind", scenario.controllers[i].kind},
+                                      {"status", toString(run.status)},
+                                      {"message", run.message},
+                                      {"simulated_seconds", run.metrics.duration},
+                                      {"wall_seconds", run.wallSeconds}};
+      entry["joints"] = metricsJson(run);
+      out["runs"].push_back(entry);
+    }
+    std::cout << out.dump(2) << '\n';
+  } else if (exitCode == 0) {
+    printTable(scenario, runs);
+  }
+  if (options.timing)
+    for (const auto& run : runs)
+      std::cerr << "timing: " << run.label << ": " << run.metrics.duration << " s simulated in "
+                << run.wallSeconds * 1e3 << " ms wall = " << run.metrics.duration / run.wallSeconds
+                << "x real time\n";
+  return exitCode;
+}
+
+Scenario scenarioFrom(const RunOptions& options) {
+  return options.preset.empty() ? loadScenario(options.scenarioPath) : loadPreset(options.preset);
+}
+
+const CommandRegistrar runCommand({
+    "run",
+    "run a scenario (every controller in it) and print the metrics table",
+    "usage: armlab-cli run (SCENARIO.json | --preset NAME) [--csv FILE] [--json] [--timing] [--save-scenario FILE]\n"
+    "  --csv FILE     per-step recording as CSV (one file per controller: FILE-<label>.csv when several)\n"
+    "  --json         metrics as JSON on stdout instead of the table\n"
+    "  --timing       report simulated seconds per wall second on stderr\n"
+    "exit codes: 0 ok, 2 bad input, 3 a run diverged or failed (no CSV is written then)",
+    [](const std::vector<std::string>& args) {
+      const RunOptions options = parseRunOptions(args, false);
+      return executeRuns(scenarioFrom(options), options);
+    }});
+
+const CommandRegistrar compareCommand({
+    "compare",
+    "run several controllers on one scenario and print their metrics side by side",
+    "usage: armlab-cli compare (SCENARIO.json | --preset NAME) [--controllers KIND,KIND,...] [--csv FILE] [--json]\n"
+    "  --controllers  replaces the scenario's controllers by these kinds with their default gains\n"
+    "                 (kinds: see 'armlab-cli controllers')",
+    [](const std::vector<std::string>& args) {
+      const RunOptions options = parseRunOptions(args, true);
+      return executeRuns(scenarioFrom(options), options);
+    }});
+
+const CommandRegistrar presetsCommand({
+    "presets",
+    "list the named scenario presets (thesis experiments); --show NAME prints one as JSON",
+    "usage: armlab-cli presets [--show NAME]",
+    [](const std::vector<std::string>& args) {
+      if (args.size() == 2 && args[0] == "--show") {
+        std::cout << serializeScenario(loadPreset(args[1]));
+        return 0;
+      }
+      require(args.empty(), "usage: armlab-cli presets [--show NAME]");
+      for (const auto& name : presetNames()) {
+        const Scenario scenario = loadPreset(name);
+        std::cout << std::left << std::setw(32) << name << scenario.description << '\n';
+      }
+      return 0;
+    }});
+
+const CommandRegistrar controllersCommand({
+    "controllers",
+    "list the controller kinds with their parameters (name, default, range, unit)",
+    "usage: armlab-cli controllers",
+    [](const std::vector<std::string>& args) {
+      require(args.empty(), "usage: armlab-cli controllers");
+      for (const auto& info : controllerKinds()) {
+        std::cout << info.kind << "  " << info.displayName << "  " << info.reference << '\n';
+        const auto controller = info.create(2);
+        for (const auto& spec : controller->parameters().specs())
+          std::cout << "    " << std::left << std::setw(8) << spec.name << " default " << std::setw(8)
+                    << spec.defaultValue << " range [" << spec.minimum << ", " << spec.maximum << "] " << spec.unit
+                    << "  " << spec.description << '\n';
+      }
+      return 0;
+    }});
+
+}  // namespace
+}  // namespace armlab::cli

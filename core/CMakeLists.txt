@@ -1,0 +1,28 @@
+# armlab_core: models, dynamics, kinematics, controllers, IK, trajectories, perturbations,
+# metrics, simulator and scenario I/O. No Qt dependency (style.md §1).
+file(GLOB_RECURSE ARMLAB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/armlab/*.cpp)
+add_library(armlab_core STATIC ${ARMLAB_CORE_SOURCES})
+target_include_directories(armlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(armlab_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json muparser::muparser)
+target_compile_options(armlab_core PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(armlab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The LMI module links the DSDP semidefinite-programming library (issue 5).
+find_library(DSDP_LIBRARY dsdp)
+find_package(LAPACK)
+if(DSDP_LIBRARY)
+  target_link_libraries(armlab_core PUBLIC ${DSDP_LIBRARY} ${LAPACK_LIBRARIES})
+  target_compile_definitions(armlab_core PUBLIC ARMLAB_HAVE_DSDP=1)
+endif()
+
+# Named presets are scenario files in resources/presets/*.json, embedded into the library so the CLI and the GUI
+# can list and run them without locating files at run time.
+file(GLOB ARMLAB_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/presets/*.json)
+set(ARMLAB_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_presets.cpp)
+add_custom_command(
+  OUTPUT ${ARMLAB_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ARMLAB_PRESETS_CPP} -DINPUT_DIR=${PROJECT_SOURCE_DIR}/resources/presets
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  DEPENDS ${ARMLAB_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  COMMENT "Embedding scenario presets")
+target_sources(armlab_core PRIVATE ${ARMLAB_PRESETS_CPP})

@@ -1,0 +1,217 @@
+#include "armlab/model/two_link_arm.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+TwoLinkPhysicalParameters TwoLinkPhysicalParameters::thesisEquivalent() {
+  // Solve Table 2.2 for physical parameters (docs/models.md):
+  //   l1 = ε/e1; link 2 a uniform rod: lc2 = l2/2, I2 = m2 l2²/12 ⇒ β = m2 l2²/3, e1 = m2 l2/2 ⇒ l2 = 3β/(2 e1);
+  //   link 1: lc1 = l1/2, m1 from e2 = m1 lc1 + m2 l1, I1 from α = I1 + m1 lc1² + β + m2 l1².
+  const TwoLinkLumpedParameters lumped;
+  TwoLinkPhysicalParameters p;
+  const double l1 = lumped.epsilon / lumped.e1;
+  const double l2 = 3.0 * lumped.beta / (2.0 * lumped.e1);
+  const double m2 = 2.0 * lumped.e1 / l2;
+  const double lc1 = 0.5 * l1;
+  const double m1 = (lumped.e2 - m2 * l1) / lc1;
+  const double i1 = lumped.alpha - lumped.beta - m2 * l1 * l1 - m1 * lc1 * lc1;
+  p.mass[0] = m1;
+  p.mass[1] = m2;
+  p.length[0] = l1;
+  p.length[1] = l2;
+  p.centreOfMass[0] = lc1;
+  p.centreOfMass[1] = 0.5 * l2;
+  p.inertia[0] = i1;
+  p.inertia[1] = m2 * l2 * l2 / 12.0;
+  p.g = lumped.g;
+  return p;
+}
+
+TwoLinkLumpedParameters TwoLinkPhysicalParameters::toLumped() const {
+  // Expanded forms under (2.30) and thesis E2.
+  const double m1 = mass[0], m2 = mass[1], l1 = length[0], lc1 = centreOfMass[0], lc2 = centreOfMass[1];
+  TwoLinkLumpedParameters lumped;
+  lumped.alpha = inertia[0] + inertia[1] + m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2);
+  lumped.beta = inertia[1] + m2 * lc2 * lc2;
+  lumped.epsilon = m2 * l1 * lc2;
+  lumped.e1 = m2 * lc2;
+  lumped.e2 = m1 * lc1 + m2 * l1;
+  lumped.g = g;
+  for (int i = 0; i < 2; ++i) {
+    lumped.viscous[i] = viscous[i];
+    lumped.coulomb[i] = coulomb[i];
+  }
+  lumped.length1 = length[0];
+  lumped.length2 = length[1];
+  return lumped;
+}
+
+namespace {
+
+void validate(const TwoLinkLumpedParameters& p) {
+  auto finite = [](double x) { return std::isfinite(x); };
+  require(finite(p.alpha) && finite(p.beta) && finite(p.epsilon) && finite(p.e1) && finite(p.e2) && finite(p.g),
+          "two_link: parameters must be finite numbers");
+  require(p.beta > 0.0, "two_link: beta must be > 0 (got " + std::to_string(p.beta) + ")");
+  // M(q) is SPD for every q iff β > 0 and αβ − β² − ε² > 0 (det M at cos q2 = ±1, thesis E2).
+  require(p.alpha * p.beta - p.beta * p.beta - p.epsilon * p.epsilon > 0.0,
+          "two_link: alpha*beta - beta^2 - epsilon^2 must be > 0 so that M(q) is positive definite");
+  for (int i = 0; i < 2; ++i) {
+    require(finite(p.viscous[i]) && p.viscous[i] >= 0.0, "two_link: viscous friction v" + std::to_string(i + 1) +
+                                                               " must be >= 0");
+    require(finite(p.coulomb[i]) && p.coulomb[i] >= 0.0, "two_link: Coulomb friction p" + std::to_string(i + 1) +
+                                                               " must be >= 0");
+  }
+  require(finite(p.length1) && p.length1 > 0.0 && finite(p.length2) && p.length2 > 0.0,
+          "two_link: link lengths must be > 0");
+}
+
+void validate(const TwoLinkPhysicalParameters& p) {
+  for (int i = 0; i < 2; ++i) {
+    const std::string link = std::to_string(i + 1);
+    require(std::isfinite(p.mass[i]) && p.mass[i] > 0.0, "two_link: m" + link + " must be > 0");
+    require(std::isfinite(p.length[i]) && p.length[i] > 0.0, "two_link: l" + link + " must be > 0");
+    require(std::isfinite(p.centreOfMass[i]) && p.centreOfMass[i] >= 0.0, "two_link: lc" + link + " must be >= 0");
+    require(std::isfinite(p.inertia[i]) && p.inertia[i] >= 0.0, "two_link: I" + link + " must be >= 0");
+  }
+}
+
+}  // namespace
+
+TwoLinkArm::TwoLinkArm(const TwoLinkLumpedParameters& parameters, bool gravityOn)
+    : lumped_(parameters), gravityOn_(gravityOn), gravityScale_(gravityOn ? parameters.g : 0.0) {
+  validate(lumped_);
+}
+
+TwoLinkArm::TwoLinkArm(const TwoLinkPhysicalParameters& parameters, bool gravityOn)
+    : lumped_((validate(parameters), parameters.toLumped())),
+      physical_(parameters),
+      gravityOn_(gravityOn),
+      gravityScale_(gravityOn ? parameters.g : 0.0) {
+  validate(lumped_);
+}
+
+void TwoLinkArm::massMatrix(ConstVectorRef q, MatrixRef mass) const {
+  const double c2 = std::cos(q[1]);
+  mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
+  mass(0, 1) = mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;
+  mass(1, 1) = lumped_.beta;
+}
+
+void TwoLinkArm::coriolisMatrix(ConstVectorRef q, ConstVectorRef qd, MatrixRef coriolis) const {
+  // thesis E1: the printed N = [[−2b q̇2, −b q̇2], [b q̇1, 0]] has the right product N q̇ but Ṁ − 2N is not skew;
+  // the Christoffel form below is, and SMC/adaptive laws use N q̇_r, where the choice matters.
+  const double b = lumped_.epsilon * std::sin(q[1]);
+  coriolis(0, 0) = -b * qd[1];
+  coriolis(0, 1) = -b * (qd[0] + qd[1]);
+  coriolis(1, 0) = b * qd[0];
+  coriolis(1, 1) = 0.0;
+}
+
+void TwoLinkArm::gravity(ConstVectorRef q, VectorRef gravity) const {
+  const double c12 = std::cos(q[0] + q[1]);
+  gravity[0] = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * std::cos(q[0]));
+  gravity[1] = gravityScale_ * lumped_.e1 * c12;
+}
+
+void TwoLinkArm::friction(ConstVectorRef qd, VectorRef friction) const {
+  for (int i = 0; i < 2; ++i) friction[i] = lumped_.viscous[i] * qd[i] + lumped_.coulomb[i] * signum(qd[i]);
+}
+
+void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
+  // Same terms as the generic path, with shared trigonometry: this is the integrator's inner loop.
+  const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
+  const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
+  const double b = lumped_.epsilon * s2;
+  data.mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
+  data.mass(0, 1) = data.mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;
+  data.mass(1, 1) = lumped_.beta;
+  data.coriolis(0, 0) = -b * qd[1];
+  data.coriolis(0, 1) = -b * (qd[0] + qd[1]);
+  data.coriolis(1, 0) = b * qd[0];
+  data.coriolis(1, 1) = 0.0;
+  data.gravity[0] = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * c1);
+  data.gravity[1] = gravityScale_ * lumped_.e1 * c12;
+  for (int i = 0; i < 2; ++i)
+    data.friction[i] = lumped_.viscous[i] * qd[i] + lumped_.coulomb[i] * signum(qd[i]);
+  data.bias[0] = data.coriolis(0, 0) * qd[0] + data.coriolis(0, 1) * qd[1] + data.gravity[0] + data.friction[0];
+  data.bias[1] = data.coriolis(1, 0) * qd[0] + data.gravity[1] + data.friction[1];
+}
+
+void TwoLinkArm::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,
+                                 DynamicsData& data) const {
+  computeTerms(q, qd, data);
+  // Closed-form 2×2 solve (Cramer); det M > 0 by validate().
+  const double r0 = torque[0] - data.bias[0], r1 = torque[1] - data.bias[1];
+  const double m00 = data.mass(0, 0), m01 = data.mass(0, 1), m11 = data.mass(1, 1);
+  const double inverseDet = 1.0 / (m00 * m11 - m01 * m01);
+  data.acceleration[0] = (m11 * r0 - m01 * r1) * inverseDet;
+  data.acceleration[1] = (m00 * r1 - m01 * r0) * inverseDet;
+}
+
+double TwoLinkArm::potentialEnergy(ConstVectorRef q) const {
+  // G = ∂U/∂q with U = g (e2 sin q1 + e1 sin(q1 + q2)).
+  return gravityScale_ * (lumped_.e2 * std::sin(q[0]) + lumped_.e1 * std::sin(q[0] + q[1]));
+}
+
+std::unique_ptr<DynamicsModel> TwoLinkArm::perturbed(const ModelUncertainty& u) const {
+  const double viscousScale = 1.0 + u.viscousPercent / 100.0;
+  const double coulombScale = 1.0 + u.coulombPercent / 100.0;
+  require(std::isfinite(u.massPercent) && u.massPercent > -100.0, "perturbation: mass_percent must be > -100");
+  require(std::isfinite(u.viscousPercent) && viscousScale >= 0.0, "perturbation: viscous_percent must be >= -100");
+  require(std::isfinite(u.coulombPercent) && coulombScale >= 0.0, "perturbation: coulomb_percent must be >= -100");
+  require(std::isfinite(u.payloadMass) && u.payloadMass >= 0.0, "perturbation: payload mass must be >= 0");
+  require(u.linkMassPercent.empty() || u.linkMassPercent.size() == 2,
+          "perturbation: link_mass_percent needs one value per link (2)");
+  bool perLink = false;
+  for (double x : u.linkMassPercent) perLink = perLink || x != 0.0;
+
+  TwoLinkLumpedParameters lumped;
+  if (perLink || physical_) {
+    require(physical_.has_value() || !perLink,
+            "perturbation: link_mass_percent needs physical link parameters (robot.parameter_form = \"physical\"); "
+            "Table 2.2's lumped values mix m1 and m2 (thesis C1)");
+    TwoLinkPhysicalParameters p = *physical_;
+    for (int i = 0; i < 2; ++i) {
+      const double extra = u.linkMassPercent.empty() ? 0.0 : u.linkMassPercent[i];
+      const double scale = 1.0 + (u.massPercent + extra) / 100.0;
+      require(scale > 0.0, "perturbation: link " + std::to_string(i + 1) + " mass change must stay above -100 %");
+      // thesis C1: each link's inertia scales with its mass.
+      p.mass[i] *= scale;
+      p.inertia[i] *= scale;
+      p.viscous[i] *= viscousScale;
+      p.coulomb[i] *= coulombScale;
+    }
+    lumped = p.toLumped();
+  } else {
+    // thesis C1: with inertia scaling with mass, all five lumped parameters scale by (1 + x/100).
+    const double scale = 1.0 + u.massPercent / 100.0;
+    lumped = lumped_;
+    lumped.alpha *= scale;
+    lumped.beta *= scale;
+    lumped.epsilon *= scale;
+    lumped.e1 *= scale;
+    lumped.e2 *= scale;
+    for (int i = 0; i < 2; ++i) {
+      lumped.viscous[i] *= viscousScale;
+      lumped.coulomb[i] *= coulombScale;
+    }
+  }
+  if (u.payloadMass > 0.0) {
+    // A point mass m at the tip (distance l2 from joint 2) adds m(l1² + l2²) to α, m l2² to β, m l1 l2 to ε,
+    // m l2 to e1 and m l1 to e2 (the expanded forms of (2.30) with lc2 → l2 for the point mass).
+    const double m = u.payloadMass, l1 = lumped.length1, l2 = lumped.length2;
+    lumped.alpha += m * (l1 * l1 + l2 * l2);
+    lumped.beta += m * l2 * l2;
+    lumped.epsilon += m * l1 * l2;
+    lumped.e1 += m * l2;
+    lumped.e2 += m * l1;
+  }
+  return std::make_unique<TwoLinkArm>(lumped, gravityOn_);
+}
+
+}  // namespace armlab

@@ -1,0 +1,504 @@
+#include "armlab/scenario/scenario.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "armlab/control/registry.hpp"
+#include "armlab/model/two_link_arm.hpp"
+#include "armlab/util/atomic_file.hpp"
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+using Json = nlohmann::json;
+using OrderedJson = nlohmann::ordered_json;
+
+namespace {
+
+/// Reads one JSON object, remembering which keys were used so that unknown ones can be rejected by name.
+class ObjectReader {
+ public:
+  ObjectReader(const Json& object, std::string path) : object_(object), path_(std::move(path)) {
+    require(object_.is_object(), "scenario: " + path_ + " must be an object");
+  }
+  bool has(const std::string& key) const { return object_.contains(key); }
+  std::string keyPath(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  const Json& get(const std::string& key) {
+    used_.insert(key);
+    return object_.at(key);
+  }
+  double number(const std::string& key, double fallback, double minimum = -1e300, double maximum = 1e300,
+                bool exclusiveMinimum = false) {
+    if (!has(key)) return fallback;
+    const Json& value = get(key);
+    require(value.is_number(), "scenario: " + keyPath(key) + " must be a number");
+    const double x = value.get<double>();
+    std::ostringstream range;
+    range << (exclusiveMinimum ? "(" : "[") << minimum << ", " << maximum << "]";
+    require(std::isfinite(x) && (exclusiveMinimum ? x > minimum : x >= minimum) && x <= maximum,
+            "scenario: " + keyPath(key) + " = " + value.dump() + " is outside the allowed range " + range.str());
+    return x;
+  }
+  std::string text(const std::string& key, const std::string& fallback, const std::set<std::string>& allowed = {}) {
+    if (!has(key)) return fallback;
+    const Json& value = get(key);
+    require(value.is_string(), "scenario: " + keyPath(key) + " must be a string");
+    const std::string s = value.get<std::string>();
+    if (!allowed.empty() && !allowed.count(s)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw InputError("scenario: " + keyPath(key) + " = \"" + s + "\" is not one of: " + list);
+    }
+    return s;
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const Json& value = get(key);
+    require(value.is_boolean(), "scenario: " + keyPath(key) + " must be true or false");
+    return value.get<bool>();
+  }
+  std::vector<double> numbers(const std::string& key) {
+    if (!has(key)) return {};
+    const Json& value = get(key);
+    return numberList(value, keyPath(key));
+  }
+  std::vector<std::string> strings(const std::string& key) {
+    if (!has(key)) return {};
+    const Json& value = get(key);
+    require(value.is_array(), "scenario: " + keyPath(key) + " must be an array of strings");
+    std::vector<std::string> list;
+    for (const auto& item : value) {
+      require(item.is_string(), "scenario: " + keyPath(key) + " must be an array of strings");
+      list.push_back(item.get<std::string>());
+    }
+    return list;
+  }
+  static std::vector<double> numberList(const Json& value, const std::string& path) {
+    std::vector<double> list;
+    if (value.is_number()) {
+      list.push_back(value.get<double>());
+    } else {
+      require(value.is_array(), "scenario: " + path + " must be a number or an array of numbers");
+      for (const auto& item : value) {
+        require(item.is_number(), "scenario: " + path + " must contain numbers only");
+        list.push_back(item.get<double>());
+      }
+    }
+    for (double x : list) require(std::isfinite(x), "scenario: " + path + " must be finite");
+    return list;
+  }
+  /// Throws naming the first key that was never read.
+  void rejectUnknown() const {
+    for (auto it = object_.begin(); it != object_.end(); ++it)
+      if (!used_.count(it.key())) throw InputError("scenario: unknown key \"" + keyPath(it.key()) + "\"");
+  }
+
+ private:
+  const Json& object_;
+  std::string path_;
+  std::set<std::string> used_;
+};
+
+const std::set<std::string> kTrajectoryKinds = {"thesis_4_57", "thesis_4_103", "thesis_5_25", "setpoint",
+                                                "expression"};
+const std::set<std::string> kDisturbanceKinds = {"none", "thesis_4_59", "staged_c11", "sine", "expression"};
+const std::vector<std::string> kLumpedKeys = {"alpha", "beta", "epsilon", "e1", "e2", "g",
+                                              "v1",    "v2",   "p1",      "p2", "l1", "l2"};
+const std::vector<std::string> kPhysicalKeys = {"m1", "m2", "l1", "l2", "lc1", "lc2", "I1",
+                                                "I2", "v1", "v2", "p1", "p2",  "g"};
+
+RobotSpec parseRobot(const Json& json) {
+  ObjectReader reader(json, "robot");
+  RobotSpec robot;
+  std::set<std::string> kinds;
+  for (const auto& info : robotKinds()) kinds.insert(info.kind);
+  robot.kind = reader.text("kind", robot.kind, kinds);
+  robot.gravity = reader.boolean("gravity", robot.gravity);
+  robot.parameterForm = reader.text("parameter_form", robot.parameterForm, {"lumped", "physical"});
+  if (reader.has("parameters")) {
+    ObjectReader parameters(reader.get("parameters"), "robot.parameters");
+    const auto& keys = robot.parameterForm == "lumped" ? kLumpedKeys : kPhysicalKeys;
+    for (const auto& key : keys)
+      if (parameters.has(key)) robot.parameters[key] = parameters.number(key, 0.0, 0.0, 1e6);
+    parameters.rejectUnknown();
+  }
+  reader.rejectUnknown();
+  return robot;
+}
+
+ControllerSpec parseController(const Json& json, const std::string& path) {
+  ObjectReader reader(json, path);
+  ControllerSpec spec;
+  spec.kind = reader.text("kind", spec.kind);
+  spec.label = reader.text("label", "");
+  if (reader.has("parameters")) {
+    const Json& parameters = reader.get("parameters");
+    require(parameters.is_object(), "scenario: " + path + ".parameters must be an object");
+    for (auto it = parameters.begin(); it != parameters.end(); ++it)
+      spec.parameters[it.key()] = ObjectReader::numberList(it.value(), path + ".parameters." + it.key());
+  }
+  reader.rejectUnknown();
+  return spec;
+}
+
+TrajectorySpec parseTrajectory(const Json& json) {
+  ObjectReader reader(json, "trajectory");
+  TrajectorySpec spec;
+  spec.kind = reader.text("kind", spec.kind, kTrajectoryKinds);
+  if (spec.kind == "setpoint") {
+    spec.setpoint = reader.numbers("position");
+    require(!spec.setpoint.empty(), "scenario: trajectory.position is required for a set-point");
+  }
+  if (spec.kind == "expression") {
+    spec.expressions = reader.strings("expressions");
+    require(!spec.expressions.empty(), "scenario: trajectory.expressions is required for kind \"expression\"");
+  }
+  reader.rejectUnknown();
+  return spec;
+}
+
+DisturbanceSpec parseDisturbance(const Json& json) {
+  ObjectReader reader(json, "perturbations.disturbance");
+  DisturbanceSpec spec;
+  spec.kind = reader.text("kind", spec.kind, kDisturbanceKinds);
+  if (spec.kind == "sine") {
+    require(reader.has("terms"), "scenario: perturbations.disturbance.terms is required for kind \"sine\"");
+    const Json& terms = reader.get("terms");
+    require(terms.is_array(), "scenario: perturbations.disturbance.terms must be an array");
+    for (std::size_t i = 0; i < terms.size(); ++i) {
+      ObjectReader term(terms[i], "perturbations.disturbance.terms[" + std::to_string(i) + "]");
+      StagedSineTerm t;
+      t.amplitude = term.number("amplitude", 0.0, -1e6, 1e6);
+      t.frequency = term.number("frequency", 0.0, -1e6, 1e6);
+      t.phase = term.number("phase", 0.0);
+      t.startTime = term.number("start", 0.0, 0.0);
+      term.rejectUnknown();
+      spec.terms.push_back(t);
+    }
+  }
+  if (spec.kind == "expression") {
+    spec.expressions = reader.strings("expressions");
+    require(!spec.expressions.empty(), "scenario: perturbations.disturbance.expressions is required");
+  }
+  reader.rejectUnknown();
+  return spec;
+}
+
+PerturbationSpec parsePerturbations(const Json& json) {
+  ObjectReader reader(json, "perturbations");
+  PerturbationSpec spec;
+  spec.uncertainty.massPercent = reader.number("mass_percent", 0.0, -100.0, 1e4, true);
+  spec.uncertainty.linkMassPercent = reader.numbers("link_mass_percent");
+  for (double x : spec.uncertainty.linkMassPercent)
+    require(x > -100.0 && x <= 1e4, "scenario: perturbations.link_mass_percent values must be in (-100, 1e4]");
+  spec.uncertainty.viscousPercent = reader.number("viscous_percent", 0.0, -100.0, 1e4);
+  spec.uncertainty.coulombPercent = reader.number("coulomb_percent", 0.0, -100.0, 1e4);
+  if (reader.has("payload")) {
+    ObjectReader payload(reader.get("payload"), "perturbations.payload");
+    spec.payloadMass = payload.number("mass", 0.0, 0.0, 1e4);
+    spec.payloadTime = payload.number("from", 0.0, 0.0);
+    payload.rejectUnknown();
+  }
+  if (reader.has("noise")) {
+    ObjectReader noise(reader.get("noise"), "perturbations.noise");
+    spec.positionNoise = noise.number("position", 0.0, 0.0, 10.0);
+    spec.velocityNoise = noise.number("velocity", 0.0, 0.0, 100.0);
+    noise.rejectUnknown();
+  }
+  if (reader.has("disturbance")) spec.disturbance = parseDisturbance(reader.get("disturbance"));
+  reader.rejectUnknown();
+  return spec;
+}
+
+SimulatorConfig parseSimulation(const Json& json) {
+  ObjectReader reader(json, "simulation");
+  SimulatorConfig config;
+  const std::string integrator = reader.text("integrator", "rk4", {"rk4", "dopri45"});
+  config.scheme = integrator == "rk4" ? IntegratorScheme::RungeKutta4 : IntegratorScheme::DormandPrince45;
+  config.step = reader.number("step", config.step, 0.0, 1.0, true);
+  config.duration = reader.number("duration", config.duration, 0.0, 1e6, true);
+  const std::string mode = reader.text("controller_mode", "continuous", {"continuous", "sampled"});
+  config.controllerMode = mode == "continuous" ? ControllerMode::Continuous : ControllerMode::Sampled;
+  config.controlPeriod = reader.number("control_period", config.step, 0.0, 10.0, true);
+  config.relativeTolerance = reader.number("relative_tolerance", config.relativeTolerance, 0.0, 1.0, true);
+  config.absoluteTolerance = reader.number("absolute_tolerance", config.absoluteTolerance, 0.0, 1.0, true);
+  config.minimumStep = reader.number("minimum_step", config.minimumStep, 0.0, 1.0, true);
+  config.stateBound = reader.number("state_bound", config.stateBound, 0.0, 1e300, true);
+  config.recordEvery = static_cast<int>(reader.number("record_every", 1, 1, 1e6));
+  require(config.duration / config.step <= 1e9, "scenario: simulation.duration / simulation.step exceeds 1e9 steps");
+  reader.rejectUnknown();
+  return config;
+}
+
+std::unique_ptr<DynamicsModel> makeRobot(const RobotSpec& spec) {
+  require(spec.kind == "two_link", "scenario: unknown robot \"" + spec.kind + "\"");
+  auto value = [&](const std::string& key, double fallback) {
+    auto it = spec.parameters.find(key);
+    return it == spec.parameters.end() ? fallback : it->second;
+  };
+  if (spec.parameterForm == "physical") {
+    TwoLinkPhysicalParameters p = TwoLinkPhysicalParameters::thesisEquivalent();
+    p.mass[0] = value("m1", p.mass[0]);
+    p.mass[1] = value("m2", p.mass[1]);
+    p.length[0] = value("l1", p.length[0]);
+    p.length[1] = value("l2", p.length[1]);
+    p.centreOfMass[0] = value("lc1", p.centreOfMass[0]);
+    p.centreOfMass[1] = value("lc2", p.centreOfMass[1]);
+    p.inertia[0] = value("I1", p.inertia[0]);
+    p.inertia[1] = value("I2", p.inertia[1]);
+    p.viscous[0] = value("v1", p.viscous[0]);
+    p.viscous[1] = value("v2", p.viscous[1]);
+    p.coulomb[0] = value("p1", p.coulomb[0]);
+    p.coulomb[1] = value("p2", p.coulomb[1]);
+    p.g = value("g", p.g);
+    return std::make_unique<TwoLinkArm>(p, spec.gravity);
+  }
+  TwoLinkLumpedParameters p;
+  p.alpha = value("alpha", p.alpha);
+  p.beta = value("beta", p.beta);
+  p.epsilon = value("epsilon", p.epsilon);
+  p.e1 = value("e1", p.e1);
+  p.e2 = value("e2", p.e2);
+  p.g = value("g", p.g);
+  p.viscous[0] = value("v1", p.viscous[0]);
+  p.viscous[1] = value("v2", p.viscous[1]);
+  p.coulomb[0] = value("p1", p.coulomb[0]);
+  p.coulomb[1] = value("p2", p.coulomb[1]);
+  p.length1 = value("l1", p.length1);
+  p.length2 = value("l2", p.length2);
+  return std::make_unique<TwoLinkArm>(p, spec.gravity);
+}
+
+std::unique_ptr<Trajectory> makeTrajectory(const TrajectorySpec& spec, int dof) {
+  std::unique_ptr<Trajectory> trajectory;
+  if (spec.kind == "thesis_4_57") trajectory = makeThesisTrajectory457();
+  else if (spec.kind == "thesis_4_103") trajectory = makeThesisTrajectory4103();
+  else if (spec.kind == "thesis_5_25") trajectory = makeThesisTrajectory525();
+  else if (spec.kind == "setpoint")
+    trajectory = makeSetpointTrajectory(Eigen::Map<const Vector>(spec.setpoint.data(),
+                                                                 static_cast<Eigen::Index>(spec.setpoint.size())));
+  else if (spec.kind == "expression") trajectory = makeExpressionTrajectory(spec.expressions);
+  else throw InputError("scenario: unknown trajectory \"" + spec.kind + "\"");
+  require(trajectory->dof() == dof, "scenario: trajectory has " + std::to_string(trajectory->dof()) +
+                                        " joints but the robot has " + std::to_string(dof));
+  return trajectory;
+}
+
+std::unique_ptr<Disturbance> makeDisturbance(const DisturbanceSpec& spec, int dof) {
+  if (spec.kind == "none") return nullptr;
+  if (spec.kind == "thesis_4_59") return makeThesisDisturbance459(dof);
+  if (spec.kind == "staged_c11") return makeStagedDisturbanceC11(dof);
+  if (spec.kind == "sine") return makeStagedSineDisturbance(dof, spec.terms, {}, "sine terms");
+  if (spec.kind == "expression") {
+    require(static_cast<int>(spec.expressions.size()) == dof,
+            "scenario: perturbations.disturbance.expressions needs one expression per joint (" +
+                std::to_string(dof) + ")");
+    return makeExpressionDisturbance(spec.expressions);
+  }
+  throw InputError("scenario: unknown disturbance \"" + spec.kind + "\"");
+}
+
+std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec, int dof, const std::string& path) {
+  auto controller = makeController(spec.kind, dof);
+  for (const auto& [name, values] : spec.parameters) {
+    try {
+      controller->parameters().setGroup(name, values);
+    } catch (const InputError& error) {
+      throw InputError("scenario: " + path + ".parameters." + name + ": " + error.what());
+    }
+  }
+  return controller;
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& jsonText) {
+  Json json;
+  try {
+    json = Json::parse(jsonText);
+  } catch (const Json::parse_error& error) {
+    throw InputError(std::string("scenario: malformed JSON: ") + error.what());
+  }
+  ObjectReader reader(json, "");
+  Scenario scenario;
+  scenario.name = reader.text("name", scenario.name);
+  scenario.description = reader.text("description", "");
+  if (reader.has("robot")) scenario.robot = parseRobot(reader.get("robot"));
+  require(!(reader.has("controller") && reader.has("controllers")),
+          "scenario: give either \"controller\" or \"controllers\", not both");
+  if (reader.has("controller")) {
+    scenario.controllers = {parseController(reader.get("controller"), "controller")};
+  } else if (reader.has("controllers")) {
+    const Json& list = reader.get("controllers");
+    require(list.is_array() && !list.empty(), "scenario: controllers must be a non-empty array");
+    scenario.controllers.clear();
+    for (std::size_t i = 0; i < list.size(); ++i)
+      scenario.controllers.push_back(parseController(list[i], "controllers[" + std::to_string(i) + "]"));
+  }
+  if (reader.has("trajectory")) scenario.trajectory = parseTrajectory(reader.get("trajectory"));
+  if (reader.has("perturbations")) scenario.perturbations = parsePerturbations(reader.get("perturbations"));
+  if (reader.has("initial_condition")) {
+    ObjectReader initial(reader.get("initial_condition"), "initial_condition");
+    scenario.initialCondition.kind = initial.text("kind", "rest", {"rest", "trajectory"});
+    scenario.initialCondition.position = initial.numbers("position");
+    initial.rejectUnknown();
+  }
+  if (reader.has("simulation")) scenario.simulation = parseSimulation(reader.get("simulation"));
+  if (reader.has("metrics")) {
+    ObjectReader metrics(reader.get("metrics"), "metrics");
+    scenario.metrics.settlingTime = metrics.number("settling_time", scenario.metrics.settlingTime, 0.0);
+    scenario.metrics.errorTolerance = metrics.number("error_tolerance", scenario.metrics.errorTolerance, 0.0, 1e3,
+                                                     true);
+    metrics.rejectUnknown();
+  }
+  if (reader.has("seed")) {
+    const Json& seed = reader.get("seed");
+    require(seed.is_number_unsigned() || (seed.is_number_integer() && seed.get<std::int64_t>() >= 0),
+            "scenario: seed must be a non-negative integer");
+    scenario.seed = seed.get<std::uint64_t>();
+  }
+  reader.rejectUnknown();
+  // Build every part once so that bad values fail here, naming their key, rather than at run time.
+  for (std::size_t i = 0; i < scenario.controllers.size(); ++i) buildSimulation(scenario, static_cast<int>(i));
+  return scenario;
+}
+
+Scenario loadScenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  require(static_cast<bool>(in), "scenario: cannot open " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseScenario(text.str());
+}
+
+std::string serializeScenario(const Scenario& s) {
+  OrderedJson json;
+  json["name"] = s.name;
+  if (!s.description.empty()) json["description"] = s.description;
+  json["robot"] = {{"kind", s.robot.kind}, {"gravity", s.robot.gravity}, {"parameter_form", s.robot.parameterForm}};
+  if (!s.robot.parameters.empty()) {
+    OrderedJson parameters = OrderedJson::object();
+    for (const auto& [key, value] : s.robot.parameters) parameters[key] = value;
+    json["robot"]["parameters"] = parameters;
+  }
+  OrderedJson controllers = OrderedJson::array();
+  for (const auto& c : s.controllers) {
+    OrderedJson controller = {{"kind", c.kind}};
+    if (!c.label.empty()) controller["label"] = c.label;
+    if (!c.parameters.empty()) {
+      OrderedJson parameters = OrderedJson::object();
+      for (const auto& [key, values] : c.parameters)
+        parameters[key] = values.size() == 1 ? OrderedJson(values[0]) : OrderedJson(values);
+      controller["parameters"] = parameters;
+    }
+    controllers.push_back(controller);
+  }
+  json["controllers"] = controllers;
+  OrderedJson trajectory = {{"kind", s.trajectory.kind}};
+  if (s.trajectory.kind == "setpoint") trajectory["position"] = s.trajectory.setpoint;
+  if (s.trajectory.kind == "expression") trajectory["expressions"] = s.trajectory.expressions;
+  json["trajectory"] = trajectory;
+  const PerturbationSpec& p = s.perturbations;
+  OrderedJson perturbations = {{"mass_percent", p.uncertainty.massPercent},
+                               {"viscous_percent", p.uncertainty.viscousPercent},
+                               {"coulomb_percent", p.uncertainty.coulombPercent}};
+  if (!p.uncertainty.linkMassPercent.empty()) perturbations["link_mass_percent"] = p.uncertainty.linkMassPercent;
+  if (p.payloadMass > 0.0) perturbations["payload"] = {{"mass", p.payloadMass}, {"from", p.payloadTime}};
+  perturbations["noise"] = {{"position", p.positionNoise}, {"velocity", p.velocityNoise}};
+  OrderedJson disturbance = {{"kind", p.disturbance.kind}};
+  if (p.disturbance.kind == "sine") {
+    OrderedJson terms = OrderedJson::array();
+    for (const auto& t : p.disturbance.terms)
+      terms.push_back({{"amplitude", t.amplitude}, {"frequency", t.frequency}, {"phase", t.phase},
+                       {"start", t.startTime}});
+    disturbance["terms"] = terms;
+  }
+  if (p.disturbance.kind == "expression") disturbance["expressions"] = p.disturbance.expressions;
+  perturbations["disturbance"] = disturbance;
+  json["perturbations"] = perturbations;
+  OrderedJson initial = {{"kind", s.initialCondition.kind}};
+  if (!s.initialCondition.position.empty()) initial["position"] = s.initialCondition.position;
+  json["initial_condition"] = initial;
+  const SimulatorConfig& c = s.simulation;
+  json["simulation"] = {
+      {"integrator", c.scheme == IntegratorScheme::RungeKutta4 ? "rk4" : "dopri45"},
+      {"step", c.step},
+      {"duration", c.duration},
+      {"controller_mode", c.controllerMode == ControllerMode::Continuous ? "continuous" : "sampled"},
+      {"control_period", c.controlPeriod},
+      {"relative_tolerance", c.relativeTolerance},
+      {"absolute_tolerance", c.absoluteTolerance},
+      {"minimum_step", c.minimumStep},
+      {"state_bound", c.stateBound},
+      {"record_every", c.recordEvery}};
+  json["metrics"] = {{"settling_time", s.metrics.settlingTime}, {"error_tolerance", s.metrics.errorTolerance}};
+  json["seed"] = s.seed;
+  return json.dump(2) + "\n";
+}
+
+void saveScenario(const Scenario& scenario, const std::string& path) {
+  const std::string text = serializeScenario(scenario);
+  writeFileAtomically(path, [&](std::ostream& out) { out << text; });
+}
+
+SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex) {
+  require(controllerIndex >= 0 && controllerIndex < static_cast<int>(scenario.controllers.size()),
+          "scenario: controller index " + std::to_string(controllerIndex) + " out of range");
+  SimulationSetup setup;
+  setup.nominal = makeRobot(scenario.robot);
+  const int n = setup.nominal->dof();
+  const PerturbationSpec& p = scenario.perturbations;
+  setup.plant = setup.nominal->perturbed(p.uncertainty);
+  if (p.payloadMass > 0.0) {
+    ModelUncertainty withPayload = p.uncertainty;
+    withPayload.payloadMass = p.payloadMass;
+    setup.plantWithPayload = setup.nominal->perturbed(withPayload);
+    setup.payloadTime = p.payloadTime;
+  }
+  const std::string path = scenario.controllers.size() == 1 && controllerIndex == 0
+                               ? "controller"
+                               : "controllers[" + std::to_string(controllerIndex) + "]";
+  setup.controller = makeConfiguredController(scenario.controllers[controllerIndex], n, path);
+  setup.trajectory = makeTrajectory(scenario.trajectory, n);
+  setup.disturbance = makeDisturbance(p.disturbance, n);
+  setup.positionNoise = UniformNoise(scenario.seed, p.positionNoise);
+  setup.velocityNoise = UniformNoise(scenario.seed, p.velocityNoise);
+  if (scenario.initialCondition.kind == "trajectory") {
+    // C13 "on the trajectory": q(0) = q_d(0), q̇(0) = q̇_d(0).
+    TrajectorySample start(n);
+    setup.trajectory->evaluate(0.0, start);
+    setup.initialPosition = start.position;
+    setup.initialVelocity = start.velocity;
+  } else {
+    const auto& q0 = scenario.initialCondition.position;
+    require(q0.empty() || static_cast<int>(q0.size()) == n,
+            "scenario: initial_condition.position needs " + std::to_string(n) + " values");
+    setup.initialPosition = q0.empty() ? Vector::Zero(n)
+                                       : Vector(Eigen::Map<const Vector>(q0.data(), static_cast<Eigen::Index>(n)));
+    setup.initialVelocity = Vector::Zero(n);
+  }
+  setup.config = scenario.simulation;
+  return setup;
+}
+
+RunResult runScenario(const Scenario& scenario, int controllerIndex) {
+  RunResult result;
+  SimulationSetup setup = buildSimulation(scenario, controllerIndex);
+  const ControllerSpec& spec = scenario.controllers[controllerIndex];
+  result.label = spec.label.empty() ? setup.controller->displayName() : spec.label;
+  const auto start = std::chrono::steady_clock::now();
+  Simulator simulator(std::move(setup));
+  result.status = simulator.run();
+  result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.message = simulator.message();
+  result.recording = std::move(simulator.recording());
+  if (result.recording.rowCount() > 0) result.metrics = computeMetrics(result.recording, scenario.metrics);
+  return result;
+}
+
+}  // namespace armlab

@@ -1,0 +1,88 @@
+#pragma once
+// A scenario: robot, controller(s), trajectory, perturbations, initial condition, integrator, seed. Read from and
+// written to JSON (docs/scenario.md); unknown keys and bad values are rejected with InputError naming the key.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "armlab/metrics/metrics.hpp"
+#include "armlab/model/uncertainty.hpp"
+#include "armlab/sim/simulator.hpp"
+
+namespace armlab {
+
+struct RobotSpec {
+  std::string kind = "two_link";            ///< registry key (robotKinds())
+  bool gravity = true;                      ///< false: horizontal plane (C13)
+  std::string parameterForm = "lumped";     ///< "lumped" (Table 2.2) or "physical" (Table 2.1)
+  std::map<std::string, double> parameters; ///< overrides by name, e.g. "alpha", "v1", "m2"
+};
+
+struct ControllerSpec {
+  std::string kind = "ctc";                               ///< registry key (controllerKinds())
+  std::string label;                                      ///< legend label; empty: the display name
+  std::map<std::string, std::vector<double>> parameters;  ///< name or group → one value or one per joint
+};
+
+struct TrajectorySpec {
+  std::string kind = "thesis_4_103";        ///< thesis_4_57, thesis_4_103, thesis_5_25, setpoint, expression
+  std::vector<double> setpoint;             ///< kind = setpoint
+  std::vector<std::string> expressions;     ///< kind = expression, one per joint, in t
+};
+
+struct DisturbanceSpec {
+  std::string kind = "none";                ///< none, thesis_4_59, staged_c11, sine, expression
+  std::vector<StagedSineTerm> terms;        ///< kind = sine
+  std::vector<std::string> expressions;     ///< kind = expression
+};
+
+struct PerturbationSpec {
+  ModelUncertainty uncertainty;             ///< without payloadMass (see payload)
+  double payloadMass = 0.0;                 ///< kg at the tip
+  double payloadTime = 0.0;                 ///< from this time (s)
+  double positionNoise = 0.0;               ///< amplitude of uniform noise on measured q (rad), C12
+  double velocityNoise = 0.0;               ///< amplitude on measured q̇ (rad/s)
+  DisturbanceSpec disturbance;
+};
+
+struct InitialConditionSpec {
+  std::string kind = "trajectory";          ///< "rest" (q = position, q̇ = 0) or "trajectory" (C13)
+  std::vector<double> position;             ///< kind = rest; empty: zeros
+};
+
+struct Scenario {
+  std::string name = "untitled";
+  std::string description;
+  RobotSpec robot;
+  std::vector<ControllerSpec> controllers{ControllerSpec{}};
+  TrajectorySpec trajectory;
+  PerturbationSpec perturbations;
+  InitialConditionSpec initialCondition;
+  SimulatorConfig simulation;
+  MetricsOptions metrics;
+  std::uint64_t seed = 1;
+};
+
+/// Parses JSON text; throws InputError("scenario: <key path>: <problem>") on malformed JSON or bad values.
+Scenario parseScenario(const std::string& jsonText);
+Scenario loadScenario(const std::string& path);
+std::string serializeScenario(const Scenario& scenario);
+/// Written atomically.
+void saveScenario(const Scenario& scenario, const std::string& path);
+
+/// Builds a runnable setup for controllers[index]; throws InputError on unknown kinds or bad parameters.
+SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex = 0);
+
+/// Result of running one controller of a scenario.
+struct RunResult {
+  std::string label;
+  SimulationStatus status = SimulationStatus::Running;
+  std::string message;
+  Recording recording;
+  RunMetrics metrics;
+  double wallSeconds = 0;
+};
+RunResult runScenario(const Scenario& scenario, int controllerIndex = 0);
+
+}  // namespace armlab

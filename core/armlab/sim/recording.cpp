@@ -1,0 +1,91 @@
+#include "armlab/sim/recording.hpp"
+
+#include <charconv>
+#include <stdexcept>
+
+#include "armlab/util/atomic_file.hpp"
+
+namespace armlab {
+
+void Recording::configure(int dof, const std::vector<std::string>& internalNamesWithUnits) {
+  dof_ = dof;
+  columns_.clear();
+  columns_.push_back({"t", "s", {}});
+  for (int j = 1; j <= dof; ++j) {
+    const std::string i = std::to_string(j);
+    columns_.push_back({"q" + i, "rad", {}});
+    columns_.push_back({"dq" + i, "rad/s", {}});
+    columns_.push_back({"q" + i + "_d", "rad", {}});
+    columns_.push_back({"dq" + i + "_d", "rad/s", {}});
+    columns_.push_back({"e" + i, "rad", {}});
+    columns_.push_back({"de" + i, "rad/s", {}});
+    columns_.push_back({"tau" + i, "N·m", {}});
+    columns_.push_back({"tau_d" + i, "N·m", {}});
+  }
+  for (const std::string& full : internalNamesWithUnits) {
+    // "name [unit]" → name, unit
+    const auto open = full.find(" [");
+    if (open != std::string::npos && full.back() == ']')
+      columns_.push_back({full.substr(0, open), full.substr(open + 2, full.size() - open - 3), {}});
+    else
+      columns_.push_back({full, "", {}});
+  }
+}
+
+int Recording::find(const std::string& name) const {
+  for (int i = 0; i < columnCount(); ++i)
+    if (columns_[i].name == name) return i;
+  return -1;
+}
+
+void Recording::append(const double* row) {
+  for (auto& column : columns_) column.values.push_back(*row++);
+}
+
+void Recording::reserve(std::size_t rows) {
+  for (auto& column : columns_) column.values.reserve(rows);
+}
+
+void Recording::clear() {
+  for (auto& column : columns_) column.values.clear();
+}
+
+void Recording::copyRowsTo(std::size_t first, std::size_t last, Recording& out) const {
+  if (out.columnCount() != columnCount()) {
+    out.dof_ = dof_;
+    out.columns_.clear();
+    for (const auto& column : columns_) out.columns_.push_back({column.name, column.unit, {}});
+  }
+  last = std::min(last, rowCount());
+  for (int c = 0; c < columnCount(); ++c) {
+    const auto& source = columns_[c].values;
+    if (first < last) out.columns_[c].values.insert(out.columns_[c].values.end(), source.begin() + first,
+                                                    source.begin() + last);
+  }
+}
+
+void writeCsvAtomically(const Recording& recording, const std::string& path, double fromTime, double toTime) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    const int columns = recording.columnCount();
+    for (int c = 0; c < columns; ++c) {
+      const auto& column = recording.column(c);
+      out << (c ? "," : "") << column.name;
+      if (!column.unit.empty()) out << " [" << column.unit << "]";
+    }
+    out << '\n';
+    char buffer[32];
+    const auto& time = recording.column(Recording::kTime).values;
+    for (std::size_t r = 0; r < recording.rowCount(); ++r) {
+      if (time[r] < fromTime || time[r] > toTime) continue;
+      for (int c = 0; c < columns; ++c) {
+        // Shortest representation that round-trips: the CSV holds the recorded doubles exactly.
+        const auto result = std::to_chars(buffer, buffer + sizeof buffer, recording.column(c).values[r]);
+        if (c) out << ',';
+        out.write(buffer, result.ptr - buffer);
+      }
+      out << '\n';
+    }
+  });
+}
+
+}  // namespace armlab

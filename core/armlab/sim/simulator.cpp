@@ -1,0 +1,353 @@
+#include "armlab/sim/simulator.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+const char* toString(SimulationStatus status) {
+  switch (status) {
+    case SimulationStatus::Running: return "running";
+    case SimulationStatus::Finished: return "finished";
+    case SimulationStatus::Diverged: return "diverged";
+    case SimulationStatus::Failed: return "failed";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table II.5.2).
+constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+constexpr double a21 = 1.0 / 5;
+constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
+constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
+constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784, b6 = 11.0 / 84;
+// Error coefficients b − b̂ (5th minus 4th order).
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200, e6 = 22.0 / 525,
+                 e7 = -1.0 / 40;
+constexpr int kMaxSubstepsPerOutputStep = 200000;
+
+std::string formatNumber(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+}  // namespace
+
+Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
+  const SimulatorConfig& config = setup_.config;
+  require(setup_.nominal && setup_.plant && setup_.controller && setup_.trajectory,
+          "simulation: nominal model, plant, controller and trajectory are all required");
+  n_ = setup_.plant->dof();
+  require(setup_.nominal->dof() == n_, "simulation: the nominal model and the plant have different joint counts");
+  require(setup_.trajectory->dof() == n_, "simulation: the trajectory has " +
+                                              std::to_string(setup_.trajectory->dof()) + " joints, the robot " +
+                                              std::to_string(n_));
+  require(setup_.controller->dof() == n_, "simulation: the controller was made for a different joint count");
+  require(!setup_.plantWithPayload || setup_.plantWithPayload->dof() == n_,
+          "simulation: the payload plant has a different joint count");
+  require(std::isfinite(config.step) && config.step > 0.0, "simulation: step must be > 0 (got " +
+                                                               formatNumber(config.step) + ")");
+  require(std::isfinite(config.duration) && config.duration > 0.0,
+          "simulation: duration must be > 0 (got " + formatNumber(config.duration) + ")");
+  require(config.duration / config.step <= 1e9, "simulation: duration/step exceeds 1e9 steps");
+  require(std::isfinite(config.stateBound) && config.stateBound > 0.0, "simulation: state_bound must be > 0");
+  require(config.recordEvery >= 1, "simulation: record_every must be >= 1");
+  if (config.controllerMode == ControllerMode::Sampled) {
+    require(std::isfinite(config.controlPeriod) && config.controlPeriod > 0.0,
+            "simulation: control_period must be > 0");
+    const double ratio = config.controlPeriod / config.step;
+    stepsPerControl_ = static_cast<int>(std::lround(ratio));
+    require(stepsPerControl_ >= 1 && std::abs(ratio - stepsPerControl_) < 1e-9 * std::max(1.0, ratio),
+            "simulation: control_period must be a whole multiple of step");
+  }
+  if (config.scheme == IntegratorScheme::DormandPrince45) {
+    require(config.relativeTolerance > 0.0 && config.absoluteTolerance > 0.0,
+            "simulation: tolerances must be > 0");
+    require(config.minimumStep > 0.0, "simulation: minimum_step must be > 0");
+  }
+  require(setup_.initialPosition.size() == n_ && setup_.initialVelocity.size() == n_,
+          "simulation: the initial condition must have one value per joint");
+  require(setup_.initialPosition.allFinite() && setup_.initialVelocity.allFinite(),
+          "simulation: the initial condition must be finite");
+
+  setup_.controller->reset(*setup_.nominal);
+  nc_ = setup_.controller->stateSize();
+  totalSteps_ = static_cast<std::int64_t>(std::llround(config.duration / config.step));
+  if (totalSteps_ < 1) totalSteps_ = 1;
+
+  x_.setZero(2 * n_ + nc_);
+  x_.head(n_) = setup_.initialPosition;
+  x_.segment(n_, n_) = setup_.initialVelocity;
+  setup_.controller->initialState(x_.tail(nc_));
+  q_ = setup_.initialPosition;
+  qd_ = setup_.initialVelocity;
+  xc_ = x_.tail(nc_);
+  measuredQ_.setZero(n_);
+  measuredQd_.setZero(n_);
+  noiseQ_.setZero(n_);
+  noiseQd_.setZero(n_);
+  desired_ = TrajectorySample(n_);
+  desiredNow_ = TrajectorySample(n_);
+  torque_.setZero(n_);
+  heldTorque_.setZero(n_);
+  torqueRecorded_.setZero(n_);
+  heldControllerDerivative_.setZero(nc_);
+  controllerDerivative_.setZero(nc_);
+  disturbance_.setZero(n_);
+  netTorque_.setZero(n_);
+  plantData_.resize(n_);
+  for (Vector* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &xStage_, &xNew_, &xError_}) v->setZero(x_.size());
+  adaptiveStep_ = config.step;
+
+  const auto internalNames = setup_.controller->internalNames();
+  internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
+  recording_.configure(n_, internalNames);
+  row_.setZero(recording_.columnCount());
+  recording_.reserve(static_cast<std::size_t>(totalSteps_ / config.recordEvery + 2));
+  setup_.trajectory->evaluate(0.0, desiredNow_);
+}
+
+const DynamicsModel& Simulator::activePlant(double t) const {
+  if (setup_.plantWithPayload && t >= setup_.payloadTime) return *setup_.plantWithPayload;
+  return *setup_.plant;
+}
+
+void Simulator::measure(const Vector& x) {
+  // C12: measurement noise sits in the feedback path only; the sample is held over the integrator's stages.
+  measuredQ_ = x.head(n_) + noiseQ_;
+  measuredQd_ = x.segment(n_, n_) + noiseQd_;
+}
+
+void Simulator::evaluateController(double t, const Vector& x, Vector& torque, Vector& controllerDerivative) {
+  measure(x);
+  setup_.trajectory->evaluate(t, desired_);
+  const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
+  setup_.controller->compute(input, torque, controllerDerivative);
+}
+
+void Simulator::derivative(double t, const Vector& x, Vector& dx, bool continuousController) {
+  if (continuousController) {
+    evaluateController(t, x, torque_, controllerDerivative_);
+    dx.tail(nc_) = controllerDerivative_;
+  } else {
+    torque_ = heldTorque_;
+    dx.tail(nc_).setZero();
+  }
+  if (setup_.disturbance) {
+    setup_.disturbance->evaluate(t, disturbance_);
+    netTorque_ = torque_ - disturbance_;  // (2.20): τ_d on the left side
+  } else {
+    netTorque_ = torque_;
+  }
+  const DynamicsModel& plant = activePlant(stageStartTime_);
+  plant.forwardDynamics(x.head(n_), x.segment(n_, n_), netTorque_, plantData_);
+  dx.head(n_) = x.segment(n_, n_);
+  dx.segment(n_, n_) = plantData_.acceleration;
+}
+
+void Simulator::integrateRk4(double t0, double dt, bool firstStageReady) {
+  const bool continuous = setup_.config.controllerMode == ControllerMode::Continuous;
+  if (!firstStageReady) derivative(t0, x_, k1_, continuous);
+  xStage_ = x_ + 0.5 * dt * k1_;
+  derivative(t0 + 0.5 * dt, xStage_, k2_, continuous);
+  xStage_ = x_ + 0.5 * dt * k2_;
+  derivative(t0 + 0.5 * dt, xStage_, k3_, continuous);
+  xStage_ = x_ + dt * k3_;
+  derivative(t0 + dt, xStage_, k4_, continuous);
+  x_ += (dt / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+}
+
+bool Simulator::integrateDormandPrince(double t0, double t1) {
+  const SimulatorConfig& config = setup_.config;
+  const bool continuous = config.controllerMode == ControllerMode::Continuous;
+  double t = t0;
+  double h = std::min(adaptiveStep_, t1 - t0);
+  int substeps = 0;
+  while (t < t1 - 1e-15 * std::max(1.0, std::abs(t1))) {
+    if (++substeps > kMaxSubstepsPerOutputStep) {
+      message_ = "failed at t = " + formatNumber(t) + " s: the adaptive integrator needed more than " +
+                 std::to_string(kMaxSubstepsPerOutputStep) +
+                 " substeps in one output step (discontinuous control such as sign()? use rk4)";
+      return false;
+    }
+    const bool last = t + h >= t1;
+    if (last) h = t1 - t;
+    derivative(t, x_, k1_, continuous);
+    xStage_ = x_ + h * (a21 * k1_);
+    derivative(t + c2 * h, xStage_, k2_, continuous);
+    xStage_ = x_ + h * (a31 * k1_ + a32 * k2_);
+    derivative(t + c3 * h, xStage_, k3_, continuous);
+    xStage_ = x_ + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
+    derivative(t + c4 * h, xStage_, k4_, continuous);
+    xStage_ = x_ + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
+    derivative(t + c5 * h, xStage_, k5_, continuous);
+    xStage_ = x_ + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
+    derivative(t + h, xStage_, k6_, continuous);
+    xNew_ = x_ + h * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
+    derivative(t + h, xNew_, k7_, continuous);
+    xError_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
+    double errorNorm = 0.0;
+    for (Eigen::Index i = 0; i < x_.size(); ++i) {
+      const double scale =
+          config.absoluteTolerance + config.relativeTolerance * std::max(std::abs(x_[i]), std::abs(xNew_[i]));
+      errorNorm = std::max(errorNorm, std::abs(xError_[i]) / scale);
+    }
+    if (!std::isfinite(errorNorm)) errorNorm = 1e10;
+    const double factor = errorNorm == 0.0 ? 5.0 : std::clamp(0.9 * std::pow(errorNorm, -0.2), 0.2, 5.0);
+    if (errorNorm <= 1.0) {
+      t = last ? t1 : t + h;
+      x_ = xNew_;
+      if (!last) adaptiveStep_ = h * factor;
+      h = std::min(h * factor, config.step);
+    } else {
+      h *= factor;
+      if (h < config.minimumStep) {
+        message_ = "failed at t = " + formatNumber(t) + " s: the adaptive step fell below minimum_step = " +
+                   formatNumber(config.minimumStep) + " s";
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+void Simulator::recordRow(double t) {
+  const Recording& r = recording_;
+  row_[Recording::kTime] = t;
+  for (int j = 0; j < n_; ++j) {
+    row_[r.positionColumn(j)] = x_[j];
+    row_[r.velocityColumn(j)] = x_[n_ + j];
+    row_[r.desiredPositionColumn(j)] = desired_.position[j];
+    row_[r.desiredVelocityColumn(j)] = desired_.velocity[j];
+    // The recorded error is e = q_d − q for every controller (the hybrid's own e = q − q_d differs in sign only).
+    row_[r.errorColumn(j)] = desired_.position[j] - x_[j];
+    row_[r.errorRateColumn(j)] = desired_.velocity[j] - x_[n_ + j];
+    row_[r.torqueColumn(j)] = torqueRecorded_[j];
+    row_[r.disturbanceColumn(j)] = disturbance_[j];
+  }
+  if (internals_.size() > 0) {
+    setup_.controller->internals(internals_);
+    row_.tail(internals_.size()) = internals_;
+  }
+  recording_.append(row_.data());
+}
+
+bool Simulator::checkDivergence(double t) {
+  const double bound = setup_.config.stateBound;
+  auto check = [&](double value, const std::string& what) {
+    if (std::isfinite(value) && std::abs(value) <= bound) return true;
+    message_ = "diverged at t = " + formatNumber(t) + " s: " + what + " = " + formatNumber(value) +
+               (std::isfinite(value) ? " exceeds the bound " + formatNumber(bound) : " is not finite");
+    return false;
+  };
+  for (int j = 0; j < n_; ++j) {
+    if (!check(x_[j], "joint " + std::to_string(j + 1) + " position [rad]")) return false;
+    if (!check(x_[n_ + j], "joint " + std::to_string(j + 1) + " velocity [rad/s]")) return false;
+    // Torques are only required to be finite: large transient torques (e.g. a start from rest) are legitimate.
+    if (!std::isfinite(torqueRecorded_[j])) {
+      message_ = "diverged at t = " + formatNumber(t) + " s: joint " + std::to_string(j + 1) +
+                 " torque [N·m] is not finite";
+      return false;
+    }
+  }
+  for (int i = 0; i < nc_; ++i)
+    if (!check(x_[2 * n_ + i], "controller state " + std::to_string(i + 1))) return false;
+  return true;
+}
+
+SimulationStatus Simulator::step() {
+  if (status_ != SimulationStatus::Running) return status_;
+  const SimulatorConfig& config = setup_.config;
+  const double dt = config.step;
+  const double t0 = time();
+  stageStartTime_ = t0;
+  const auto k = static_cast<std::uint64_t>(stepIndex_);
+  const bool continuous = config.controllerMode == ControllerMode::Continuous;
+
+  // One noise sample per control step (C12).
+  const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
+  for (int j = 0; j < n_; ++j) {
+    noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
+    noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
+  }
+  if (!continuous && stepIndex_ % stepsPerControl_ == 0) {
+    // Sampled controller: evaluate, hold the torque for the period, update its state by forward Euler (a discrete
+    // integrator at the control period).
+    evaluateController(t0, x_, heldTorque_, heldControllerDerivative_);
+    x_.tail(nc_) += config.controlPeriod * heldControllerDerivative_;
+  }
+
+  // The recorded torque at t_k is the control law at (t_k, x_k), i.e. the first integrator stage.
+  const bool rk4 = config.scheme == IntegratorScheme::RungeKutta4;
+  if (continuous && rk4) {
+    derivative(t0, x_, k1_, true);
+    torqueRecorded_ = torque_;
+  } else if (continuous) {
+    evaluateController(t0, x_, torqueRecorded_, controllerDerivative_);
+  } else {
+    torqueRecorded_ = heldTorque_;
+    setup_.trajectory->evaluate(t0, desired_);
+  }
+  if (setup_.disturbance) setup_.disturbance->evaluate(t0, disturbance_);
+  if (!checkDivergence(t0)) {
+    status_ = SimulationStatus::Diverged;
+    return status_;
+  }
+  if (stepIndex_ % config.recordEvery == 0) recordRow(t0);
+
+  if (rk4) {
+    integrateRk4(t0, dt, continuous);
+  } else if (!integrateDormandPrince(t0, t0 + dt)) {
+    status_ = SimulationStatus::Failed;
+    return status_;
+  }
+  ++stepIndex_;
+  const double t1 = time();
+  q_ = x_.head(n_);
+  qd_ = x_.segment(n_, n_);
+  xc_ = x_.tail(nc_);
+  setup_.trajectory->evaluate(t1, desiredNow_);
+
+  if (!checkDivergence(t1)) {
+    status_ = SimulationStatus::Diverged;
+    return status_;
+  }
+  if (stepIndex_ >= totalSteps_) {
+    // Final row at t_N, with the control law evaluated there.
+    stageStartTime_ = t1;
+    if (continuous) {
+      evaluateController(t1, x_, torqueRecorded_, controllerDerivative_);
+    } else {
+      setup_.trajectory->evaluate(t1, desired_);
+    }
+    if (setup_.disturbance) setup_.disturbance->evaluate(t1, disturbance_);
+    if (!checkDivergence(t1)) {
+      status_ = SimulationStatus::Diverged;
+      return status_;
+    }
+    recordRow(t1);
+    status_ = SimulationStatus::Finished;
+    message_ = "finished at t = " + formatNumber(t1) + " s";
+  }
+  return status_;
+}
+
+SimulationStatus Simulator::advanceTo(double t) {
+  while (status_ == SimulationStatus::Running && time() < t - 0.5 * setup_.config.step) step();
+  return status_;
+}
+
+SimulationStatus Simulator::run() {
+  while (status_ == SimulationStatus::Running) step();
+  return status_;
+}
+
+}  // namespace armlab

@@ -1,0 +1,120 @@
+#pragma once
+// Scenario → Simulator → Recording (style.md §4). Fixed-step RK4 on t_k = k·dt, or adaptive Dormand–Prince 5(4)
+// between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
+// own period and held (sampled). Divergence is detected every step and stops the run with a message.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "armlab/control/controller.hpp"
+#include "armlab/model/dynamics_model.hpp"
+#include "armlab/perturbation/disturbance.hpp"
+#include "armlab/sim/recording.hpp"
+#include "armlab/trajectory/trajectory.hpp"
+
+namespace armlab {
+
+enum class IntegratorScheme { RungeKutta4, DormandPrince45 };
+enum class ControllerMode { Continuous, Sampled };
+
+/// Plain integrator settings (Drake simulator_config.h).
+struct SimulatorConfig {
+  IntegratorScheme scheme = IntegratorScheme::RungeKutta4;
+  double step = 1e-3;        ///< output and RK4 step dt (s); 1 kHz default
+  double duration = 10.0;    ///< end time (s)
+  ControllerMode controllerMode = ControllerMode::Continuous;
+  double controlPeriod = 1e-3;  ///< sampled mode: period (s), a whole multiple of `step`
+  double relativeTolerance = 1e-7;  ///< Dormand–Prince
+  double absoluteTolerance = 1e-9;  ///< Dormand–Prince
+  double minimumStep = 1e-12;       ///< Dormand–Prince: below this the run stops with a message
+  double stateBound = 1e4;   ///< |q|, |q̇| or |controller state| above this → diverged
+  int recordEvery = 1;       ///< record one row every k steps (1: every step)
+};
+
+enum class SimulationStatus { Running, Finished, Diverged, Failed };
+const char* toString(SimulationStatus status);
+
+/// Everything a run needs; built from a Scenario by buildSimulation() or by hand in tests.
+struct SimulationSetup {
+  std::unique_ptr<DynamicsModel> nominal;            ///< what the controller sees
+  std::unique_ptr<DynamicsModel> plant;              ///< the perturbed arm that is integrated
+  std::unique_ptr<DynamicsModel> plantWithPayload;   ///< optional: replaces `plant` from payloadTime on
+  double payloadTime = 0.0;
+  std::unique_ptr<Controller> controller;
+  std::unique_ptr<Trajectory> trajectory;
+  std::unique_ptr<Disturbance> disturbance;          ///< optional
+  UniformNoise positionNoise;                        ///< C12: on measured q, one sample per control step
+  UniformNoise velocityNoise;                        ///< off by default
+  Vector initialPosition;                            ///< q(0), n
+  Vector initialVelocity;                            ///< q̇(0), n
+  SimulatorConfig config;
+};
+
+class Simulator {
+ public:
+  /// Validates sizes and settings (throws InputError naming the problem) and records the initial row.
+  explicit Simulator(SimulationSetup setup);
+
+  /// Advances one output step dt. Returns Running, Finished (t reached duration) or Diverged/Failed.
+  SimulationStatus step();
+  /// Steps until time ≥ t (within dt/2) or the run ends.
+  SimulationStatus advanceTo(double t);
+  /// Runs to the configured duration.
+  SimulationStatus run();
+
+  SimulationStatus status() const { return status_; }
+  /// Why the run stopped, e.g. "diverged at t = 1.234 s: joint 2 velocity 1.2e4 rad/s exceeds the bound 1e4".
+  const std::string& message() const { return message_; }
+  double time() const { return static_cast<double>(stepIndex_) * setup_.config.step; }
+  std::int64_t stepIndex() const { return stepIndex_; }
+  std::int64_t totalSteps() const { return totalSteps_; }
+
+  /// The controller of this run: change its parameters between steps (GUI sliders).
+  Controller& controller() { return *setup_.controller; }
+  const Recording& recording() const { return recording_; }
+  Recording& recording() { return recording_; }
+  const SimulationSetup& setup() const { return setup_; }
+
+  const Vector& position() const { return q_; }
+  const Vector& velocity() const { return qd_; }
+  const Vector& controllerState() const { return xc_; }
+  /// Desired state at the current time.
+  const TrajectorySample& desired() const { return desiredNow_; }
+  /// Torque applied over the last step (the value recorded at its start).
+  const Vector& lastTorque() const { return torqueRecorded_; }
+
+ private:
+  // Derivative of the augmented state [q; q̇; x_c] at time t (the controller is evaluated here in continuous mode).
+  void derivative(double t, const Vector& x, Vector& dx, bool evaluateController);
+  void measure(const Vector& x);
+  void evaluateController(double t, const Vector& x, Vector& torque, Vector& controllerDerivative);
+  void recordRow(double t);
+  bool checkDivergence(double t);
+  void integrateRk4(double t0, double dt, bool firstStageReady);
+  bool integrateDormandPrince(double t0, double t1);
+  const DynamicsModel& activePlant(double t) const;
+
+  SimulationSetup setup_;
+  int n_ = 0;
+  int nc_ = 0;
+  Recording recording_;
+  SimulationStatus status_ = SimulationStatus::Running;
+  std::string message_;
+  std::int64_t stepIndex_ = 0;
+  std::int64_t totalSteps_ = 0;
+  int stepsPerControl_ = 1;
+
+  Vector x_;                 // [q; q̇; x_c]
+  Vector q_, qd_, xc_;
+  Vector measuredQ_, measuredQd_, noiseQ_, noiseQd_;
+  TrajectorySample desired_, desiredNow_;
+  Vector torque_, heldTorque_, heldControllerDerivative_, controllerDerivative_, disturbance_, netTorque_;
+  Vector torqueRecorded_;
+  DynamicsData plantData_;
+  Vector k1_, k2_, k3_, k4_, k5_, k6_, k7_, xStage_, xNew_, xError_;
+  double adaptiveStep_ = 0.0;
+  double stageStartTime_ = 0.0;  // the payload switches at step boundaries
+  Vector row_, internals_;
+};
+
+}  // namespace armlab
