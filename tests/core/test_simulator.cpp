@@ -1,0 +1,184 @@
+// The simulator: time grid, integrator order (energy drift ∝ dt⁴), sampled vs continuous control, divergence.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "armlab/metrics/metrics.hpp"
+#include "armlab/util/error.hpp"
+#include "support.hpp"
+
+namespace armlab {
+namespace {
+
+using testing::twoLinkSetup;
+
+TwoLinkLumpedParameters frictionless() {
+  TwoLinkLumpedParameters p;
+  p.viscous[0] = p.viscous[1] = 0.0;
+  p.coulomb[0] = p.coulomb[1] = 0.0;
+  return p;
+}
+
+// Total energy drift of the unforced, frictionless arm swinging under gravity for 5 s.
+double energyDrift(double dt) {
+  auto setup = twoLinkSetup("pid", nullptr, {}, true, frictionless());
+  setup.controller->parameters().setGroup("kp", 0.0);
+  setup.controller->parameters().setGroup("kd", 0.0);
+  setup.controller->parameters().setGroup("ki", 0.0);
+  setup.initialPosition = Eigen::Vector2d(0.3, 0.5);
+  setup.config.step = dt;
+  setup.config.duration = 5.0;
+  const TwoLinkArm arm(frictionless(), true);
+  Simulator simulator(std::move(setup));
+  const auto energy = [&] {
+    return arm.kineticEnergy(simulator.position(), simulator.velocity()) + arm.potentialEnergy(simulator.position());
+  };
+  const double initial = energy();
+  double drift = 0.0;
+  while (simulator.step() == SimulationStatus::Running) drift = std::max(drift, std::abs(energy() - initial));
+  drift = std::max(drift, std::abs(energy() - initial));
+  EXPECT_EQ(simulator.status(), SimulationStatus::Finished);
+  return drift;
+}
+
+TEST(Simulator, EnergyDriftOfRk4ShrinksLikeDtToTheFourth) {
+  const double coarse = energyDrift(4e-3), fine = energyDrift(2e-3);
+  EXPECT_LT(coarse, 1e-2);
+  const double ratio = coarse / fine;
+  EXPECT_GT(ratio, 10.0) << "coarse " << coarse << " fine " << fine;  // 2⁴ = 16 for a fourth-order method
+  EXPECT_LT(ratio, 24.0) << "coarse " << coarse << " fine " << fine;
+}
+
+TEST(Simulator, TimesAreMultiplesOfTheStep) {
+  auto setup = twoLinkSetup("ctc");
+  setup.config.step = 0.1;
+  setup.config.duration = 100.0;
+  setup.config.recordEvery = 7;
+  Simulator simulator(std::move(setup));
+  ASSERT_EQ(simulator.run(), SimulationStatus::Finished);
+  const auto& t = simulator.recording().column(Recording::kTime).values;
+  for (std::size_t r = 0; r + 1 < t.size(); ++r) EXPECT_EQ(t[r], static_cast<double>(7 * r) * 0.1);
+  EXPECT_EQ(t.back(), 1000 * 0.1);
+}
+
+TEST(Simulator, ComputedTorqueOnTheExactModelTracksToIntegrationPrecision) {
+  auto setup = twoLinkSetup("ctc");
+  testing::startOnTrajectory(setup);
+  setup.config.duration = 10.0;
+  Simulator simulator(std::move(setup));
+  ASSERT_EQ(simulator.run(), SimulationStatus::Finished);
+  const Recording& r = simulator.recording();
+  EXPECT_LT(testing::maxAbsColumn(r, r.errorColumn(0)), 1e-9);
+  EXPECT_LT(testing::maxAbsColumn(r, r.errorColumn(1)), 1e-9);
+}
+
+TEST(Simulator, DormandPrinceAgreesWithRk4) {
+  auto rk4 = twoLinkSetup("ctc");
+  auto dopri = twoLinkSetup("ctc");
+  dopri.config.scheme = IntegratorScheme::DormandPrince45;
+  dopri.config.relativeTolerance = 1e-10;
+  dopri.config.absoluteTolerance = 1e-12;
+  rk4.config.duration = dopri.config.duration = 3.0;
+  Simulator a(std::move(rk4)), b(std::move(dopri));
+  ASSERT_EQ(a.run(), SimulationStatus::Finished);
+  ASSERT_EQ(b.run(), SimulationStatus::Finished) << b.message();
+  EXPECT_LT((a.position() - b.position()).norm(), 1e-7);
+  EXPECT_LT((a.velocity() - b.velocity()).norm(), 1e-6);
+}
+
+TEST(Simulator, SampledControllerHoldsItsTorqueOverThePeriod) {
+  auto setup = twoLinkSetup("ctc");
+  setup.config.controllerMode = ControllerMode::Sampled;
+  setup.config.controlPeriod = 0.005;
+  setup.config.duration = 1.0;
+  Simulator simulator(std::move(setup));
+  ASSERT_EQ(simulator.run(), SimulationStatus::Finished);
+  const auto& tau = simulator.recording().column(simulator.recording().torqueColumn(0)).values;
+  for (std::size_t r = 0; r + 1 < tau.size() - 1; ++r) {
+    if ((r + 1) % 5 != 0) EXPECT_EQ(tau[r + 1], tau[r]) << "row " << r;
+  }
+  EXPECT_NE(tau[5], tau[4]);
+  // A 5 ms zero-order hold still tracks (the closed-loop bandwidth is ~5 rad/s).
+  const RunMetrics metrics = computeMetrics(simulator.recording());
+  EXPECT_LT(metrics.joints[0].maxErrorAfterSettling, 0.05);
+}
+
+TEST(Simulator, SampledIntegratorStateUsesTheControlPeriod) {
+  // PID integral in sampled mode: a forward-Euler sum of e over the control instants.
+  auto setup = twoLinkSetup("pid", makeSetpointTrajectory(Eigen::Vector2d(0.5, 0.0)), {}, false);
+  setup.controller->parameters().setGroup("kp", 0.0);
+  setup.controller->parameters().setGroup("kd", 0.0);
+  setup.controller->parameters().setGroup("ki", 0.0);
+  setup.config.controllerMode = ControllerMode::Sampled;
+  setup.config.controlPeriod = 0.01;
+  setup.config.duration = 0.1;
+  Simulator simulator(std::move(setup));
+  ASSERT_EQ(simulator.run(), SimulationStatus::Finished);
+  // Zero torque and the arm at rest with e1 = 0.5 constant: ∫e = 10 samples × 0.01 s × 0.5.
+  EXPECT_NEAR(simulator.controllerState()[0], 0.05, 1e-12);
+}
+
+TEST(Simulator, DivergenceStopsTheRunNamingTimeAndJoint) {
+  auto setup = twoLinkSetup("ctc");
+  // A sampled CTC with gains far above the Nyquist-stable range of a 20 ms hold diverges.
+  setup.controller->parameters().setGroup("kp", 1e5);
+  setup.controller->parameters().setGroup("kd", 1e3);
+  setup.config.controllerMode = ControllerMode::Sampled;
+  setup.config.controlPeriod = 0.02;
+  setup.config.stateBound = 1e3;
+  Simulator simulator(std::move(setup));
+  EXPECT_EQ(simulator.run(), SimulationStatus::Diverged);
+  EXPECT_NE(simulator.message().find("diverged at t = "), std::string::npos) << simulator.message();
+  EXPECT_NE(simulator.message().find("joint"), std::string::npos) << simulator.message();
+  EXPECT_LT(simulator.time(), 10.0);
+  // Everything recorded before the divergence is kept.
+  EXPECT_GT(simulator.recording().rowCount(), 0u);
+}
+
+TEST(Simulator, RejectsBadSettings) {
+  auto badStep = twoLinkSetup("ctc");
+  badStep.config.step = 0.0;
+  EXPECT_THROW(Simulator{std::move(badStep)}, InputError);
+  auto badDuration = twoLinkSetup("ctc");
+  badDuration.config.duration = -1.0;
+  EXPECT_THROW(Simulator{std::move(badDuration)}, InputError);
+  auto badPeriod = twoLinkSetup("ctc");
+  badPeriod.config.controllerMode = ControllerMode::Sampled;
+  badPeriod.config.controlPeriod = 0.0015;
+  EXPECT_THROW(Simulator{std::move(badPeriod)}, InputError);
+  auto badInitial = twoLinkSetup("ctc");
+  badInitial.initialPosition = Eigen::Vector2d(std::nan(""), 0.0);
+  EXPECT_THROW(Simulator{std::move(badInitial)}, InputError);
+}
+
+TEST(Simulator, GainChangeBetweenStepsActsOnTheNextStep) {
+  auto setup = twoLinkSetup("psmc", nullptr, {}, false);
+  setup.config.duration = 2.0;
+  Simulator simulator(std::move(setup));
+  simulator.advanceTo(1.0);
+  const double before = simulator.lastTorque()[0];
+  simulator.step();
+  const double unchanged = simulator.lastTorque()[0];
+  simulator.controller().parameters().set("kp1", 500.0);
+  simulator.step();
+  const double after = simulator.lastTorque()[0];
+  EXPECT_LT(std::abs(unchanged - before), 1.0);
+  EXPECT_GT(std::abs(after - unchanged), 1.0);
+}
+
+TEST(Simulator, PayloadSwitchesOnAtItsTime) {
+  auto setup = twoLinkSetup("ctc", makeSetpointTrajectory(Eigen::Vector2d(0.0, 0.0)));
+  ModelUncertainty payload;
+  payload.payloadMass = 5.0;
+  setup.plantWithPayload = setup.nominal->perturbed(payload);
+  setup.payloadTime = 1.0;
+  setup.config.duration = 2.0;
+  Simulator simulator(std::move(setup));
+  simulator.advanceTo(0.99);
+  EXPECT_LT(simulator.position().norm(), 1e-9);  // exact model holds the arm before the payload
+  simulator.run();
+  EXPECT_GT(simulator.position().norm(), 1e-3);  // the unmodelled payload pulls it off the set-point
+}
+
+}  // namespace
+}  // namespace armlab

@@ -1,0 +1,91 @@
+// Trajectories: the thesis's closed forms, their exact derivatives, and user-typed expressions (muparser).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "armlab/trajectory/trajectory.hpp"
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+namespace {
+
+void expectDerivativesConsistent(const Trajectory& trajectory, double tolerance) {
+  TrajectorySample at(trajectory.dof()), plus(trajectory.dof()), minus(trajectory.dof());
+  const double h = 1e-5;
+  for (double t = 0.0; t < 10.0; t += 0.37) {
+    trajectory.evaluate(t, at);
+    trajectory.evaluate(t + h, plus);
+    trajectory.evaluate(t - h, minus);
+    for (int j = 0; j < trajectory.dof(); ++j) {
+      EXPECT_NEAR(at.velocity[j], (plus.position[j] - minus.position[j]) / (2 * h), tolerance);
+      EXPECT_NEAR(at.acceleration[j], (plus.velocity[j] - minus.velocity[j]) / (2 * h), tolerance);
+    }
+  }
+}
+
+TEST(Trajectory, ThesisTrajectoriesHaveConsistentDerivatives) {
+  expectDerivativesConsistent(*makeThesisTrajectory457(), 1e-6);
+  expectDerivativesConsistent(*makeThesisTrajectory4103(), 1e-6);
+  expectDerivativesConsistent(*makeThesisTrajectory525(), 1e-5);
+}
+
+TEST(Trajectory, ThesisFormulasAsPrinted) {
+  TrajectorySample s(2);
+  const double t = 1.3;
+  makeThesisTrajectory4103()->evaluate(t, s);
+  EXPECT_NEAR(s.position[0], 0.3 + 0.1 * std::sin(t) + 0.3 * std::sin(1.7 * t) + 0.2 * std::sin(2.9 * t), 1e-15);
+  EXPECT_NEAR(s.position[1], 0.4 + 0.1 * std::cos(t) + 0.3 * std::cos(2.9 * t) + 0.2 * std::cos(3.7 * t), 1e-15);
+  makeThesisTrajectory457()->evaluate(t, s);
+  EXPECT_NEAR(s.position[1], 0.3 + 0.1 * std::cos(t), 1e-15);
+  makeThesisTrajectory525()->evaluate(t, s);
+  EXPECT_NEAR(s.position[0], std::cos(2 * M_PI * t), 1e-14);
+  EXPECT_NEAR(s.position[1], std::sin(2 * M_PI * t), 1e-14);
+}
+
+TEST(Trajectory, ExpressionDerivativesMatchAnalyticOnes) {
+  const auto trajectory = makeExpressionTrajectory({"0.5*sin(2*t) + 0.1*t^2", "exp(-t)*cos(3*t)"});
+  TrajectorySample s(2);
+  for (double t = 0.0; t < 5.0; t += 0.31) {
+    trajectory->evaluate(t, s);
+    EXPECT_NEAR(s.velocity[0], std::cos(2 * t) + 0.2 * t, 1e-8);
+    EXPECT_NEAR(s.acceleration[0], -2.0 * std::sin(2 * t) + 0.2, 1e-6);
+    const double e = std::exp(-t), c = std::cos(3 * t), sn = std::sin(3 * t);
+    EXPECT_NEAR(s.velocity[1], e * (-c - 3 * sn), 1e-8);
+    EXPECT_NEAR(s.acceleration[1], e * (c + 3 * sn) + e * (3 * sn - 9 * c), 1e-6);
+  }
+}
+
+TEST(Trajectory, ExpressionCopiesEvaluateIndependently) {
+  const auto a = makeExpressionTrajectory({"t", "2*t"});
+  const auto b = a->clone();
+  TrajectorySample sa(2), sb(2);
+  a->evaluate(1.0, sa);
+  b->evaluate(3.0, sb);
+  a->evaluate(1.0, sa);
+  EXPECT_DOUBLE_EQ(sa.position[1], 2.0);
+  EXPECT_DOUBLE_EQ(sb.position[1], 6.0);
+}
+
+TEST(Trajectory, MalformedExpressionNamesTheJoint) {
+  try {
+    makeExpressionTrajectory({"sin(t)", "cos(t"});
+    FAIL() << "expected InputError";
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("joint 2"), std::string::npos) << error.what();
+  }
+  EXPECT_THROW(makeExpressionTrajectory({"unknown_function(t)"}), InputError);
+  EXPECT_THROW(makeExpressionTrajectory({"1/0"}), InputError);
+  EXPECT_THROW(makeExpressionTrajectory({""}), InputError);
+}
+
+TEST(Trajectory, SetpointIsConstant) {
+  const auto trajectory = makeSetpointTrajectory(Eigen::Vector2d(0.2, -0.4));
+  TrajectorySample s(2);
+  trajectory->evaluate(7.0, s);
+  EXPECT_EQ(s.position, Eigen::Vector2d(0.2, -0.4));
+  EXPECT_EQ(s.velocity.norm(), 0.0);
+  EXPECT_THROW(makeSetpointTrajectory(Eigen::Vector2d(std::nan(""), 0.0)), InputError);
+}
+
+}  // namespace
+}  // namespace armlab
