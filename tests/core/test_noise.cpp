@@ -70,15 +70,19 @@ TEST(Disturbance, ThesisDisturbance459AndExpressions) {
 }
 
 TEST(Disturbance, EntersTheDynamicsOnTheLeftOfEq220) {
-  // A constant disturbance τ_d on a gravity-free arm at rest under zero torque accelerates it by −M⁻¹τ_d.
-  auto setup = testing::twoLinkSetup("pid", makeSetpointTrajectory(Eigen::Vector2d::Zero()), {}, false);
+  // A constant disturbance τ_d on a gravity-free, frictionless arm at rest under zero torque accelerates it by
+  // −M⁻¹τ_d (with Coulomb friction p = 1 N·m the 1 N·m disturbance would not even break it loose).
+  TwoLinkLumpedParameters frictionless;
+  frictionless.viscous[0] = frictionless.viscous[1] = frictionless.coulomb[0] = frictionless.coulomb[1] = 0.0;
+  auto setup =
+      testing::twoLinkSetup("pid", makeSetpointTrajectory(Eigen::Vector2d::Zero()), {}, false, frictionless);
   for (const char* g : {"kp", "kd", "ki"}) setup.controller->parameters().setGroup(g, 0.0);
   setup.disturbance = makeExpressionDisturbance({"1", "0"});
   setup.config.step = 1e-4;
   setup.config.duration = 1e-3;
   Simulator simulator(std::move(setup));
   simulator.run();
-  const TwoLinkArm arm(TwoLinkLumpedParameters{}, false);
+  const TwoLinkArm arm(frictionless, false);
   Matrix mass(2, 2);
   arm.massMatrix(Vector::Zero(2), mass);
   const Vector expected = -mass.inverse() * Eigen::Vector2d(1.0, 0.0) * 1e-3;

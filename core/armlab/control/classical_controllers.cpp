@@ -4,6 +4,7 @@
 
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/util/small_matrix.hpp"
 
 namespace armlab {
 
@@ -52,14 +53,14 @@ void ComputedTorqueController::compute(const ControlInput& in, VectorRef torque,
     const double de = in.desired.velocity[j] - in.velocity[j];    // (2.38)
     servo_[j] = in.desired.acceleration[j] + parameters_.value(kp_ + j) * e + parameters_.value(kd_ + j) * de;
   }
-  torque.noalias() = nominalData_.mass * servo_;  // (2.35) with τ' of (2.39)
-  torque += nominalData_.bias;
+  torque = nominalData_.bias;  // (2.35) with τ' of (2.39)
+  multiplyAddInto(nominalData_.mass, servo_, torque);
 }
 
 // ------------------------------------------------------------------------------------------ SMC (2.46)–(2.56)
 SlidingModeController::SlidingModeController(int dof, bool saturation)
     : Controller(dof), saturation_(saturation), surface_(Vector::Zero(dof)), referenceVelocity_(dof),
-      referenceAcceleration_(dof), coriolisTerm_(dof) {
+      referenceAcceleration_(dof) {
   c_ = parameters_.addPerJoint("c", dof, "1/s", 5.0, 0.0, kLargeGain, "sliding-surface slope, eq. (2.46); C3");
   k_ = parameters_.addPerJoint("k", dof, "N·m", 55.0, 0.0, kLargeGain, "switching gain, eq. (2.55)–(2.56); C3");
   if (saturation_)
@@ -77,9 +78,9 @@ void SlidingModeController::compute(const ControlInput& in, VectorRef torque, Ve
     referenceAcceleration_[j] = in.desired.acceleration[j] + c * de;  // q̈_r
   }
   // (2.53): u_eq = M0 q̈_r + N0 q̇_r + G0 + F0. N0 q̇_r needs the Christoffel N (thesis E1).
-  coriolisTerm_.noalias() = nominalData_.coriolis * referenceVelocity_;
-  torque.noalias() = nominalData_.mass * referenceAcceleration_;
-  torque += coriolisTerm_ + nominalData_.gravity + nominalData_.friction;
+  torque = nominalData_.gravity + nominalData_.friction;
+  multiplyAddInto(nominalData_.mass, referenceAcceleration_, torque);
+  multiplyAddInto(nominalData_.coriolis, referenceVelocity_, torque);
   for (int j = 0; j < dof_; ++j) {
     const double switching = saturation_ ? saturate(surface_[j] / parameters_.value(phi_)) : signum(surface_[j]);
     torque[j] += parameters_.value(k_ + j) * switching;  // (2.55)
@@ -130,8 +131,8 @@ void HybridCtcSmcController::compute(const ControlInput& in, VectorRef torque, V
     servo_[j] = in.desired.acceleration[j] - parameters_.value(kp_ + j) * e - parameters_.value(kv_ + j) * de;
     delta_[j] = e + parameters_.value(nabla_ + j) * de;           // (4.79)
   }
-  torque.noalias() = nominalData_.mass * servo_;  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0
-  torque += nominalData_.bias;
+  torque = nominalData_.bias;  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0
+  multiplyAddInto(nominalData_.mass, servo_, torque);
   for (int j = 0; j < dof_; ++j) torque[j] -= parameters_.value(k_ + j) * delta_[j];  // −kδ (Table 4.1; C8)
 }
 

@@ -55,7 +55,7 @@ class SlidingModeController final : public Controller {
  private:
   bool saturation_;
   int c_, k_, phi_ = -1;
-  Vector surface_, referenceVelocity_, referenceAcceleration_, coriolisTerm_;
+  Vector surface_, referenceVelocity_, referenceAcceleration_;
 };
 
 /// Proportional sliding-mode control, the first proposed method (4.1)–(4.4): e = q_d − q, s = ė + c e,

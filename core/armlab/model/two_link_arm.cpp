@@ -125,7 +125,8 @@ void TwoLinkArm::friction(ConstVectorRef qd, VectorRef friction) const {
 void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
   // Same terms as the generic path, with shared trigonometry: this is the integrator's inner loop.
   const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
-  const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
+  const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
+  const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2) from the two sincos the compiler fuses
   const double b = lumped_.epsilon * s2;
   data.mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
   data.mass(0, 1) = data.mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;

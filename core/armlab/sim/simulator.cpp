@@ -126,9 +126,26 @@ void Simulator::measure(const Vector& x) {
   measuredQd_ = x.segment(n_, n_) + noiseQd_;
 }
 
+void Simulator::desiredAt(double t) {
+  // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: remembering the last two
+  // samples saves three of every five trajectory evaluations (a sum of sines costs a dozen sin/cos).
+  for (auto& cached : desiredCache_) {
+    if (cached.valid && cached.time == t) {
+      desired_ = cached.sample;
+      return;
+    }
+  }
+  setup_.trajectory->evaluate(t, desired_);
+  auto& slot = desiredCache_[nextCacheSlot_];
+  nextCacheSlot_ ^= 1;
+  slot.valid = true;
+  slot.time = t;
+  slot.sample = desired_;
+}
+
 void Simulator::evaluateController(double t, const Vector& x, Vector& torque, Vector& controllerDerivative) {
   measure(x);
-  setup_.trajectory->evaluate(t, desired_);
+  desiredAt(t);
   const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
   setup_.controller->compute(input, torque, controllerDerivative);
 }
@@ -242,6 +259,11 @@ void Simulator::recordRow(double t) {
 
 bool Simulator::checkDivergence(double t) {
   const double bound = setup_.config.stateBound;
+  // Fast path: every state within the bound and every torque finite (NaN fails both comparisons).
+  bool healthy = true;
+  for (Eigen::Index i = 0; i < x_.size(); ++i) healthy &= std::abs(x_[i]) <= bound;
+  for (int j = 0; j < n_; ++j) healthy &= std::isfinite(torqueRecorded_[j]);
+  if (healthy) return true;
   auto check = [&](double value, const std::string& what) {
     if (std::isfinite(value) && std::abs(value) <= bound) return true;
     message_ = "diverged at t = " + formatNumber(t) + " s: " + what + " = " + formatNumber(value) +
@@ -294,7 +316,7 @@ SimulationStatus Simulator::step() {
     evaluateController(t0, x_, torqueRecorded_, controllerDerivative_);
   } else {
     torqueRecorded_ = heldTorque_;
-    setup_.trajectory->evaluate(t0, desired_);
+    desiredAt(t0);
   }
   if (setup_.disturbance) setup_.disturbance->evaluate(t0, disturbance_);
   if (!checkDivergence(t0)) {
@@ -314,7 +336,8 @@ SimulationStatus Simulator::step() {
   q_ = x_.head(n_);
   qd_ = x_.segment(n_, n_);
   xc_ = x_.tail(nc_);
-  setup_.trajectory->evaluate(t1, desiredNow_);
+  desiredAt(t1);
+  desiredNow_ = desired_;
 
   if (!checkDivergence(t1)) {
     status_ = SimulationStatus::Diverged;
@@ -326,7 +349,7 @@ SimulationStatus Simulator::step() {
     if (continuous) {
       evaluateController(t1, x_, torqueRecorded_, controllerDerivative_);
     } else {
-      setup_.trajectory->evaluate(t1, desired_);
+      desiredAt(t1);
     }
     if (setup_.disturbance) setup_.disturbance->evaluate(t1, disturbance_);
     if (!checkDivergence(t1)) {

@@ -87,6 +87,7 @@ class Simulator {
   // Derivative of the augmented state [q; q̇; x_c] at time t (the controller is evaluated here in continuous mode).
   void derivative(double t, const Vector& x, Vector& dx, bool evaluateController);
   void measure(const Vector& x);
+  void desiredAt(double t);
   void evaluateController(double t, const Vector& x, Vector& torque, Vector& controllerDerivative);
   void recordRow(double t);
   bool checkDivergence(double t);
@@ -115,6 +116,13 @@ class Simulator {
   double adaptiveStep_ = 0.0;
   double stageStartTime_ = 0.0;  // the payload switches at step boundaries
   Vector row_, internals_;
+  struct CachedSample {
+    bool valid = false;
+    double time = 0.0;
+    TrajectorySample sample;
+  };
+  CachedSample desiredCache_[2];
+  int nextCacheSlot_ = 0;
 };
 
 }  // namespace armlab

@@ -1,0 +1,1 @@
+armlab_add_bench(armlab_bench_simulator SOURCES bench_simulator.cpp)

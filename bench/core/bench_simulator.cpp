@@ -1,0 +1,45 @@
+// Simulated seconds per wall second of a 10 s, 1 kHz run (RK4, continuous control, full recording) of each
+// controller on the 2-link arm with gravity tracking (4.103) — the figure issue #2 asks for.
+//   ./build/bench/core/armlab_bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// The counter "realtime" is simulated seconds per wall second (e.g. 3000 means 10 s in 3.3 ms).
+#include <benchmark/benchmark.h>
+
+#include "armlab/control/registry.hpp"
+#include "armlab/scenario/presets.hpp"
+#include "armlab/scenario/scenario.hpp"
+
+namespace {
+
+void runTenSeconds(benchmark::State& state, const std::string& kind, const std::string& preset) {
+  armlab::Scenario scenario = armlab::loadPreset(preset);
+  scenario.controllers = {armlab::ControllerSpec{}};
+  scenario.controllers[0].kind = kind;
+  scenario.simulation.duration = 10.0;
+  scenario.simulation.step = 1e-3;
+  for (auto _ : state) {
+    armlab::Simulator simulator(armlab::buildSimulation(scenario));
+    const auto status = simulator.run();
+    benchmark::DoNotOptimize(simulator.recording().rowCount());
+    if (status != armlab::SimulationStatus::Finished) state.SkipWithError(simulator.message().c_str());
+  }
+  state.counters["realtime"] =
+      benchmark::Counter(scenario.simulation.duration * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
+}
+
+const int registered = [] {
+  for (const auto& info : armlab::controllerKinds()) {
+    benchmark::RegisterBenchmark(("TenSecondRun/" + info.kind + "/default").c_str(),
+                                 [kind = info.kind](benchmark::State& s) { runTenSeconds(s, kind, "default"); })
+        ->Unit(benchmark::kMillisecond);
+  }
+  // The perturbed §4.14 case (plant ≠ model, staged disturbance) for the proposed hybrid controller.
+  benchmark::RegisterBenchmark("TenSecondRun/hybrid/s4_14_from_rest",
+                               [](benchmark::State& s) { runTenSeconds(s, "hybrid", "s4_14_from_rest"); })
+      ->Unit(benchmark::kMillisecond);
+  return 0;
+}();
+
+}  // namespace
+
+BENCHMARK_MAIN();
