@@ -103,13 +103,17 @@ std::string formatValue(double value) {
 void printTable(const Scenario& scenario, const std::vector<RunResult>& runs) {
   std::cout << "scenario: " << scenario.name << '\n';
   if (!scenario.description.empty()) std::cout << scenario.description << '\n';
-  constexpr int labelWidth = 26, cellWidth = 13;
-  std::cout << std::left << std::setw(labelWidth) << "metric";
+  constexpr int labelWidth = 32, cellWidth = 12;
+  // Two header lines: the controller label over its joints' columns, then the joint numbers.
+  std::cout << std::left << std::setw(labelWidth) << "controller";
+  for (const auto& run : runs) {
+    const int width = cellWidth * static_cast<int>(run.metrics.joints.size());
+    std::cout << std::right << std::setw(width) << run.label.substr(0, static_cast<std::size_t>(width - 2));
+  }
+  std::cout << '\n' << std::left << std::setw(labelWidth) << "metric [unit]";
   for (const auto& run : runs)
-    for (std::size_t j = 0; j < run.metrics.joints.size(); ++j) {
-      std::string head = run.label.substr(0, cellWidth - 4) + " j" + std::to_string(j + 1);
-      std::cout << std::right << std::setw(cellWidth) << head;
-    }
+    for (std::size_t j = 0; j < run.metrics.joints.size(); ++j)
+      std::cout << std::right << std::setw(cellWidth) << ("joint " + std::to_string(j + 1));
   std::cout << '\n';
   for (const auto& d : metricDescriptors()) {
     std::cout << std::left << std::setw(labelWidth) << (std::string(d.key) + " [" + d.unit + "]");
