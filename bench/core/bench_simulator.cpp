@@ -1,5 +1,6 @@
 // Simulated seconds per wall second of a 10 s, 1 kHz run (RK4, continuous control, full recording) of each
-// controller on the 2-link arm with gravity tracking (4.103) — the figure issue #2 asks for.
+// controller on the 2-link arm with gravity tracking (4.103) — the figure issue #2 asks for — and the same with the
+// controller sampled at 1 kHz (evaluated once per step instead of at every RK4 stage).
 //   ./build/bench/core/armlab_bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // The counter "realtime" is simulated seconds per wall second (e.g. 3000 means 10 s in 3.3 ms).
 #include <benchmark/benchmark.h>
@@ -10,8 +11,14 @@
 
 namespace {
 
-void runTenSeconds(benchmark::State& state, const std::string& kind, const std::string& preset) {
+void runTenSeconds(benchmark::State& state, const std::string& kind, const std::string& preset,
+                   bool sampled = false) {
   armlab::Scenario scenario = armlab::loadPreset(preset);
+  if (sampled) {
+    // A digital controller at 1 kHz: the law is evaluated once per step and held (zero-order hold).
+    scenario.simulation.controllerMode = armlab::ControllerMode::Sampled;
+    scenario.simulation.controlPeriod = 1e-3;
+  }
   scenario.controllers = {armlab::ControllerSpec{}};
   scenario.controllers[0].kind = kind;
   scenario.simulation.duration = 10.0;
@@ -31,6 +38,9 @@ const int registered = [] {
   for (const auto& info : armlab::controllerKinds()) {
     benchmark::RegisterBenchmark(("TenSecondRun/" + info.kind + "/default").c_str(),
                                  [kind = info.kind](benchmark::State& s) { runTenSeconds(s, kind, "default"); })
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("TenSecondRun/" + info.kind + "/default/sampled_1kHz").c_str(),
+                                 [kind = info.kind](benchmark::State& s) { runTenSeconds(s, kind, "default", true); })
         ->Unit(benchmark::kMillisecond);
   }
   // The perturbed §4.14 case (plant ≠ model, staged disturbance) for the proposed hybrid controller.

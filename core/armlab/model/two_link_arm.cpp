@@ -124,9 +124,18 @@ void TwoLinkArm::friction(ConstVectorRef qd, VectorRef friction) const {
 
 void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
   // Same terms as the generic path, with shared trigonometry: this is the integrator's inner loop.
-  const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
-  const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
-  const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2) from the two sincos the compiler fuses
+  // The plant and the controller's nominal model are evaluated at the same q at every RK4 stage when the feedback is
+  // noise-free: a one-entry, per-thread memo of the trigonometry (keyed on the exact bits of q) halves the sin/cos
+  // calls, which dominate the step (bench/core, callgrind). Results are bit-identical with or without it.
+  struct TrigMemo {
+    double q0 = 0.0, q1 = 0.0, c1 = 1.0, s1 = 0.0, c2 = 1.0, s2 = 0.0;
+  };
+  static thread_local TrigMemo memo;
+  if (q[0] != memo.q0 || q[1] != memo.q1 || std::isnan(q[0]) || std::isnan(q[1])) {
+    memo = {q[0], q[1], std::cos(q[0]), std::sin(q[0]), std::cos(q[1]), std::sin(q[1])};
+  }
+  const double c1 = memo.c1, s1 = memo.s1, c2 = memo.c2, s2 = memo.s2;
+  const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
   const double b = lumped_.epsilon * s2;
   data.mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
   data.mass(0, 1) = data.mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;
