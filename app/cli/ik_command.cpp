@@ -1,0 +1,304 @@
+// armlab-cli ik: point and trajectory inverse kinematics and the chapter-3 presets (issue 4).
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "armlab/ik/closed_loop_ik.hpp"
+#include "armlab/ik/ik_presets.hpp"
+#include "armlab/ik/ik_solver.hpp"
+#include "armlab/kinematics/models.hpp"
+#include "armlab/util/atomic_file.hpp"
+#include "armlab/util/error.hpp"
+#include "cli_command.hpp"
+
+namespace armlab::cli {
+namespace {
+
+const char* const kIkUsage = R"(usage:
+  armlab-cli ik --list-models | --list-solvers | --list-methods | --list-presets
+  armlab-cli ik --preset NAME [--csv FILE] [--json]
+  armlab-cli ik --model NAME --target X,Y,Z[,ROLL,PITCH,YAW] [--position-only] [--solver NAME]
+                [--q0 Q1,...] [--tolerance T] [--max-iterations N] [--time-budget S] [--seed N] [--json] [--csv FILE]
+  armlab-cli ik --model NAME --trajectory scara_3_49|scara_3_56|point [--point V1,...] --method NAME
+                [--duration S] [--start S] [--step S] [--integrator rk4|rosenbrock2] [--gain K] [--q0 Q1,...]
+                [--json] [--csv FILE]
+
+Point IK solves FK(q) = target (full pose, or position only) and reports status, joints, residual and iterations;
+without ROLL,PITCH,YAW the target is position-only. Trajectory IK integrates a closed-loop method of chapter 3
+along a Cartesian reference (--gain: K of the dls / pseudo_inverse comparators); 'point' holds --point (task axes: planar x,y; scara x,y,z,yaw; others x,y,z).
+The CSV (written atomically) holds the sampled run(s) in long format; --json prints a JSON summary.
+Exit status: 0 converged / run completed, 3 not converged / run stopped, 2 bad input.)";
+
+struct IkArguments {
+  bool listModels = false, listSolvers = false, listMethods = false, listPresets = false;
+  std::string preset, model, solver = "lm_restarts", trajectory, method = "smc_pd", integrator = "rk4";
+  std::vector<double> target, q0, point;
+  bool positionOnly = false, json = false;
+  std::string csvPath;
+  double tolerance = 1e-6, timeBudget = 0.05, duration = 10.0, start = 0.0, step = -1.0, gain = 1.0;
+  int maxIterations = 200;
+  std::uint64_t seed = 1;
+};
+
+double parseNumber(const std::string& text, const std::string& option) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    throw InputError("option " + option + ": '" + text + "' is not a number");
+  }
+  require(used == text.size() && std::isfinite(value), "option " + option + ": '" + text + "' is not a finite number");
+  return value;
+}
+
+double parseCount(const std::string& text, const std::string& option) {
+  const double value = parseNumber(text, option);
+  require(value >= 0 && value <= 1e9 && value == std::floor(value),
+          "option " + option + ": '" + text + "' is not a whole number in [0, 1e9]");
+  return value;
+}
+
+std::vector<double> parseList(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string part;
+  while (std::getline(stream, part, ',')) values.push_back(parseNumber(part, option));
+  require(!values.empty(), "option " + option + " needs comma-separated numbers");
+  return values;
+}
+
+IkArguments parseIkArguments(const std::vector<std::string>& args) {
+  IkArguments parsed;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&]() -> std::string {
+      require(i + 1 < args.size(), "option " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--list-models") parsed.listModels = true;
+    else if (a == "--list-solvers") parsed.listSolvers = true;
+    else if (a == "--list-methods") parsed.listMethods = true;
+    else if (a == "--list-presets") parsed.listPresets = true;
+    else if (a == "--preset") parsed.preset = value();
+    else if (a == "--model") parsed.model = value();
+    else if (a == "--solver") parsed.solver = value();
+    else if (a == "--target") parsed.target = parseList(value(), a);
+    else if (a == "--q0") parsed.q0 = parseList(value(), a);
+    else if (a == "--point") parsed.point = parseList(value(), a);
+    else if (a == "--position-only") parsed.positionOnly = true;
+    else if (a == "--tolerance") parsed.tolerance = parseNumber(value(), a);
+    else if (a == "--max-iterations") parsed.maxIterations = static_cast<int>(parseCount(value(), a));
+    else if (a == "--time-budget") parsed.timeBudget = parseNumber(value(), a);
+    else if (a == "--seed") parsed.seed = static_cast<std::uint64_t>(parseCount(value(), a));
+    else if (a == "--trajectory") parsed.trajectory = value();
+    else if (a == "--method") parsed.method = value();
+    else if (a == "--integrator") parsed.integrator = value();
+    else if (a == "--duration") parsed.duration = parseNumber(value(), a);
+    else if (a == "--start") parsed.start = parseNumber(value(), a);
+    else if (a == "--step") parsed.step = parseNumber(value(), a);
+    else if (a == "--gain") parsed.gain = parseNumber(value(), a);
+    else if (a == "--csv") parsed.csvPath = value();
+    else if (a == "--json") parsed.json = true;
+    else throw InputError("unknown option '" + a + "' (see 'armlab-cli help ik')");
+  }
+  return parsed;
+}
+
+Vector toVector(const std::vector<double>& values) {
+  return Eigen::Map<const Vector>(values.data(), static_cast<Eigen::Index>(values.size()));
+}
+
+std::vector<double> toStd(ConstVectorRef values) { return {values.data(), values.data() + values.size()}; }
+
+nlohmann::json finiteOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
+
+std::vector<TaskAxis> defaultAxes(const KinematicChain& chain) {
+  if (chain.name() == "scara") return {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw};
+  if (chain.naturalTask()[2] == 0.0) return {TaskAxis::x, TaskAxis::y};
+  return {TaskAxis::x, TaskAxis::y, TaskAxis::z};
+}
+
+void writeRunsCsv(const std::string& path, const KinematicChain& chain, const std::vector<IkPresetRun>& runs) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << std::setprecision(10);
+    out << "run,t";
+    for (const DhJoint& joint : chain.joints()) out << ",q_" << joint.name;
+    for (const DhJoint& joint : chain.joints()) out << ",qdot_" << joint.name;
+    const std::vector<TaskAxis>& axes = runs.front().run.axes;
+    for (const char* prefix : {"x_", "xd_", "e_"}) {
+      for (TaskAxis axis : axes) out << ',' << prefix << toString(axis);
+    }
+    out << '\n';
+    for (const IkPresetRun& entry : runs) {
+      const ClosedLoopRun& run = entry.run;
+      for (std::size_t k = 0; k < run.time.size(); ++k) {
+        out << entry.label << ',' << run.time[k];
+        for (const Vector* series : {&run.q[k], &run.qDot[k], &run.x[k], &run.xDesired[k], &run.error[k]}) {
+          for (Eigen::Index i = 0; i < series->size(); ++i) out << ',' << (*series)[i];
+        }
+        out << '\n';
+      }
+    }
+  });
+}
+
+void printFigures(const std::string& title, const std::vector<std::pair<std::string, double>>& figures,
+                  const std::vector<std::string>& notes) {
+  std::cout << title << '\n';
+  for (const auto& [key, value] : figures) std::cout << "  " << std::left << std::setw(40) << key << ' ' << value << '\n';
+  for (const std::string& note : notes) std::cout << "  note: " << note << '\n';
+}
+
+nlohmann::json figuresJson(const std::vector<std::pair<std::string, double>>& figures) {
+  nlohmann::json object = nlohmann::json::object();
+  for (const auto& [key, value] : figures) object[key] = finiteOrNull(value);
+  return object;
+}
+
+int runPreset(const IkArguments& parsed) {
+  const IkPresetResult result = runIkPreset(parsed.preset);
+  const KinematicChain chain = makeKinematicModel(result.model);
+  if (!parsed.csvPath.empty()) writeRunsCsv(parsed.csvPath, chain, result.runs);
+  if (parsed.json) {
+    nlohmann::json out = {{"preset", result.name},
+                          {"description", result.description},
+                          {"model", result.model},
+                          {"figures", figuresJson(result.figures)},
+                          {"notes", result.notes}};
+    std::cout << out.dump(2) << '\n';
+  } else {
+    printFigures(result.name + ": " + result.description, result.figures, result.notes);
+  }
+  return 0;
+}
+
+int runPointIk(const IkArguments& parsed, const KinematicChain& chain) {
+  require(parsed.target.size() == 3 || parsed.target.size() == 6, "--target needs X,Y,Z or X,Y,Z,ROLL,PITCH,YAW");
+  IkOptions options;
+  options.tolerance = parsed.tolerance;
+  options.maxIterations = parsed.maxIterations;
+  options.timeBudget = parsed.timeBudget;
+  options.seed = parsed.seed;
+  const bool positionOnly = parsed.positionOnly || parsed.target.size() == 3;
+  // A position target on the planar arm constrains (x, y) only (its natural task); otherwise the position rows.
+  options.weights = TaskWeights::Ones();
+  if (positionOnly) options.weights = chain.naturalTask().cwiseProduct((TaskWeights() << 1, 1, 1, 0, 0, 0).finished());
+  auto solver = makeIkSolver(parsed.solver, chain, options);
+  Eigen::Matrix<double, 6, 1> xyzRpy = Eigen::Matrix<double, 6, 1>::Zero();
+  for (std::size_t i = 0; i < parsed.target.size(); ++i) xyzRpy[static_cast<Eigen::Index>(i)] = parsed.target[i];
+  const Eigen::Isometry3d target = poseFromPositionAndRollPitchYaw(xyzRpy);
+  const Vector guess = parsed.q0.empty() ? Vector(0.5 * (chain.lowerLimits() + chain.upperLimits()))
+                                         : toVector(parsed.q0);
+  const IkResult result = solver->solve(target, guess);
+  const Eigen::Matrix<double, 6, 1> achieved = positionAndRollPitchYaw(result.achieved);
+  if (!parsed.csvPath.empty()) {
+    writeFileAtomically(parsed.csvPath, [&](std::ostream& out) {
+      out << std::setprecision(12) << "status,iterations,attempts,residual";
+      for (const DhJoint& joint : chain.joints()) out << ",q_" << joint.name;
+      out << ",x,y,z,roll,pitch,yaw\n";
+      out << toString(result.status) << ',' << result.iterations << ',' << result.attempts << ',' << result.residual;
+      for (Eigen::Index i = 0; i < result.q.size(); ++i) out << ',' << result.q[i];
+      for (int i = 0; i < 6; ++i) out << ',' << achieved[i];
+      out << '\n';
+    });
+  }
+  if (parsed.json) {
+    const nlohmann::json out = {{"model", chain.name()},
+                                {"solver", solver->name()},
+                                {"status", toString(result.status)},
+                                {"q", toStd(result.q)},
+                                {"iterations", result.iterations},
+                                {"attempts", result.attempts},
+                                {"residual", result.residual},
+                                {"achieved_xyz_rpy", toStd(achieved)}};
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << std::setprecision(10) << "status: " << toString(result.status) << "\nq: " << result.q.transpose()
+              << "\nresidual: " << result.residual << "\niterations: " << result.iterations
+              << " (attempts " << result.attempts << ")\nachieved x y z roll pitch yaw: " << achieved.transpose()
+              << '\n';
+  }
+  return result.status == IkStatus::converged ? 0 : 3;
+}
+
+int runTrajectoryIk(const IkArguments& parsed, const KinematicChain& chain) {
+  std::unique_ptr<CartesianTrajectory> reference;
+  if (parsed.trajectory == "scara_3_49" || parsed.trajectory == "scara_3_56") {
+    require(chain.name() == "scara", "trajectory " + parsed.trajectory + " needs --model scara");
+    reference = parsed.trajectory == "scara_3_49" ? makeScaraTrajectory349() : makeScaraTrajectory356();
+  } else if (parsed.trajectory == "point") {
+    reference = makeCartesianSetpoint(defaultAxes(chain), toVector(parsed.point));
+  } else {
+    throw InputError("unknown trajectory '" + parsed.trajectory + "' (known: scara_3_49, scara_3_56, point)");
+  }
+  ClosedLoopOptions options;
+  options.method = closedLoopMethodFromString(parsed.method);
+  require(parsed.integrator == "rk4" || parsed.integrator == "rosenbrock2",
+          "unknown integrator '" + parsed.integrator + "' (known: rk4, rosenbrock2)");
+  options.integrator =
+      parsed.integrator == "rk4" ? ClosedLoopIntegrator::rk4 : ClosedLoopIntegrator::rosenbrock2;
+  options.duration = parsed.duration;
+  options.startTime = parsed.start;
+  options.clikGain = parsed.gain;
+  const bool stiff = options.method == ClosedLoopMethod::smc_pd || options.method == ClosedLoopMethod::novakovic;
+  // C6: the SMC loop needs ≈ 5 µs with RK4; the first-order loops are fine at 1 ms.
+  options.step = parsed.step > 0 ? parsed.step : (stiff && options.integrator == ClosedLoopIntegrator::rk4 ? 5e-6 : 1e-3);
+  options.recordInterval = std::max(1e-3, options.step);
+  Vector q0;
+  if (!parsed.q0.empty()) {
+    q0 = toVector(parsed.q0);
+  } else {
+    const std::optional<Vector> onTrajectory = reference->referenceJoints(parsed.start);
+    require(onTrajectory.has_value(), "--q0 is required for this trajectory");
+    q0 = *onTrajectory;
+  }
+  const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
+  std::vector<std::pair<std::string, double>> figures;
+  appendRunFigures(parsed.method, run, chain, figures);
+  if (!parsed.csvPath.empty()) writeRunsCsv(parsed.csvPath, chain, {{parsed.method, run}});
+  if (parsed.json) {
+    const nlohmann::json out = {{"model", chain.name()},
+                                {"trajectory", reference->description()},
+                                {"method", parsed.method},
+                                {"integrator", toString(options.integrator)},
+                                {"step", options.step},
+                                {"completed", run.completed},
+                                {"message", run.message},
+                                {"final_q", toStd(run.q.back())},
+                                {"figures", figuresJson(figures)}};
+    std::cout << out.dump(2) << '\n';
+  } else {
+    printFigures(parsed.method + " on " + reference->description(), figures, {});
+    if (!run.completed) std::cout << "  " << run.message << '\n';
+  }
+  return run.completed ? 0 : 3;
+}
+
+int runIkCommand(const std::vector<std::string>& args) {
+  const IkArguments parsed = parseIkArguments(args);
+  if (parsed.listModels || parsed.listSolvers || parsed.listMethods || parsed.listPresets) {
+    if (parsed.listModels) for (const std::string& name : kinematicModelNames()) std::cout << name << '\n';
+    if (parsed.listSolvers) for (const std::string& name : ikSolverNames()) std::cout << name << '\n';
+    if (parsed.listMethods) for (const std::string& name : closedLoopMethodNames()) std::cout << name << '\n';
+    if (parsed.listPresets) {
+      for (const IkPresetInfo& info : ikPresets()) std::cout << std::left << std::setw(38) << info.name << info.description << '\n';
+    }
+    return 0;
+  }
+  if (!parsed.preset.empty()) return runPreset(parsed);
+  require(!parsed.model.empty(), "give --preset NAME, --model NAME with --target or --trajectory, or a --list option");
+  const KinematicChain chain = makeKinematicModel(parsed.model);
+  require(parsed.target.empty() != parsed.trajectory.empty(), "give exactly one of --target and --trajectory");
+  return parsed.target.empty() ? runTrajectoryIk(parsed, chain) : runPointIk(parsed, chain);
+}
+
+const CommandRegistrar kIkRegistrar({"ik", "point and trajectory inverse kinematics, chapter-3 presets", kIkUsage,
+                                     runIkCommand});
+
+}  // namespace
+}  // namespace armlab::cli

@@ -1,0 +1,103 @@
+#include "armlab/ik/cartesian_trajectory.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+const char* toString(TaskAxis axis) {
+  switch (axis) {
+    case TaskAxis::x: return "x";
+    case TaskAxis::y: return "y";
+    case TaskAxis::z: return "z";
+    case TaskAxis::yaw: return "yaw";
+  }
+  return "?";
+}
+
+namespace {
+
+class SetpointTrajectory final : public CartesianTrajectory {
+ public:
+  SetpointTrajectory(std::vector<TaskAxis> axes, Vector point) : axes_(std::move(axes)), point_(std::move(point)) {}
+  std::vector<TaskAxis> axes() const override { return axes_; }
+  std::string description() const override { return "constant Cartesian set-point"; }
+  void evaluate(double, VectorRef position, VectorRef velocity, VectorRef acceleration) const override {
+    position = point_;
+    velocity.setZero();
+    acceleration.setZero();
+  }
+  std::unique_ptr<CartesianTrajectory> clone() const override { return std::make_unique<SetpointTrajectory>(*this); }
+
+ private:
+  std::vector<TaskAxis> axes_;
+  Vector point_;
+};
+
+class ScaraThesisTrajectory final : public CartesianTrajectory {
+ public:
+  ScaraThesisTrajectory(const ScaraParameters& parameters, double cosineAmplitude, double zSlope, std::string text)
+      : parameters_(parameters), cosineAmplitude_(cosineAmplitude), zSlope_(zSlope), text_(std::move(text)) {}
+  std::vector<TaskAxis> axes() const override { return {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw}; }
+  std::string description() const override { return text_; }
+
+  void evaluate(double t, VectorRef position, VectorRef velocity, VectorRef acceleration) const override {
+    // a = θ1_d (link-1 angle), b = θ1_d + θ2_d (link-2 absolute angle), with exact derivatives.
+    const double a = std::numbers::pi / 3 + 0.1 * std::sin(7 * t);
+    const double da = 0.7 * std::cos(7 * t);
+    const double dda = -4.9 * std::sin(7 * t);
+    const double b = std::numbers::pi / 2 + 0.1 * std::sin(7 * t) + cosineAmplitude_ * std::cos(t);
+    const double db = 0.7 * std::cos(7 * t) - cosineAmplitude_ * std::sin(t);
+    const double ddb = -4.9 * std::sin(7 * t) - cosineAmplitude_ * std::cos(t);
+    const double l1 = parameters_.l11, l2 = parameters_.l2;
+    position << l1 * std::cos(a) + l2 * std::cos(b), l1 * std::sin(a) + l2 * std::sin(b), 1.0 + zSlope_ * t, b;
+    velocity << -l1 * std::sin(a) * da - l2 * std::sin(b) * db, l1 * std::cos(a) * da + l2 * std::cos(b) * db, zSlope_,
+        db;
+    acceleration << -l1 * (std::cos(a) * da * da + std::sin(a) * dda) - l2 * (std::cos(b) * db * db + std::sin(b) * ddb),
+        l1 * (-std::sin(a) * da * da + std::cos(a) * dda) + l2 * (-std::sin(b) * db * db + std::cos(b) * ddb), 0.0,
+        ddb;
+  }
+
+  std::optional<Vector> referenceJoints(double t) const override {
+    const double a = std::numbers::pi / 3 + 0.1 * std::sin(7 * t);
+    const double b = std::numbers::pi / 2 + 0.1 * std::sin(7 * t) + cosineAmplitude_ * std::cos(t);
+    Vector q(4);
+    // thesis E10: Z = L12 + d3 − L4, so d3 = z − L12 + L4.
+    q << a, b - a, 1.0 + zSlope_ * t - parameters_.l12 + parameters_.l4, 0.0;
+    return q;
+  }
+
+  std::unique_ptr<CartesianTrajectory> clone() const override {
+    return std::make_unique<ScaraThesisTrajectory>(*this);
+  }
+
+ private:
+  ScaraParameters parameters_;
+  double cosineAmplitude_;
+  double zSlope_;
+  std::string text_;
+};
+
+}  // namespace
+
+std::unique_ptr<CartesianTrajectory> makeCartesianSetpoint(const std::vector<TaskAxis>& axes, const Vector& point) {
+  require(!axes.empty(), "Cartesian set-point: no task axes");
+  require(static_cast<int>(axes.size()) == point.size(),
+          "Cartesian set-point: " + std::to_string(point.size()) + " values for " + std::to_string(axes.size()) +
+              " task axes");
+  require(point.allFinite(), "Cartesian set-point contains a non-finite value");
+  return std::make_unique<SetpointTrajectory>(axes, point);
+}
+
+std::unique_ptr<CartesianTrajectory> makeScaraTrajectory349(const ScaraParameters& parameters) {
+  return std::make_unique<ScaraThesisTrajectory>(parameters, 0.1, 0.1, "SCARA nonsingular, thesis (3.49)-(3.51)");
+}
+
+std::unique_ptr<CartesianTrajectory> makeScaraTrajectory356(const ScaraParameters& parameters) {
+  return std::make_unique<ScaraThesisTrajectory>(parameters, -std::numbers::pi / 6, 1.1,
+                                                 "SCARA singular pass, thesis (3.56)-(3.58) (E12: t = 2k pi)");
+}
+
+}  // namespace armlab

@@ -1,0 +1,48 @@
+#pragma once
+// Task-space references for the closed-loop IK methods of thesis chapter 3: a pure function of time with
+// position, velocity and acceleration in task coordinates (KDL trajectory Pos/Vel/Acc, style.md §3).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "armlab/kinematics/models.hpp"
+#include "armlab/util/types.hpp"
+
+namespace armlab {
+
+/// The task coordinates a closed-loop method controls: a selection of (x, y, z, yaw). yaw is φz of (3.19); its
+/// rate is the ωz row of the geometric Jacobian, exact while roll and pitch stay constant (planar arm, SCARA).
+enum class TaskAxis { x, y, z, yaw };
+const char* toString(TaskAxis axis);
+
+class CartesianTrajectory {
+ public:
+  virtual ~CartesianTrajectory() = default;
+  virtual std::vector<TaskAxis> axes() const = 0;
+  int dimension() const { return static_cast<int>(axes().size()); }
+  virtual std::string description() const = 0;
+  /// x_d, ẋ_d, ẍ_d at time t (each sized dimension()).
+  virtual void evaluate(double t, VectorRef position, VectorRef velocity, VectorRef acceleration) const = 0;
+  /// The joint configuration that realises the reference at t, when the trajectory was built from one
+  /// (used as the start "on the trajectory"); empty otherwise.
+  virtual std::optional<Vector> referenceJoints(double t) const {
+    (void)t;
+    return std::nullopt;
+  }
+  virtual std::unique_ptr<CartesianTrajectory> clone() const = 0;
+};
+
+/// A constant point (e.g. the 2-link target (−0.5, 0.8) of §3.2.1). Throws InputError on a size mismatch or a
+/// non-finite value.
+std::unique_ptr<CartesianTrajectory> makeCartesianSetpoint(const std::vector<TaskAxis>& axes, const Vector& point);
+
+/// SCARA reference of (3.49)–(3.51) (nonsingular) or (3.56)–(3.58) (singular pass, thesis E12):
+///   θ1_d = π/3 + 0.1 sin 7t,  θ1_d + θ2_d = π/2 + 0.1 sin 7t + c cos t,  θ4_d = 0 (thesis C6),
+///   x_d = L11 cos θ1_d + L2 cos(θ1_d + θ2_d), y_d likewise with sin, z_d = 1 + v t, yaw_d = θ1_d + θ2_d − θ4_d,
+/// with c = 0.1, v = 0.1 for (3.49)–(3.51) and c = −π/6, v = 1.1 for (3.56)–(3.58). With L11 = L2 = 1 these are the
+/// printed formulas; for (3.56) θ2_d = (π/6)(1 − cos t) vanishes at t = 2kπ (E12). Axes (x, y, z, yaw).
+std::unique_ptr<CartesianTrajectory> makeScaraTrajectory349(const ScaraParameters& parameters = {});
+std::unique_ptr<CartesianTrajectory> makeScaraTrajectory356(const ScaraParameters& parameters = {});
+
+}  // namespace armlab

@@ -1,0 +1,209 @@
+#include "armlab/ik/ik_presets.hpp"
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+
+#include "armlab/ik/ann_ik.hpp"
+#include "armlab/kinematics/models.hpp"
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+std::string axisLabel(TaskAxis axis) { return toString(axis); }
+
+ClosedLoopOptions twoLinkOptions(ClosedLoopMethod method) {
+  ClosedLoopOptions options;
+  options.method = method;
+  options.duration = 10.0;
+  options.step = 1e-3;  // the first-order loops are not stiff: RK4 at 1 ms
+  options.recordInterval = 1e-3;
+  return options;
+}
+
+ClosedLoopOptions scaraOptions(ClosedLoopMethod method) {
+  ClosedLoopOptions options;
+  options.method = method;
+  options.duration = 10.0;  // C6: 10 s covers the singular instants t = 0, 2π (E12)
+  options.step = 5e-6;      // C6: H/φ = 5·10⁴, RK4 stable only below ≈ 1e-5 s
+  options.recordInterval = 1e-3;
+  return options;
+}
+
+IkPresetResult twoLinkFuzzyVsDls() {
+  IkPresetResult result;
+  result.model = "planar_2link";
+  const KinematicChain chain = makePlanarTwoLink();
+  Vector target(2);
+  target << -0.5, 0.8;
+  const auto reference = makeCartesianSetpoint({TaskAxis::x, TaskAxis::y}, target);
+  Vector q0(2);
+  q0 << 0.5, 0.5;  // thesis C5: start pose not given
+  for (ClosedLoopMethod method : {ClosedLoopMethod::fuzzy_pd, ClosedLoopMethod::dls}) {
+    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, twoLinkOptions(method));
+    appendRunFigures(toString(method), run, chain, result.figures);
+    result.runs.push_back({toString(method), run});
+  }
+  result.notes = {
+      "fuzzy_pd: C4 (5 triangular MFs, Table 3.1, min inference, centre average, ke=0.3 kd=0.2 kF=30), C5 (q̇ = "
+      "DLS(λ=0.1)·U, algebraic loop in ė solved by Newton each evaluation, q0 = (0.5, 0.5)).",
+      "dls: q̇ = (JᵀJ + λ²I)⁻¹Jᵀ K e with λ = 0.1 and K = 1 /s; the thesis gives no DLS gain, and DLS's convergence "
+      "time scales as 1/K (K = 2: 3.85 s; K = 9/7, the fuzzy loop's small-signal gain: 5.99 s), so 'fuzzy is "
+      "faster' holds only relative to this K.",
+      "time_to_converge_s: first time after which ‖e‖ < 1e-3 m to the end of the 10 s run."};
+  return result;
+}
+
+IkPresetResult scaraRun(const std::function<std::unique_ptr<CartesianTrajectory>()>& makeReference,
+                        const std::vector<std::pair<std::string, ClosedLoopOptions>>& methods) {
+  IkPresetResult result;
+  result.model = "scara";
+  const KinematicChain chain = makeScara();
+  const auto reference = makeReference();
+  const Vector q0 = *reference->referenceJoints(0.0);  // start on the trajectory, at rest (C6 leaves it open)
+  for (const auto& [label, options] : methods) {
+    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
+    appendRunFigures(label, run, chain, result.figures);
+    result.runs.push_back({label, run});
+  }
+  return result;
+}
+
+AnnIkOptions table33AnnOptions() {
+  // The thesis does not give the network or its data. Sampling box around the (3.49)–(3.51) joint path
+  // (θ1 ∈ π/3 ± 0.1, θ2 ∈ π/6 ± 0.1, d3 ∈ [1.9, 2.9], θ4 = 0) with margins; 4–32–32–4 tanh MLP, Adam.
+  AnnIkOptions options;
+  options.jointLower.resize(4);
+  options.jointUpper.resize(4);
+  options.jointLower << kPi / 3 - 0.25, kPi / 6 - 0.25, 1.8, -0.3;
+  options.jointUpper << kPi / 3 + 0.25, kPi / 6 + 0.25, 3.0, 0.3;
+  options.samples = 5000;
+  options.training.hiddenLayers = {32, 32};
+  options.training.epochs = 200;
+  options.training.batchSize = 32;
+  options.training.learningRate = 2e-3;
+  options.training.seed = 1;
+  return options;
+}
+
+IkPresetResult scaraTable33() {
+  IkPresetResult result = scaraRun([] { return makeScaraTrajectory349(); },
+                                   {{"smc_pd", scaraOptions(ClosedLoopMethod::smc_pd)}});
+  const KinematicChain chain = makeScara();
+  const AnnIk network(chain, {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw}, table33AnnOptions());
+  ClosedLoopOptions annOptions = scaraOptions(ClosedLoopMethod::smc_pd);
+  annOptions.step = 1e-3;  // the ANN is open-loop: no dynamics to resolve
+  const auto reference = makeScaraTrajectory349();
+  const ClosedLoopRun run = runAnnIk(chain, *reference, network, annOptions);
+  appendRunFigures("ann", run, chain, result.figures);
+  result.runs.push_back({"ann", run});
+  result.figures.emplace_back("ann.training_rms_joint", network.trainingRms());
+  const Vector validation = network.validationTaskRms(2000, 99);
+  for (int i = 0; i < validation.size(); ++i) {
+    result.figures.emplace_back("ann.validation_rms_" + axisLabel(result.runs.back().run.axes[static_cast<std::size_t>(i)]),
+                                validation[i]);
+  }
+  result.notes = {"Thesis Table 3.3 (IAE over the run): proposed Err_x 0.0014, Err_y 0.0020, Err_z 0.0000; "
+                  "NN 0.0097, 0.0048, 0.0000.",
+                  "smc_pd: kp = H = 500, kd = 10, φ = 0.01, β = 50 (C6), θ̈ = Jᵀu, RK4 5 µs, start on the "
+                  "trajectory at rest; 10 s (the thesis horizon is not printed).",
+                  "ann: 4-32-32-4 tanh MLP, 5000 FK samples in a box around the path, 200 epochs Adam, seed 1 "
+                  "(network and data not given in the thesis)."};
+  return result;
+}
+
+struct PresetEntry {
+  IkPresetInfo info;
+  std::function<IkPresetResult()> run;
+};
+
+const std::vector<PresetEntry>& presetTable() {
+  static const std::vector<PresetEntry> table = {
+      {{"two_link_fuzzy_vs_dls", "§3.2.1: 2-link arm to (-0.5, 0.8), PD-fuzzy IK vs DLS, 10 s"}, twoLinkFuzzyVsDls},
+      {{"scara_nonsingular_smc", "§3.3.5: SCARA SMC+PD IK along (3.49)-(3.51), 10 s"},
+       [] {
+         IkPresetResult result = scaraRun([] { return makeScaraTrajectory349(); },
+                                          {{"smc_pd", scaraOptions(ClosedLoopMethod::smc_pd)}});
+         result.notes = {"C6 reading: θ̈ = Jᵀu, β = 50, yaw_d = θ1_d + θ2_d (θ4 = 0), RK4 5 µs."};
+         return result;
+       }},
+      {{"scara_singular_pass_smc", "§3.3.5: SCARA SMC+PD IK through the singularity (3.56)-(3.58), 10 s"},
+       [] {
+         IkPresetResult result = scaraRun([] { return makeScaraTrajectory356(); },
+                                          {{"smc_pd", scaraOptions(ClosedLoopMethod::smc_pd)}});
+         result.notes = {"E12: θ2_d = (π/6)(1 − cos t) is singular at t = 2kπ (0 and 6.28 s in 10 s).",
+                         "Thesis claim: joint rates stay under 5 rad/s."};
+         return result;
+       }},
+      {{"scara_singular_pass_novakovic", "(3.41)-(3.43) Novakovic law with (3.46) and (3.48) through the singularity"},
+       [] {
+         ClosedLoopOptions burton = scaraOptions(ClosedLoopMethod::novakovic);
+         burton.denominator = NovakovicDenominator::burton_zinober;
+         ClosedLoopOptions spong = burton;
+         spong.denominator = NovakovicDenominator::spong;
+         IkPresetResult result = scaraRun([] { return makeScaraTrajectory356(); },
+                                          {{"novakovic_3_46", burton}, {"novakovic_3_48", spong}});
+         result.notes = {"δ = 10, α = β = 50, ε = μ = 0.01 (not given in the thesis)."};
+         return result;
+       }},
+      {{"scara_singular_pass_pseudo_inverse", "Comparator: pseudo-inverse and DLS CLIK (K = 10) through (3.56)-(3.58)"},
+       [] {
+         ClosedLoopOptions pinv = scaraOptions(ClosedLoopMethod::pseudo_inverse);
+         pinv.clikGain = 10;
+         pinv.step = 1e-4;
+         ClosedLoopOptions dls = pinv;
+         dls.method = ClosedLoopMethod::dls;
+         IkPresetResult result = scaraRun([] { return makeScaraTrajectory356(); },
+                                          {{"pseudo_inverse", pinv}, {"dls", dls}});
+         result.notes = {"q̇ = J⁺(ẋ_d + K e) and q̇ = J_DLS⁺(ẋ_d + K e), λ = 0.1, K = 10 /s, RK4 0.1 ms."};
+         return result;
+       }},
+      {{"scara_table_3_3", "Table 3.3: SMC+PD IK vs an MLP (ANN) IK along (3.49)-(3.51), IAE per axis"}, scaraTable33},
+  };
+  return table;
+}
+
+}  // namespace
+
+void appendRunFigures(const std::string& label, const ClosedLoopRun& run, const KinematicChain& chain,
+                      std::vector<std::pair<std::string, double>>& figures) {
+  for (std::size_t k = 0; k < run.axes.size(); ++k) {
+    figures.emplace_back(label + ".iae_" + axisLabel(run.axes[k]), run.iae[static_cast<Eigen::Index>(k)]);
+  }
+  for (std::size_t k = 0; k < run.axes.size(); ++k) {
+    figures.emplace_back(label + ".max_abs_error_" + axisLabel(run.axes[k]),
+                         run.maxAbsError[static_cast<Eigen::Index>(k)]);
+  }
+  for (int i = 0; i < chain.dof(); ++i) {
+    figures.emplace_back(label + ".max_abs_rate_" + chain.joint(i).name, run.maxAbsJointRate[i]);
+  }
+  figures.emplace_back(label + ".time_to_converge_s", run.timeToConverge);
+  figures.emplace_back(label + ".min_task_sigma", run.minSmallestSingularValue);
+  figures.emplace_back(label + ".completed", run.completed ? 1.0 : 0.0);
+}
+
+std::vector<IkPresetInfo> ikPresets() {
+  std::vector<IkPresetInfo> infos;
+  for (const PresetEntry& entry : presetTable()) infos.push_back(entry.info);
+  return infos;
+}
+
+IkPresetResult runIkPreset(const std::string& name) {
+  for (const PresetEntry& entry : presetTable()) {
+    if (entry.info.name == name) {
+      IkPresetResult result = entry.run();
+      result.name = entry.info.name;
+      result.description = entry.info.description;
+      return result;
+    }
+  }
+  std::string known;
+  for (const PresetEntry& entry : presetTable()) known += (known.empty() ? "" : ", ") + entry.info.name;
+  throw InputError("unknown IK preset '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace armlab

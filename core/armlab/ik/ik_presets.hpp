@@ -1,0 +1,38 @@
+#pragma once
+// The chapter-3 experiments as named presets (issue 4), shared by `armlab-cli ik --preset` and the GUI.
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "armlab/ik/closed_loop_ik.hpp"
+
+namespace armlab {
+
+struct IkPresetInfo {
+  std::string name;
+  std::string description;
+};
+
+struct IkPresetRun {
+  std::string label;  ///< e.g. "smc_pd", "ann"
+  ClosedLoopRun run;
+};
+
+struct IkPresetResult {
+  std::string name, description, model;
+  std::vector<IkPresetRun> runs;
+  /// Named scalar results in a stable order, e.g. ("smc_pd.iae_x", 1.2e-5), ("fuzzy_pd.time_to_converge_s", 2.1).
+  std::vector<std::pair<std::string, double>> figures;
+  std::vector<std::string> notes;  ///< the readings used and what the thesis reports, for the report
+};
+
+/// Every preset with a one-line description.
+std::vector<IkPresetInfo> ikPresets();
+/// Runs the preset; throws InputError listing the names if unknown.
+IkPresetResult runIkPreset(const std::string& name);
+
+/// The figures for one run (IAE, max |e| per axis, max |q̇| per joint, time to converge, min σ) with `label.` prefix.
+void appendRunFigures(const std::string& label, const ClosedLoopRun& run, const KinematicChain& chain,
+                      std::vector<std::pair<std::string, double>>& figures);
+
+}  // namespace armlab
