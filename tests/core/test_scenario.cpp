@@ -98,6 +98,20 @@ TEST(Scenario, PhysicalParametersAndPerLinkMass) {
   EXPECT_EQ(setup.plant->dof(), 2);
 }
 
+TEST(Scenario, GeneralSerialChainsRunWithJointSines) {
+  const Scenario s = parseScenario(R"({"robot": {"kind": "puma560"}, "trajectory": {"kind": "sines", "amplitude": 0.1},
+                                       "simulation": {"duration": 0.5}})");
+  const RunResult run = runScenario(s);
+  EXPECT_EQ(run.status, SimulationStatus::Finished) << run.message;
+  EXPECT_EQ(run.recording.dof(), 6);
+  EXPECT_NE(errorOf(R"({"robot": {"kind": "scara", "parameters": {"alpha": 1}}})").find("two_link robot only"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"robot": {"kind": "scara"}})").find("trajectory has 2 joints"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"robot": {"kind": "scara"}, "trajectory": {"kind": "sines", "phase": [1, 2]}})")
+                .find("trajectory.phase"),
+            std::string::npos);
+}
+
 TEST(Scenario, SaveIsAtomicAndLoadsBack) {
   const auto folder = std::filesystem::temp_directory_path() / "armlab_scenario_test";
   std::filesystem::create_directories(folder);

@@ -41,6 +41,9 @@ std::unique_ptr<Controller> makeController(const std::string& kind, int dof) {
 const std::vector<RobotInfo>& robotKinds() {
   static const std::vector<RobotInfo> kinds = {
       {"two_link", "2-link planar arm (friction, gravity)", "(2.30), Tables 2.1-2.2"},
+      {"planar_2link_chain", "2-link arm as a general serial chain", "(2.30) rebuilt by RNEA/CRBA"},
+      {"scara", "4-DOF SCARA (dynamics)", "Table 3.2 geometry; docs/serial_chains.md inertias"},
+      {"puma560", "PUMA 560 (6-DOF)", "Corke & Armstrong-Helouvry 1994"},
   };
   return kinds;
 }

@@ -171,12 +171,7 @@ double TwoLinkArm::potentialEnergy(ConstVectorRef q) const {
 std::unique_ptr<DynamicsModel> TwoLinkArm::perturbed(const ModelUncertainty& u) const {
   const double viscousScale = 1.0 + u.viscousPercent / 100.0;
   const double coulombScale = 1.0 + u.coulombPercent / 100.0;
-  require(std::isfinite(u.massPercent) && u.massPercent > -100.0, "perturbation: mass_percent must be > -100");
-  require(std::isfinite(u.viscousPercent) && viscousScale >= 0.0, "perturbation: viscous_percent must be >= -100");
-  require(std::isfinite(u.coulombPercent) && coulombScale >= 0.0, "perturbation: coulomb_percent must be >= -100");
-  require(std::isfinite(u.payloadMass) && u.payloadMass >= 0.0, "perturbation: payload mass must be >= 0");
-  require(u.linkMassPercent.empty() || u.linkMassPercent.size() == 2,
-          "perturbation: link_mass_percent needs one value per link (2)");
+  validateUncertainty(u, 2);
   bool perLink = false;
   for (double x : u.linkMassPercent) perLink = perLink || x != 0.0;
 
@@ -187,9 +182,7 @@ std::unique_ptr<DynamicsModel> TwoLinkArm::perturbed(const ModelUncertainty& u) 
             "Table 2.2's lumped values mix m1 and m2 (thesis C1)");
     TwoLinkPhysicalParameters p = *physical_;
     for (int i = 0; i < 2; ++i) {
-      const double extra = u.linkMassPercent.empty() ? 0.0 : u.linkMassPercent[i];
-      const double scale = 1.0 + (u.massPercent + extra) / 100.0;
-      require(scale > 0.0, "perturbation: link " + std::to_string(i + 1) + " mass change must stay above -100 %");
+      const double scale = linkMassScale(u, i);
       // thesis C1: each link's inertia scales with its mass.
       p.mass[i] *= scale;
       p.inertia[i] *= scale;

@@ -1,4 +1,5 @@
 #pragma once
+#include <string>
 #include <vector>
 
 namespace armlab {
@@ -18,5 +19,12 @@ struct ModelUncertainty {
     return massPercent != 0.0 || links || viscousPercent != 0.0 || coulombPercent != 0.0 || payloadMass != 0.0;
   }
 };
+
+/// Throws InputError naming the field unless every value is finite, no scale falls to or below zero and
+/// linkMassPercent is empty or has one value per link. Shared by every model's perturbed().
+void validateUncertainty(const ModelUncertainty& uncertainty, int links);
+
+/// The mass scale 1 + (massPercent + linkMassPercent[i]) / 100 of link i (0-based).
+double linkMassScale(const ModelUncertainty& uncertainty, int link);
 
 }  // namespace armlab

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "armlab/control/registry.hpp"
+#include "armlab/model/robot_library.hpp"
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
@@ -104,7 +105,7 @@ class ObjectReader {
   std::set<std::string> used_;
 };
 
-const std::set<std::string> kTrajectoryKinds = {"thesis_4_57", "thesis_4_103", "thesis_5_25", "setpoint",
+const std::set<std::string> kTrajectoryKinds = {"thesis_4_57", "thesis_4_103", "thesis_5_25", "setpoint", "sines",
                                                 "expression"};
 const std::set<std::string> kDisturbanceKinds = {"none", "thesis_4_59", "staged_c11", "sine", "expression"};
 const std::vector<std::string> kLumpedKeys = {"alpha", "beta", "epsilon", "e1", "e2", "g",
@@ -157,6 +158,12 @@ TrajectorySpec parseTrajectory(const Json& json) {
   if (spec.kind == "expression") {
     spec.expressions = reader.strings("expressions");
     require(!spec.expressions.empty(), "scenario: trajectory.expressions is required for kind \"expression\"");
+  }
+  if (spec.kind == "sines") {
+    spec.offset = reader.numbers("offset");
+    spec.amplitude = reader.numbers("amplitude");
+    spec.frequency = reader.numbers("frequency");
+    spec.phase = reader.numbers("phase");
   }
   reader.rejectUnknown();
   return spec;
@@ -236,7 +243,12 @@ SimulatorConfig parseSimulation(const Json& json) {
 }
 
 std::unique_ptr<DynamicsModel> makeRobot(const RobotSpec& spec) {
-  require(spec.kind == "two_link", "scenario: unknown robot \"" + spec.kind + "\"");
+  if (spec.kind != "two_link") {
+    // General serial chains (core/armlab/model/robot_library.hpp) have their own published or stated parameters.
+    require(spec.parameters.empty() && spec.parameterForm == "lumped",
+            "scenario: robot.parameters and robot.parameter_form apply to the two_link robot only");
+    return makeDynamicRobot(spec.kind, spec.gravity);
+  }
   auto value = [&](const std::string& key, double fallback) {
     auto it = spec.parameters.find(key);
     return it == spec.parameters.end() ? fallback : it->second;
@@ -283,6 +295,20 @@ std::unique_ptr<Trajectory> makeTrajectory(const TrajectorySpec& spec, int dof) 
     trajectory = makeSetpointTrajectory(Eigen::Map<const Vector>(spec.setpoint.data(),
                                                                  static_cast<Eigen::Index>(spec.setpoint.size())));
   else if (spec.kind == "expression") trajectory = makeExpressionTrajectory(spec.expressions);
+  else if (spec.kind == "sines") {
+    auto perJoint = [&](const std::vector<double>& values, double fallback, const char* key) {
+      require(values.empty() || values.size() == 1 || static_cast<int>(values.size()) == dof,
+              std::string("scenario: trajectory.") + key + " needs 1 or " + std::to_string(dof) + " values");
+      std::vector<double> out(static_cast<std::size_t>(dof), values.empty() ? fallback : values[0]);
+      if (static_cast<int>(values.size()) == dof) out = values;
+      return out;
+    };
+    const auto offset = perJoint(spec.offset, 0.0, "offset"), amplitude = perJoint(spec.amplitude, 0.2, "amplitude");
+    const auto frequency = perJoint(spec.frequency, 1.0, "frequency"), phase = perJoint(spec.phase, 0.0, "phase");
+    std::vector<std::vector<SineTerm>> terms;
+    for (int j = 0; j < dof; ++j) terms.push_back({{amplitude[j], frequency[j], phase[j]}});
+    trajectory = makeSineSumTrajectory(offset, terms, "joint sines");
+  }
   else throw InputError("scenario: unknown trajectory \"" + spec.kind + "\"");
   require(trajectory->dof() == dof, "scenario: trajectory has " + std::to_string(trajectory->dof()) +
                                         " joints but the robot has " + std::to_string(dof));
@@ -402,6 +428,12 @@ std::string serializeScenario(const Scenario& s) {
   OrderedJson trajectory = {{"kind", s.trajectory.kind}};
   if (s.trajectory.kind == "setpoint") trajectory["position"] = s.trajectory.setpoint;
   if (s.trajectory.kind == "expression") trajectory["expressions"] = s.trajectory.expressions;
+  if (s.trajectory.kind == "sines") {
+    if (!s.trajectory.offset.empty()) trajectory["offset"] = s.trajectory.offset;
+    if (!s.trajectory.amplitude.empty()) trajectory["amplitude"] = s.trajectory.amplitude;
+    if (!s.trajectory.frequency.empty()) trajectory["frequency"] = s.trajectory.frequency;
+    if (!s.trajectory.phase.empty()) trajectory["phase"] = s.trajectory.phase;
+  }
   json["trajectory"] = trajectory;
   const PerturbationSpec& p = s.perturbations;
   OrderedJson perturbations = {{"mass_percent", p.uncertainty.massPercent},

@@ -26,8 +26,11 @@ struct ControllerSpec {
 };
 
 struct TrajectorySpec {
-  std::string kind = "thesis_4_103";        ///< thesis_4_57, thesis_4_103, thesis_5_25, setpoint, expression
+  std::string kind = "thesis_4_103";  ///< thesis_4_57, thesis_4_103, thesis_5_25, setpoint, sines, expression
   std::vector<double> setpoint;             ///< kind = setpoint
+  /// kind = sines (any joint count): q_j = offset_j + amplitude_j sin(frequency_j t + phase_j); one value per joint
+  /// or a single value for all. Defaults: offset 0, amplitude 0.2, frequency 1 rad/s, phase 0.
+  std::vector<double> offset, amplitude, frequency, phase;
   std::vector<std::string> expressions;     ///< kind = expression, one per joint, in t
 };
 

@@ -1,0 +1,97 @@
+// Cost of the serial-chain dynamics in the integrator's inner loop, per model: computeTerms (M, N, G, F and the
+// bias), forwardDynamics (computeTerms + in-place Cholesky), inverseDynamics (RNEA). For scale, the closed-form
+// TwoLinkArm and Orocos KDL's ChainDynParam (M, C q̇, G — it gives no N matrix) on the same chains.
+//   ./build/bench/dynamics/armlab_bench_dynamics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <kdl/chaindynparam.hpp>
+
+#include "armlab/model/robot_library.hpp"
+#include "armlab/model/two_link_arm.hpp"
+#include "kdl_chain.hpp"
+
+namespace {
+
+using armlab::DynamicsData;
+using armlab::DynamicsModel;
+using armlab::Vector;
+
+struct State {
+  Vector q, qd, torque;
+};
+
+State stateFor(const DynamicsModel& model) {
+  const int n = model.dof();
+  return {Vector::LinSpaced(n, -0.6, 0.9), Vector::LinSpaced(n, 0.8, -0.5), Vector::LinSpaced(n, 2.0, -1.0)};
+}
+
+void computeTerms(benchmark::State& state, const DynamicsModel& model) {
+  const State s = stateFor(model);
+  DynamicsData data(model.dof());
+  for (auto _ : state) {
+    model.computeTerms(s.q, s.qd, data);
+    benchmark::DoNotOptimize(data.bias.data());
+  }
+}
+
+void forwardDynamics(benchmark::State& state, const DynamicsModel& model) {
+  const State s = stateFor(model);
+  DynamicsData data(model.dof());
+  for (auto _ : state) {
+    model.forwardDynamics(s.q, s.qd, s.torque, data);
+    benchmark::DoNotOptimize(data.acceleration.data());
+  }
+}
+
+void inverseDynamics(benchmark::State& state, const DynamicsModel& model) {
+  const State s = stateFor(model);
+  DynamicsData data(model.dof());
+  Vector torque(model.dof());
+  for (auto _ : state) {
+    model.inverseDynamics(s.q, s.qd, s.torque, data, torque);
+    benchmark::DoNotOptimize(torque.data());
+  }
+}
+
+void kdlTerms(benchmark::State& state, const armlab::SerialChainDynamics& model) {
+  const KDL::Chain chain = armlab::testing::toKdlChain(model);
+  const Eigen::Vector3d g = model.activeGravity();
+  KDL::ChainDynParam dynParam(chain, KDL::Vector(g.x(), g.y(), g.z()));
+  const State s = stateFor(model);
+  const auto n = static_cast<unsigned>(model.dof());
+  KDL::JntArray q(n), qd(n), coriolis(n), gravity(n);
+  q.data = s.q;
+  qd.data = s.qd;
+  KDL::JntSpaceInertiaMatrix mass(n);
+  for (auto _ : state) {
+    dynParam.JntToMass(q, mass);
+    dynParam.JntToCoriolis(q, qd, coriolis);
+    dynParam.JntToGravity(q, gravity);
+    benchmark::DoNotOptimize(gravity.data.data());
+  }
+}
+
+const int registered = [] {
+  static const armlab::TwoLinkArm twoLink(armlab::TwoLinkPhysicalParameters::thesisEquivalent());
+  static const std::vector<armlab::SerialChainDynamics> chains = {
+      armlab::makePlanarTwoLinkChain(), armlab::makeScaraDynamics(), armlab::makePuma560Dynamics()};
+  benchmark::RegisterBenchmark("computeTerms/two_link_closed_form", [](benchmark::State& s) { computeTerms(s, twoLink); });
+  benchmark::RegisterBenchmark("forwardDynamics/two_link_closed_form",
+                               [](benchmark::State& s) { forwardDynamics(s, twoLink); });
+  for (const auto& chain : chains) {
+    const armlab::SerialChainDynamics* model = &chain;
+    benchmark::RegisterBenchmark(("computeTerms/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { computeTerms(s, *model); });
+    benchmark::RegisterBenchmark(("forwardDynamics/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { forwardDynamics(s, *model); });
+    benchmark::RegisterBenchmark(("inverseDynamicsRnea/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { inverseDynamics(s, *model); });
+    benchmark::RegisterBenchmark(("kdlMassCoriolisGravity/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { kdlTerms(s, *model); });
+  }
+  return 0;
+}();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,462 @@
+#include "armlab/model/serial_chain_dynamics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <string>
+
+#include "armlab/model/two_link_arm.hpp"  // signum
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0.0, -v.z(), v.y(),
+       v.z(), 0.0, -v.x(),
+       -v.y(), v.x(), 0.0;
+  return s;
+}
+
+// v×  (Featherstone's crm): the motion cross product operator of v = [ω; u].
+SpatialMatrix motionCross(const SpatialVector& v) {
+  SpatialMatrix x = SpatialMatrix::Zero();
+  const Eigen::Matrix3d w = skew(v.head<3>());
+  x.topLeftCorner<3, 3>() = w;
+  x.bottomLeftCorner<3, 3>() = skew(v.tail<3>());
+  x.bottomRightCorner<3, 3>() = w;
+  return x;
+}
+
+// v×* = −(v×)ᵀ (Featherstone's crf): the force cross product operator.
+SpatialMatrix forceCross(const SpatialVector& v) {
+  SpatialMatrix x = SpatialMatrix::Zero();
+  const Eigen::Matrix3d w = skew(v.head<3>());
+  x.topLeftCorner<3, 3>() = w;
+  x.topRightCorner<3, 3>() = skew(v.tail<3>());
+  x.bottomRightCorner<3, 3>() = w;
+  return x;
+}
+
+// f⊼, the operator with f⊼ v = v×* f for a force f = [n; f]: [[−n×, −f×], [−f×, 0]] (skew-symmetric).
+SpatialMatrix forceCrossOperand(const SpatialVector& f) {
+  SpatialMatrix x = SpatialMatrix::Zero();
+  const Eigen::Matrix3d fLinear = skew(f.tail<3>());
+  x.topLeftCorner<3, 3>() = -skew(f.head<3>());
+  x.topRightCorner<3, 3>() = -fLinear;
+  x.bottomLeftCorner<3, 3>() = -fLinear;
+  return x;
+}
+
+// v × m for motion vectors, without forming the 6×6 operator.
+SpatialVector motionCrossProduct(const SpatialVector& v, const SpatialVector& m) {
+  SpatialVector result;
+  result.head<3>() = v.head<3>().cross(m.head<3>());
+  result.tail<3>() = v.tail<3>().cross(m.head<3>()) + v.head<3>().cross(m.tail<3>());
+  return result;
+}
+
+// v ×* f for a force f.
+SpatialVector forceCrossProduct(const SpatialVector& v, const SpatialVector& f) {
+  SpatialVector result;
+  result.head<3>() = v.head<3>().cross(f.head<3>()) + v.tail<3>().cross(f.tail<3>());
+  result.tail<3>() = v.head<3>().cross(f.tail<3>());
+  return result;
+}
+
+// One scratch object per thread (style.md §2 keeps scratch out of the model; the DynamicsModel interface has no slot
+// for it), rebuilt only when the joint count changes: a run's plant and nominal model share it without allocating.
+SerialChainData& threadWorkspace(const SerialChainDynamics& model) {
+  thread_local std::optional<SerialChainData> data;
+  if (!data || data->dof != model.dof()) data.emplace(model.chain());
+  return *data;
+}
+
+// Frames, joint motion axes S_j and spatial inertias Y_j (about the base origin), and with `withVelocity` the body
+// velocities v_j and axis rates Ṡ_j for joint rates qd.
+void computeChainMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                        ConstVectorRef qd, bool withVelocity) {
+  const KinematicChain& chain = model.chain();
+  const int n = chain.dof();
+  computeFrames(chain, q, data.frames);  // eq. (3.12) with thesis E8
+  const std::vector<Eigen::Matrix3d>& rotations = data.frames.rotations;
+  const std::vector<Eigen::Vector3d>& origins = data.frames.origins;
+  SpatialVector velocity = SpatialVector::Zero();
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    // Joint j turns or slides about z_j through o_j (frame j precedes joint j + 1 in DH numbering, (3.25)).
+    const Eigen::Vector3d axis = rotations[index].col(2);
+    SpatialVector& s = data.axes[index];
+    if (chain.joint(j).type == JointType::revolute) {
+      s.head<3>() = axis;
+      s.tail<3>() = origins[index].cross(axis);  // velocity of the point at the base origin: o × ω
+    } else {
+      s.head<3>().setZero();
+      s.tail<3>() = axis;
+    }
+    // Body j in the base frame: Y = [[Ic + m c×c×ᵀ, m c×], [m c×ᵀ, m 1]] about the base origin.
+    const LinkInertia& link = model.parameters().links[index];
+    const Eigen::Matrix3d& rotation = rotations[index + 1];
+    const Eigen::Vector3d centre = origins[index + 1] + rotation * link.centreOfMass;
+    const Eigen::Matrix3d centreCross = skew(centre);
+    SpatialMatrix& inertia = data.inertias[index];
+    inertia.topLeftCorner<3, 3>().noalias() = rotation * link.inertia * rotation.transpose();
+    inertia.topLeftCorner<3, 3>().noalias() -= link.mass * centreCross * centreCross;
+    inertia.topRightCorner<3, 3>() = link.mass * centreCross;
+    inertia.bottomLeftCorner<3, 3>() = -link.mass * centreCross;
+    inertia.bottomRightCorner<3, 3>() = link.mass * Eigen::Matrix3d::Identity();
+
+    if (withVelocity) {
+      velocity += s * qd[j];
+      data.velocities[index] = velocity;
+      data.axisRates[index] = motionCrossProduct(velocity, s);  // Ṡ_j = v_j × S_j (S_j moves with body j)
+    }
+  }
+}
+
+// Yc_j = Σ_{i ≥ j} Y_i and Yc_j S_j; with `withCoriolis` also Bc_j = Σ_{i ≥ j} B_i.
+void accumulateComposites(SerialChainData& data, int n, bool withCoriolis) {
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    data.compositeInertias[index] = data.inertias[index];
+    if (j + 1 < n) data.compositeInertias[index] += data.compositeInertias[index + 1];
+    data.compositeAxes[index].noalias() = data.compositeInertias[index] * data.axes[index];
+    if (withCoriolis) {
+      // B_j = ½ (v×* Y − Y v× + (Y v)⊼): B_j v = v×* Y v and B_j + B_jᵀ = Ẏ_j (Echeandia & Wensing 2021).
+      const SpatialMatrix& inertia = data.inertias[index];
+      const SpatialVector& velocity = data.velocities[index];
+      SpatialMatrix& composite = data.compositeCoriolis[index];
+      composite.noalias() = forceCross(velocity) * inertia;
+      composite.noalias() -= inertia * motionCross(velocity);
+      composite += forceCrossOperand(inertia * velocity);
+      composite *= 0.5;
+      if (j + 1 < n) composite += data.compositeCoriolis[index + 1];
+    }
+  }
+}
+
+void fillMassMatrix(const SerialChainDynamics& model, const SerialChainData& data, MatrixRef mass) {
+  const int n = model.dof();
+  const Vector& armature = model.parameters().armature;
+  for (int k = 0; k < n; ++k) {
+    const SpatialVector& compositeAxis = data.compositeAxes[static_cast<std::size_t>(k)];
+    for (int j = 0; j <= k; ++j) {
+      // M_jk = S_jᵀ Yc_max(j,k) S_k (CRBA).
+      const double value = data.axes[static_cast<std::size_t>(j)].dot(compositeAxis);
+      mass(j, k) = value;
+      mass(k, j) = value;
+    }
+    if (armature.size() > 0) mass(k, k) += armature[k];
+  }
+}
+
+void fillGravity(const SerialChainDynamics& model, const SerialChainData& data, VectorRef gravity) {
+  // G_j = S_jᵀ Yc_j [0; −g]: the torque that holds the chain still against gravity.
+  const Eigen::Vector3d& g = model.activeGravity();
+  for (int j = 0; j < model.dof(); ++j) gravity[j] = -data.compositeAxes[static_cast<std::size_t>(j)].tail<3>().dot(g);
+}
+
+void fillCoriolis(const SerialChainDynamics& model, const SerialChainData& data, MatrixRef coriolis) {
+  // N = Σ_i J_iᵀ (Y_i J̇_i + B_i J_i) grouped by composites: N_jk = S_jᵀ (Yc_m Ṡ_k + Bc_m S_k), m = max(j, k).
+  const int n = model.dof();
+  for (int k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const SpatialVector& axisK = data.axes[kk];
+    const SpatialVector& rateK = data.axisRates[kk];
+    SpatialVector upper;
+    upper.noalias() = data.compositeInertias[kk] * rateK;
+    upper.noalias() += data.compositeCoriolis[kk] * axisK;
+    for (int j = 0; j <= k; ++j) coriolis(j, k) = data.axes[static_cast<std::size_t>(j)].dot(upper);
+    for (int j = k + 1; j < n; ++j) {
+      const auto jj = static_cast<std::size_t>(j);
+      // S_jᵀ Yc_j Ṡ_k + S_jᵀ Bc_j S_k, with Yc_j S_j already at hand.
+      coriolis(j, k) = data.compositeAxes[jj].dot(rateK) +
+                       data.axes[jj].dot(data.compositeCoriolis[jj] * axisK);
+    }
+  }
+}
+
+// thesis C2: viscous v q̇ plus Coulomb p sgn q̇ of joint i, sgn(0) = 0 (empty vectors mean no friction).
+double jointFriction(const SerialChainInertialParameters& p, Eigen::Index i, double rate) {
+  const double viscous = p.viscous.size() > 0 ? p.viscous[i] : 0.0;
+  const double coulomb = p.coulomb.size() > 0 ? p.coulomb[i] : 0.0;
+  return viscous * rate + coulomb * signum(rate);
+}
+
+void fillFriction(const SerialChainInertialParameters& p, ConstVectorRef qd, VectorRef friction) {
+  for (Eigen::Index i = 0; i < qd.size(); ++i) friction[i] = jointFriction(p, i, qd[i]);
+}
+
+void checkInertia(const LinkInertia& link, const std::string& where) {
+  require(std::isfinite(link.mass) && link.mass >= 0.0, where + ": mass must be a finite number >= 0");
+  require(link.centreOfMass.allFinite(), where + ": centre of mass must be finite");
+  require(link.inertia.allFinite(), where + ": inertia must be finite");
+  const double scale = std::max(1.0, link.inertia.cwiseAbs().maxCoeff());
+  require((link.inertia - link.inertia.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * scale,
+          where + ": inertia must be symmetric");
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(link.inertia, Eigen::EigenvaluesOnly);
+  require(eigen.eigenvalues().minCoeff() >= -1e-12 * scale,
+          where + ": inertia about the centre of mass must be positive semi-definite");
+}
+
+void checkPerJoint(const Vector& values, int n, const std::string& name, const std::string& what) {
+  require(values.size() == 0 || values.size() == n,
+          name + ": " + what + " needs one value per joint (" + std::to_string(n) + ") or none, got " +
+              std::to_string(values.size()));
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    require(std::isfinite(values[i]) && values[i] >= 0.0,
+            name + ": " + what + " of joint " + std::to_string(i + 1) + " must be a finite number >= 0");
+}
+
+}  // namespace
+
+SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof()), frames(chain) {
+  const auto n = static_cast<std::size_t>(dof);
+  axes.resize(n, SpatialVector::Zero());
+  axisRates.resize(n, SpatialVector::Zero());
+  velocities.resize(n, SpatialVector::Zero());
+  accelerations.resize(n, SpatialVector::Zero());
+  forces.resize(n, SpatialVector::Zero());
+  inertias.resize(n, SpatialMatrix::Zero());
+  compositeInertias.resize(n, SpatialMatrix::Zero());
+  compositeCoriolis.resize(n, SpatialMatrix::Zero());
+  compositeAxes.resize(n, SpatialVector::Zero());
+  factorStorage.resize(n * n, 0.0);
+}
+
+LinkInertia combineInertias(const LinkInertia& a, const LinkInertia& b) {
+  LinkInertia result;
+  result.mass = a.mass + b.mass;
+  if (result.mass <= 0.0) {
+    result.inertia = a.inertia + b.inertia;
+    return result;
+  }
+  result.centreOfMass = (a.mass * a.centreOfMass + b.mass * b.centreOfMass) / result.mass;
+  // Parallel axis: I about a point displaced by d from the centre of mass adds m (|d|² 1 − d dᵀ).
+  auto shifted = [&](const LinkInertia& part) {
+    const Eigen::Vector3d d = part.centreOfMass - result.centreOfMass;
+    return Eigen::Matrix3d(part.inertia + part.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+  };
+  result.inertia = shifted(a) + shifted(b);
+  return result;
+}
+
+SerialChainDynamics::SerialChainDynamics(std::string name, KinematicChain chain,
+                                         SerialChainInertialParameters parameters, bool gravityOn)
+    : name_(std::move(name)), chain_(std::move(chain)), parameters_(std::move(parameters)), gravityOn_(gravityOn) {
+  const int n = chain_.dof();
+  require(static_cast<int>(parameters_.links.size()) == n,
+          name_ + ": needs one link inertia per joint (" + std::to_string(n) + "), got " +
+              std::to_string(parameters_.links.size()));
+  for (int i = 0; i < n; ++i)
+    checkInertia(parameters_.links[static_cast<std::size_t>(i)], name_ + ", link " + std::to_string(i + 1));
+  checkPerJoint(parameters_.viscous, n, name_, "viscous friction");
+  checkPerJoint(parameters_.coulomb, n, name_, "Coulomb friction");
+  checkPerJoint(parameters_.armature, n, name_, "armature inertia");
+  require(parameters_.gravity.allFinite(), name_ + ": gravity vector must be finite");
+  activeGravity_ = gravityOn_ ? parameters_.gravity : Eigen::Vector3d::Zero();
+
+  // A joint that moves neither mass nor inertia makes M singular everywhere; test one configuration.
+  const Vector middle = 0.5 * (chain_.lowerLimits() + chain_.upperLimits());
+  SerialChainData data(chain_);
+  Matrix mass(n, n);
+  computeMassMatrix(*this, data, middle, mass);
+  const Eigen::LLT<Matrix> cholesky(mass);
+  require(cholesky.info() == Eigen::Success,
+          name_ + ": the mass matrix is not positive definite (a joint moves no mass or inertia)");
+}
+
+// The checks on the integrator's path build their message only on failure: require() would allocate it every call.
+void SerialChainDynamics::checkJointVector(ConstVectorRef values, const char* what) const {
+  if (values.size() != dof())
+    throw InputError(name_ + ": " + what + " has " + std::to_string(values.size()) + " entries, the robot has " +
+                     std::to_string(dof()) + " joints");
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw InputError(name_ + ": " + what + " of joint " + std::to_string(i + 1) + " is not a finite number");
+}
+
+namespace {
+
+void checkOutputSize(const SerialChainDynamics& model, Eigen::Index size, const char* what) {
+  if (size != model.dof())
+    throw InputError(model.name() + ": " + what + " must have " + std::to_string(model.dof()) + " entries, got " +
+                     std::to_string(size));
+}
+
+void checkMatrixSize(const SerialChainDynamics& model, Eigen::Index rows, Eigen::Index cols, const char* what) {
+  if (rows != model.dof() || cols != model.dof())
+    throw InputError(model.name() + ": " + what + " must be " + std::to_string(model.dof()) + "x" +
+                     std::to_string(model.dof()) + ", got " + std::to_string(rows) + "x" + std::to_string(cols));
+}
+
+void checkData(const SerialChainDynamics& model, const DynamicsData& data) {
+  const int n = model.dof();
+  if (data.mass.rows() != n || data.mass.cols() != n || data.coriolis.rows() != n || data.coriolis.cols() != n ||
+      data.gravity.size() != n || data.friction.size() != n || data.bias.size() != n || data.acceleration.size() != n)
+    throw InputError(model.name() + ": DynamicsData must be sized for " + std::to_string(n) +
+                     " joints (DynamicsData(dof))");
+}
+
+}  // namespace
+
+void SerialChainDynamics::massMatrix(ConstVectorRef q, MatrixRef mass) const {
+  checkJointVector(q, "q");
+  checkMatrixSize(*this, mass.rows(), mass.cols(), "mass matrix");
+  computeMassMatrix(*this, threadWorkspace(*this), q, mass);
+}
+
+void SerialChainDynamics::coriolisMatrix(ConstVectorRef q, ConstVectorRef qd, MatrixRef coriolis) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  checkMatrixSize(*this, coriolis.rows(), coriolis.cols(), "Coriolis matrix");
+  SerialChainData& data = threadWorkspace(*this);
+  computeChainMotion(*this, data, q, qd, true);
+  accumulateComposites(data, dof(), true);
+  fillCoriolis(*this, data, coriolis);
+}
+
+void SerialChainDynamics::gravity(ConstVectorRef q, VectorRef gravity) const {
+  checkJointVector(q, "q");
+  checkOutputSize(*this, gravity.size(), "gravity vector");
+  SerialChainData& data = threadWorkspace(*this);
+  computeChainMotion(*this, data, q, q, false);
+  accumulateComposites(data, dof(), false);
+  fillGravity(*this, data, gravity);
+}
+
+void SerialChainDynamics::friction(ConstVectorRef qd, VectorRef friction) const {
+  checkJointVector(qd, "qd");
+  checkOutputSize(*this, friction.size(), "friction vector");
+  fillFriction(parameters_, qd, friction);
+}
+
+void SerialChainDynamics::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  checkData(*this, data);
+  computeMassCoriolisGravity(*this, threadWorkspace(*this), q, qd, data.mass, data.coriolis, data.gravity);
+  fillFriction(parameters_, qd, data.friction);
+  data.bias.noalias() = data.coriolis * qd;
+  data.bias += data.gravity;
+  data.bias += data.friction;
+}
+
+void SerialChainDynamics::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
+                                          VectorRef torque) const {
+  (void)data;  // the RNEA needs none of M, N, G
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  checkJointVector(qdd, "qdd");
+  checkOutputSize(*this, torque.size(), "torque");
+  computeInverseDynamicsRnea(*this, threadWorkspace(*this), q, qd, qdd, torque);
+}
+
+void SerialChainDynamics::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,
+                                          DynamicsData& data) const {
+  checkJointVector(torque, "torque");
+  computeTerms(q, qd, data);
+  const int n = dof();
+  SerialChainData& workspace = threadWorkspace(*this);
+  Eigen::Map<Matrix> factor(workspace.factorStorage.data(), n, n);
+  factor = data.mass;
+  // M is SPD (property 2.1): an in-place Cholesky factorisation into the workspace, no allocation.
+  Eigen::LLT<Eigen::Ref<Matrix>> cholesky(factor);
+  if (cholesky.info() != Eigen::Success) throw InputError(name_ + ": the mass matrix is not positive definite at this q");
+  data.acceleration = torque - data.bias;
+  cholesky.solveInPlace(data.acceleration);
+}
+
+double SerialChainDynamics::potentialEnergy(ConstVectorRef q) const {
+  checkJointVector(q, "q");
+  SerialChainData& data = threadWorkspace(*this);
+  computeChainMotion(*this, data, q, q, false);
+  // U = −Σ m_i gᵀ c_i, zero at the base origin; then G = ∂U/∂q.
+  double energy = 0.0;
+  for (int i = 0; i < dof(); ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    const LinkInertia& link = parameters_.links[index];
+    const Eigen::Vector3d centre =
+        data.frames.origins[index + 1] + data.frames.rotations[index + 1] * link.centreOfMass;
+    energy -= link.mass * activeGravity_.dot(centre);
+  }
+  return energy;
+}
+
+std::unique_ptr<DynamicsModel> SerialChainDynamics::perturbed(const ModelUncertainty& u) const {
+  const int n = dof();
+  const double viscousScale = 1.0 + u.viscousPercent / 100.0;
+  const double coulombScale = 1.0 + u.coulombPercent / 100.0;
+  validateUncertainty(u, n);
+  SerialChainInertialParameters p = parameters_;
+  for (int i = 0; i < n; ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    const double scale = linkMassScale(u, i);
+    // thesis C1: each link's inertia scales with its mass (the centre of mass stays).
+    p.links[index].mass *= scale;
+    p.links[index].inertia *= scale;
+  }
+  p.viscous *= viscousScale;
+  p.coulomb *= coulombScale;
+  if (u.payloadMass > 0.0) {
+    LinkInertia payload;
+    payload.mass = u.payloadMass;  // a point mass at the origin of the last DH frame (the end effector)
+    p.links.back() = combineInertias(p.links.back(), payload);
+  }
+  return std::make_unique<SerialChainDynamics>(name_, chain_, std::move(p), gravityOn_);
+}
+
+std::vector<double> SerialChainDynamics::linkLengths() const {
+  std::vector<double> lengths;
+  for (const DhJoint& joint : chain_.joints()) {
+    if (joint.type != JointType::revolute || joint.alpha != 0.0 || joint.dOffset != 0.0) return {};
+    lengths.push_back(joint.a);
+  }
+  return lengths;
+}
+
+void computeMassMatrix(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q, MatrixRef mass) {
+  computeChainMotion(model, data, q, q, false);
+  accumulateComposites(data, model.dof(), false);
+  fillMassMatrix(model, data, mass);
+}
+
+void computeMassCoriolisGravity(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                ConstVectorRef qd, MatrixRef mass, MatrixRef coriolis, VectorRef gravity) {
+  computeChainMotion(model, data, q, qd, true);
+  accumulateComposites(data, model.dof(), true);
+  fillMassMatrix(model, data, mass);
+  fillCoriolis(model, data, coriolis);
+  fillGravity(model, data, gravity);
+}
+
+void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque) {
+  const int n = model.dof();
+  computeChainMotion(model, data, q, qd, true);
+  // Forward: a_j = a_{j−1} + Ṡ_j q̇_j + S_j q̈_j, the base accelerating by −g (gravity as a fictitious force);
+  // f_j = Y_j a_j + v_j ×* Y_j v_j (rate of change of body j's momentum in the base frame).
+  SpatialVector acceleration = SpatialVector::Zero();
+  acceleration.tail<3>() = -model.activeGravity();
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    acceleration += data.axisRates[index] * qd[j] + data.axes[index] * qdd[j];
+    data.accelerations[index] = acceleration;
+    const SpatialVector momentum = data.inertias[index] * data.velocities[index];
+    data.forces[index].noalias() = data.inertias[index] * acceleration;
+    data.forces[index] += forceCrossProduct(data.velocities[index], momentum);
+  }
+  // Backward: joint j carries bodies j..n−1.
+  const SerialChainInertialParameters& p = model.parameters();
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    if (j + 1 < n) data.forces[index] += data.forces[index + 1];
+    torque[j] = data.axes[index].dot(data.forces[index]);
+    if (p.armature.size() > 0) torque[j] += p.armature[j] * qdd[j];
+    torque[j] += jointFriction(p, j, qd[j]);
+  }
+}
+
+}  // namespace armlab

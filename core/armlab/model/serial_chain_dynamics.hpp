@@ -1,0 +1,135 @@
+#pragma once
+// Rigid-body dynamics (2.20) of an n-joint serial chain given by a DH table, so that the joint-space controllers
+// (all n-generic) run on the SCARA of Table 3.2, the PUMA 560 or any user chain, not only on the 2-link arm (2.30).
+//
+//   M(q) q̈ + N(q, q̇) q̇ + G(q) + F(q̇) = τ,   F = v q̇ + p sgn(q̇)  (thesis C2), M including a reflected rotor inertia
+//
+// Algorithms (Featherstone, "Rigid Body Dynamics Algorithms", 2008; spatial vectors [ω; v_O] in the base frame, v_O
+// the velocity of the body point at the base origin):
+// - M: composite rigid bodies, M_jk = S_jᵀ Yc_max(j,k) S_k with Yc_i the inertia of bodies i..n (CRBA);
+// - N: thesis E1 requires Ṁ − 2N skew. We build N from the Christoffel symbols without differentiating M, as in
+//   Echeandia & Wensing, "Numerical methods to compute the Coriolis matrix and Christoffel symbols for rigid-body
+//   systems", J. Comput. Nonlinear Dyn. 16(9), 2021 (Pinocchio's computeCoriolisMatrix):
+//   N = Σ_i J_iᵀ (Y_i J̇_i + B_i J_i),  B_i = ½ (v_i×* Y_i − Y_i v_i× + (Y_i v_i)⊼), where f⊼ v = v×* f.
+//   Then N q̇ is the true Coriolis/centripetal torque, N + Nᵀ = Ṁ, and N(q, x) y = N(q, y) x: the Christoffel form;
+// - G = −Σ_i J_iᵀ Y_i [0; g] from the same composite inertias, U = −Σ m_i gᵀ c_i (so G = ∂U/∂q);
+// - inverse dynamics by the recursive Newton–Euler algorithm (RNEA), independent of the composite path.
+//
+// A SerialChainDynamics is a description (style.md §2): evaluating it never changes it. The scratch space of the
+// DynamicsModel overrides is one SerialChainData per thread, built on the first call and rebuilt only when the joint
+// count changes, so computeTerms and forwardDynamics do not allocate in the integrator loop and one model can be
+// shared by several threads.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "armlab/kinematics/kinematic_chain.hpp"
+#include "armlab/model/dynamics_model.hpp"
+
+namespace armlab {
+
+using SpatialVector = Eigen::Matrix<double, 6, 1>;
+using SpatialMatrix = Eigen::Matrix<double, 6, 6>;
+
+/// Inertial parameters of link i (the body moved by joint i), expressed in its own DH frame i, i.e. the frame that
+/// dhTransform places at the end of link i (for the planar arm: at the distal joint, so the centre of mass of a
+/// link of length l at lc from its joint sits at (lc − l, 0, 0)). Same convention as Corke's Robotics Toolbox.
+struct LinkInertia {
+  double mass = 0.0;                                         ///< kg, ≥ 0
+  Eigen::Vector3d centreOfMass = Eigen::Vector3d::Zero();    ///< in DH frame i (m)
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();         ///< about the centre of mass, frame-i axes (kg·m²)
+};
+
+/// The body made of `a` and `b` rigidly joined (both in the same frame): masses add, centres of mass average,
+/// inertias move to the common centre of mass by the parallel-axis theorem.
+LinkInertia combineInertias(const LinkInertia& a, const LinkInertia& b);
+
+/// Everything but the geometry. Vectors have one entry per joint, or are empty (all zeros).
+struct SerialChainInertialParameters {
+  std::vector<LinkInertia> links;  ///< one per joint
+  Vector viscous;                  ///< v_i (N·m·s/rad, N·s/m for a prismatic joint), thesis C2
+  Vector coulomb;                  ///< p_i (N·m or N), thesis C2
+  Vector armature;                 ///< reflected rotor inertia J_m G² added to M_ii (kg·m² or kg); not scaled by C1
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< gravitational acceleration, base frame (m/s²)
+};
+
+/// Scratch and intermediate results of the algorithms below, for one chain of `dof` joints. Bodies and joints are
+/// indexed 0..n−1 (joint j moves body j; body j is DH link j+1). All spatial quantities are in the base frame.
+struct SerialChainData {
+  explicit SerialChainData(const KinematicChain& chain);
+  int dof = 0;
+  KinematicData frames;                         ///< DH frames 0..n (computeFrames); the Jacobian is unused
+  std::vector<SpatialVector> axes;              ///< S_j: motion of body j per unit q̇_j
+  std::vector<SpatialVector> axisRates;         ///< Ṡ_j = v_j × S_j
+  std::vector<SpatialVector> velocities;        ///< v_j
+  std::vector<SpatialVector> accelerations;     ///< a_j (RNEA, with the base accelerating by −g)
+  std::vector<SpatialVector> forces;            ///< f_j: force transmitted by joint j (RNEA)
+  std::vector<SpatialMatrix> inertias;          ///< Y_j about the base origin
+  std::vector<SpatialMatrix> compositeInertias; ///< Yc_j = Σ_{i ≥ j} Y_i
+  std::vector<SpatialMatrix> compositeCoriolis; ///< Bc_j = Σ_{i ≥ j} B_i
+  std::vector<SpatialVector> compositeAxes;     ///< Yc_j S_j
+  std::vector<double> factorStorage;            ///< n×n storage for the Cholesky factor of M (forward dynamics)
+};
+
+class SerialChainDynamics final : public DynamicsModel {
+ public:
+  /// Checks the parameters (throws InputError naming the link or joint): one link per joint, masses ≥ 0,
+  /// inertias symmetric positive semi-definite, friction and armature ≥ 0, everything finite, and M(q) positive
+  /// definite at the middle of the joint limits (a joint that moves no mass is rejected).
+  SerialChainDynamics(std::string name, KinematicChain chain, SerialChainInertialParameters parameters,
+                      bool gravityOn = true);
+
+  int dof() const override { return chain_.dof(); }
+  std::string name() const override { return name_; }
+  std::unique_ptr<DynamicsModel> clone() const override { return std::make_unique<SerialChainDynamics>(*this); }
+
+  void massMatrix(ConstVectorRef q, MatrixRef mass) const override;
+  void coriolisMatrix(ConstVectorRef q, ConstVectorRef qd, MatrixRef coriolis) const override;
+  void gravity(ConstVectorRef q, VectorRef gravity) const override;
+  void friction(ConstVectorRef qd, VectorRef friction) const override;
+  void computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const override;
+  /// τ = M q̈ + N q̇ + G + F by the RNEA (O(n), not through M and N).
+  void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
+                       VectorRef torque) const override;
+  /// Throws InputError if M(q) is not positive definite (cannot happen for parameters that passed the constructor
+  /// unless a configuration makes a joint move no mass).
+  void forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque, DynamicsData& data) const override;
+  double potentialEnergy(ConstVectorRef q) const override;
+  /// Mass +x % scales each link's mass and inertia about its centre of mass (thesis C1), per link with
+  /// linkMassPercent (n entries); viscous/Coulomb percent scale v and p (C2); a payload is a point mass at the
+  /// origin of the last DH frame (the end effector). The armature (rotor inertia) is not a link mass: unchanged.
+  std::unique_ptr<DynamicsModel> perturbed(const ModelUncertainty& uncertainty) const override;
+  /// The a_i of a planar chain (all joints revolute with α = 0 and d = 0), for drawing; {} otherwise.
+  std::vector<double> linkLengths() const override;
+
+  const KinematicChain& chain() const { return chain_; }
+  const SerialChainInertialParameters& parameters() const { return parameters_; }
+  bool gravityOn() const { return gravityOn_; }
+  /// g when gravity is on, zero otherwise (base frame, m/s²).
+  const Eigen::Vector3d& activeGravity() const { return activeGravity_; }
+  /// Throws InputError unless `values` has dof() finite entries; `what` names it in the message.
+  void checkJointVector(ConstVectorRef values, const char* what) const;
+
+ private:
+  std::string name_;
+  KinematicChain chain_;
+  SerialChainInertialParameters parameters_;
+  bool gravityOn_ = true;
+  Eigen::Vector3d activeGravity_ = Eigen::Vector3d::Zero();
+};
+
+// Algorithms on (model, data, arguments), style.md §2. None checks its arguments: the model's methods do.
+// Vectors have dof() entries, matrices dof() × dof().
+
+/// M(q) into `mass` by composite rigid bodies (CRBA); fills data.compositeInertias / compositeAxes.
+void computeMassMatrix(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q, MatrixRef mass);
+/// M, N (Christoffel form), G in one pass into `mass`, `coriolis`, `gravity`.
+void computeMassCoriolisGravity(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                ConstVectorRef qd, MatrixRef mass, MatrixRef coriolis, VectorRef gravity);
+/// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm.
+void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque);
+
+}  // namespace armlab
