@@ -1,0 +1,181 @@
+// The neural baselines of Table 4.1 (C9, C10): layer, Lyapunov solution, and the Lyapunov identities their weight
+// laws are built on, checked on the frictionless nominal arm where the loop has no uncertainty.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "armlab/control/neural_controllers.hpp"
+#include "armlab/model/two_link_arm.hpp"
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+namespace {
+
+TwoLinkArm frictionlessArm() {
+  TwoLinkLumpedParameters parameters;
+  parameters.viscous[0] = parameters.viscous[1] = 0.0;
+  parameters.coulomb[0] = parameters.coulomb[1] = 0.0;
+  return TwoLinkArm(parameters, true);
+}
+
+// A state and reference away from zero, and a weight matrix with distinct entries.
+struct Sample {
+  Vector q = (Vector(2) << 0.4, -0.7).finished();
+  Vector qd = (Vector(2) << 0.3, 0.5).finished();
+  TrajectorySample desired{2};
+  Vector weights;
+  Sample() {
+    desired.position << 0.55, -0.6;
+    desired.velocity << 0.1, 0.9;
+    desired.acceleration << -0.4, 0.25;
+    weights.resize(kNeuralNodes * 2);
+    for (int k = 0; k < weights.size(); ++k) weights[k] = 0.3 * std::sin(1.7 * k + 0.2);
+  }
+};
+
+TEST(GaussianLayer, MatchesTheFormula) {
+  const Vector x = (Vector(4) << 0.1, -0.2, 0.3, 0.05).finished();
+  Vector h(kNeuralNodes);
+  gaussianRbfLayer(x, 1.5, 10.0, h);
+  for (int j = 0; j < kNeuralNodes; ++j) {
+    const double c = -1.5 + 0.5 * j;
+    const double d2 = std::pow(0.1 - c, 2) + std::pow(-0.2 - c, 2) + std::pow(0.3 - c, 2) + std::pow(0.05 - c, 2);
+    EXPECT_NEAR(h[j], std::exp(-d2 / 200.0), 1e-15);
+  }
+  Vector wrong(3);
+  EXPECT_THROW(gaussianRbfLayer(x, 1.5, 10.0, wrong), InputError);
+}
+
+TEST(JointLyapunov, SolvesTheLyapunovEquation) {
+  for (const auto& [kp, kv, q] : std::vector<std::tuple<double, double, double>>{{25, 10, 50}, {250, 25, 1}, {5, 1, 3}}) {
+    const JointLyapunov p = jointLyapunov(kp, kv, q);
+    const Eigen::Matrix2d A = (Eigen::Matrix2d() << 0, 1, -kp, -kv).finished();
+    const Eigen::Matrix2d P = (Eigen::Matrix2d() << p.p11, p.p12, p.p12, p.p22).finished();
+    const Eigen::Matrix2d residual = A.transpose() * P + P * A + q * Eigen::Matrix2d::Identity();
+    EXPECT_LT(residual.cwiseAbs().maxCoeff(), 1e-12 * q);
+    EXPECT_GT(P.determinant(), 0.0);
+    EXPECT_GT(P(0, 0), 0.0);
+  }
+  EXPECT_THROW(jointLyapunov(0.0, 10.0, 1.0), InputError);
+}
+
+TEST(RbfController, WeightLawMakesTheLyapunovFunctionDecrease) {
+  // C10: on the nominal plant without friction, ẋ = A x − B M0⁻¹ f̂, so V = ½xᵀPx + tr(WᵀW)/(2γ_w) (W* = 0) has
+  // V̇ = −½ q ‖x‖² exactly: the law's cross term cancels the network's effect. A sign error in the law, in f̂ or in
+  // M0⁻¹ breaks the identity.
+  const TwoLinkArm arm = frictionlessArm();
+  RbfCompensatedCtcController controller(2);
+  controller.reset(arm);
+  const Sample sample;
+  const ControlInput input{0.0, sample.q, sample.qd, sample.desired, sample.weights};
+  Vector torque(2), weightRate(controller.stateSize());
+  controller.compute(input, torque, weightRate);
+
+  DynamicsData data(2);
+  arm.forwardDynamics(sample.q, sample.qd, torque, data);
+  const Vector e = sample.q - sample.desired.position, de = sample.qd - sample.desired.velocity;
+  const Vector dde = data.acceleration - sample.desired.acceleration;
+  const double q = controller.parameters().value("lyapunov_q");
+  const double gammaW = controller.parameters().value("gamma_w");
+  double vdot = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const JointLyapunov p = jointLyapunov(controller.parameters().value("kp" + std::to_string(i + 1)),
+                                          controller.parameters().value("kv" + std::to_string(i + 1)), q);
+    // d/dt ½[e ė] P [e ė]ᵀ = [e ė] P [ė ë]ᵀ
+    vdot += (p.p11 * e[i] + p.p12 * de[i]) * de[i] + (p.p12 * e[i] + p.p22 * de[i]) * dde[i];
+  }
+  vdot += sample.weights.dot(weightRate) / gammaW;
+  EXPECT_NEAR(vdot, -0.5 * q * (e.squaredNorm() + de.squaredNorm()), 1e-9);
+}
+
+TEST(HjiController, PrintedWeightLawKeepsTheNetworkSilent) {
+  const TwoLinkArm arm = frictionlessArm();
+  HjiNeuralController controller(2);
+  controller.reset(arm);
+  EXPECT_NE(controller.note().find("W = 0"), std::string::npos);
+  Vector initial(controller.stateSize());
+  controller.initialState(initial);
+  EXPECT_EQ(initial.norm(), 0.0);
+  const Sample sample;
+  Vector torque(2), weightRate(controller.stateSize());
+  controller.compute({0.0, sample.q, sample.qd, sample.desired, initial}, torque, weightRate);
+  EXPECT_EQ(weightRate.norm(), 0.0);  // Ẇ = −LW = 0 at W = 0: W stays zero for all time
+  controller.compute({0.0, sample.q, sample.qd, sample.desired, sample.weights}, torque, weightRate);
+  EXPECT_NEAR((weightRate + 1500.0 * sample.weights).norm(), 0.0, 1e-9);
+}
+
+TEST(HjiController, SlidingVariableObeysTheClosedLoopOfC9) {
+  // On the nominal plant, τ = M0 q̈_d + C0 q̇_d + G0 − ω + Wᵀσ − K s gives M0 ṡ + C0 s = Wᵀσ − K s with
+  // K = 1/(2γ²) + 1/2 (C9); checked by evaluating ṡ = ë + α ė from the forward dynamics.
+  const TwoLinkArm arm = frictionlessArm();
+  HjiNeuralController controller(2);
+  controller.reset(arm);
+  const Sample sample;
+  Vector torque(2), weightRate(controller.stateSize());
+  controller.compute({0.0, sample.q, sample.qd, sample.desired, sample.weights}, torque, weightRate);
+  DynamicsData data(2);
+  arm.computeTerms(sample.q, sample.qd, data);
+  arm.forwardDynamics(sample.q, sample.qd, torque, data);
+  const double alpha = 20.0, gain = 1.0 / (2.0 * 0.05 * 0.05) + 0.5;
+  const Vector e = sample.q - sample.desired.position, de = sample.qd - sample.desired.velocity;
+  const Vector s = de + alpha * e;
+  const Vector sdot = (data.acceleration - sample.desired.acceleration) + alpha * de;
+  Vector sigma(kNeuralNodes);
+  gaussianRbfLayer((Vector(4) << e, de).finished(), 1.5, 10.0, sigma);
+  Vector network(2);
+  for (int i = 0; i < 2; ++i) network[i] = sample.weights.segment(i * kNeuralNodes, kNeuralNodes).dot(sigma);
+  const Vector lhs = data.mass * sdot + data.coriolis * s;
+  const Vector rhs = network - gain * s;
+  EXPECT_NEAR((lhs - rhs).norm(), 0.0, 1e-9 * rhs.norm());
+}
+
+TEST(HjiController, LyapunovWeightLawCancelsTheNetworkTerm) {
+  // weight_law = 1: Ẇ = −L σ sᵀ, so with V = ½sᵀM0 s + tr(WᵀW)/(2L): V̇ = −K‖s‖² (uses Ṁ − 2C skew, E1).
+  const TwoLinkArm arm = frictionlessArm();
+  HjiNeuralController controller(2);
+  controller.parameters().set("weight_law", 1.0);
+  controller.reset(arm);
+  const Sample sample;
+  Vector torque(2), weightRate(controller.stateSize());
+  controller.compute({0.0, sample.q, sample.qd, sample.desired, sample.weights}, torque, weightRate);
+  DynamicsData data(2);
+  arm.forwardDynamics(sample.q, sample.qd, torque, data);
+  const double alpha = 20.0, gain = 1.0 / (2.0 * 0.05 * 0.05) + 0.5, rate = 1500.0;
+  const Vector e = sample.q - sample.desired.position, de = sample.qd - sample.desired.velocity;
+  const Vector s = de + alpha * e;
+  const Vector sdot = (data.acceleration - sample.desired.acceleration) + alpha * de;
+  // Ṁ along q̇ by central differences.
+  const double h = 1e-6;
+  Matrix plus(2, 2), minus(2, 2), mass(2, 2);
+  arm.massMatrix(sample.q + h * sample.qd, plus);
+  arm.massMatrix(sample.q - h * sample.qd, minus);
+  arm.massMatrix(sample.q, mass);
+  const Matrix massRate = (plus - minus) / (2.0 * h);
+  const double vdot = s.dot(mass * sdot) + 0.5 * s.dot(massRate * s) + sample.weights.dot(weightRate) / rate;
+  EXPECT_NEAR(vdot, -gain * s.squaredNorm(), 1e-6 * gain * s.squaredNorm());
+  EXPECT_NE(controller.note().find("Lyapunov"), std::string::npos);
+}
+
+TEST(NeuralControllers, AreRegisteredWithTheirParameters) {
+  for (const char* kind : {"hji_nn", "rbf_ctc"}) {
+    bool found = false;
+    for (const ControllerInfo& info : controllerKinds()) found = found || info.kind == kind;
+    EXPECT_TRUE(found) << kind;
+    auto controller = makeController(kind, 2);
+    EXPECT_EQ(controller->stateSize(), 14);
+    EXPECT_FALSE(controller->note().empty());
+    EXPECT_EQ(controller->internalNames().size(), std::string(kind) == "hji_nn" ? 5u : 3u);
+  }
+  auto rbf = makeController("rbf_ctc", 2);
+  EXPECT_DOUBLE_EQ(rbf->parameters().value("kp1"), 25.0);  // Table 4.1
+  EXPECT_DOUBLE_EQ(rbf->parameters().value("kv2"), 10.0);
+  EXPECT_DOUBLE_EQ(rbf->parameters().value("gamma_w"), 20.0);  // C10
+  EXPECT_THROW(rbf->parameters().set("width", -1.0), InputError);
+  auto hji = makeController("hji_nn", 2);
+  EXPECT_DOUBLE_EQ(hji->parameters().value("gamma1"), 0.05);
+  EXPECT_DOUBLE_EQ(hji->parameters().value("alpha2"), 20.0);
+  EXPECT_DOUBLE_EQ(hji->parameters().value("L1"), 1500.0);
+}
+
+}  // namespace
+}  // namespace armlab
