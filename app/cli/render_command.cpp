@@ -1,0 +1,105 @@
+// armlab-cli render SCENARIO --at T --png FILE: runs a scenario to time T and renders the arm scene headless
+// through OSMesa (issue 3, item 6). SCENARIO is a scenario file or a preset name.
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+
+#include "armlab/scenario/presets.hpp"
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/scenes/arm_scene.hpp"
+#include "armlab/scenes/headless_renderer.hpp"
+#include "armlab/scenes/robot_pose.hpp"
+#include "armlab/util/error.hpp"
+#include "cli_command.hpp"
+
+namespace armlab::cli {
+namespace {
+
+double parseNumber(const std::string& option, const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double value = std::stod(text, &used);
+    if (used == text.size() && std::isfinite(value)) return value;
+  } catch (const std::exception&) {
+  }
+  throw InputError("render: " + option + " expects a number, got '" + text + "'");
+}
+
+int runRender(const std::vector<std::string>& args) {
+  std::string scenarioName, pngPath, viewName = "home";
+  double at = -1.0;
+  int width = 800, height = 600, controllerIndex = 0;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const auto value = [&]() -> const std::string& {
+      require(i + 1 < args.size(), "render: " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--at") at = parseNumber(a, value());
+    else if (a == "--png") pngPath = value();
+    else if (a == "--width") width = static_cast<int>(parseNumber(a, value()));
+    else if (a == "--height") height = static_cast<int>(parseNumber(a, value()));
+    else if (a == "--controller") controllerIndex = static_cast<int>(parseNumber(a, value()));
+    else if (a == "--view") viewName = value();
+    else if (!a.empty() && a[0] == '-') throw InputError("render: unknown option '" + a + "'");
+    else if (scenarioName.empty()) scenarioName = a;
+    else throw InputError("render: unexpected argument '" + a + "'");
+  }
+  require(!scenarioName.empty(), "render: missing SCENARIO (a scenario file or a preset name)");
+  require(!pngPath.empty(), "render: missing --png FILE");
+  require(at >= 0.0, "render: missing --at T (seconds, ≥ 0)");
+  require(viewName == "home" || viewName == "front", "render: --view must be 'home' or 'front', got '" + viewName + "'");
+  require(width >= 16 && width <= 8192 && height >= 16 && height <= 8192, "render: --width/--height must be 16…8192");
+
+  const Scenario scenario =
+      std::filesystem::exists(scenarioName) ? loadScenario(scenarioName) : loadPreset(scenarioName);
+  require(controllerIndex >= 0 && controllerIndex < static_cast<int>(scenario.controllers.size()),
+          "render: --controller " + std::to_string(controllerIndex) + " is outside 0…" +
+              std::to_string(scenario.controllers.size() - 1));
+  Simulator simulator(buildSimulation(scenario, controllerIndex));
+  const DynamicsModel& plant = *simulator.setup().plant;
+  require(scenes::canDraw(plant), "render: the robot '" + plant.name() + "' has no link geometry to draw");
+  simulator.advanceTo(std::min(at, scenario.simulation.duration));
+  if (simulator.status() == SimulationStatus::Diverged || simulator.status() == SimulationStatus::Failed)
+    std::cerr << "render: " << simulator.message() << " (drawing the last state)\n";
+
+  scenes::ArmScene scene;
+  const scenes::ChainPose actual = scenes::robotPose(plant, simulator.position());
+  scene.setReach(scenes::chainReach(actual));
+  scene.setPose(actual, scenes::robotPose(plant, simulator.desired().position));
+  // The trail: the end effector over the last 5 s of the run.
+  const Recording& recording = simulator.recording();
+  const int dof = recording.dof();
+  Vector q(dof);
+  const std::size_t rows = recording.rowCount();
+  const std::size_t stride = std::max<std::size_t>(1, rows / 2000);
+  for (std::size_t r = 0; r < rows; r += stride) {
+    if (recording.column(Recording::kTime).values[r] < simulator.time() - 5.0) continue;
+    for (int j = 0; j < dof; ++j) q[j] = recording.column(recording.positionColumn(j)).values[r];
+    scene.appendTrailPoint(scenes::robotPose(plant, q).endEffector.translation());
+  }
+
+  osg::Matrixd view, projection;
+  if (viewName == "front") {
+    scene.frontView(width, height, view, projection);
+  } else {
+    osg::Vec3d eye, center, up;
+    scene.homeView(eye, center, up);
+    view.makeLookAt(eye, center, up);
+    projection.makePerspective(35.0, static_cast<double>(width) / height, 0.05 * scene.reach(), 20.0 * scene.reach());
+  }
+  scenes::HeadlessRenderer renderer(width, height);
+  scenes::writePng(renderer.render(scene.root(), view, projection, scenes::ScenePalette::background), pngPath);
+  std::cout << "rendered " << scenario.name << " at t = " << simulator.time() << " s to " << pngPath << "\n";
+  return 0;
+}
+
+const CommandRegistrar registrar{CliCommand{
+    "render", "render the arm at a time of a scenario to a PNG (headless, OSMesa)",
+    "armlab-cli render SCENARIO --at T --png FILE [--width W] [--height H] [--view home|front] [--controller I]\n"
+    "  SCENARIO  a scenario JSON file or a preset name\n"
+    "  --at T    simulated time (s) to draw; the run stops there\n",
+    runRender}};
+
+}  // namespace
+}  // namespace armlab::cli

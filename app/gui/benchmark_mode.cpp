@@ -1,0 +1,118 @@
+#include "benchmark_mode.hpp"
+
+#include <QFile>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSaveFile>
+#include <QSlider>
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "armlab/widgets/gain_panel.hpp"
+#include "main_window.hpp"
+
+namespace armlab::gui {
+
+double residentMemoryMiB() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  if (!(statm >> pages >> resident)) return 0.0;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+namespace {
+QJsonObject summary(std::vector<double> values, double threshold) {
+  QJsonObject o;
+  o["count"] = static_cast<int>(values.size());
+  if (values.empty()) return o;
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double p) { return values[std::min(values.size() - 1, static_cast<std::size_t>(p * (values.size() - 1)))]; };
+  o["median_ms"] = at(0.5);
+  o["p95_ms"] = at(0.95);
+  o["p99_ms"] = at(0.99);
+  o["max_ms"] = values.back();
+  o["over_threshold"] = static_cast<int>(std::count_if(values.begin(), values.end(), [&](double v) { return v > threshold; }));
+  o["threshold_ms"] = threshold;
+  return o;
+}
+}  // namespace
+
+BenchmarkMode::BenchmarkMode(MainWindow& window, double seconds, QString reportPath)
+    : QObject(&window), window_(window), seconds_(seconds), reportPath_(std::move(reportPath)) {
+  sliderTimer_.setInterval(2000);
+  memoryTimer_.setInterval(10000);
+  endTimer_.setSingleShot(true);
+  connect(&sliderTimer_, &QTimer::timeout, this, &BenchmarkMode::moveSlider);
+  connect(&memoryTimer_, &QTimer::timeout, this, &BenchmarkMode::sampleMemory);
+  connect(&endTimer_, &QTimer::timeout, this, &BenchmarkMode::finish);
+}
+
+void BenchmarkMode::start() {
+  window_.setTimingMode(true);
+  clock_.start();
+  sampleMemory();
+  window_.play();
+  sliderTimer_.start();
+  memoryTimer_.start();
+  endTimer_.start(static_cast<int>(seconds_ * 1000));
+}
+
+void BenchmarkMode::moveSlider() {
+  // The first gain of the first controller, alternately up and down by a tenth of its range.
+  widgets::GainPanel* gains = window_.gainPanel();
+  if (gains->count() == 0) return;
+  const auto sliders = gains->widget(0)->findChildren<QSlider*>();
+  if (sliders.isEmpty()) return;
+  QSlider* slider = sliders.front();
+  slider->setValue(slider->value() + ((sliderMoves_++ % 2) ? -100 : 100));
+}
+
+void BenchmarkMode::sampleMemory() {
+  const double wall = clock_.elapsed() / 1000.0;
+  residentMiB_.emplace_back(wall, residentMemoryMiB());
+  double history = 0;
+  for (int c = 0; c < window_.controllerCount(); ++c) history += window_.history(c).memoryBytes();
+  historyMiB_.emplace_back(wall, history / (1024.0 * 1024.0));
+  recordingMiB_.push_back(static_cast<double>(window_.recordingBytes()) / (1024.0 * 1024.0));
+}
+
+void BenchmarkMode::finish() {
+  sampleMemory();
+  window_.pause();
+  const FrameTimings& t = window_.timings();
+  std::vector<double> frame(t.update.size());
+  for (std::size_t i = 0; i < frame.size(); ++i) frame[i] = t.update[i] + (i < t.paint.size() ? t.paint[i] : 0.0);
+  QJsonObject report;
+  report["wall_seconds"] = clock_.elapsed() / 1000.0;
+  report["simulated_seconds"] = window_.latestTime();
+  report["controllers"] = window_.controllerCount();
+  report["frame_update"] = summary(t.update, 16.0);
+  report["frame_paint"] = summary(t.paint, 16.0);
+  report["frame_total"] = summary(frame, 16.0);
+  report["scene_paintGL"] = summary(t.scenePaint, 16.0);
+  report["slider_to_torque_chart"] = summary(t.sliderToChart, 100.0);
+  report["frames_per_second"] = frame.size() / std::max(1e-9, clock_.elapsed() / 1000.0);
+  QJsonArray memory;
+  for (std::size_t i = 0; i < residentMiB_.size(); ++i)
+    memory.append(QJsonObject{{"wall_s", residentMiB_[i].first}, {"resident_MiB", residentMiB_[i].second},
+                              {"display_history_MiB", historyMiB_[i].second},
+                              {"recordings_MiB", recordingMiB_[i]},
+                              {"resident_minus_recordings_MiB", residentMiB_[i].second - recordingMiB_[i]}});
+  report["memory"] = memory;
+  const QByteArray json = QJsonDocument(report).toJson();
+  std::cout << json.toStdString();
+  if (!reportPath_.isEmpty()) {
+    QSaveFile file(reportPath_);
+    if (!file.open(QIODevice::WriteOnly) || file.write(json) < 0 || !file.commit()) {
+      std::cerr << "armlab: cannot write " << reportPath_.toStdString() << "\n";
+      emit finished(1);
+      return;
+    }
+  }
+  emit finished(0);
+}
+
+}  // namespace armlab::gui

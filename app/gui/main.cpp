@@ -1,0 +1,86 @@
+// armlab: the desktop workbench (issue 3). With no arguments it opens ready to run the thesis's 2-link arm under
+// CTC on trajectory (4.103). Options preset a scenario and start it, and --bench runs the timing mode used for
+// the frame-time, latency and memory figures in docs/gui.md.
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QSlider>
+#include <QTimer>
+#include <iostream>
+
+#include "armlab/scenario/presets.hpp"
+#include "armlab/widgets/gain_panel.hpp"
+#include "benchmark_mode.hpp"
+#include "ik_tab.hpp"
+#include "lmi_tab.hpp"
+#include "main_window.hpp"
+
+int main(int argc, char** argv) {
+  QApplication app(argc, argv);
+  QApplication::setApplicationName("armlab");
+  QApplication::setOrganizationName("ArmLab");
+  QCommandLineParser parser;
+  parser.setApplicationDescription("ArmLab: robotic arm control workbench");
+  parser.addHelpOption();
+  parser.addPositionalArgument("scenario", "scenario JSON file to open");
+  const QCommandLineOption preset("preset", "open the named preset", "name");
+  const QCommandLineOption controllers("controllers", "compare these controller kinds (comma separated)", "kinds");
+  const QCommandLineOption disturbance("disturbance", "disturbance kind (none, thesis_4_59, staged_c11)", "kind");
+  const QCommandLineOption duration("duration", "run duration (s)", "seconds");
+  const QCommandLineOption run("run", "start running at once");
+  const QCommandLineOption ikPreset("ik", "open the inverse-kinematics tab and run this chapter-3 experiment", "name");
+  const QCommandLineOption lmi("lmi", "open the LMI tab and synthesize gains");
+  const QCommandLineOption no3d("no-3d", "no embedded 3D view (machines without OpenGL)");
+  const QCommandLineOption speed("speed", "real-time factor (0: as fast as possible)", "factor");
+  const QCommandLineOption bench("bench", "timing mode: run this many seconds of wall time, then report and quit", "seconds");
+  const QCommandLineOption benchReport("bench-report", "write the timing report (JSON) here", "file");
+  parser.addOptions({ikPreset, lmi, preset, controllers, disturbance, duration, run, no3d, speed, bench, benchReport});
+  parser.process(app);
+
+  armlab::gui::MainWindow::Options options;
+  options.with3dView = QGuiApplication::platformName() != "offscreen" && !parser.isSet(no3d);
+  armlab::gui::MainWindow window(options);
+  window.show();
+
+  bool ok = true;
+  if (!parser.positionalArguments().isEmpty()) ok = window.loadScenarioFile(parser.positionalArguments().first());
+  armlab::Scenario scenario = window.scenario();
+  bool changed = false;
+  try {
+    if (parser.isSet(preset)) scenario = armlab::loadPreset(parser.value(preset).toStdString()), changed = true;
+  } catch (const std::exception& e) {
+    std::cerr << "armlab: " << e.what() << "\n";
+    ok = false;
+  }
+  if (parser.isSet(controllers)) {
+    scenario.controllers.clear();
+    for (const QString& kind : parser.value(controllers).split(',', Qt::SkipEmptyParts)) {
+      armlab::ControllerSpec spec;
+      spec.kind = kind.trimmed().toStdString();
+      scenario.controllers.push_back(spec);
+    }
+    changed = true;
+  }
+  if (parser.isSet(disturbance)) scenario.perturbations.disturbance.kind = parser.value(disturbance).toStdString(), changed = true;
+  if (parser.isSet(duration)) scenario.simulation.duration = parser.value(duration).toDouble(), changed = true;
+  if (changed) ok = window.setScenario(scenario) && ok;
+  if (parser.isSet(speed)) window.setSpeed(parser.value(speed).toDouble());
+  if (!ok && parser.isSet(bench)) {
+    std::cerr << "armlab: " << window.lastError().toStdString() << "\n";
+    return 2;
+  }
+  if (parser.isSet(bench)) {
+    auto* benchmark = new armlab::gui::BenchmarkMode(window, parser.value(bench).toDouble(), parser.value(benchReport));
+    QObject::connect(benchmark, &armlab::gui::BenchmarkMode::finished, &app, [&app](int code) { app.exit(code); });
+    benchmark->start();
+  } else if (parser.isSet(run)) {
+    QTimer::singleShot(0, &window, [&window] { window.play(); });
+  }
+  if (parser.isSet(ikPreset)) {
+    window.showTab(1);
+    window.ikTab()->runPreset(parser.value(ikPreset));
+  } else if (parser.isSet(lmi)) {
+    window.showTab(2);
+    window.lmiTab()->compute();
+  }
+  return app.exec();
+}

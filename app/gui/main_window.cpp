@@ -1,0 +1,991 @@
+#include "main_window.hpp"
+
+#include <QApplication>
+#include <QCheckBox>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QDragEnterEvent>
+#include <QFile>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QLabel>
+#include <QListWidget>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QMimeData>
+#include <QPushButton>
+#include <QSaveFile>
+#include <QScrollArea>
+#include <QSettings>
+#include <QSplitter>
+#include <QTabWidget>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "armlab/control/registry.hpp"
+#include "armlab/scenario/presets.hpp"
+#include "armlab/scenes/arm_scene.hpp"
+#include "armlab/scenes/robot_pose.hpp"
+#include "armlab/util/error.hpp"
+#include "armlab/widgets/chart_export.hpp"
+#include "armlab/widgets/gain_panel.hpp"
+#include "armlab/widgets/metrics_panel.hpp"
+#include "armlab/widgets/time_series_chart.hpp"
+#include "ik_tab.hpp"
+#include "lmi_tab.hpp"
+#include "osg_view_widget.hpp"
+#include "recording_export.hpp"
+
+namespace armlab::gui {
+
+namespace {
+
+const std::vector<QColor>& palette() {
+  static const std::vector<QColor> colours{QColor("#1f77b4"), QColor("#d62728"), QColor("#2ca02c"),
+                                           QColor("#ff7f0e"), QColor("#9467bd"), QColor("#8c564b"),
+                                           QColor("#e377c2"), QColor("#17becf")};
+  return colours;
+}
+QColor colourOf(int index) { return palette()[static_cast<std::size_t>(index) % palette().size()]; }
+
+struct Choice {
+  const char* key;
+  const char* text;
+};
+const std::vector<Choice> kTrajectories{{"thesis_4_103", "(4.103)–(4.104), §4.14"},
+                                        {"thesis_4_57", "0.3 + 0.1 sin t, (4.57), §4.6"},
+                                        {"thesis_5_25", "cos 2πt, sin 2πt, (5.25), §5.5"}};
+const std::vector<Choice> kDisturbances{{"none", "none"},
+                                        {"thesis_4_59", "5 sin 3t, (4.59)"},
+                                        {"staged_c11", "staged 3 sin t / 5 sin 3t / 4 sin 5t (C11)"}};
+
+void selectKey(QComboBox* combo, const std::string& key, const QString& fallbackText) {
+  int index = combo->findData(QString::fromStdString(key));
+  if (index < 0) {
+    combo->addItem(fallbackText, QString::fromStdString(key));
+    index = combo->count() - 1;
+  }
+  combo->setCurrentIndex(index);
+}
+
+QDoubleSpinBox* makeSpin(double minimum, double maximum, int decimals, const QString& suffix, const QString& tip) {
+  auto* spin = new QDoubleSpinBox;
+  spin->setRange(minimum, maximum);
+  spin->setDecimals(decimals);
+  spin->setSuffix(suffix);
+  spin->setToolTip(tip);
+  return spin;
+}
+
+const char* quantityName(int quantity) {
+  static const char* names[] = {"position", "error", "torque"};
+  return names[quantity];
+}
+
+}  // namespace
+
+MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), options_(options) {
+  setWindowTitle(tr("ArmLab — robotic arm control workbench"));
+  setAcceptDrops(true);
+  runner_ = std::make_unique<SimulationRunner>([this] {
+    // From the simulation thread: queue a call into the GUI thread (coalesced by the runner).
+    QMetaObject::invokeMethod(this, [this] { emit dataArrived(); scheduleRedraw(); }, Qt::QueuedConnection);
+  });
+  redrawTimer_.setSingleShot(true);
+  redrawTimer_.setInterval(16);  // coalesce: at most one redraw per ~60 Hz frame
+  connect(&redrawTimer_, &QTimer::timeout, this, &MainWindow::redraw);
+
+  scene_ = std::make_unique<scenes::ArmScene>();
+  buildMenus();
+
+  auto* splitter = new QSplitter(Qt::Horizontal);
+  splitter->addWidget(buildScenarioPanel());
+
+  auto* middle = new QWidget;
+  auto* middleLayout = new QVBoxLayout(middle);
+  middleLayout->setContentsMargins(0, 0, 0, 0);
+  errorBanner_ = new QLabel;
+  errorBanner_->setObjectName("errorBanner");
+  errorBanner_->setWordWrap(true);
+  errorBanner_->setStyleSheet("background: #fde2e1; color: #8a1c14; padding: 6px; border: 1px solid #e0a09b;");
+  errorBanner_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  errorBanner_->hide();
+  middleLayout->addWidget(errorBanner_);
+  middleTabs_ = new QTabWidget;
+  middleTabs_->addTab(buildChartGrid(), tr("Dynamics: run, tune, compare"));
+  ikTab_ = new IkTab;
+  middleTabs_->addTab(ikTab_, tr("Inverse kinematics (ch. 3)"));
+  connect(ikTab_, &IkTab::poseChanged, this, [this](const scenes::ChainPose& pose, double reach) {
+    if (middleTabs_->currentIndex() != 1) return;
+    if (reach != scene_->reach()) {
+      scene_->setReach(reach);
+      scene_->clearTrail();
+      if (view3d_) {
+        osg::Vec3d eye, center, up;
+        scene_->homeView(eye, center, up);
+        view3d_->setHome(eye, center, up);
+      }
+    }
+    scene_->setPose(pose, pose);
+    scene_->appendTrailPoint(pose.endEffector.translation());
+    if (view3d_) view3d_->update();
+  });
+  connect(ikTab_, &IkTab::failed, this, [this](const QString& message) { showError(tr("Inverse kinematics: %1").arg(message)); });
+  connect(middleTabs_, &QTabWidget::currentChanged, this, [this](int index) {
+    sceneControllerLabel_->setText(index == 1 ? tr("3D: inverse-kinematics replay") : tr("3D: arm of"));
+    sceneController_->setVisible(index != 1);
+    scene_->clearTrail();
+    lastTrailTime_ = -1;
+    scene_->setReach(index == 0 ? dynamicsReach_ : scene_->reach());
+    if (view3d_) {
+      osg::Vec3d eye, center, up;
+      scene_->homeView(eye, center, up);
+      view3d_->setHome(eye, center, up);
+    }
+    if (index == 0) updateScene();
+  });
+  lmiTab_ = new LmiTab;
+  middleTabs_->addTab(lmiTab_, tr("LMI gains (ch. 4)"));
+  connect(lmiTab_, &LmiTab::failed, this, [this](const QString& message) { showError(tr("LMI: %1").arg(message)); });
+  connect(lmiTab_, &LmiTab::applyGains, this, [this](const std::vector<double>& kp, const std::vector<double>& kv) {
+    if (applyLmiGains(kp, kv) > 0) {
+      showTab(0);
+      play();
+    }
+  });
+  middleLayout->addWidget(middleTabs_, 1);
+  splitter->addWidget(middle);
+
+  auto* right = new QSplitter(Qt::Vertical);
+  auto* sceneBox = new QWidget;
+  auto* sceneLayout = new QVBoxLayout(sceneBox);
+  sceneLayout->setContentsMargins(0, 0, 0, 0);
+  auto* sceneBar = new QHBoxLayout;
+  sceneControllerLabel_ = new QLabel(tr("3D: arm of"));
+  sceneBar->addWidget(sceneControllerLabel_);
+  sceneController_ = new QComboBox;
+  sceneController_->setToolTip(tr("Which compared controller the 3D arm shows; the green ghost is the desired pose"));
+  connect(sceneController_, &QComboBox::currentIndexChanged, this, [this] {
+    scene_->clearTrail();
+    lastTrailTime_ = -1;
+    updateScene();
+  });
+  sceneBar->addWidget(sceneController_, 1);
+  sceneLayout->addLayout(sceneBar);
+  if (options_.with3dView) {
+    view3d_ = new OsgViewWidget;
+    view3d_->setScene(scene_->root());
+    sceneLayout->addWidget(view3d_, 1);
+  } else {
+    auto* placeholder = new QLabel(tr("3D view off (no OpenGL display)"));
+    placeholder->setAlignment(Qt::AlignCenter);
+    sceneLayout->addWidget(placeholder, 1);
+  }
+  right->addWidget(sceneBox);
+  metrics_ = new widgets::MetricsPanel;
+  right->addWidget(metrics_);
+  right->setStretchFactor(0, 3);
+  right->setStretchFactor(1, 2);
+  splitter->addWidget(right);
+  splitter->setStretchFactor(0, 0);
+  splitter->setStretchFactor(1, 3);
+  splitter->setStretchFactor(2, 2);
+  splitter->setSizes({370, 800, 430});
+  setCentralWidget(splitter);
+
+  timeLabel_ = new QLabel;
+  rateLabel_ = new QLabel;
+  latencyLabel_ = new QLabel;
+  statusBar()->addPermanentWidget(latencyLabel_);
+  statusBar()->addPermanentWidget(rateLabel_);
+  statusBar()->addPermanentWidget(timeLabel_);
+
+  // Opens ready to run: the thesis's 2-link arm, CTC, trajectory (4.103), no perturbation.
+  Scenario start;
+  start.name = "2-link arm, CTC, trajectory (4.103)";
+  setScenario(start);
+  rebuildRecentMenu();
+  resize(1600, 960);
+}
+
+MainWindow::~MainWindow() {
+  redrawTimer_.stop();
+  runner_.reset();  // joins the simulation thread before the widgets go
+}
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("&Open scenario…"), QKeySequence::Open, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open scenario"), QString(), tr("Scenario (*.json)"));
+    if (!path.isEmpty()) loadScenarioFile(path);
+  });
+  file->addAction(tr("&Save scenario…"), QKeySequence::Save, this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"), QString::fromStdString(scenario_.name) + ".json",
+                                                      tr("Scenario (*.json)"));
+    if (!path.isEmpty()) saveScenarioFile(path);
+  });
+  recentMenu_ = file->addMenu(tr("Recent scenarios"));
+  file->addSeparator();
+  QMenu* exportMenu = file->addMenu(tr("&Export chart"));
+  for (int q = 0; q < 3; ++q)
+    for (int j = 0; j < 2; ++j) {
+      exportMenu->addAction(tr("%1, joint %2…").arg(quantityName(q)).arg(j + 1), this, [this, q, j] {
+        const QString path = QFileDialog::getSaveFileName(this, tr("Export chart"), QStringLiteral("%1_q%2.png").arg(quantityName(q)).arg(j + 1),
+                                                          tr("Images (*.png *.svg *.pdf)"));
+        if (!path.isEmpty()) exportChart(static_cast<ChartQuantity>(q), j, path);
+      });
+    }
+  file->addAction(tr("Export recording to &CSV…"), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), "recording.csv", tr("CSV (*.csv)"));
+    if (!path.isEmpty()) exportCsv(path, false);
+  });
+  file->addAction(tr("Export &zoomed range to CSV…"), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), "recording_range.csv", tr("CSV (*.csv)"));
+    if (!path.isEmpty()) exportCsv(path, true);
+  });
+  file->addAction(tr("Export recording to &MAT-file…"), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Export MAT-file"), "recording.mat", tr("MATLAB (*.mat)"));
+    if (!path.isEmpty()) exportMat(path);
+  });
+  file->addAction(tr("Write comparison &report…"), this, [this] {
+    const QString folder = QFileDialog::getExistingDirectory(this, tr("Report folder"));
+    if (!folder.isEmpty()) writeReport(folder);
+  });
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
+
+  QToolBar* bar = addToolBar(tr("Run"));
+  bar->setMovable(false);
+  playAction_ = bar->addAction(tr("▶ Run"), this, &MainWindow::play);
+  playAction_->setShortcut(Qt::Key_Space);
+  pauseAction_ = bar->addAction(tr("⏸ Pause"), this, &MainWindow::pause);
+  stepAction_ = bar->addAction(tr("Step"), this, &MainWindow::stepOnce);
+  bar->addAction(tr("⟲ Reset"), this, &MainWindow::reset);
+  bar->addSeparator();
+  bar->addWidget(new QLabel(tr(" Speed ")));
+  speedCombo_ = new QComboBox;
+  speedCombo_->setObjectName("speed");
+  for (double s : {0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0}) speedCombo_->addItem(QStringLiteral("%1×").arg(s), s);
+  speedCombo_->addItem(tr("as fast as possible"), 0.0);
+  speedCombo_->setCurrentIndex(4);
+  connect(speedCombo_, &QComboBox::currentIndexChanged, this,
+          [this] { runner_->setSpeed(speedCombo_->currentData().toDouble()); });
+  bar->addWidget(speedCombo_);
+  bar->addSeparator();
+  followAction_ = bar->addAction(tr("Follow run"));
+  followAction_->setCheckable(true);
+  followAction_->setChecked(true);
+  followAction_->setToolTip(tr("Charts follow the last 10 s; drag a rectangle or use the wheel to zoom, the right button to pan, double-click to follow again"));
+  connect(followAction_, &QAction::toggled, this, &MainWindow::setFollowing);
+  QAction* ghost = bar->addAction(tr("Ghost"));
+  ghost->setCheckable(true);
+  ghost->setChecked(true);
+  ghost->setToolTip(tr("Show the desired pose as a translucent ghost"));
+  connect(ghost, &QAction::toggled, this, [this](bool on) { scene_->setGhostVisible(on); if (view3d_) view3d_->update(); });
+  QAction* trail = bar->addAction(tr("Trail"));
+  trail->setCheckable(true);
+  trail->setChecked(true);
+  connect(trail, &QAction::toggled, this, [this](bool on) { scene_->setTrailVisible(on); if (view3d_) view3d_->update(); });
+  bar->addAction(tr("Home view"), this, [this] { if (view3d_) view3d_->goHome(); });
+}
+
+QWidget* MainWindow::buildScenarioPanel() {
+  auto* panel = new QWidget;
+  auto* layout = new QVBoxLayout(panel);
+  layout->setContentsMargins(4, 4, 4, 4);
+
+  auto* scenarioBox = new QGroupBox(tr("Scenario"));
+  auto* form = new QFormLayout(scenarioBox);
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  presetCombo_ = new QComboBox;
+  presetCombo_->addItem(tr("(choose a preset)"), QString());
+  try {
+    for (const std::string& name : presetNames()) presetCombo_->addItem(QString::fromStdString(name), QString::fromStdString(name));
+  } catch (const std::exception& e) {
+    presetCombo_->setToolTip(QString::fromUtf8(e.what()));
+  }
+  connect(presetCombo_, &QComboBox::activated, this, [this](int index) {
+    const QString name = presetCombo_->itemData(index).toString();
+    if (name.isEmpty()) return;
+    try {
+      setScenario(loadPreset(name.toStdString()));
+    } catch (const std::exception& e) {
+      showError(QString::fromUtf8(e.what()));
+    }
+  });
+  form->addRow(tr("Preset"), presetCombo_);
+  robotCombo_ = new QComboBox;
+  for (const RobotInfo& robot : robotKinds()) {
+    robotCombo_->addItem(QString::fromStdString(robot.displayName), QString::fromStdString(robot.kind));
+    robotCombo_->setItemData(robotCombo_->count() - 1, QString::fromStdString(robot.reference), Qt::ToolTipRole);
+  }
+  form->addRow(tr("Robot"), robotCombo_);
+  controllerList_ = new QListWidget;
+  controllerList_->setObjectName("controllers");
+  for (const ControllerInfo& info : controllerKinds()) {
+    auto* item = new QListWidgetItem(QString::fromStdString(info.displayName));
+    item->setToolTip(QString::fromStdString(info.displayName + ": thesis " + info.reference));
+    item->setData(Qt::UserRole, QString::fromStdString(info.kind));
+    item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
+    item->setCheckState(Qt::Unchecked);
+    controllerList_->addItem(item);
+  }
+  controllerList_->setMaximumHeight(150);
+  controllerList_->setToolTip(tr("Tick one controller, or several to compare them on the same run"));
+  form->addRow(tr("Controllers"), controllerList_);
+  trajectoryCombo_ = new QComboBox;
+  for (const Choice& c : kTrajectories) trajectoryCombo_->addItem(QString::fromUtf8(c.text), QString::fromUtf8(c.key));
+  form->addRow(tr("Trajectory"), trajectoryCombo_);
+  disturbanceCombo_ = new QComboBox;
+  for (const Choice& c : kDisturbances) disturbanceCombo_->addItem(QString::fromUtf8(c.text), QString::fromUtf8(c.key));
+  form->addRow(tr("Disturbance τ_d"), disturbanceCombo_);
+  massPercent_ = makeSpin(-90, 500, 1, " %", tr("All link masses changed by this much in the plant (C1)"));
+  form->addRow(tr("Mass change"), massPercent_);
+  viscousPercent_ = makeSpin(-100, 1000, 1, " %", tr("Viscous friction change in the plant (C2)"));
+  form->addRow(tr("Viscous friction"), viscousPercent_);
+  coulombPercent_ = makeSpin(-100, 1000, 1, " %", tr("Coulomb friction change in the plant (C2)"));
+  form->addRow(tr("Coulomb friction"), coulombPercent_);
+  payloadMass_ = makeSpin(0, 100, 2, " kg", tr("Point mass at the tip"));
+  form->addRow(tr("Payload"), payloadMass_);
+  payloadTime_ = makeSpin(0, 1e4, 2, " s", tr("The payload is attached from this time on"));
+  form->addRow(tr("Payload from"), payloadTime_);
+  positionNoise_ = makeSpin(0, 1, 4, " rad", tr("Uniform noise amplitude on the measured q (C12: 0.015)"));
+  form->addRow(tr("Position noise"), positionNoise_);
+  gravity_ = new QCheckBox(tr("gravity (off: horizontal plane, C13)"));
+  form->addRow(QString(), gravity_);
+  duration_ = makeSpin(0.01, 1e5, 2, " s", tr("End time of the run"));
+  form->addRow(tr("Duration"), duration_);
+  auto* apply = new QPushButton(tr("Apply and reset"));
+  apply->setObjectName("applyScenario");
+  connect(apply, &QPushButton::clicked, this, [this] { setScenario(scenarioFromControls()); });
+  form->addRow(apply);
+  layout->addWidget(scenarioBox);
+
+  auto* gainBox = new QGroupBox(tr("Gains (act on the running simulation)"));
+  auto* gainLayout = new QVBoxLayout(gainBox);
+  gainLayout->setContentsMargins(2, 2, 2, 2);
+  gains_ = new widgets::GainPanel;
+  gainLayout->addWidget(gains_);
+  connect(gains_, &widgets::GainPanel::parameterChanged, this, [this](int controller, const QString& name, double value) {
+    runner_->setParameter(controller, name.toStdString(), value);
+    if (controller >= 0 && controller < static_cast<int>(scenario_.controllers.size()))
+      scenario_.controllers[static_cast<std::size_t>(controller)].parameters[name.toStdString()] = {value};
+  });
+  layout->addWidget(gainBox, 1);
+
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(panel);
+  scroll->setWidgetResizable(true);
+  scroll->setMinimumWidth(370);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  // Long entries (the C11 disturbance) must not widen the panel past the window's left column.
+  for (QComboBox* combo : {presetCombo_, robotCombo_, trajectoryCombo_, disturbanceCombo_}) {
+    combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    combo->setMinimumContentsLength(16);
+  }
+  return scroll;
+}
+
+QWidget* MainWindow::buildChartGrid() {
+  chartArea_ = new QWidget;
+  chartGrid_ = new QGridLayout(chartArea_);
+  chartGrid_->setContentsMargins(0, 0, 0, 0);
+  chartGrid_->setSpacing(2);
+  return chartArea_;
+}
+
+void MainWindow::rebuildCharts() {
+  for (auto& row : charts_)
+    for (widgets::TimeSeriesChart* chart : row) {
+      chartGrid_->removeWidget(chart);
+      delete chart;
+    }
+  charts_.assign(3, {});
+  const QStringList names = labels();
+  for (int q = 0; q < 3; ++q)
+    for (int j = 0; j < dof_; ++j) {
+      QString title, axis;
+      if (q == 0) title = tr("Joint %1 position: desired (dashed) and actual").arg(j + 1), axis = tr("q%1 [rad]").arg(j + 1);
+      if (q == 1) title = tr("Joint %1 tracking error e = q_d − q").arg(j + 1), axis = tr("e%1 [rad]").arg(j + 1);
+      if (q == 2) title = tr("Joint %1 torque").arg(j + 1), axis = tr("τ%1 [N·m]").arg(j + 1);
+      auto* chart = new widgets::TimeSeriesChart(title, axis);
+      chart->setObjectName(QStringLiteral("chart:%1:%2").arg(quantityName(q)).arg(j + 1));
+      std::vector<widgets::SeriesStyle> styles;
+      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], colourOf(c), false, true});
+      // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
+      if (q == 0) styles.push_back({tr("desired"), QColor(20, 20, 20), true, true});
+      chart->setSeries(styles);
+      connect(chart, &widgets::TimeSeriesChart::userTimeRangeChanged, this, [this](double t0, double t1) {
+        setFollowing(false);
+        userT0_ = t0;
+        userT1_ = t1;
+      });
+      connect(chart, &widgets::TimeSeriesChart::followingChanged, this, [this](bool on) {
+        if (on) setFollowing(true);
+      });
+      charts_[static_cast<std::size_t>(q)].push_back(chart);
+      chartGrid_->addWidget(chart, q, j);
+    }
+}
+
+void MainWindow::setFollowing(bool following) {
+  if (following_ && !following && !charts_.empty() && !charts_[0].empty()) {
+    // Leaving follow mode keeps the range on screen until the user zooms or pans.
+    userT0_ = charts_[0][0]->timeAxis()->min();
+    userT1_ = charts_[0][0]->timeAxis()->max();
+  }
+  following_ = following;
+  {
+    const QSignalBlocker block(followAction_);
+    followAction_->setChecked(following);
+  }
+  for (auto& row : charts_)
+    for (widgets::TimeSeriesChart* chart : row) {
+      const QSignalBlocker block(chart);
+      chart->setFollowing(following);
+    }
+  scheduleRedraw();
+}
+
+widgets::TimeSeriesChart* MainWindow::chart(ChartQuantity quantity, int joint) const {
+  const auto q = static_cast<std::size_t>(quantity);
+  if (q >= charts_.size() || joint < 0 || joint >= static_cast<int>(charts_[q].size())) return nullptr;
+  return charts_[q][static_cast<std::size_t>(joint)];
+}
+
+QStringList MainWindow::labels() const {
+  QStringList names;
+  for (const std::string& label : runner_->labels()) names << QString::fromStdString(label);
+  return names;
+}
+
+bool MainWindow::setScenario(const Scenario& scenario) {
+  std::vector<std::unique_ptr<Simulator>> simulators;
+  std::vector<std::string> labels;
+  std::vector<widgets::ControllerParameters> parameters;
+  try {
+    require(!scenario.controllers.empty(), "scenario: no controller selected");
+    for (std::size_t c = 0; c < scenario.controllers.size(); ++c) {
+      auto simulator = std::make_unique<Simulator>(buildSimulation(scenario, static_cast<int>(c)));
+      const Controller& controller = simulator->controller();
+      std::string label = scenario.controllers[c].label.empty() ? controller.displayName() : scenario.controllers[c].label;
+      // Two runs of the same kind need distinct legend entries.
+      for (const std::string& existing : labels)
+        if (existing == label) label += " #" + std::to_string(c + 1);
+      labels.push_back(label);
+      widgets::ControllerParameters p;
+      p.label = QString::fromStdString(label);
+      p.note = QString::fromStdString(controller.note());
+      p.specs = controller.parameters().specs();
+      for (int i = 0; i < controller.parameters().size(); ++i) p.values.push_back(controller.parameters().value(i));
+      parameters.push_back(std::move(p));
+      simulators.push_back(std::move(simulator));
+    }
+  } catch (const std::exception& e) {
+    showError(tr("Cannot use scenario \"%1\": %2").arg(QString::fromStdString(scenario.name), QString::fromUtf8(e.what())));
+    return false;
+  }
+  clearError();
+  scenario_ = scenario;
+  const DynamicsModel& plant = *simulators.front()->setup().plant;
+  dof_ = plant.dof();
+  linkLengths_ = plant.linkLengths();
+  if (scenes::canDraw(plant)) {
+    const Vector q0 = simulators.front()->position();
+    dynamicsReach_ = scenes::chainReach(scenes::robotPose(plant, q0));
+    scene_->setReach(dynamicsReach_);
+    if (view3d_) {
+      osg::Vec3d eye, center, up;
+      scene_->homeView(eye, center, up);
+      view3d_->setHome(eye, center, up);
+    }
+  }
+  generation_ = runner_->load(std::move(simulators), labels);
+  if (lmiTab_) lmiTab_->setDof(dof_);
+  histories_.assign(labels.size(), widgets::SeriesHistory(kChannelsPerJoint * dof_, std::size_t{1} << 15));
+  statuses_.assign(labels.size(), SimulationStatus::Running);
+  finalMetricsDone_ = false;
+  awaitingChart_.clear();
+  applied_.clear();
+  simulatedTime_ = 0;
+  scene_->clearTrail();
+  lastTrailTime_ = -1;
+  playing_ = false;
+
+  rebuildCharts();
+  gains_->setControllers(parameters);
+  QStringList names;
+  std::vector<QColor> colours;
+  for (std::size_t c = 0; c < labels.size(); ++c) {
+    names << QString::fromStdString(labels[c]);
+    colours.push_back(colourOf(static_cast<int>(c)));
+  }
+  metrics_->setControllers(names, colours, dof_);
+  {
+    const QSignalBlocker block(sceneController_);
+    sceneController_->clear();
+    sceneController_->addItems(names);
+  }
+  showScenarioInControls();
+  setWindowTitle(tr("ArmLab — %1").arg(QString::fromStdString(scenario_.name)));
+  setFollowing(true);
+  updateRunButtons();
+  return true;
+}
+
+void MainWindow::showScenarioInControls() {
+  const Scenario& s = scenario_;
+  selectKey(robotCombo_, s.robot.kind, QString::fromStdString(s.robot.kind));
+  for (int i = 0; i < controllerList_->count(); ++i) {
+    QListWidgetItem* item = controllerList_->item(i);
+    const std::string kind = item->data(Qt::UserRole).toString().toStdString();
+    const bool used = std::any_of(s.controllers.begin(), s.controllers.end(), [&](const ControllerSpec& c) { return c.kind == kind; });
+    item->setCheckState(used ? Qt::Checked : Qt::Unchecked);
+  }
+  selectKey(trajectoryCombo_, s.trajectory.kind, tr("%1 (from the scenario file)").arg(QString::fromStdString(s.trajectory.kind)));
+  selectKey(disturbanceCombo_, s.perturbations.disturbance.kind,
+            tr("%1 (from the scenario file)").arg(QString::fromStdString(s.perturbations.disturbance.kind)));
+  massPercent_->setValue(s.perturbations.uncertainty.massPercent);
+  viscousPercent_->setValue(s.perturbations.uncertainty.viscousPercent);
+  coulombPercent_->setValue(s.perturbations.uncertainty.coulombPercent);
+  payloadMass_->setValue(s.perturbations.payloadMass);
+  payloadTime_->setValue(s.perturbations.payloadTime);
+  positionNoise_->setValue(s.perturbations.positionNoise);
+  gravity_->setChecked(s.robot.gravity);
+  duration_->setValue(s.simulation.duration);
+}
+
+Scenario MainWindow::scenarioFromControls() const {
+  Scenario s = scenario_;
+  s.robot.kind = robotCombo_->currentData().toString().toStdString();
+  std::vector<ControllerSpec> controllers;
+  for (int i = 0; i < controllerList_->count(); ++i) {
+    const QListWidgetItem* item = controllerList_->item(i);
+    if (item->checkState() != Qt::Checked) continue;
+    const std::string kind = item->data(Qt::UserRole).toString().toStdString();
+    // Keep tuned gains of a controller that stays selected.
+    auto existing = std::find_if(scenario_.controllers.begin(), scenario_.controllers.end(),
+                                 [&](const ControllerSpec& c) { return c.kind == kind; });
+    ControllerSpec spec = existing != scenario_.controllers.end() ? *existing : ControllerSpec{};
+    spec.kind = kind;
+    controllers.push_back(spec);
+  }
+  s.controllers = controllers;
+  s.trajectory.kind = trajectoryCombo_->currentData().toString().toStdString();
+  s.perturbations.disturbance.kind = disturbanceCombo_->currentData().toString().toStdString();
+  s.perturbations.uncertainty.massPercent = massPercent_->value();
+  s.perturbations.uncertainty.viscousPercent = viscousPercent_->value();
+  s.perturbations.uncertainty.coulombPercent = coulombPercent_->value();
+  s.perturbations.payloadMass = payloadMass_->value();
+  s.perturbations.payloadTime = payloadTime_->value();
+  s.perturbations.positionNoise = positionNoise_->value();
+  s.robot.gravity = gravity_->isChecked();
+  s.simulation.duration = duration_->value();
+  return s;
+}
+
+bool MainWindow::loadScenarioFile(const QString& path) {
+  Scenario loaded;
+  try {
+    loaded = loadScenario(path.toStdString());
+  } catch (const std::exception& e) {
+    showError(tr("Cannot open %1: %2").arg(QDir::toNativeSeparators(path), QString::fromUtf8(e.what())));
+    return false;
+  }
+  if (!setScenario(loaded)) return false;
+  addRecentFile(path);
+  statusBar()->showMessage(tr("Opened %1").arg(path), 4000);
+  return true;
+}
+
+bool MainWindow::saveScenarioFile(const QString& path) {
+  try {
+    saveScenario(scenario_, path.toStdString());
+  } catch (const std::exception& e) {
+    showError(tr("Cannot save %1: %2").arg(path, QString::fromUtf8(e.what())));
+    return false;
+  }
+  addRecentFile(path);
+  statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+  return true;
+}
+
+void MainWindow::addRecentFile(const QString& path) {
+  QSettings settings("ArmLab", "armlab");
+  QStringList recent = settings.value("recentScenarios").toStringList();
+  const QString absolute = QFileInfo(path).absoluteFilePath();
+  recent.removeAll(absolute);
+  recent.prepend(absolute);
+  while (recent.size() > 8) recent.removeLast();
+  settings.setValue("recentScenarios", recent);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList recent = QSettings("ArmLab", "armlab").value("recentScenarios").toStringList();
+  for (const QString& path : recent) recentMenu_->addAction(path, this, [this, path] { loadScenarioFile(path); });
+  recentMenu_->setEnabled(!recent.isEmpty());
+}
+
+void MainWindow::play() {
+  runner_->setSpeed(speedCombo_->currentData().toDouble());
+  runner_->play();
+  playing_ = true;
+  updateRunButtons();
+}
+
+void MainWindow::pause() {
+  runner_->pause();
+  playing_ = false;
+  updateRunButtons();
+}
+
+void MainWindow::stepOnce() {
+  runner_->stepOnce();
+  playing_ = false;
+  updateRunButtons();
+}
+
+void MainWindow::reset() { setScenario(scenario_); }
+
+void MainWindow::setSpeed(double factor) {
+  int index = speedCombo_->findData(factor);
+  if (index < 0) {
+    speedCombo_->addItem(factor > 0 ? QStringLiteral("%1×").arg(factor) : tr("as fast as possible"), factor);
+    index = speedCombo_->count() - 1;
+  }
+  speedCombo_->setCurrentIndex(index);
+  runner_->setSpeed(factor);
+}
+
+void MainWindow::updateRunButtons() {
+  playAction_->setEnabled(!playing_);
+  pauseAction_->setEnabled(playing_);
+}
+
+void MainWindow::scheduleRedraw() {
+  if (!redrawTimer_.isActive()) redrawTimer_.start();
+}
+
+double MainWindow::latestTime() const {
+  double t = 0;
+  for (const auto& history : histories_)
+    if (!history.empty()) t = std::max(t, history.lastTime());
+  return t;
+}
+
+void MainWindow::redraw() {
+  QElapsedTimer clock;
+  clock.start();
+  Handoff handoff = runner_->take();
+  if (handoff.generation != generation_) return;  // data of runs replaced since
+  for (std::size_t c = 0; c < handoff.streams.size() && c < histories_.size(); ++c) {
+    const ControllerStream& stream = handoff.streams[c];
+    const std::size_t channels = static_cast<std::size_t>(histories_[c].channels());
+    for (std::size_t i = 0; i < stream.time.size(); ++i) histories_[c].append(stream.time[i], &stream.values[i * channels]);
+  }
+  simulatedTime_ = handoff.simulatedTime;
+  recordingBytes_ = handoff.recordingBytes;
+  realTimeFactor_ = handoff.realTimeFactor;
+  if (playing_ != handoff.playing) {
+    playing_ = handoff.playing;
+    updateRunButtons();
+  }
+  for (const std::string& error : handoff.errors) showError(QString::fromStdString(error));
+  const QStringList names = labels();
+  for (std::size_t c = 0; c < handoff.status.size() && c < statuses_.size(); ++c) {
+    const SimulationStatus status = handoff.status[c];
+    if (status != statuses_[c] && (status == SimulationStatus::Diverged || status == SimulationStatus::Failed))
+      showError(tr("%1: %2. The data recorded up to then is kept; export it from the File menu.")
+                    .arg(c < static_cast<std::size_t>(names.size()) ? names[static_cast<int>(c)] : QString(),
+                         QString::fromStdString(handoff.messages[c])));
+    statuses_[c] = status;
+    metrics_->setStatus(static_cast<int>(c), QString::fromUtf8(toString(status)));
+  }
+  for (AppliedParameter& applied : handoff.applied) {
+    applied_.push_back(applied);
+    awaitingChart_.push_back(std::move(applied));
+  }
+  if (!handoff.iae.empty()) metrics_->setLiveIae(handoff.iae);
+
+  updateCharts();
+  updateScene();
+
+  // A gain change is visible once its controller's chart holds samples computed after it.
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = awaitingChart_.begin(); it != awaitingChart_.end();) {
+    const auto c = static_cast<std::size_t>(it->controller);
+    if (c < histories_.size() && !histories_[c].empty() && histories_[c].lastTime() > it->simulatedTime) {
+      const double ms = std::chrono::duration<double, std::milli>(now - it->requested).count();
+      timings_.sliderToChart.push_back(ms);
+      latencyLabel_->setText(tr("gain → chart %1 ms").arg(ms, 0, 'f', 0));
+      it = awaitingChart_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulatedTime_, 0, 'f', 3).arg(scenario_.simulation.duration, 0, 'f', 1));
+  rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : tr("paused"));
+
+  const bool allStopped = !statuses_.empty() && std::none_of(statuses_.begin(), statuses_.end(), [](SimulationStatus s) {
+    return s == SimulationStatus::Running;
+  });
+  if (allStopped && !finalMetricsDone_) computeFinalMetrics();
+
+  const double updateMs = clock.nsecsElapsed() * 1e-6;
+  if (timingMode_) {
+    timings_.update.push_back(updateMs);
+    QElapsedTimer paint;
+    paint.start();
+    // The chart scenes process their changes through queued calls: deliver them, then paint synchronously.
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
+    chartArea_->repaint();
+    metrics_->repaint();
+    if (view3d_) view3d_->repaint();
+    timings_.paint.push_back(paint.nsecsElapsed() * 1e-6);
+    if (view3d_) timings_.scenePaint.push_back(view3d_->lastFrameMilliseconds());
+  }
+  emit redrawn();
+}
+
+void MainWindow::updateCharts() {
+  const double latest = latestTime();
+  double t0 = userT0_, t1 = userT1_;
+  if (!charts_.empty() && !charts_[0].empty()) {
+    if (following_) charts_[0][0]->visibleTimeRange(latest, t0, t1);
+  }
+  for (std::size_t q = 0; q < charts_.size(); ++q)
+    for (std::size_t j = 0; j < charts_[q].size(); ++j) {
+      widgets::TimeSeriesChart* chart = charts_[q][j];
+      chart->setTimeRange(t0, t1);
+      const int columns = chart->plotColumns();
+      const double flat = 0.5 * chart->valuePerPixel();
+      int series = 0;
+      double low = std::numeric_limits<double>::infinity(), high = -low;
+      const auto show = [&](const widgets::SampleView& samples) {
+        const QList<QPointF> points = widgets::decimateMinMax(samples, t0, t1, columns, flat);
+        for (const QPointF& p : points)
+          if (p.x() >= t0 && p.x() <= t1) low = std::min(low, p.y()), high = std::max(high, p.y());
+        chart->setPoints(series++, points);
+      };
+      const auto channel = [&](int k) { return kChannelsPerJoint * static_cast<int>(j) + k; };
+      const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
+      for (const widgets::SeriesHistory& history : histories_)
+        if (series < chart->seriesCount()) show(history.view(channel(k)));
+      if (q == 0 && !histories_.empty() && series < chart->seriesCount()) show(histories_[0].view(channel(kDesiredPosition)));
+      if (following_) chart->fitValueAxis(low, high);
+    }
+}
+
+int MainWindow::applyLmiGains(const std::vector<double>& kp, const std::vector<double>& kv) {
+  Scenario changed = scenario_;
+  int count = 0;
+  for (ControllerSpec& spec : changed.controllers) {
+    if (spec.kind != "psmc" && spec.kind != "hybrid") continue;
+    const std::unique_ptr<Controller> probe = makeController(spec.kind, dof_);
+    if (probe->parameters().hasGroup("kp")) spec.parameters["kp"] = kp;
+    if (probe->parameters().hasGroup("kv")) spec.parameters["kv"] = kv;
+    ++count;
+  }
+  if (count == 0) {
+    showError(tr("LMI gains: the scenario has no P-SMC or hybrid controller to apply them to"));
+    return 0;
+  }
+  return setScenario(changed) ? count : 0;
+}
+
+void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }
+
+void MainWindow::updateScene() {
+  if (middleTabs_ && middleTabs_->currentIndex() == 1) return;  // the IK tab drives the scene itself
+  const int c = sceneController_->currentIndex();
+  if (c < 0 || c >= static_cast<int>(histories_.size()) || histories_[static_cast<std::size_t>(c)].empty()) return;
+  if (static_cast<int>(linkLengths_.size()) != dof_) return;
+  const widgets::SeriesHistory& history = histories_[static_cast<std::size_t>(c)];
+  Vector q(dof_), qd(dof_);
+  for (int j = 0; j < dof_; ++j) {
+    q[j] = history.lastValue(kChannelsPerJoint * j + kPosition);
+    qd[j] = history.lastValue(kChannelsPerJoint * j + kDesiredPosition);
+  }
+  const scenes::ChainPose actual = scenes::planarChainPose(linkLengths_, q);
+  scene_->setPose(actual, scenes::planarChainPose(linkLengths_, qd));
+  if (history.lastTime() > lastTrailTime_) {
+    scene_->appendTrailPoint(actual.endEffector.translation());
+    lastTrailTime_ = history.lastTime();
+  }
+  if (view3d_) view3d_->update();
+}
+
+void MainWindow::computeFinalMetrics() {
+  finalMetricsDone_ = true;
+  try {
+    std::vector<RunMetrics> all;
+    for (const Recording& recording : runner_->copyRecordings()) {
+      if (recording.rowCount() < 2) return;
+      all.push_back(computeMetrics(recording, scenario_.metrics));
+    }
+    metrics_->setFinalMetrics(all);
+  } catch (const std::exception& e) {
+    showError(tr("Metrics: %1").arg(QString::fromUtf8(e.what())));
+  }
+}
+
+bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& path) {
+  widgets::TimeSeriesChart* view = chart(quantity, joint);
+  if (!view) {
+    showError(tr("Export: there is no %1 chart for joint %2").arg(quantityName(static_cast<int>(quantity))).arg(joint + 1));
+    return false;
+  }
+  return guarded(QStringLiteral("%1"), tr("Wrote %1").arg(path), [&] { widgets::exportWidget(view, path); });
+}
+
+bool MainWindow::exportCsv(const QString& path, bool zoomedRangeOnly) {
+  double from = -1e300, to = 1e300;
+  if (zoomedRangeOnly && chart(ChartQuantity::Position, 0)) {
+    from = chart(ChartQuantity::Position, 0)->timeAxis()->min();
+    to = chart(ChartQuantity::Position, 0)->timeAxis()->max();
+  }
+  return guarded(tr("CSV export failed: %1"), tr("Wrote %1").arg(path), [&] {
+    const std::vector<Recording> recordings = runner_->copyRecordings();
+    const QStringList names = labels();
+    for (std::size_t c = 0; c < recordings.size(); ++c) {
+      // One file per compared controller: name.csv for one run, name_<label>.csv for several.
+      QString target = path;
+      if (recordings.size() > 1) {
+        const QFileInfo info(path);
+        target = info.dir().filePath(info.completeBaseName() + "_" +
+                                     QString::fromStdString(matlabName(names.value(static_cast<int>(c)).toStdString())) + ".csv");
+      }
+      writeCsvAtomically(recordings[c], target.toStdString(), from, to);
+    }
+  });
+}
+
+bool MainWindow::exportMat(const QString& path) {
+  return guarded(tr("MAT export failed: %1"), tr("Wrote %1").arg(path), [&] {
+    std::vector<std::string> names;
+    for (const QString& label : labels()) names.push_back(label.toStdString());
+    writeMatFile(names, runner_->copyRecordings(), path.toStdString());
+  });
+}
+
+bool MainWindow::guarded(const QString& failure, const QString& done, const std::function<void()>& work) {
+  try {
+    work();
+  } catch (const std::exception& e) {
+    showError(failure.arg(QString::fromUtf8(e.what())));
+    return false;
+  }
+  statusBar()->showMessage(done, 4000);
+  return true;
+}
+
+bool MainWindow::writeReport(const QString& folder) {
+  try {
+    QDir dir(folder);
+    if (!dir.exists() && !QDir().mkpath(folder)) throw std::runtime_error("cannot create the folder " + folder.toStdString());
+    const std::vector<Recording> recordings = runner_->copyRecordings();
+    const QStringList names = labels();
+    QString markdown = tr("# %1\n\n%2\n\n").arg(QString::fromStdString(scenario_.name), QString::fromStdString(scenario_.description));
+    for (std::size_t q = 0; q < charts_.size(); ++q)
+      for (std::size_t j = 0; j < charts_[q].size(); ++j) {
+        const QString stem = QStringLiteral("%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1);
+        widgets::exportWidget(charts_[q][j], dir.filePath(stem + ".png"));
+        widgets::exportWidget(charts_[q][j], dir.filePath(stem + ".svg"));
+        markdown += QStringLiteral("![%1](%1.png)\n").arg(stem);
+      }
+    const auto& descriptors = metricDescriptors();
+    QString csv = "controller,joint";
+    QString table = "\n| controller | joint |";
+    QString rule = "|---|---|";
+    for (const MetricDescriptor& d : descriptors) {
+      csv += QStringLiteral(",%1 [%2]").arg(d.key, d.unit);
+      table += QStringLiteral(" %1 [%2] |").arg(d.label, d.unit);
+      rule += "---|";
+    }
+    csv += "\n";
+    table += "\n" + rule + "\n";
+    for (std::size_t c = 0; c < recordings.size(); ++c) {
+      if (recordings[c].rowCount() < 2) continue;
+      const RunMetrics metrics = computeMetrics(recordings[c], scenario_.metrics);
+      const QString label = names.value(static_cast<int>(c));
+      for (std::size_t j = 0; j < metrics.joints.size(); ++j) {
+        csv += QStringLiteral("\"%1\",%2").arg(label).arg(j + 1);
+        table += QStringLiteral("| %1 | %2 |").arg(label).arg(j + 1);
+        for (const MetricDescriptor& d : descriptors) {
+          const double v = metrics.joints[j].*(d.member);
+          csv += QStringLiteral(",%1").arg(v, 0, 'g', 10);
+          table += QStringLiteral(" %1 |").arg(v, 0, 'g', 4);
+        }
+        csv += "\n";
+        table += "\n";
+      }
+      writeCsvAtomically(recordings[c], dir.filePath(QString::fromStdString("run_" + matlabName(label.toStdString()) + ".csv")).toStdString());
+    }
+    markdown += table;
+    markdown += tr("\nRun to t = %1 s of %2 s. Full-rate data in run_*.csv; scenario in scenario.json.\n")
+                    .arg(simulatedTime_).arg(scenario_.simulation.duration);
+    for (const auto& [name, text] : {std::pair{QStringLiteral("metrics.csv"), csv}, std::pair{QStringLiteral("report.md"), markdown}}) {
+      QSaveFile file(dir.filePath(name));
+      if (!file.open(QIODevice::WriteOnly) || file.write(text.toUtf8()) < 0 || !file.commit())
+        throw std::runtime_error("cannot write " + dir.filePath(name).toStdString());
+    }
+    saveScenario(scenario_, dir.filePath("scenario.json").toStdString());
+  } catch (const std::exception& e) {
+    showError(tr("Report failed: %1").arg(QString::fromUtf8(e.what())));
+    return false;
+  }
+  statusBar()->showMessage(tr("Report written to %1").arg(folder), 6000);
+  return true;
+}
+
+void MainWindow::showError(const QString& message) {
+  lastError_ = message;
+  errorBanner_->setText(message);
+  errorBanner_->show();
+  statusBar()->showMessage(message, 8000);
+  if (!options_.quietErrors) {
+    auto* box = new QMessageBox(QMessageBox::Warning, tr("ArmLab"), message, QMessageBox::Ok, this);
+    box->setAttribute(Qt::WA_DeleteOnClose);
+    box->open();  // window-modal, returns at once: the run and the window keep going
+  }
+}
+
+void MainWindow::clearError() {
+  errorBanner_->hide();
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile() && url.toLocalFile().endsWith(".json", Qt::CaseInsensitive)) {
+      event->acceptProposedAction();
+      return;
+    }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile() && url.toLocalFile().endsWith(".json", Qt::CaseInsensitive)) {
+      loadScenarioFile(url.toLocalFile());
+      event->acceptProposedAction();
+      return;
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  runner_->pause();
+  QMainWindow::closeEvent(event);
+}
+
+}  // namespace armlab::gui

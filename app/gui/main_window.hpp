@@ -1,0 +1,200 @@
+#pragma once
+// The workbench window (issue 3): scenario pickers and gain sliders on the left, live charts in the middle, the 3D
+// arm and the IAE bars on the right. The simulation runs in SimulationRunner's thread; this window only draws what
+// the hand-off brings, in redraws coalesced by a single-shot timer.
+#include <QElapsedTimer>
+#include <QMainWindow>
+#include <QTimer>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/widgets/series_history.hpp"
+#include "simulation_runner.hpp"
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QListWidget;
+class QMenu;
+class QAction;
+class QGridLayout;
+class QTabWidget;
+
+namespace armlab::widgets {
+class GainPanel;
+class MetricsPanel;
+class TimeSeriesChart;
+}  // namespace armlab::widgets
+namespace armlab::scenes {
+class ArmScene;
+}
+
+namespace armlab::gui {
+
+class OsgViewWidget;
+class IkTab;
+class LmiTab;
+
+enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
+
+/// Timings the benchmark mode collects (milliseconds).
+struct FrameTimings {
+  std::vector<double> update;       ///< hand-off, history, decimation, series replace, scene pose
+  std::vector<double> paint;        ///< synchronous repaint of charts and 3D view (benchmark mode only)
+  std::vector<double> scenePaint;   ///< the 3D view's paintGL alone
+  std::vector<double> sliderToChart;///< from a gain change to the first redraw showing samples computed with it
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  struct Options {
+    bool with3dView = true;   ///< QOpenGLWidget needs a real display (not the offscreen platform)
+    bool quietErrors = false; ///< errors go to the banner only, no message box (tests)
+  };
+  explicit MainWindow(Options options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Replaces the scenario and resets the runs; on a bad scenario shows the error and keeps the current one.
+  bool setScenario(const Scenario& scenario);
+  const Scenario& scenario() const { return scenario_; }
+  bool loadScenarioFile(const QString& path);
+  bool saveScenarioFile(const QString& path);
+
+  void play();
+  void pause();
+  void stepOnce();
+  void reset();
+  void setSpeed(double factor);
+
+  /// Export of one chart (PNG/SVG/PDF by suffix), the recording (CSV / MAT), and the comparison report.
+  bool exportChart(ChartQuantity quantity, int joint, const QString& path);
+  bool exportCsv(const QString& path, bool zoomedRangeOnly);
+  bool exportMat(const QString& path);
+  bool writeReport(const QString& folder);
+
+  QString lastError() const { return lastError_; }
+  widgets::GainPanel* gainPanel() const { return gains_; }
+  widgets::MetricsPanel* metricsPanel() const { return metrics_; }
+  IkTab* ikTab() const { return ikTab_; }
+  LmiTab* lmiTab() const { return lmiTab_; }
+  /// Sets kp (and kv where the controller has it) of every P-SMC / hybrid controller of the scenario, then resets
+  /// (E15: the LMI gains are those of ë + kv ė + kp e = 0). Returns the number of controllers changed.
+  int applyLmiGains(const std::vector<double>& kp, const std::vector<double>& kv);
+  /// Shows the dynamics charts (0) or the inverse-kinematics tab (1); the 3D view follows the tab.
+  void showTab(int index);
+  widgets::TimeSeriesChart* chart(ChartQuantity quantity, int joint) const;
+  const widgets::SeriesHistory& history(int controller) const { return histories_.at(static_cast<std::size_t>(controller)); }
+  int controllerCount() const { return static_cast<int>(histories_.size()); }
+  SimulationRunner& runner() { return *runner_; }
+  double latestTime() const;
+  /// Bytes held by the runs' full-rate recordings (as of the last hand-off).
+  std::size_t recordingBytes() const { return recordingBytes_; }
+  const FrameTimings& timings() const { return timings_; }
+  /// Every gain change the simulation thread applied in the current runs, in order.
+  const std::vector<AppliedParameter>& appliedParameters() const { return applied_; }
+  /// Benchmark mode: every redraw also repaints synchronously and is timed.
+  void setTimingMode(bool on) { timingMode_ = on; }
+  void setFollowing(bool following);
+
+ signals:
+  void redrawn();
+  void dataArrived();
+
+ protected:
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
+  void closeEvent(QCloseEvent* event) override;
+
+ private:
+  void buildMenus();
+  QWidget* buildScenarioPanel();
+  QWidget* buildChartGrid();
+  void rebuildCharts();
+  void showScenarioInControls();
+  Scenario scenarioFromControls() const;
+  void scheduleRedraw();
+  void redraw();
+  void updateCharts();
+  void updateScene();
+  /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
+  bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
+  void showError(const QString& message);
+  void clearError();
+  void addRecentFile(const QString& path);
+  void rebuildRecentMenu();
+  void updateRunButtons();
+  void computeFinalMetrics();
+  QStringList labels() const;
+
+  Options options_;
+  Scenario scenario_;
+  std::unique_ptr<SimulationRunner> runner_;
+  std::uint64_t generation_ = 0;
+  std::vector<widgets::SeriesHistory> histories_;
+  std::vector<SimulationStatus> statuses_;
+  bool finalMetricsDone_ = false;
+  double simulatedTime_ = 0, realTimeFactor_ = 0;
+  std::size_t recordingBytes_ = 0;
+  bool playing_ = false;
+  int dof_ = 2;
+  std::vector<double> linkLengths_;
+
+  QTimer redrawTimer_;
+  bool following_ = true;
+  double userT0_ = 0, userT1_ = 10;
+
+  // Gain changes waiting for the chart: id → (controller, simulated time it acts from, request time).
+  std::vector<AppliedParameter> awaitingChart_;
+  std::vector<AppliedParameter> applied_;
+  bool timingMode_ = false;
+  FrameTimings timings_;
+  double lastTrailTime_ = -1;
+
+  QString lastError_;
+  QLabel* errorBanner_ = nullptr;
+  QLabel* timeLabel_ = nullptr;
+  QLabel* rateLabel_ = nullptr;
+  QLabel* latencyLabel_ = nullptr;
+  QAction* playAction_ = nullptr;
+  QAction* pauseAction_ = nullptr;
+  QAction* stepAction_ = nullptr;
+  QAction* followAction_ = nullptr;
+  QComboBox* speedCombo_ = nullptr;
+  QMenu* recentMenu_ = nullptr;
+
+  QComboBox* presetCombo_ = nullptr;
+  QComboBox* robotCombo_ = nullptr;
+  QListWidget* controllerList_ = nullptr;
+  QComboBox* trajectoryCombo_ = nullptr;
+  QComboBox* disturbanceCombo_ = nullptr;
+  QDoubleSpinBox* massPercent_ = nullptr;
+  QDoubleSpinBox* viscousPercent_ = nullptr;
+  QDoubleSpinBox* coulombPercent_ = nullptr;
+  QDoubleSpinBox* payloadMass_ = nullptr;
+  QDoubleSpinBox* payloadTime_ = nullptr;
+  QDoubleSpinBox* positionNoise_ = nullptr;
+  QCheckBox* gravity_ = nullptr;
+  QDoubleSpinBox* duration_ = nullptr;
+  QComboBox* sceneController_ = nullptr;
+  QLabel* sceneControllerLabel_ = nullptr;
+
+  widgets::GainPanel* gains_ = nullptr;
+  widgets::MetricsPanel* metrics_ = nullptr;
+  QGridLayout* chartGrid_ = nullptr;
+  QWidget* chartArea_ = nullptr;
+  std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
+  OsgViewWidget* view3d_ = nullptr;
+  QTabWidget* middleTabs_ = nullptr;
+  IkTab* ikTab_ = nullptr;
+  LmiTab* lmiTab_ = nullptr;
+  double dynamicsReach_ = 2.6;
+  std::unique_ptr<scenes::ArmScene> scene_;
+};
+
+}  // namespace armlab::gui

@@ -1,0 +1,307 @@
+#include "simulation_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <future>
+
+#include "armlab/util/error.hpp"
+
+namespace armlab::gui {
+
+using Clock = std::chrono::steady_clock;
+
+struct SimulationRunner::Run {
+  std::unique_ptr<Simulator> simulator;
+  std::size_t handedRows = 0;
+  std::vector<double> iae;
+  double lastTime = 0;
+  std::vector<double> lastAbsError;
+};
+
+SimulationRunner::SimulationRunner(std::function<void()> notify) : notify_(std::move(notify)) {
+  thread_ = std::thread([this] { loop(); });
+}
+
+SimulationRunner::~SimulationRunner() {
+  quit_ = true;
+  wake_.notify_all();
+  thread_.join();
+}
+
+void SimulationRunner::post(Action action) {
+  {
+    std::lock_guard lock(actionMutex_);
+    actions_.push_back(std::move(action));
+  }
+  wake_.notify_all();
+}
+
+std::uint64_t SimulationRunner::load(std::vector<std::unique_ptr<Simulator>> simulators, std::vector<std::string> labels) {
+  std::uint64_t generation;
+  {
+    std::lock_guard lock(handoffMutex_);
+    generation = ++generation_;
+  }
+  // Simulators are not copyable; the action owns them through a shared holder until the thread takes them.
+  auto holder = std::make_shared<std::vector<std::unique_ptr<Simulator>>>(std::move(simulators));
+  post([this, holder, labels = std::move(labels), generation] {
+    runs_.clear();
+    for (auto& simulator : *holder) {
+      auto run = std::make_unique<Run>();
+      const int dof = simulator->recording().dof();
+      run->iae.assign(static_cast<std::size_t>(dof), 0.0);
+      run->lastAbsError.assign(static_cast<std::size_t>(dof), 0.0);
+      run->simulator = std::move(simulator);
+      runs_.push_back(std::move(run));
+    }
+    playing_ = false;
+    stepsRequested_ = 0;
+    rateWindow_.clear();
+    {
+      std::lock_guard lock(handoffMutex_);
+      pending_ = Handoff{};
+      pending_.generation = generation;
+      pending_.streams.resize(runs_.size());
+      labels_ = labels;
+    }
+    handOff(true);
+  });
+  return generation;
+}
+
+void SimulationRunner::play() {
+  post([this] {
+    playing_ = true;
+    anchoredSpeed_ = -1;  // re-anchor the clock: a pause must not make the run catch up afterwards
+  });
+}
+
+void SimulationRunner::pause() {
+  post([this] {
+    playing_ = false;
+    handOff(true);
+  });
+}
+
+void SimulationRunner::stepOnce() {
+  post([this] {
+    playing_ = false;
+    ++stepsRequested_;
+  });
+}
+
+void SimulationRunner::setSpeed(double factor) {
+  speed_ = std::isfinite(factor) && factor > 0 ? factor : 0.0;
+  wake_.notify_all();
+}
+
+std::uint64_t SimulationRunner::setParameter(int controller, const std::string& name, double value) {
+  const std::uint64_t id = nextParameterId_++;
+  const auto requested = Clock::now();
+  post([this, controller, name, value, id, requested] {
+    std::string error;
+    AppliedParameter applied{id, controller, name, value, 0.0, requested};
+    if (controller < 0 || controller >= static_cast<int>(runs_.size())) {
+      error = "gain " + name + ": no controller " + std::to_string(controller + 1) + " in this run";
+    } else {
+      try {
+        runs_[static_cast<std::size_t>(controller)]->simulator->controller().parameters().set(name, value);
+        applied.simulatedTime = runs_[static_cast<std::size_t>(controller)]->simulator->time();
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+    }
+    std::lock_guard lock(handoffMutex_);
+    if (error.empty()) pending_.applied.push_back(std::move(applied));
+    else pending_.errors.push_back(std::move(error));
+  });
+  return id;
+}
+
+Handoff SimulationRunner::take() {
+  Handoff out;
+  {
+    std::lock_guard lock(handoffMutex_);
+    out = std::move(pending_);
+    pending_ = Handoff{};
+    pending_.generation = out.generation;
+    pending_.streams.resize(out.streams.size());
+    pending_.iae = out.iae;
+    pending_.status = out.status;
+    pending_.messages = out.messages;
+    pending_.simulatedTime = out.simulatedTime;
+    pending_.realTimeFactor = out.realTimeFactor;
+    pending_.playing = out.playing;
+    pending_.recordingBytes = out.recordingBytes;
+  }
+  notified_ = false;
+  return out;
+}
+
+std::vector<Recording> SimulationRunner::copyRecordings() {
+  auto promise = std::make_shared<std::promise<std::vector<Recording>>>();
+  auto future = promise->get_future();
+  post([this, promise] {
+    std::vector<Recording> copies;
+    for (const auto& run : runs_) copies.push_back(run->simulator->recording());
+    promise->set_value(std::move(copies));
+  });
+  return future.get();
+}
+
+std::vector<std::string> SimulationRunner::labels() const {
+  std::lock_guard lock(handoffMutex_);
+  return labels_;
+}
+
+void SimulationRunner::anchorClock() {
+  anchorWall_ = Clock::now();
+  anchorSimulated_ = 0;
+  for (const auto& run : runs_) anchorSimulated_ = std::max(anchorSimulated_, run->simulator->time());
+  anchoredSpeed_ = speed_.load();
+}
+
+void SimulationRunner::handOff(bool force) {
+  // Gather the new rows outside the lock: the recordings belong to this thread.
+  std::vector<ControllerStream> fresh(runs_.size());
+  double simulatedTime = 0;
+  bool anyNew = false;
+  for (std::size_t r = 0; r < runs_.size(); ++r) {
+    Run& run = *runs_[r];
+    const Recording& recording = run.simulator->recording();
+    const int dof = recording.dof();
+    const std::size_t rows = recording.rowCount();
+    simulatedTime = std::max(simulatedTime, run.simulator->time());
+    if (rows <= run.handedRows) continue;
+    anyNew = true;
+    ControllerStream& stream = fresh[r];
+    const std::size_t count = rows - run.handedRows;
+    stream.time.reserve(count);
+    stream.values.reserve(count * static_cast<std::size_t>(kChannelsPerJoint * dof));
+    const auto& time = recording.column(Recording::kTime).values;
+    for (std::size_t row = run.handedRows; row < rows; ++row) {
+      stream.time.push_back(time[row]);
+      for (int j = 0; j < dof; ++j) {
+        const double error = recording.column(recording.errorColumn(j)).values[row];
+        stream.values.push_back(recording.column(recording.desiredPositionColumn(j)).values[row]);
+        stream.values.push_back(recording.column(recording.positionColumn(j)).values[row]);
+        stream.values.push_back(error);
+        stream.values.push_back(recording.column(recording.torqueColumn(j)).values[row]);
+        // eq. (4.102), trapezoidal like computeMetrics.
+        const auto jj = static_cast<std::size_t>(j);
+        if (row > 0) run.iae[jj] += 0.5 * (std::abs(error) + run.lastAbsError[jj]) * (time[row] - run.lastTime);
+        run.lastAbsError[jj] = std::abs(error);
+      }
+      run.lastTime = time[row];
+    }
+    run.handedRows = rows;
+  }
+  std::size_t recordingBytes = 0;
+  for (const auto& run : runs_)
+    for (const RecordingColumn& column : run->simulator->recording().columns()) recordingBytes += column.values.size() * sizeof(double);
+  const auto now = Clock::now();
+  rateWindow_.emplace_back(now, simulatedTime);
+  while (rateWindow_.size() > 2 && now - rateWindow_.front().first > std::chrono::seconds(1)) rateWindow_.pop_front();
+  double rate = 0;
+  if (rateWindow_.size() >= 2) {
+    const double wall = std::chrono::duration<double>(rateWindow_.back().first - rateWindow_.front().first).count();
+    if (wall > 0) rate = (rateWindow_.back().second - rateWindow_.front().second) / wall;
+  }
+  {
+    std::lock_guard lock(handoffMutex_);
+    pending_.streams.resize(runs_.size());
+    for (std::size_t r = 0; r < runs_.size(); ++r) {
+      ControllerStream& target = pending_.streams[r];
+      target.time.insert(target.time.end(), fresh[r].time.begin(), fresh[r].time.end());
+      target.values.insert(target.values.end(), fresh[r].values.begin(), fresh[r].values.end());
+    }
+    pending_.iae.resize(runs_.size());
+    pending_.status.resize(runs_.size());
+    pending_.messages.resize(runs_.size());
+    for (std::size_t r = 0; r < runs_.size(); ++r) {
+      pending_.iae[r] = runs_[r]->iae;
+      pending_.status[r] = runs_[r]->simulator->status();
+      pending_.messages[r] = runs_[r]->simulator->message();
+    }
+    pending_.simulatedTime = simulatedTime;
+    pending_.realTimeFactor = playing_ ? rate : 0.0;
+    pending_.playing = playing_;
+    pending_.recordingBytes = recordingBytes;
+  }
+  if ((anyNew || force) && !notified_.exchange(true) && notify_) notify_();
+}
+
+void SimulationRunner::loop() {
+  while (!quit_) {
+    std::deque<Action> actions;
+    {
+      std::unique_lock lock(actionMutex_);
+      const bool idle = !playing_ && stepsRequested_ == 0;
+      if (actions_.empty() && idle) wake_.wait_for(lock, std::chrono::milliseconds(100));
+      actions.swap(actions_);
+    }
+    for (Action& action : actions) action();
+    if (quit_) break;
+
+    const auto isRunning = [](const std::unique_ptr<Run>& run) {
+      return run->simulator->status() == SimulationStatus::Running;
+    };
+    if (std::none_of(runs_.begin(), runs_.end(), isRunning)) {
+      if (playing_) {
+        playing_ = false;
+        handOff(true);
+      }
+      stepsRequested_ = 0;
+      continue;
+    }
+    const auto stepAll = [&] {
+      for (auto& run : runs_)
+        if (isRunning(run)) run->simulator->step();
+    };
+    if (stepsRequested_ > 0) {
+      --stepsRequested_;
+      stepAll();
+      handOff(true);
+      continue;
+    }
+    if (!playing_) continue;
+
+    const double speed = speed_.load();
+    if (speed != anchoredSpeed_) anchorClock();
+    const auto chunkEnd = Clock::now() + std::chrono::milliseconds(8);
+    if (speed <= 0.0) {
+      while (Clock::now() < chunkEnd && std::any_of(runs_.begin(), runs_.end(), isRunning)) stepAll();
+    } else {
+      double simulated = 0, step = 1e-3;
+      for (const auto& run : runs_) {
+        simulated = std::max(simulated, run->simulator->time());
+        step = run->simulator->setup().config.step;
+      }
+      const double elapsed = std::chrono::duration<double>(Clock::now() - anchorWall_).count();
+      double target = anchorSimulated_ + elapsed * speed;
+      if (target - simulated > 0.25) {
+        // Fell behind (the runs are slower than asked): re-anchor so the run does not race to catch up.
+        anchorClock();
+        target = simulated + step;
+      }
+      if (target < simulated + 0.5 * step) {
+        const double wait = (simulated + step - target) / speed;
+        std::unique_lock lock(actionMutex_);
+        wake_.wait_for(lock, std::chrono::duration<double>(std::min(wait, 0.005)), [this] { return !actions_.empty(); });
+        continue;
+      }
+      while (Clock::now() < chunkEnd) {
+        bool advanced = false;
+        for (auto& run : runs_)
+          if (isRunning(run) && run->simulator->time() < target - 0.5 * step) {
+            run->simulator->step();
+            advanced = true;
+          }
+        if (!advanced) break;
+      }
+    }
+    handOff(false);
+  }
+}
+
+}  // namespace armlab::gui

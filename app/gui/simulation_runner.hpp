@@ -1,0 +1,118 @@
+#pragma once
+// The simulation thread of the workbench (style.md §5, MuJoCo simulate): one Simulator per compared controller
+// steps in a background thread, paced to a real-time factor or as fast as possible. GUI requests (play, pause,
+// step, new gains, a new set of simulators) travel as atomics and a queue of actions applied between steps. New
+// samples of the plotted channels reach the GUI through a short hand-off under a lock; the simulators'
+// recordings stay in this thread, full rate, and are copied out on request for export.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "armlab/sim/simulator.hpp"
+
+namespace armlab::gui {
+
+/// Plotted channels per joint j, in this order at index kChannelsPerJoint·j + k.
+enum Channel { kDesiredPosition = 0, kPosition = 1, kError = 2, kTorque = 3, kChannelsPerJoint = 4 };
+
+/// New samples of one controller's run since the last hand-off: time and, row-major, the plotted channels.
+struct ControllerStream {
+  std::vector<double> time;
+  std::vector<double> values;  ///< time.size() × channels
+};
+
+/// A gain change as applied by the simulation thread.
+struct AppliedParameter {
+  std::uint64_t id = 0;
+  int controller = 0;
+  std::string name;
+  double value = 0;
+  double simulatedTime = 0;  ///< the change acts from this time on
+  std::chrono::steady_clock::time_point requested;
+};
+
+struct Handoff {
+  std::vector<ControllerStream> streams;       ///< one per controller
+  std::vector<std::vector<double>> iae;        ///< running ∫|e| dt per controller and joint, eq. (4.102)
+  std::vector<SimulationStatus> status;
+  std::vector<std::string> messages;           ///< why a run stopped
+  std::vector<AppliedParameter> applied;
+  std::vector<std::string> errors;             ///< rejected requests, e.g. an out-of-range gain
+  double simulatedTime = 0;
+  double realTimeFactor = 0;                   ///< achieved over the last second
+  bool playing = false;
+  std::size_t recordingBytes = 0;             ///< the full-rate recordings' recorded samples
+  std::uint64_t generation = 0;                ///< increments with every new set of simulators (load/reset)
+};
+
+class SimulationRunner {
+ public:
+  /// `notify` is called from the simulation thread when new data waits (at most once until the next take()).
+  explicit SimulationRunner(std::function<void()> notify);
+  ~SimulationRunner();
+  SimulationRunner(const SimulationRunner&) = delete;
+  SimulationRunner& operator=(const SimulationRunner&) = delete;
+
+  /// Replaces the runs (paused, at t = 0) by these simulators at the next step boundary; returns the generation.
+  std::uint64_t load(std::vector<std::unique_ptr<Simulator>> simulators, std::vector<std::string> labels);
+  void play();
+  void pause();
+  /// One output step of every run (pauses first).
+  void stepOnce();
+  /// Real-time factor: 1 is real time, 0.1 slow motion, 0 as fast as possible.
+  void setSpeed(double factor);
+  double speed() const { return speed_.load(); }
+  bool playing() const { return playing_.load(); }
+  /// Queues a gain change of controller `controller`; returns its id (seen again in Handoff::applied).
+  std::uint64_t setParameter(int controller, const std::string& name, double value);
+
+  /// Moves the samples gathered since the last call out (under the short hand-off lock).
+  Handoff take();
+  /// Copies of the full recordings (blocks until the simulation thread reaches a step boundary).
+  std::vector<Recording> copyRecordings();
+  std::vector<std::string> labels() const;
+
+ private:
+  struct Run;
+  using Action = std::function<void()>;
+  void post(Action action);
+  void loop();
+  void handOff(bool force);
+  void anchorClock();
+
+  std::function<void()> notify_;
+  std::atomic<bool> quit_{false};
+  std::atomic<bool> playing_{false};
+  std::atomic<double> speed_{1.0};
+  std::atomic<bool> notified_{false};
+  std::atomic<std::uint64_t> nextParameterId_{1};
+
+  std::mutex actionMutex_;
+  std::condition_variable wake_;
+  std::deque<Action> actions_;
+
+  // Touched only by the simulation thread.
+  std::vector<std::unique_ptr<Run>> runs_;
+  int stepsRequested_ = 0;
+  std::chrono::steady_clock::time_point anchorWall_;
+  double anchorSimulated_ = 0;
+  double anchoredSpeed_ = -1;
+  std::deque<std::pair<std::chrono::steady_clock::time_point, double>> rateWindow_;
+
+  mutable std::mutex handoffMutex_;
+  Handoff pending_;
+  std::vector<std::string> labels_;
+  std::uint64_t generation_ = 0;
+
+  std::thread thread_;
+};
+
+}  // namespace armlab::gui

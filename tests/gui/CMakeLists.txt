@@ -1,0 +1,22 @@
+# GUI-side tests (issue 3). Scene pixel tests render through OSMesa and link no Qt (stack-notes link order);
+# widget and window tests run under QT_QPA_PLATFORM=offscreen.
+if(NOT TARGET armlab_scenes_headless)
+  return()
+endif()
+
+armlab_add_test(armlab_scene_tests SOURCES scene_render_test.cpp chain_pose_test.cpp LIBS armlab_scenes_headless)
+
+# armlab-cli render: a preset rendered to a PNG, and bad input refused with a message rather than a crash.
+if(TARGET armlab-cli)
+  add_test(NAME armlab_cli_render_preset
+           COMMAND armlab-cli render default --at 1.5 --width 320 --height 240 --png ${CMAKE_CURRENT_BINARY_DIR}/render_default.png)
+  set_tests_properties(armlab_cli_render_preset PROPERTIES PASS_REGULAR_EXPRESSION "rendered .* at t = 1.5 s")
+  add_test(NAME armlab_cli_render_rejects_missing_time
+           COMMAND armlab-cli render default --png ${CMAKE_CURRENT_BINARY_DIR}/never.png)
+  set_tests_properties(armlab_cli_render_rejects_missing_time PROPERTIES PASS_REGULAR_EXPRESSION "missing --at")
+endif()
+
+if(TARGET armlab_gui)
+  armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
+  armlab_add_test(armlab_window_tests SOURCES window_test.cpp LIBS armlab_gui)
+endif()

@@ -1,0 +1,141 @@
+// Display decimation and the bounded display history (issue 3, item 2; style.md §5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "armlab/widgets/decimation.hpp"
+#include "armlab/widgets/series_history.hpp"
+
+using armlab::widgets::decimateMinMax;
+using armlab::widgets::SampleView;
+using armlab::widgets::SeriesHistory;
+
+namespace {
+struct Samples {
+  std::vector<double> t, y;
+  SampleView view() const { return SampleView{t.data(), y.data(), y.data(), t.size()}; }
+};
+Samples sine(std::size_t n, double dt) {
+  Samples s;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.t.push_back(static_cast<double>(i) * dt);
+    s.y.push_back(std::sin(2.0 * s.t.back()));
+  }
+  return s;
+}
+}  // namespace
+
+TEST(DecimateMinMax, KeepsAOneSampleSpikeAndAtMostTwoPointsPerColumn) {
+  Samples s = sine(20000, 1e-3);
+  s.y[12345] = 7.0;
+  s.y[4321] = -9.0;
+  const auto points = decimateMinMax(s.view(), 0.0, 20.0, 200);
+  EXPECT_LE(points.size(), 2 * 200 + 4);
+  double high = -1e9, low = 1e9;
+  for (const QPointF& p : points) high = std::max(high, p.y()), low = std::min(low, p.y());
+  EXPECT_EQ(high, 7.0);
+  EXPECT_EQ(low, -9.0);
+}
+
+TEST(DecimateMinMax, EachColumnsExtremesMatchABruteForceScan) {
+  const Samples s = sine(5000, 2e-3);
+  const double t0 = 1.0, t1 = 8.0;
+  const int columns = 97;
+  const auto points = decimateMinMax(s.view(), t0, t1, columns);
+  const double width = (t1 - t0) / columns;
+  for (int column = 0; column < columns; ++column) {
+    double bruteLow = std::numeric_limits<double>::infinity(), bruteHigh = -bruteLow;
+    for (std::size_t i = 0; i < s.t.size(); ++i)
+      if (std::floor((s.t[i] - t0) / width) == column) bruteLow = std::min(bruteLow, s.y[i]), bruteHigh = std::max(bruteHigh, s.y[i]);
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (const QPointF& p : points)
+      if (std::floor((p.x() - t0) / width) == column) low = std::min(low, p.y()), high = std::max(high, p.y());
+    EXPECT_EQ(low, bruteLow) << "column " << column;
+    EXPECT_EQ(high, bruteHigh) << "column " << column;
+  }
+}
+
+TEST(DecimateMinMax, PointsAreInTimeOrderAndReachPastBothEdges) {
+  const Samples s = sine(3000, 1e-2);
+  const auto points = decimateMinMax(s.view(), 5.0, 10.0, 50);
+  ASSERT_FALSE(points.empty());
+  for (qsizetype i = 1; i < points.size(); ++i) EXPECT_LE(points[i - 1].x(), points[i].x());
+  EXPECT_LT(points.front().x(), 5.0);
+  EXPECT_GT(points.back().x(), 10.0);
+}
+
+TEST(DecimateMinMax, FlatColumnsGiveOnePoint) {
+  const Samples s = sine(10000, 1e-3);
+  const auto exact = decimateMinMax(s.view(), 0.0, 10.0, 100, 0.0);
+  const auto flat = decimateMinMax(s.view(), 0.0, 10.0, 100, 1.0);  // every column's spread (≤ 0.2) is below 1
+  EXPECT_GT(exact.size(), 150);
+  EXPECT_LE(flat.size(), 100 + 2);
+}
+
+TEST(DecimateMinMax, EmptyOrDegenerateInputGivesNoPoints) {
+  const Samples s = sine(10, 1.0);
+  EXPECT_TRUE(decimateMinMax(SampleView{}, 0, 1, 10).isEmpty());
+  EXPECT_TRUE(decimateMinMax(s.view(), 1, 1, 10).isEmpty());
+  EXPECT_TRUE(decimateMinMax(s.view(), 0, 1, 0).isEmpty());
+}
+
+TEST(SeriesHistory, MemoryStaysBoundedAndExtremesSurviveCompaction) {
+  SeriesHistory history(2, 1024);
+  std::size_t bytesWhenFull = 0;
+  double values[2];
+  for (int i = 0; i < 200000; ++i) {
+    const double t = i * 1e-3;
+    values[0] = std::sin(t);
+    values[1] = i == 123457 ? 50.0 : std::cos(t);
+    history.append(t, values);
+    if (i == 1024) bytesWhenFull = history.memoryBytes();
+  }
+  EXPECT_LE(history.size(), 1024u);
+  EXPECT_EQ(history.memoryBytes(), bytesWhenFull);
+  EXPECT_GE(history.samplesPerBin(), 128u);  // 200000 samples in at most 1024 bins
+  const SampleView spike = history.view(1);
+  double high = -1e9;
+  for (std::size_t i = 0; i < spike.size; ++i) high = std::max(high, spike.maximum[i]);
+  EXPECT_EQ(high, 50.0);
+  EXPECT_DOUBLE_EQ(history.lastTime(), 199999 * 1e-3);
+  EXPECT_DOUBLE_EQ(history.lastValue(0), std::sin(199999 * 1e-3));
+  // Bin times stay increasing and cover the run from its start.
+  EXPECT_EQ(spike.time[0], 0.0);
+  for (std::size_t i = 1; i < spike.size; ++i) EXPECT_LT(spike.time[i - 1], spike.time[i]);
+}
+
+TEST(SeriesHistory, KeepsEverySampleBelowCapacity) {
+  SeriesHistory history(1, 64);
+  for (int i = 0; i < 50; ++i) {
+    const double v = i * 0.5;
+    history.append(i, &v);
+  }
+  ASSERT_EQ(history.size(), 50u);
+  EXPECT_EQ(history.samplesPerBin(), 1u);
+  EXPECT_EQ(history.view(0).minimum[17], 8.5);
+  EXPECT_EQ(history.view(0).maximum[17], 8.5);
+}
+
+// Slider ↔ value mapping of the generated gain sliders.
+#include "armlab/widgets/gain_panel.hpp"
+
+TEST(GainSliderMapping, EndsMapToTheRangeAndRoundTripsWithinOneStep) {
+  using armlab::widgets::GainPanel;
+  armlab::ParameterSpec linear;
+  linear.minimum = -5.0;
+  linear.maximum = 20.0;
+  armlab::ParameterSpec logarithmic;
+  logarithmic.minimum = 0.01;
+  logarithmic.maximum = 1000.0;
+  for (const auto& spec : {linear, logarithmic}) {
+    EXPECT_DOUBLE_EQ(GainPanel::sliderToValue(spec, 0), spec.minimum);
+    EXPECT_NEAR(GainPanel::sliderToValue(spec, GainPanel::kSliderSteps), spec.maximum, 1e-9 * spec.maximum);
+    for (int position : {1, 137, 500, 999}) EXPECT_EQ(GainPanel::valueToSlider(spec, GainPanel::sliderToValue(spec, position)), position);
+    EXPECT_EQ(GainPanel::valueToSlider(spec, spec.maximum * 10), GainPanel::kSliderSteps);  // clamped
+  }
+  // Five decades on a log slider: the middle is the geometric mean, not the arithmetic one.
+  EXPECT_NEAR(GainPanel::sliderToValue(logarithmic, GainPanel::kSliderSteps / 2), std::sqrt(0.01 * 1000.0), 1e-9);
+  EXPECT_NEAR(GainPanel::sliderToValue(linear, GainPanel::kSliderSteps / 2), 7.5, 1e-12);
+}

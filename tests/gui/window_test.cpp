@@ -1,0 +1,347 @@
+// The workbench window under QT_QPA_PLATFORM=offscreen (issue 3, item 6): a slider changes the gain of the running
+// controller and the torque responds; exports write valid files; a bad scenario shows an error instead of
+// crashing; a diverging run keeps its data; a long run keeps the display memory bounded.
+#include <gtest/gtest.h>
+#include <matio.h>
+
+#include <QApplication>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QImage>
+#include <QLabel>
+#include <QSlider>
+#include <QSvgRenderer>
+#include <QTemporaryDir>
+#include <QTextStream>
+#include <cmath>
+#include <functional>
+
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/widgets/gain_panel.hpp"
+#include "armlab/widgets/time_series_chart.hpp"
+#include "ik_tab.hpp"
+#include "lmi_tab.hpp"
+#include "main_window.hpp"
+
+using armlab::gui::ChartQuantity;
+using armlab::gui::MainWindow;
+
+namespace {
+
+QApplication& application() {
+  // Widget tests run headless (style.md §7) unless the caller chose a platform.
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  static int argc = 1;
+  static char name[] = "armlab_window_tests";
+  static char* argv[] = {name, nullptr};
+  // Never destroyed: a static QApplication torn down after Qt's own statics crashes at exit.
+  static QApplication* app = new QApplication(argc, argv);
+  return *app;
+}
+
+// Processes events until `done` holds (QTRY_VERIFY style, no fixed sleeps); false on timeout.
+bool waitUntil(const std::function<bool()>& done, int timeoutMs = 10000) {
+  QElapsedTimer clock;
+  clock.start();
+  while (!done()) {
+    if (clock.elapsed() > timeoutMs) return false;
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
+  }
+  return true;
+}
+
+std::unique_ptr<MainWindow> makeWindow() {
+  application();
+  MainWindow::Options options;
+  options.with3dView = false;  // QOpenGLWidget is not supported by the offscreen platform (stack-notes)
+  options.quietErrors = true;
+  auto window = std::make_unique<MainWindow>(options);
+  window->resize(1400, 900);
+  window->show();
+  return window;
+}
+
+armlab::Scenario defaultScenario(double duration) {
+  armlab::Scenario s;
+  s.simulation.duration = duration;
+  return s;
+}
+
+QByteArray readAll(const QString& path) {
+  QFile file(path);
+  return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+}
+
+}  // namespace
+
+TEST(WorkbenchWindow, OpensReadyToRunTheThesisDefault) {
+  auto window = makeWindow();
+  const armlab::Scenario& s = window->scenario();
+  EXPECT_EQ(s.robot.kind, "two_link");
+  ASSERT_EQ(s.controllers.size(), 1u);
+  EXPECT_EQ(s.controllers[0].kind, "ctc");
+  EXPECT_EQ(s.trajectory.kind, "thesis_4_103");
+  EXPECT_EQ(s.perturbations.disturbance.kind, "none");
+  EXPECT_FALSE(s.perturbations.uncertainty.any());
+  EXPECT_GT(window->gainPanel()->count(), 0);
+  EXPECT_NE(window->chart(ChartQuantity::Torque, 1), nullptr);
+}
+
+TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
+  auto window = makeWindow();
+  const armlab::Scenario scenario = defaultScenario(60.0);
+  ASSERT_TRUE(window->setScenario(scenario));
+  window->setSpeed(2.0);  // paced, so the run is still going when the slider moves
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > 0.3; }));
+
+  // The first gain of the controller, moved to the top of its slider while the run goes on.
+  QSlider* slider = window->gainPanel()->widget(0)->findChildren<QSlider*>().value(0);
+  ASSERT_NE(slider, nullptr);
+  const QString name = slider->objectName().section(':', 2);
+  slider->setValue(armlab::widgets::GainPanel::kSliderSteps);
+  ASSERT_TRUE(waitUntil([&] { return !window->appliedParameters().empty(); }));
+  const armlab::gui::AppliedParameter applied = window->appliedParameters().front();
+  EXPECT_EQ(applied.name, name.toStdString());
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > applied.simulatedTime + 0.5; }));
+  window->pause();
+  // The torque chart has shown samples computed with the new gain.
+  ASSERT_TRUE(waitUntil([&] { return !window->timings().sliderToChart.empty(); }));
+  const armlab::Recording live = window->runner().copyRecordings().front();
+
+  // An independent re-run with the gain changed at the same simulated time reproduces the live torque; one without
+  // the change does not.
+  const auto rerun = [&](bool change) {
+    armlab::Simulator simulator(armlab::buildSimulation(scenario, 0));
+    const double dt = scenario.simulation.step;
+    while (simulator.time() < applied.simulatedTime - 0.5 * dt) simulator.step();
+    if (change) simulator.controller().parameters().set(applied.name, applied.value);
+    while (simulator.recording().rowCount() < live.rowCount()) simulator.step();
+    return simulator.recording();
+  };
+  const armlab::Recording withChange = rerun(true);
+  const armlab::Recording without = rerun(false);
+  double differenceFromChanged = 0, differenceFromUnchanged = 0;
+  for (int j = 0; j < live.dof(); ++j) {
+    const auto& tau = live.column(live.torqueColumn(j)).values;
+    for (std::size_t r = 0; r < live.rowCount(); ++r) {
+      differenceFromChanged = std::max(differenceFromChanged, std::abs(tau[r] - withChange.column(live.torqueColumn(j)).values[r]));
+      differenceFromUnchanged = std::max(differenceFromUnchanged, std::abs(tau[r] - without.column(live.torqueColumn(j)).values[r]));
+    }
+  }
+  EXPECT_LT(differenceFromChanged, 1e-9);
+  EXPECT_GT(differenceFromUnchanged, 1e-3) << "the gain change did not change the torque";
+  // The scenario follows the sliders, so a reset or a saved file keeps the tuned gain.
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at(applied.name).front(), applied.value);
+}
+
+TEST(WorkbenchWindow, ExportsWriteValidPngSvgPdfCsvAndMat) {
+  auto window = makeWindow();
+  ASSERT_TRUE(window->setScenario(defaultScenario(2.0)));
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() >= 2.0 - 1e-9; }));
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+
+  const QString png = dir.filePath("torque.png"), svg = dir.filePath("torque.svg"), pdf = dir.filePath("torque.pdf");
+  ASSERT_TRUE(window->exportChart(ChartQuantity::Torque, 0, png)) << window->lastError().toStdString();
+  ASSERT_TRUE(window->exportChart(ChartQuantity::Torque, 0, svg)) << window->lastError().toStdString();
+  ASSERT_TRUE(window->exportChart(ChartQuantity::Torque, 0, pdf)) << window->lastError().toStdString();
+  const QImage image(png);
+  EXPECT_FALSE(image.isNull());
+  EXPECT_GT(image.width(), 100);
+  QSvgRenderer svgRenderer(svg);
+  EXPECT_TRUE(svgRenderer.isValid());
+  EXPECT_LT(QFileInfo(svg).size(), 400 * 1024) << "the vector export is not decimated";
+  const QByteArray pdfBytes = readAll(pdf);
+  EXPECT_TRUE(pdfBytes.startsWith("%PDF-"));
+  EXPECT_TRUE(pdfBytes.trimmed().endsWith("%%EOF"));
+
+  const QString csv = dir.filePath("run.csv");
+  ASSERT_TRUE(window->exportCsv(csv, false)) << window->lastError().toStdString();
+  const armlab::Recording recording = window->runner().copyRecordings().front();
+  QFile csvFile(csv);
+  ASSERT_TRUE(csvFile.open(QIODevice::ReadOnly));
+  QTextStream csvText(&csvFile);
+  const QStringList header = csvText.readLine().split(',');
+  EXPECT_EQ(header.size(), recording.columnCount());
+  EXPECT_TRUE(header.front().startsWith("t")) << header.front().toStdString();
+  std::size_t rows = 0;
+  double lastTime = -1;
+  while (!csvText.atEnd()) {
+    const QStringList cells = csvText.readLine().split(',');
+    ASSERT_EQ(cells.size(), recording.columnCount());
+    bool ok = false;
+    lastTime = cells.front().toDouble(&ok);
+    ASSERT_TRUE(ok);
+    ++rows;
+  }
+  EXPECT_EQ(rows, recording.rowCount());
+  EXPECT_NEAR(lastTime, 2.0, 1e-9);
+
+  // Zoomed range: only rows inside the charts' time axis.
+  window->chart(ChartQuantity::Position, 0)->timeAxis()->setRange(0.5, 1.0);
+  window->setFollowing(false);
+  const QString zoomed = dir.filePath("zoomed.csv");
+  ASSERT_TRUE(window->exportCsv(zoomed, true));
+  QFile zoomedFile(zoomed);
+  ASSERT_TRUE(zoomedFile.open(QIODevice::ReadOnly));
+  QTextStream zoomedText(&zoomedFile);
+  zoomedText.readLine();
+  std::size_t zoomedRows = 0;
+  while (!zoomedText.atEnd()) {
+    const double t = zoomedText.readLine().section(',', 0, 0).toDouble();
+    EXPECT_GE(t, 0.5 - 1e-12);
+    EXPECT_LE(t, 1.0 + 1e-12);
+    ++zoomedRows;
+  }
+  EXPECT_NEAR(static_cast<double>(zoomedRows), 0.5 / window->scenario().simulation.step + 1, 1.0);
+
+  // MAT-file read back through matio: the torque column equals the recording.
+  const QString mat = dir.filePath("run.mat");
+  ASSERT_TRUE(window->exportMat(mat)) << window->lastError().toStdString();
+  mat_t* file = Mat_Open(mat.toLocal8Bit().constData(), MAT_ACC_RDONLY);
+  ASSERT_NE(file, nullptr);
+  matvar_t* tau = Mat_VarRead(file, "CTC_tau1");
+  ASSERT_NE(tau, nullptr);
+  ASSERT_EQ(tau->dims[0], recording.rowCount());
+  const double* values = static_cast<const double*>(tau->data);
+  const auto& expected = recording.column(recording.torqueColumn(0)).values;
+  for (std::size_t r = 0; r < recording.rowCount(); r += 97) EXPECT_EQ(values[r], expected[r]);
+  Mat_VarFree(tau);
+  Mat_Close(file);
+
+  const QString report = dir.filePath("report");
+  ASSERT_TRUE(window->writeReport(report)) << window->lastError().toStdString();
+  for (const char* name : {"report.md", "metrics.csv", "scenario.json", "torque_q2.svg", "position_q1.png"})
+    EXPECT_TRUE(QFileInfo::exists(QDir(report).filePath(name))) << name;
+  EXPECT_NO_THROW(armlab::loadScenario(QDir(report).filePath("scenario.json").toStdString()));
+}
+
+TEST(WorkbenchWindow, FailedExportNamesTheProblemAndLeavesNoFile) {
+  auto window = makeWindow();
+  EXPECT_FALSE(window->exportChart(ChartQuantity::Error, 0, "/nonexistent-folder/chart.png"));
+  EXPECT_TRUE(window->lastError().contains("/nonexistent-folder/chart.png")) << window->lastError().toStdString();
+  QTemporaryDir dir;
+  EXPECT_FALSE(window->exportChart(ChartQuantity::Error, 0, dir.filePath("chart.bmpx")));
+  EXPECT_TRUE(window->lastError().contains(".bmpx"));
+  EXPECT_FALSE(QFileInfo::exists(dir.filePath("chart.bmpx")));
+}
+
+TEST(WorkbenchWindow, BadScenarioFileShowsAnErrorAndKeepsTheCurrentScenario) {
+  auto window = makeWindow();
+  QTemporaryDir dir;
+  const QString broken = dir.filePath("broken.json");
+  {
+    QFile file(broken);
+    ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+    file.write("{ \"robot\": { \"kind\": \"two_link\" }, \"controllers\": [ { \"kind\": ");
+  }
+  const QString unknown = dir.filePath("unknown.json");
+  {
+    armlab::Scenario s;
+    s.controllers[0].kind = "no_such_controller";
+    QFile file(unknown);
+    ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+    file.write(QByteArray::fromStdString(armlab::serializeScenario(s)));
+  }
+  const std::string before = armlab::serializeScenario(window->scenario());
+  EXPECT_FALSE(window->loadScenarioFile(broken));
+  EXPECT_TRUE(window->lastError().contains("broken.json")) << window->lastError().toStdString();
+  EXPECT_TRUE(window->findChild<QLabel*>("errorBanner")->isVisibleTo(window.get()));
+  EXPECT_FALSE(window->loadScenarioFile(unknown));
+  EXPECT_TRUE(window->lastError().contains("no_such_controller")) << window->lastError().toStdString();
+  EXPECT_FALSE(window->loadScenarioFile(dir.filePath("missing.json")));
+  EXPECT_EQ(armlab::serializeScenario(window->scenario()), before);
+  // The window still runs.
+  window->setSpeed(0.0);
+  window->play();
+  EXPECT_TRUE(waitUntil([&] { return window->latestTime() > 0.1; }));
+}
+
+TEST(WorkbenchWindow, DivergingRunShowsTheMessageAndKeepsTheRecordedData) {
+  auto window = makeWindow();
+  armlab::Scenario s = defaultScenario(5.0);
+  s.simulation.stateBound = 1.6;  // q̇ along (4.103) starts at 1.19 rad/s and leaves this bound later in the run
+  ASSERT_TRUE(window->setScenario(s));
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->lastError().contains("diverged"); })) << window->lastError().toStdString();
+  const armlab::Recording kept = window->runner().copyRecordings().front();
+  EXPECT_GT(kept.rowCount(), 10u);
+  EXPECT_EQ(window->history(0).size(), kept.rowCount()) << "the charts lost samples recorded before the stop";
+  QTemporaryDir dir;
+  EXPECT_TRUE(window->exportCsv(dir.filePath("kept.csv"), false));
+}
+
+TEST(WorkbenchWindow, LongRunKeepsTheDisplayMemoryBounded) {
+  auto window = makeWindow();
+  ASSERT_TRUE(window->setScenario(defaultScenario(120.0)));
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > 40.0; }, 60000));
+  const std::size_t bytesAt40 = window->history(0).memoryBytes();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() >= 120.0 - 1e-9; }, 120000));
+  ASSERT_TRUE(waitUntil([&] { return !window->runner().playing(); }));
+  const auto& history = window->history(0);
+  EXPECT_LE(history.size(), history.capacity());
+  EXPECT_EQ(history.memoryBytes(), bytesAt40);  // 40 s at 1 kHz already filled the bins; nothing grew since
+  EXPECT_GT(history.samplesPerBin(), 1u);
+  // What the charts hold stays at about two points per pixel column.
+  window->setFollowing(false);
+  auto* chart = window->chart(ChartQuantity::Torque, 0);
+  chart->timeAxis()->setRange(0, 120);
+  window->setFollowing(false);
+  ASSERT_TRUE(waitUntil([&] { return chart->series(0)->count() > 0; }));
+  EXPECT_LE(chart->series(0)->count(), 2 * chart->plotColumns() + 8);
+}
+
+TEST(WorkbenchWindow, InverseKinematicsTabRunsAThesisExperimentAndShowsItsSolution) {
+  auto window = makeWindow();
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  tab->runPreset("two_link_fuzzy_vs_dls");
+  ASSERT_TRUE(waitUntil([&] { return !tab->busy() && tab->result().has_value(); }, 60000)) << window->lastError().toStdString();
+  const armlab::IkPresetResult& result = *tab->result();
+  ASSERT_EQ(result.runs.size(), 2u);
+  // The joint chart shows the solution of the selected solver, ending where the run ends.
+  auto* jointChart = tab->findChildren<armlab::widgets::TimeSeriesChart*>().value(0);
+  ASSERT_NE(jointChart, nullptr);
+  ASSERT_EQ(jointChart->seriesCount(), 2);
+  const auto points = jointChart->series(0)->points();
+  ASSERT_FALSE(points.isEmpty());
+  EXPECT_NEAR(points.back().y(), result.runs[0].run.q.back()[0], 1e-12);
+  tab->runPreset("no_such_experiment");
+  ASSERT_TRUE(waitUntil([&] { return !tab->busy(); }, 10000));
+  EXPECT_TRUE(window->lastError().contains("no_such_experiment")) << window->lastError().toStdString();
+}
+
+TEST(WorkbenchWindow, LmiGainsReachTheHybridControllerOfTheNextRun) {
+  auto window = makeWindow();
+  armlab::Scenario s = defaultScenario(1.0);
+  s.controllers = {armlab::ControllerSpec{"ctc", "", {}}, armlab::ControllerSpec{"hybrid", "", {}}};
+  ASSERT_TRUE(window->setScenario(s));
+  armlab::gui::LmiTab* tab = window->lmiTab();
+  tab->compute();
+  ASSERT_TRUE(waitUntil([&] { return !tab->busy() && tab->synthesis().has_value(); }, 60000)) << window->lastError().toStdString();
+  const armlab::lmi::GainSynthesis& synthesis = *tab->synthesis();
+  if (synthesis.status != armlab::lmi::SdpStatus::Optimal) GTEST_SKIP() << "no SDP solver in this build: " << synthesis.message;
+  // γ grows with the bound (E14) over the computed curve.
+  double previous = 0;
+  for (const armlab::lmi::TradeOffPoint& p : tab->curve())
+    if (p.status == armlab::lmi::SdpStatus::Optimal) {
+      EXPECT_GE(p.gamma, previous - 1e-6);
+      previous = p.gamma;
+    }
+  const std::vector<double> kp(synthesis.kp.data(), synthesis.kp.data() + synthesis.kp.size());
+  const std::vector<double> kv(synthesis.kv.data(), synthesis.kv.data() + synthesis.kv.size());
+  ASSERT_EQ(window->applyLmiGains(kp, kv), 1);
+  // The hybrid's sliders (and the scenario) now carry the synthesized gains; CTC's are untouched.
+  EXPECT_EQ(window->scenario().controllers[1].parameters.at("kp"), kp);
+  EXPECT_EQ(window->scenario().controllers[1].parameters.at("kv"), kv);
+  EXPECT_EQ(window->scenario().controllers[0].parameters.count("kp"), 0u);
+  EXPECT_NEAR(window->gainPanel()->spinBox(1, "kp1")->value(), kp[0], 1e-3 * std::max(1.0, kp[0]));
+}

@@ -1,0 +1,160 @@
+#include "armlab/widgets/metrics_panel.hpp"
+
+#include <QBarCategoryAxis>
+#include <QBarSeries>
+#include <QBarSet>
+#include <QChart>
+#include <QChartView>
+#include <QHeaderView>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+
+namespace armlab::widgets {
+
+MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTableWidget), barView_(new QChartView) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  auto* chart = new QChart;
+  chart->setTitle(tr("IAE = ∫|e| dt, eq. (4.102)"));
+  QFont titleFont = chart->titleFont();
+  titleFont.setPointSize(9);
+  titleFont.setBold(true);
+  chart->setTitleFont(titleFont);
+  chart->setMargins(QMargins(2, 2, 2, 2));
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->legend()->setFont(QFont(font().family(), 8));
+  chart->setAnimationOptions(QChart::NoAnimation);
+  barView_->setChart(chart);
+  barView_->setRenderHint(QPainter::Antialiasing, true);
+  barView_->setMinimumHeight(170);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->setVisible(false);
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->setMinimumHeight(110);
+  QFont small = table_->font();
+  small.setPointSize(8);
+  table_->setFont(small);
+  layout->addWidget(barView_, 3);
+  layout->addWidget(table_, 2);
+}
+
+void MetricsPanel::setControllers(const QStringList& labels, const std::vector<QColor>& colours, int dof) {
+  labels_ = labels;
+  dof_ = dof;
+  QChart* chart = barView_->chart();
+  chart->removeAllSeries();
+  for (QAbstractAxis* axis : chart->axes()) {
+    chart->removeAxis(axis);
+    delete axis;
+  }
+  barSets_.clear();
+  bars_ = new QBarSeries;
+  for (int c = 0; c < labels.size(); ++c) {
+    auto* set = new QBarSet(labels[c]);
+    set->setColor(c < static_cast<int>(colours.size()) ? colours[static_cast<std::size_t>(c)] : QColor(Qt::gray));
+    for (int j = 0; j < dof; ++j) set->append(0.0);
+    bars_->append(set);
+    barSets_.push_back(set);
+  }
+  chart->addSeries(bars_);
+  categories_ = new QBarCategoryAxis;
+  for (int j = 0; j < dof; ++j) categories_->append(tr("joint %1").arg(j + 1));
+  barAxis_ = new QValueAxis;
+  barAxis_->setTitleText(tr("IAE [rad·s]"));
+  barAxis_->setLabelFormat("%.3g");
+  QFont axisFont = barAxis_->labelsFont();
+  axisFont.setPointSize(8);
+  barAxis_->setLabelsFont(axisFont);
+  barAxis_->setTitleFont(axisFont);
+  categories_->setLabelsFont(axisFont);
+  chart->addAxis(categories_, Qt::AlignBottom);
+  chart->addAxis(barAxis_, Qt::AlignLeft);
+  bars_->attachAxis(categories_);
+  bars_->attachAxis(barAxis_);
+
+  table_->clear();
+  table_->setColumnCount(2 + dof);
+  QStringList header{tr("controller"), tr("status")};
+  for (int j = 0; j < dof; ++j) header << tr("IAE q%1 [rad·s]").arg(j + 1);
+  table_->setHorizontalHeaderLabels(header);
+  table_->setRowCount(static_cast<int>(labels.size()));
+  for (int c = 0; c < labels.size(); ++c) {
+    auto* item = new QTableWidgetItem(labels[c]);
+    if (c < static_cast<int>(colours.size())) item->setForeground(colours[static_cast<std::size_t>(c)].darker(130));
+    table_->setItem(c, 0, item);
+    table_->setItem(c, 1, new QTableWidgetItem(tr("running")));
+  }
+}
+
+void MetricsPanel::setStatus(int controller, const QString& status) {
+  if (controller < 0 || controller >= table_->rowCount() || table_->columnCount() < 2) return;
+  const QTableWidgetItem* header = table_->horizontalHeaderItem(1);
+  if (!header || header->text() != tr("status")) return;  // the final metrics table has no status column
+  QTableWidgetItem* item = table_->item(controller, 1);
+  if (!item || item->text() != status) table_->setItem(controller, 1, new QTableWidgetItem(status));
+}
+
+void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae) {
+  double highest = 0.0;
+  for (std::size_t c = 0; c < iae.size() && c < barSets_.size(); ++c)
+    for (int j = 0; j < dof_ && j < static_cast<int>(iae[c].size()); ++j) {
+      const double v = iae[c][static_cast<std::size_t>(j)];
+      barSets_[c]->replace(j, v);
+      if (std::isfinite(v)) highest = std::max(highest, v);
+      const QTableWidgetItem* header = table_->horizontalHeaderItem(1);
+      if (header && header->text() == tr("status") && table_->columnCount() > 2 + j) {
+        QTableWidgetItem* item = table_->item(static_cast<int>(c), 2 + j);
+        if (!item) table_->setItem(static_cast<int>(c), 2 + j, item = new QTableWidgetItem);
+        item->setText(QString::number(v, 'g', 4));
+      }
+    }
+  if (barAxis_) {
+    barAxis_->setRange(0.0, highest > 0 ? highest * 1.1 : 1.0);
+    barAxis_->applyNiceNumbers();
+  }
+}
+
+void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
+  const auto& descriptors = metricDescriptors();
+  QStringList header{tr("controller"), tr("joint")};
+  for (const MetricDescriptor& d : descriptors) header << QStringLiteral("%1 [%2]").arg(d.label, d.unit);
+  table_->clear();
+  table_->setColumnCount(static_cast<int>(header.size()));
+  table_->setHorizontalHeaderLabels(header);
+  int rows = 0;
+  for (const RunMetrics& m : metrics) rows += static_cast<int>(m.joints.size());
+  table_->setRowCount(rows);
+  int row = 0;
+  for (std::size_t c = 0; c < metrics.size(); ++c)
+    for (std::size_t j = 0; j < metrics[c].joints.size(); ++j, ++row) {
+      table_->setItem(row, 0, new QTableWidgetItem(c < static_cast<std::size_t>(labels_.size()) ? labels_[static_cast<int>(c)] : QString()));
+      table_->setItem(row, 1, new QTableWidgetItem(QString::number(j + 1)));
+      for (std::size_t d = 0; d < descriptors.size(); ++d)
+        table_->setItem(row, 2 + static_cast<int>(d),
+                        new QTableWidgetItem(QString::number(metrics[c].joints[j].*(descriptors[d].member), 'g', 5)));
+    }
+}
+
+QString MetricsPanel::tableCsv() const {
+  QString csv;
+  for (int c = 0; c < table_->columnCount(); ++c) {
+    if (c) csv += ',';
+    const QTableWidgetItem* h = table_->horizontalHeaderItem(c);
+    csv += '"' + (h ? h->text() : QString()) + '"';
+  }
+  csv += '\n';
+  for (int r = 0; r < table_->rowCount(); ++r) {
+    for (int c = 0; c < table_->columnCount(); ++c) {
+      if (c) csv += ',';
+      const QTableWidgetItem* item = table_->item(r, c);
+      csv += '"' + (item ? item->text() : QString()) + '"';
+    }
+    csv += '\n';
+  }
+  return csv;
+}
+
+}  // namespace armlab::widgets

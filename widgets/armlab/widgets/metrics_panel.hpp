@@ -1,0 +1,48 @@
+#pragma once
+// The live IAE (eq. (4.102)) per controller and joint as bars and a table; after a run, the full metrics table
+// (metricDescriptors(), computed from the recording).
+#include <QColor>
+#include <QStringList>
+#include <QWidget>
+#include <vector>
+
+#include "armlab/metrics/metrics.hpp"
+
+class QTableWidget;
+class QBarSet;
+class QBarSeries;
+class QChartView;
+class QBarCategoryAxis;
+class QValueAxis;
+
+namespace armlab::widgets {
+
+class MetricsPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit MetricsPanel(QWidget* parent = nullptr);
+  /// Controllers in legend order with their colours, and the joint count.
+  void setControllers(const QStringList& labels, const std::vector<QColor>& colours, int dof);
+  /// Live IAE (rad·s), iae[controller][joint].
+  void setLiveIae(const std::vector<std::vector<double>>& iae);
+  /// Run status shown next to the live IAE (e.g. "running", "finished", "diverged").
+  void setStatus(int controller, const QString& status);
+  /// Final metrics per controller (empty RunMetrics: not finished); replaces the table's columns.
+  void setFinalMetrics(const std::vector<RunMetrics>& metrics);
+  QTableWidget* table() const { return table_; }
+  QChartView* barChart() const { return barView_; }
+  /// The table as CSV text (header + one row per controller and joint).
+  QString tableCsv() const;
+
+ private:
+  QTableWidget* table_;
+  QChartView* barView_;
+  QBarSeries* bars_ = nullptr;
+  std::vector<QBarSet*> barSets_;
+  QBarCategoryAxis* categories_ = nullptr;
+  QValueAxis* barAxis_ = nullptr;
+  QStringList labels_;
+  int dof_ = 0;
+};
+
+}  // namespace armlab::widgets
