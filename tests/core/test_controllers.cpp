@@ -68,7 +68,6 @@ TEST(AdaptivePdSmc, LyapunovFunctionNeverIncreasesAndEstimatesStayBounded) {  //
     const Vector s = Eigen::Vector2d(r.column(first + 9).values[row], r.column(first + 10).values[row]);
     const Vector q = Eigen::Vector2d(r.column(r.positionColumn(0)).values[row], r.column(r.positionColumn(1)).values[row]);
     plant->massMatrix(q, mass);
-    if (row == 0) continue;  // internals of row 0 are those of the first evaluation; start at row 1
     const double v = 0.5 * s.dot(mass * s) + 0.5 * (estimate - theta).squaredNorm() / learningRate;
     if (initialV < 0) initialV = v;
     maxV = std::max(maxV, v);

@@ -318,7 +318,8 @@ SimulationStatus Simulator::step() {
     torqueRecorded_ = heldTorque_;
     desiredAt(t0);
   }
-  if (setup_.disturbance) setup_.disturbance->evaluate(t0, disturbance_);
+  // The continuous RK4 first stage has just evaluated τ_d(t0); the other paths have not.
+  if (setup_.disturbance && !(continuous && rk4)) setup_.disturbance->evaluate(t0, disturbance_);
   if (!checkDivergence(t0)) {
     status_ = SimulationStatus::Diverged;
     return status_;
