@@ -75,17 +75,15 @@ TEST(GainAnalysis, BetaEqualsTheFrequencyDomainValueOnAGrid) {
   EXPECT_EQ(solved, 24);
 }
 
-TEST(GainAnalysis, NeverReportsAWrongBeta) {
-  // Heavily overdamped gains (Table 4.1's printed hybrid kp = 25, kv = 250: an error pole at −0.1 1/s) are hard for
-  // DSDP's end-game; whatever it reports must either be a failure or match the frequency-domain value.
+TEST(GainAnalysis, SolvesHeavilyOverdampedGains) {
+  // Heavily overdamped gains (Table 4.1's printed hybrid kp = 25, kv = 250: an error pole at −0.1 1/s, β ≈ 101) defeat
+  // DSDP's end-game from its default start (it stopped with a relative gap of 7e-6); from the strictly feasible start
+  // and the rescaled re-solve they are found, and must match the frequency-domain value.
   for (const auto& [kp, kv] : std::vector<std::pair<double, double>>{{25, 250}, {1, 250}, {5, 50}, {250, 250}}) {
     const GainAnalysis analysis = analyzeGain(pair(kp, kp), pair(kv, kv));
     EXPECT_NEAR(analysis.frequencyBeta, gridResolventPeakSquared(analysis.closedLoop), 1e-7 * analysis.frequencyBeta);
-    if (analysis.status == SdpStatus::Optimal) {
-      EXPECT_LE(analysis.relativeMismatch, 1e-5) << kp << ", " << kv;
-    } else {
-      EXPECT_EQ(analysis.status, SdpStatus::SolverFailure) << kp << ", " << kv;
-    }
+    ASSERT_EQ(analysis.status, SdpStatus::Optimal) << kp << ", " << kv << ": " << analysis.message;
+    EXPECT_LE(analysis.relativeMismatch, 1e-6) << kp << ", " << kv;
   }
 }
 

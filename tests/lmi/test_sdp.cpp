@@ -1,6 +1,7 @@
 // The DSDP wrapper on problems with known answers, its error paths, and concurrent use (DSDP has global state).
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <thread>
 
 #include "armlab/lmi/sdp.hpp"
@@ -42,6 +43,26 @@ TEST(Sdp, MaximisesOverAMatrixInequality) {
   ASSERT_EQ(solution.status, SdpStatus::Optimal) << solution.message;
   EXPECT_NEAR(solution.y[0], 2.0 - 2.0 / std::sqrt(3.0), 1e-7);
   EXPECT_NEAR(blockMinimumEigenvalue(problem, 0, solution.y), 0.0, 1e-7);
+}
+
+TEST(Sdp, AStrictlyFeasibleStartReachesTheSameOptimum) {
+  // y = 0 is strictly inside ([[1, 0], [0, 2]] ≻ 0); y = 1.5 is outside (1 − y < 0) and must be ignored.
+  SdpProblem problem = twoByTwoProblem();
+  const SdpSolution fromDefault = solveSdp(problem);
+  ASSERT_EQ(fromDefault.status, SdpStatus::Optimal) << fromDefault.message;
+  problem.initialPoint = Vector::Constant(1, 0.0);
+  const SdpSolution fromInside = solveSdp(problem);
+  ASSERT_EQ(fromInside.status, SdpStatus::Optimal) << fromInside.message;
+  EXPECT_NEAR(fromInside.y[0], 2.0 - 2.0 / std::sqrt(3.0), 1e-7);
+  problem.initialPoint = Vector::Constant(1, 1.5);
+  const SdpSolution fromOutside = solveSdp(problem);
+  ASSERT_EQ(fromOutside.status, SdpStatus::Optimal) << fromOutside.message;
+  EXPECT_EQ(fromOutside.y[0], fromDefault.y[0]);  // the outside point is not used: DSDP's default start, same run
+  EXPECT_EQ(fromOutside.iterations, fromDefault.iterations);
+  problem.initialPoint = Vector::Constant(2, 0.0);
+  EXPECT_THROW(solveSdp(problem), InputError);
+  problem.initialPoint = Vector::Constant(1, std::numeric_limits<double>::quiet_NaN());
+  EXPECT_THROW(solveSdp(problem), InputError);
 }
 
 TEST(Sdp, ReportsAnInfeasibleProblem) {

@@ -82,6 +82,41 @@ struct JointAnalysis {
   Eigen::Matrix2d P = Eigen::Matrix2d::Zero();
 };
 
+// Strictly feasible starting points (SdpProblem::initialPoint), so that DSDP starts inside the cone instead of
+// spending half its iterations on a phase-I infeasibility r. solveSdp checks them with Eigen and falls back to its
+// default start if one is not strictly inside; they change where DSDP starts, not what it converges to.
+//
+// Inverse form, y = (P̃, t): P̃ = εI makes the Schur complement ε(A + Aᵀ) + (t + ε²)I, negative definite for any A
+// once t < −ε λ_max(A + Aᵀ) − ε².
+Vector inverseFormStart(const Matrix& A) {
+  const double epsilon = 0.1 / (1.0 + A.norm());
+  const double t = -(epsilon * 2.0 * A.norm() + epsilon * epsilon + 1.0);
+  return (Vector(4) << epsilon, 0.0, epsilon, t).finished();
+}
+
+// Direct form, y = (P, β): the Lyapunov solution of AᵀP + PA = −2I (exists when A is Hurwitz) with β = 2‖P‖²
+// gives AᵀP + PA + I + P²/β ⪯ −I/2. For a non-Hurwitz A no start exists (the problem is infeasible): empty.
+Vector directFormStart(const Matrix& A) {
+  // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major 2×2.
+  Eigen::Matrix4d lyapunov = Eigen::Matrix4d::Zero();
+  for (int i = 0; i < 2; ++i) {
+    for (int j = 0; j < 2; ++j) {
+      for (int k = 0; k < 2; ++k) {
+        lyapunov(2 * j + i, 2 * j + k) += A(k, i);  // (AᵀP)_ij = Σ_k A_ki P_kj
+        lyapunov(2 * j + i, 2 * k + i) += A(k, j);  // (PA)_ij = Σ_k P_ik A_kj
+      }
+    }
+  }
+  const Eigen::Vector4d rhs(-2.0, 0.0, 0.0, -2.0);
+  const Eigen::FullPivLU<Eigen::Matrix4d> lu(lyapunov);
+  if (!lu.isInvertible()) return {};
+  const Eigen::Vector4d p = lu.solve(rhs);
+  const Eigen::Matrix2d P = (Eigen::Matrix2d() << p[0], p[2], p[1], p[3]).finished();
+  if (!(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P).eigenvalues().minCoeff() > 0.0)) return {};
+  const double norm = P.norm();
+  return (Vector(4) << P(0, 0), 0.5 * (P(0, 1) + P(1, 0)), P(1, 1), 2.0 * norm * norm).finished();
+}
+
 // The analysis SDP of one joint, A_i = [[0, 1], [−kp, −kv]]. Two equivalent forms:
 //  inverse form: with P̃ = P/β and t = 1/β, (4.93) divided by β reads A_iᵀP̃ + P̃A_i + tI + P̃P̃ ≺ 0, i.e.
 //                [[A_iᵀP̃ + P̃A_i + tI, P̃], [P̃, −I]] ⪯ 0, maximise t;
@@ -111,6 +146,7 @@ JointAnalysis analyzeJoint(double kp, double kv, bool inverseForm, const SdpSett
   }));
   // P ⪰ 0 (4.56); implied by the first block when A_i is Hurwitz, kept so that the printed problem is solved as is.
   problem.blocks.push_back(affineBlock(m, [&](const Vector& y) { return jointBlockMatrix(y, 1); }));
+  problem.initialPoint = inverseForm ? inverseFormStart(A) : directFormStart(A);
   JointAnalysis joint;
   joint.solution = solveSdp(problem, settings);
   if (inverseForm && joint.solution.status == SdpStatus::Optimal && !(joint.solution.y[scalarIndex] > 1e-8)) {
@@ -254,6 +290,10 @@ GainSynthesis synthesizeGains(const SynthesisOptions& options, const SdpSettings
     norm.bottomLeftCorner(s, n) = Y.transpose();
     return norm;
   }));
+
+  // Strictly feasible start (see inverseFormStart): Q = I (≻ q_min I as q_min < 1), Y = 0 (‖Y‖ < ȳ), and γ² = −3,
+  // which leaves the Schur complement −[[0, 1], [1, 0]] − (γ² + margin)I − I/(1 − margin) ≻ 0 for margin < 0.01.
+  problem.initialPoint = (Vector(m) << 1.0, 0.0, 1.0, 0.0, 0.0, -3.0).finished();
 
   GainSynthesis result;
   result.options = options;

@@ -33,6 +33,10 @@ void validate(const SdpProblem& problem, const SdpSettings& settings) {
               std::to_string(problem.variableCount));
   require(problem.objective.allFinite(), "sdp: objective is not finite");
   require(!problem.blocks.empty(), "sdp: the problem has no LMI blocks");
+  require(problem.initialPoint.size() == 0 || problem.initialPoint.size() == problem.variableCount,
+          "sdp: the initial point has " + std::to_string(problem.initialPoint.size()) + " entries, expected " +
+              std::to_string(problem.variableCount));
+  require(problem.initialPoint.allFinite(), "sdp: the initial point is not finite");
   require(settings.gapTolerance > 0.0 && settings.maxIterations > 0 && settings.variableBound > 0.0,
           "sdp: settings must be positive");
   for (std::size_t b = 0; b < problem.blocks.size(); ++b) {
@@ -135,6 +139,12 @@ SdpSolution solveOnce(const SdpProblem& problem, const SdpSettings& settings) {
     }
   }
 
+  bool startsInside = problem.initialPoint.size() == m &&
+                      problem.initialPoint.cwiseAbs().maxCoeff() < settings.variableBound;
+  for (int b = 0; b < blockCount && startsInside; ++b) {
+    startsInside = blockMinimumEigenvalue(problem, b, problem.initialPoint) > 0.0;
+  }
+
   std::lock_guard<std::mutex> lock(dsdpMutex());
   DSDP dsdp = nullptr;
   SDPCone cone = nullptr;
@@ -162,6 +172,10 @@ SdpSolution solveOnce(const SdpProblem& problem, const SdpSettings& settings) {
   if (info == 0) info = DSDPSetMaxIts(dsdp, settings.maxIterations);
   if (info == 0) info = DSDPSetYBounds(dsdp, -settings.variableBound, settings.variableBound);
   if (info == 0) info = DSDPSetStandardMonitor(dsdp, 0);
+  if (info == 0 && startsInside) {
+    for (int k = 0; k < m && info == 0; ++k) info = DSDPSetY0(dsdp, k + 1, problem.initialPoint[k]);
+    if (info == 0) info = DSDPSetR0(dsdp, 0.0);
+  }
   if (info == 0) info = DSDPSetup(dsdp);
   if (info == 0) info = DSDPSolve(dsdp);
 
@@ -253,6 +267,7 @@ SdpSolution solveSdp(const SdpProblem& problem, const SdpSettings& settings) {
   SdpProblem scaled;
   scaled.variableCount = m;
   scaled.objective = problem.objective.cwiseProduct(scale);
+  scaled.initialPoint = first.y.cwiseQuotient(scale);  // strictly inside every block (checked above)
   for (std::size_t b = 0; b < problem.blocks.size(); ++b) {
     const LmiBlock& block = problem.blocks[b];
     Matrix slack = block.constant;

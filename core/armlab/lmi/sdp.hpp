@@ -23,6 +23,10 @@ struct SdpProblem {
   int variableCount = 0;
   Vector objective;             ///< c (variableCount): cᵀy is maximised
   std::vector<LmiBlock> blocks;
+  /// Optional strictly feasible starting point (variableCount entries, every block ≻ 0 there). DSDP then starts
+  /// inside the cone with r = 0 and skips its infeasibility phase — about half the iterations on the 2-link
+  /// problems (41 → 19 for the synthesis). Empty, or not strictly feasible: DSDP's default start (y = 0 with r·I).
+  Vector initialPoint;
 };
 
 struct SdpSettings {
