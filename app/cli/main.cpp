@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "armlab/util/error.hpp"
+#include "armlab/util/process_memory.hpp"
 #include "cli_command.hpp"
 
 namespace armlab::cli {
@@ -26,6 +27,7 @@ void printHelp() {
 }  // namespace armlab::cli
 
 int main(int argc, char** argv) {
+  armlab::keepFreedMemoryForReuse();  // compare and sweeps run many simulations in one process
   using namespace armlab::cli;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {

@@ -8,6 +8,7 @@
 #include "armlab/control/registry.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/scenario.hpp"
+#include "armlab/util/process_memory.hpp"
 
 namespace {
 
@@ -52,4 +53,12 @@ const int registered = [] {
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// The CLI and the workbench run with the same heap policy (armlab/util/process_memory.hpp).
+int main(int argc, char** argv) {
+  armlab::keepFreedMemoryForReuse();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

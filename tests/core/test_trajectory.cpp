@@ -1,7 +1,9 @@
 // Trajectories: the thesis's closed forms, their exact derivatives, and user-typed expressions (muparser).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "armlab/trajectory/trajectory.hpp"
 #include "armlab/util/error.hpp"
@@ -85,6 +87,55 @@ TEST(Trajectory, SetpointIsConstant) {
   EXPECT_EQ(s.position, Eigen::Vector2d(0.2, -0.4));
   EXPECT_EQ(s.velocity.norm(), 0.0);
   EXPECT_THROW(makeSetpointTrajectory(Eigen::Vector2d(std::nan(""), 0.0)), InputError);
+}
+
+}  // namespace
+}  // namespace armlab
+
+namespace armlab {
+namespace {
+
+// The half-step grid sampler (RK4's t, t + h/2, t + h) against evaluate(k·Δ): sums of sines advance by rotation and
+// are re-anchored every SineSumGridSampler::kExactEvery points, so the drift must stay at rounding level over a long
+// walk, and jumps, repeats and going back must give the same values as evaluating afresh.
+void expectSamplerMatchesEvaluate(const Trajectory& trajectory, double spacing, double tolerance) {
+  const auto sampler = trajectory.gridSampler(spacing);
+  TrajectorySample fromGrid(trajectory.dof()), fromTime(trajectory.dof());
+  double worst = 0.0;
+  auto compare = [&](std::int64_t k) {
+    sampler->sample(k, fromGrid);
+    trajectory.evaluate(static_cast<double>(k) * spacing, fromTime);
+    for (int j = 0; j < trajectory.dof(); ++j) {
+      worst = std::max({worst, std::abs(fromGrid.position[j] - fromTime.position[j]),
+                        std::abs(fromGrid.velocity[j] - fromTime.velocity[j]) / 10.0,
+                        std::abs(fromGrid.acceleration[j] - fromTime.acceleration[j]) / 100.0});
+    }
+  };
+  for (std::int64_t k = 0; k <= 200001; ++k) compare(k);  // 100 s of RK4 at 1 kHz, every point
+  for (std::int64_t k : {7, 7, 6, 150000, 150001, 3}) compare(k);
+  EXPECT_LT(worst, tolerance) << trajectory.description();
+}
+
+TEST(TrajectoryGridSampler, SumsOfSinesMatchEvaluationOnTheGrid) {
+  // evaluate(t) itself rounds the angle ω t: at t = 100 s, ω = 2π that is ulp(628) ≈ 1.1e-13, so the two agree to a
+  // few ulps of the angle, not better.
+  expectSamplerMatchesEvaluate(*makeThesisTrajectory4103(), 0.5e-3, 4e-13);
+  expectSamplerMatchesEvaluate(*makeThesisTrajectory525(), 0.5e-3, 4e-13);
+  expectSamplerMatchesEvaluate(*makeThesisTrajectory457(), 0.25e-2, 4e-13);
+}
+
+TEST(TrajectoryGridSampler, OtherTrajectoriesAreEvaluatedOnTheGrid) {
+  const auto expression = makeExpressionTrajectory({"0.2*t^2", "sin(3*t)"});
+  const auto sampler = expression->gridSampler(1e-3);
+  TrajectorySample fromGrid(2), fromTime(2);
+  for (std::int64_t k : {0, 1, 1, 2, 10, 9, 1000}) {
+    sampler->sample(k, fromGrid);
+    expression->evaluate(static_cast<double>(k) * 1e-3, fromTime);
+    EXPECT_EQ(fromGrid.position, fromTime.position);
+    EXPECT_EQ(fromGrid.acceleration, fromTime.acceleration);
+  }
+  EXPECT_THROW(expression->gridSampler(0.0), InputError);
+  EXPECT_THROW(makeThesisTrajectory4103()->gridSampler(-1.0), InputError);
 }
 
 }  // namespace

@@ -112,6 +112,8 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   recording_.configure(n_, internalNames);
   row_.setZero(recording_.columnCount());
   recording_.reserve(static_cast<std::size_t>(totalSteps_ / config.recordEvery + 2));
+  desiredOnGrid_ = setup_.trajectory->gridSampler(0.5 * config.step);
+  noisyFeedback_ = feedbackIsNoisy();
   setup_.trajectory->evaluate(0.0, desiredNow_);
 }
 
@@ -126,9 +128,20 @@ void Simulator::measure(const Vector& x) {
   measuredQd_ = x.segment(n_, n_) + noiseQd_;
 }
 
-void Simulator::desiredAt(double t) {
-  // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: remembering the last two
-  // samples saves three of every five trajectory evaluations (a sum of sines costs a dozen sin/cos).
+bool Simulator::feedbackIsNoisy() const {
+  return setup_.positionNoise.amplitude() != 0.0 || setup_.velocityNoise.amplitude() != 0.0;
+}
+
+void Simulator::desiredAt(double t, std::int64_t halfStep) {
+  // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: on that grid the sampler
+  // remembers the last points and advances sums of sines by rotation (trajectory.hpp).
+  if (halfStep >= 0) {
+    if (halfStep != desiredHalfStep_) desiredOnGrid_->sample(halfStep, desired_);  // else desired_ holds it
+    desiredHalfStep_ = halfStep;
+    return;
+  }
+  desiredHalfStep_ = -1;
+  // Dormand–Prince's last stage is the next substep's first: remembering two samples saves re-evaluations.
   for (auto& cached : desiredCache_) {
     if (cached.valid && cached.time == t) {
       desired_ = cached.sample;
@@ -143,43 +156,70 @@ void Simulator::desiredAt(double t) {
   slot.sample = desired_;
 }
 
-void Simulator::evaluateController(double t, const Vector& x, Vector& torque, Vector& controllerDerivative) {
-  measure(x);
-  desiredAt(t);
-  const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
-  setup_.controller->compute(input, torque, controllerDerivative);
+void Simulator::evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
+                                   Vector& controllerDerivative) {
+  desiredAt(t, halfStep);
+  if (noisyFeedback_) {
+    measure(x);
+    const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
+    setup_.controller->compute(input, torque, controllerDerivative);
+  } else {
+    // Noise-free feedback: the controller reads the state itself (no copy into the measured vectors).
+    const ControlInput input{t, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_)};
+    setup_.controller->compute(input, torque, controllerDerivative);
+  }
 }
 
-void Simulator::derivative(double t, const Vector& x, Vector& dx, bool continuousController) {
+namespace {
+// out = a + h·b over `size` entries. The integrator's vectors hold a handful of entries (6 for the 2-link arm with
+// an adaptive controller): a plain loop costs a few instructions per entry, where a dynamic-size Eigen expression
+// spends tens on size checks and packet peeling (bench/core, callgrind).
+inline void addScaled(const Vector& a, double h, const Vector& b, Vector& out) {
+  const double* pa = a.data();
+  const double* pb = b.data();
+  double* po = out.data();
+  for (Eigen::Index i = 0, size = a.size(); i < size; ++i) po[i] = pa[i] + h * pb[i];
+}
+}  // namespace
+
+void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vector& dx, bool continuousController) {
+  double* d = dx.data();
+  const double* xv = x.data();
   if (continuousController) {
-    evaluateController(t, x, torque_, controllerDerivative_);
-    dx.tail(nc_) = controllerDerivative_;
+    evaluateController(t, halfStep, x, torque_, controllerDerivative_);
+    for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = controllerDerivative_[i];
   } else {
     torque_ = heldTorque_;
-    dx.tail(nc_).setZero();
+    for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = 0.0;
   }
+  const Vector* applied = &torque_;
   if (setup_.disturbance) {
     setup_.disturbance->evaluate(t, disturbance_);
-    netTorque_ = torque_ - disturbance_;  // (2.20): τ_d on the left side
-  } else {
-    netTorque_ = torque_;
+    for (int j = 0; j < n_; ++j) netTorque_[j] = torque_[j] - disturbance_[j];  // (2.20): τ_d on the left side
+    applied = &netTorque_;
   }
   const DynamicsModel& plant = activePlant(stageStartTime_);
-  plant.forwardDynamics(x.head(n_), x.segment(n_, n_), netTorque_, plantData_);
-  dx.head(n_) = x.segment(n_, n_);
-  dx.segment(n_, n_) = plantData_.acceleration;
+  plant.forwardDynamics(x.head(n_), x.segment(n_, n_), *applied, plantData_);
+  const double* acceleration = plantData_.acceleration.data();
+  for (int j = 0; j < n_; ++j) {
+    d[j] = xv[n_ + j];
+    d[n_ + j] = acceleration[j];
+  }
 }
 
-void Simulator::integrateRk4(double t0, double dt, bool firstStageReady) {
+void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady) {
   const bool continuous = setup_.config.controllerMode == ControllerMode::Continuous;
-  if (!firstStageReady) derivative(t0, x_, k1_, continuous);
-  xStage_ = x_ + 0.5 * dt * k1_;
-  derivative(t0 + 0.5 * dt, xStage_, k2_, continuous);
-  xStage_ = x_ + 0.5 * dt * k2_;
-  derivative(t0 + 0.5 * dt, xStage_, k3_, continuous);
-  xStage_ = x_ + dt * k3_;
-  derivative(t0 + dt, xStage_, k4_, continuous);
-  x_ += (dt / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+  if (!firstStageReady) derivative(t0, 2 * k, x_, k1_, continuous);
+  addScaled(x_, 0.5 * dt, k1_, xStage_);
+  derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k2_, continuous);
+  addScaled(x_, 0.5 * dt, k2_, xStage_);
+  derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k3_, continuous);
+  addScaled(x_, dt, k3_, xStage_);
+  derivative(t0 + dt, 2 * k + 2, xStage_, k4_, continuous);
+  const double sixth = dt / 6.0;
+  double* x = x_.data();
+  for (Eigen::Index i = 0, size = x_.size(); i < size; ++i)
+    x[i] += sixth * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
 }
 
 bool Simulator::integrateDormandPrince(double t0, double t1) {
@@ -197,19 +237,19 @@ bool Simulator::integrateDormandPrince(double t0, double t1) {
     }
     const bool last = t + h >= t1;
     if (last) h = t1 - t;
-    derivative(t, x_, k1_, continuous);
+    derivative(t, -1, x_, k1_, continuous);
     xStage_ = x_ + h * (a21 * k1_);
-    derivative(t + c2 * h, xStage_, k2_, continuous);
+    derivative(t + c2 * h, -1, xStage_, k2_, continuous);
     xStage_ = x_ + h * (a31 * k1_ + a32 * k2_);
-    derivative(t + c3 * h, xStage_, k3_, continuous);
+    derivative(t + c3 * h, -1, xStage_, k3_, continuous);
     xStage_ = x_ + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
-    derivative(t + c4 * h, xStage_, k4_, continuous);
+    derivative(t + c4 * h, -1, xStage_, k4_, continuous);
     xStage_ = x_ + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
-    derivative(t + c5 * h, xStage_, k5_, continuous);
+    derivative(t + c5 * h, -1, xStage_, k5_, continuous);
     xStage_ = x_ + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
-    derivative(t + h, xStage_, k6_, continuous);
+    derivative(t + h, -1, xStage_, k6_, continuous);
     xNew_ = x_ + h * (b1 * k1_ + b3 * k3_ + b4 * k4_ + b5 * k5_ + b6 * k6_);
-    derivative(t + h, xNew_, k7_, continuous);
+    derivative(t + h, -1, xNew_, k7_, continuous);
     xError_ = h * (e1 * k1_ + e3 * k3_ + e4 * k4_ + e5 * k5_ + e6 * k6_ + e7 * k7_);
     double errorNorm = 0.0;
     for (Eigen::Index i = 0; i < x_.size(); ++i) {
@@ -295,28 +335,30 @@ SimulationStatus Simulator::step() {
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
 
   // One noise sample per control step (C12).
-  const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
-  for (int j = 0; j < n_; ++j) {
-    noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
-    noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
+  if (noisyFeedback_) {
+    const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
+    for (int j = 0; j < n_; ++j) {
+      noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
+      noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
+    }
   }
   if (!continuous && stepIndex_ % stepsPerControl_ == 0) {
     // Sampled controller: evaluate, hold the torque for the period, update its state by forward Euler (a discrete
     // integrator at the control period).
-    evaluateController(t0, x_, heldTorque_, heldControllerDerivative_);
+    evaluateController(t0, 2 * stepIndex_, x_, heldTorque_, heldControllerDerivative_);
     x_.tail(nc_) += config.controlPeriod * heldControllerDerivative_;
   }
 
   // The recorded torque at t_k is the control law at (t_k, x_k), i.e. the first integrator stage.
   const bool rk4 = config.scheme == IntegratorScheme::RungeKutta4;
   if (continuous && rk4) {
-    derivative(t0, x_, k1_, true);
+    derivative(t0, 2 * stepIndex_, x_, k1_, true);
     torqueRecorded_ = torque_;
   } else if (continuous) {
-    evaluateController(t0, x_, torqueRecorded_, controllerDerivative_);
+    evaluateController(t0, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
   } else {
     torqueRecorded_ = heldTorque_;
-    desiredAt(t0);
+    desiredAt(t0, 2 * stepIndex_);
   }
   // The continuous RK4 first stage has just evaluated τ_d(t0); the other paths have not.
   if (setup_.disturbance && !(continuous && rk4)) setup_.disturbance->evaluate(t0, disturbance_);
@@ -327,7 +369,7 @@ SimulationStatus Simulator::step() {
   if (stepIndex_ % config.recordEvery == 0) recordRow(t0);
 
   if (rk4) {
-    integrateRk4(t0, dt, continuous);
+    integrateRk4(t0, dt, stepIndex_, continuous);
   } else if (!integrateDormandPrince(t0, t0 + dt)) {
     status_ = SimulationStatus::Failed;
     return status_;
@@ -337,7 +379,7 @@ SimulationStatus Simulator::step() {
   q_ = x_.head(n_);
   qd_ = x_.segment(n_, n_);
   xc_ = x_.tail(nc_);
-  desiredAt(t1);
+  desiredAt(t1, 2 * stepIndex_);
   desiredNow_ = desired_;
 
   if (!checkDivergence(t1)) {
@@ -348,9 +390,9 @@ SimulationStatus Simulator::step() {
     // Final row at t_N, with the control law evaluated there.
     stageStartTime_ = t1;
     if (continuous) {
-      evaluateController(t1, x_, torqueRecorded_, controllerDerivative_);
+      evaluateController(t1, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
     } else {
-      desiredAt(t1);
+      desiredAt(t1, 2 * stepIndex_);
     }
     if (setup_.disturbance) setup_.disturbance->evaluate(t1, disturbance_);
     if (!checkDivergence(t1)) {

@@ -85,13 +85,17 @@ class Simulator {
 
  private:
   // Derivative of the augmented state [q; q̇; x_c] at time t (the controller is evaluated here in continuous mode).
-  void derivative(double t, const Vector& x, Vector& dx, bool evaluateController);
+  // `halfStep` ≥ 0 says t = halfStep·dt/2, a point of the fixed-step grid (RK4 stages, sampled control); −1 an
+  // arbitrary time (Dormand–Prince stages).
+  void derivative(double t, std::int64_t halfStep, const Vector& x, Vector& dx, bool evaluateController);
   void measure(const Vector& x);
-  void desiredAt(double t);
-  void evaluateController(double t, const Vector& x, Vector& torque, Vector& controllerDerivative);
+  bool feedbackIsNoisy() const;
+  void desiredAt(double t, std::int64_t halfStep);
+  void evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
+                          Vector& controllerDerivative);
   void recordRow(double t);
   bool checkDivergence(double t);
-  void integrateRk4(double t0, double dt, bool firstStageReady);
+  void integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady);
   bool integrateDormandPrince(double t0, double t1);
   const DynamicsModel& activePlant(double t) const;
 
@@ -121,8 +125,11 @@ class Simulator {
     double time = 0.0;
     TrajectorySample sample;
   };
-  CachedSample desiredCache_[2];
+  CachedSample desiredCache_[2];  // off-grid times (Dormand–Prince)
   int nextCacheSlot_ = 0;
+  std::unique_ptr<TrajectoryGridSampler> desiredOnGrid_;  // on the half-step grid k·dt/2
+  std::int64_t desiredHalfStep_ = -1;                     // the grid point desired_ holds, or −1
+  bool noisyFeedback_ = false;
 };
 
 }  // namespace armlab

@@ -1,6 +1,7 @@
 #include "armlab/trajectory/trajectory.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "armlab/util/error.hpp"
@@ -24,6 +25,9 @@ class SineSumTrajectory final : public Trajectory {
   int dof() const override { return static_cast<int>(offsets_.size()); }
   std::string description() const override { return description_; }
   std::unique_ptr<Trajectory> clone() const override { return std::make_unique<SineSumTrajectory>(*this); }
+  std::unique_ptr<TrajectoryGridSampler> gridSampler(double spacing) const override;
+  const std::vector<double>& offsets() const { return offsets_; }
+  const std::vector<std::vector<SineTerm>>& terms() const { return terms_; }
   void evaluate(double t, TrajectorySample& sample) const override {
     for (int j = 0; j < dof(); ++j) {
       double q = offsets_[j], qd = 0.0, qdd = 0.0;
@@ -45,6 +49,83 @@ class SineSumTrajectory final : public Trajectory {
   std::vector<std::vector<SineTerm>> terms_;
   std::string description_;
 };
+
+// A sum of sines on a uniform grid: the phase θ_k = ω k Δ + φ of each term advances by the rotation
+// (sin, cos)(θ + ωΔ) = (s cos ωΔ + c sin ωΔ, c cos ωΔ − s sin ωΔ): a few multiplications instead of a sin and a cos,
+// which made the trajectory a third of an RK4 step (three half-step points per step, six terms for (4.103)).
+// Rounding grows by about one ulp per rotation, so the phase is recomputed exactly every kExactEvery points and on
+// any jump: samples agree with evaluate(k·Δ) to a few ulps of the angle ωt (< 4e-13 over 100 s, tested), and are
+// bit-reproducible for a given sequence of k.
+class SineSumGridSampler final : public TrajectoryGridSampler {
+ public:
+  static constexpr std::int64_t kExactEvery = 64;
+
+  SineSumGridSampler(const SineSumTrajectory& trajectory, double spacing) : spacing_(spacing) {
+    for (std::size_t j = 0; j < trajectory.terms().size(); ++j) {
+      for (const SineTerm& term : trajectory.terms()[j]) {
+        Phase phase;
+        phase.term = term;
+        phase.velocityScale = term.amplitude * term.frequency;
+        phase.accelerationScale = term.amplitude * term.frequency * term.frequency;
+        phase.stepCos = std::cos(term.frequency * spacing);
+        phase.stepSin = std::sin(term.frequency * spacing);
+        phases_.push_back(phase);
+      }
+      jointEnd_.push_back(phases_.size());
+    }
+    offsets_ = trajectory.offsets();
+  }
+
+  void sample(std::int64_t k, TrajectorySample& sample) override {
+    if (k != current_) {
+      const bool rotate = k == current_ + 1 && k % kExactEvery != 0;
+      for (Phase& p : phases_) {
+        if (rotate) {
+          const double s = p.sin * p.stepCos + p.cos * p.stepSin;
+          const double c = p.cos * p.stepCos - p.sin * p.stepSin;
+          p.sin = s;
+          p.cos = c;
+        } else {
+          const double angle = p.term.frequency * (static_cast<double>(k) * spacing_) + p.term.phase;
+          p.sin = std::sin(angle);
+          p.cos = std::cos(angle);
+        }
+      }
+      current_ = k;
+    }
+    // Per joint, accumulated in locals: the stores into the sample cannot then alias the phases being read.
+    const Phase* phase = phases_.data();
+    for (std::size_t j = 0; j < offsets_.size(); ++j) {
+      double q = offsets_[j], qd = 0.0, qdd = 0.0;
+      for (const Phase* end = phases_.data() + jointEnd_[j]; phase != end; ++phase) {
+        q += phase->term.amplitude * phase->sin;
+        qd += phase->velocityScale * phase->cos;
+        qdd -= phase->accelerationScale * phase->sin;
+      }
+      sample.position[j] = q;
+      sample.velocity[j] = qd;
+      sample.acceleration[j] = qdd;
+    }
+  }
+
+ private:
+  struct Phase {
+    SineTerm term;
+    double velocityScale = 0, accelerationScale = 0;
+    double stepCos = 1, stepSin = 0;
+    double sin = 0, cos = 1;
+  };
+  double spacing_;
+  std::vector<double> offsets_;
+  std::vector<Phase> phases_;         // joint by joint
+  std::vector<std::size_t> jointEnd_;  // one past joint j's last phase
+  std::int64_t current_ = std::numeric_limits<std::int64_t>::min();
+};
+
+std::unique_ptr<TrajectoryGridSampler> SineSumTrajectory::gridSampler(double spacing) const {
+  require(std::isfinite(spacing) && spacing > 0.0, "trajectory: the grid spacing must be > 0");
+  return std::make_unique<SineSumGridSampler>(*this, spacing);
+}
 
 class ExpressionTrajectory final : public Trajectory {
  public:
@@ -77,7 +158,44 @@ class ExpressionTrajectory final : public Trajectory {
   std::vector<TimeExpression> joints_;
 };
 
+// Any trajectory: evaluate at k·spacing, remembering the last two samples (RK4's t + h/2 is asked for twice and
+// its t + h starts the next step, so this saves three of every five evaluations).
+class EvaluatingGridSampler final : public TrajectoryGridSampler {
+ public:
+  EvaluatingGridSampler(const Trajectory& trajectory, double spacing) : trajectory_(trajectory), spacing_(spacing) {
+    for (Slot& slot : slots_) slot.sample = TrajectorySample(trajectory.dof());
+  }
+  void sample(std::int64_t k, TrajectorySample& sample) override {
+    for (const Slot& slot : slots_) {
+      if (slot.k == k) {
+        sample = slot.sample;
+        return;
+      }
+    }
+    Slot& slot = slots_[next_];
+    next_ ^= 1;
+    trajectory_.evaluate(static_cast<double>(k) * spacing_, slot.sample);
+    slot.k = k;
+    sample = slot.sample;
+  }
+
+ private:
+  struct Slot {
+    std::int64_t k = std::numeric_limits<std::int64_t>::min();
+    TrajectorySample sample;
+  };
+  const Trajectory& trajectory_;
+  double spacing_;
+  Slot slots_[2];
+  int next_ = 0;
+};
+
 }  // namespace
+
+std::unique_ptr<TrajectoryGridSampler> Trajectory::gridSampler(double spacing) const {
+  require(std::isfinite(spacing) && spacing > 0.0, "trajectory: the grid spacing must be > 0");
+  return std::make_unique<EvaluatingGridSampler>(*this, spacing);
+}
 
 std::unique_ptr<Trajectory> makeSineSumTrajectory(const std::vector<double>& offsets,
                                                   const std::vector<std::vector<SineTerm>>& terms,

@@ -1,6 +1,7 @@
 #pragma once
 // A joint-space desired trajectory: a pure function of time with position, velocity and acceleration
 // (KDL trajectory.hpp Pos/Vel/Acc, style.md §3).
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +18,15 @@ struct TrajectorySample {
   Vector acceleration;  ///< q̈_d, n
 };
 
+/// Samples a trajectory on the uniform grid t_k = k·spacing for one caller that walks the grid forward, as a
+/// fixed-step integrator does (RK4 visits t, t + h/2, t + h). Stateful: one per simulator, used from one thread.
+class TrajectoryGridSampler {
+ public:
+  virtual ~TrajectoryGridSampler() = default;
+  /// Fills `sample` (sized to dof) at t_k = k·spacing. Any k is allowed; consecutive ones are the fast case.
+  virtual void sample(std::int64_t k, TrajectorySample& sample) = 0;
+};
+
 class Trajectory {
  public:
   virtual ~Trajectory() = default;
@@ -26,6 +36,9 @@ class Trajectory {
   /// Fills `sample` (already sized to dof()) at time t (s). Must be thread-compatible: const, no shared state.
   virtual void evaluate(double t, TrajectorySample& sample) const = 0;
   virtual std::unique_ptr<Trajectory> clone() const = 0;
+  /// A sampler on the grid k·spacing (spacing > 0). This trajectory must outlive it. The default evaluates at
+  /// k·spacing and remembers the last two samples; sums of sines advance their phases by rotation instead.
+  virtual std::unique_ptr<TrajectoryGridSampler> gridSampler(double spacing) const;
 };
 
 /// q_d = 0.3 + 0.1 sin t, 0.3 + 0.1 cos t  — eq. (4.57), §4.6.
