@@ -26,3 +26,14 @@ add_custom_command(
   DEPENDS ${ARMLAB_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
   COMMENT "Embedding scenario presets")
 target_sources(armlab_core PRIVATE ${ARMLAB_PRESETS_CPP})
+
+# The integrator's inner loop (simulator, controllers, the 2-link model, trajectories) runs loops over 2–6 entries.
+# GCC's loop vectoriser wraps each in run-time alias checks and peeling that cost more than they save at that size
+# (bench/core with callgrind: see docs/models.md, "Speed"); Eigen's own explicit vectorisation is unaffected.
+set_source_files_properties(
+  ${CMAKE_CURRENT_SOURCE_DIR}/armlab/sim/simulator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/armlab/control/classical_controllers.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/armlab/control/neural_controllers.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/armlab/model/two_link_arm.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/armlab/trajectory/trajectory.cpp
+  PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")

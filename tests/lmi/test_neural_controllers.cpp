@@ -42,6 +42,13 @@ TEST(GaussianLayer, MatchesTheFormula) {
     const double d2 = std::pow(0.1 - c, 2) + std::pow(-0.2 - c, 2) + std::pow(0.3 - c, 2) + std::pow(0.05 - c, 2);
     EXPECT_NEAR(h[j], std::exp(-d2 / 200.0), 1e-15);
   }
+  // A narrow width makes h sensitive to the distance: the expanded sums must still give the formula's value.
+  gaussianRbfLayer(x, 1.5, 0.5, h);
+  for (int j = 0; j < kNeuralNodes; ++j) {
+    const double c = -1.5 + 0.5 * j;
+    const double d2 = std::pow(0.1 - c, 2) + std::pow(-0.2 - c, 2) + std::pow(0.3 - c, 2) + std::pow(0.05 - c, 2);
+    EXPECT_NEAR(h[j], std::exp(-d2 / 0.5), 1e-13 * std::exp(-d2 / 0.5) + 1e-300);
+  }
   Vector wrong(3);
   EXPECT_THROW(gaussianRbfLayer(x, 1.5, 10.0, wrong), InputError);
 }

@@ -1,5 +1,6 @@
 #include "armlab/control/neural_controllers.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "armlab/util/error.hpp"
@@ -19,10 +20,20 @@ void appendPerJointNames(std::vector<std::string>& names, const std::string& pre
 void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) {
   require(h.size() == kNeuralNodes, "rbf layer: h must have 7 entries");
   require(width > 0.0, "rbf layer: the width must be positive");
+  // Every centre is c_j·(1, …, 1), so ‖x − c_j 1‖² = Σx² − 2 c_j Σx + m c_j²: two sums instead of seven passes over x
+  // (the layer runs at every RK4 stage). The rounding is ε·(Σx² + m c_j²), far below what exp(−d/2b²) resolves.
+  double sum = 0.0, sumSquares = 0.0;
+  const double* xv = x.data();
+  const Eigen::Index m = x.size();
+  for (Eigen::Index i = 0; i < m; ++i) {
+    sum += xv[i];
+    sumSquares += xv[i] * xv[i];
+  }
+  const double scale = -1.0 / (2.0 * width * width);
   for (int j = 0; j < kNeuralNodes; ++j) {
     const double centre = -span + 2.0 * span * j / (kNeuralNodes - 1);
-    const double distanceSquared = (x.array() - centre).square().sum();
-    h[j] = std::exp(-distanceSquared / (2.0 * width * width));
+    const double distanceSquared = std::max(0.0, sumSquares - 2.0 * centre * sum + static_cast<double>(m) * centre * centre);
+    h[j] = std::exp(distanceSquared * scale);
   }
 }
 
@@ -104,8 +115,7 @@ void RbfCompensatedCtcController::compute(const ControlInput& in, VectorRef torq
     const JointLyapunov p = jointLyapunov(parameters_.value(kp_ + i), parameters_.value(kv_ + i), q);
     rate_[i] = p.p12 * x_[i] + p.p22 * x_[n + i];
   }
-  massFactor_.compute(nominalData_.mass);
-  massFactor_.solveInPlace(rate_);  // (xᵀPB M0⁻¹)ᵀ = M0⁻¹ BᵀP x, M0 symmetric
+  solveSymmetricPositiveInPlace(nominalData_.mass, massFactor_, rate_);  // (xᵀPB M0⁻¹)ᵀ = M0⁻¹ BᵀP x, M0 symmetric
   const double learningRate = parameters_.value(learningRate_);
   const double leakage = parameters_.value(leakage_);
   for (int i = 0; i < n; ++i) {

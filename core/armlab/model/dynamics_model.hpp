@@ -56,7 +56,8 @@ class DynamicsModel {
   virtual void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
                                VectorRef torque) const;
 
-  /// q̈ = M⁻¹ (τ − N q̇ − G − F) into `data.acceleration`. `torque` already includes −τ_d where relevant.
+  /// q̈ = M⁻¹ (τ − N q̇ − G − F) into `data.acceleration`. `torque` already includes −τ_d where relevant. Only
+  /// `acceleration` is guaranteed: an override may skip the other fields (the 2-link arm does, for speed).
   virtual void forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque, DynamicsData& data) const;
 
   /// Kinetic energy ½ q̇ᵀ M q̇ (J).

@@ -122,19 +122,29 @@ void TwoLinkArm::friction(ConstVectorRef qd, VectorRef friction) const {
   for (int i = 0; i < 2; ++i) friction[i] = lumped_.viscous[i] * qd[i] + lumped_.coulomb[i] * signum(qd[i]);
 }
 
-void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
-  // Same terms as the generic path, with shared trigonometry: this is the integrator's inner loop.
-  // The plant and the controller's nominal model are evaluated at the same q at every RK4 stage when the feedback is
-  // noise-free: a one-entry, per-thread memo of the trigonometry (keyed on the exact bits of q) halves the sin/cos
-  // calls, which dominate the step (bench/core, callgrind). Results are bit-identical with or without it.
+namespace {
+struct Trig {
+  double c1, s1, c2, s2;
+};
+// The plant and the controller's nominal model are evaluated at the same q at every RK4 stage when the feedback is
+// noise-free: a one-entry, per-thread memo of the trigonometry (keyed on the exact bits of q) halves the sin/cos
+// calls, which dominate the step (bench/core, callgrind). Results are bit-identical with or without it.
+Trig trigonometry(ConstVectorRef q) {
   struct TrigMemo {
-    double q0 = 0.0, q1 = 0.0, c1 = 1.0, s1 = 0.0, c2 = 1.0, s2 = 0.0;
+    double q0 = 0.0, q1 = 0.0;
+    Trig trig{1.0, 0.0, 1.0, 0.0};
   };
   static thread_local TrigMemo memo;
   if (q[0] != memo.q0 || q[1] != memo.q1 || std::isnan(q[0]) || std::isnan(q[1])) {
-    memo = {q[0], q[1], std::cos(q[0]), std::sin(q[0]), std::cos(q[1]), std::sin(q[1])};
+    memo = {q[0], q[1], {std::cos(q[0]), std::sin(q[0]), std::cos(q[1]), std::sin(q[1])}};
   }
-  const double c1 = memo.c1, s1 = memo.s1, c2 = memo.c2, s2 = memo.s2;
+  return memo.trig;
+}
+}  // namespace
+
+void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
+  // Same terms as the generic path, with shared trigonometry: this is the integrator's inner loop.
+  const auto [c1, s1, c2, s2] = trigonometry(q);
   const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
   const double b = lumped_.epsilon * s2;
   data.mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
@@ -154,10 +164,22 @@ void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData&
 
 void TwoLinkArm::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,
                                  DynamicsData& data) const {
-  computeTerms(q, qd, data);
+  // The integrator's plant call needs only q̈: M and N q̇ + G + F are formed in registers, with the same
+  // expressions as computeTerms (so q̈ is bit-identical), and only `data.acceleration` is written.
+  const auto [c1, s1, c2, s2] = trigonometry(q);
+  const double c12 = c1 * c2 - s1 * s2;
+  const double b = lumped_.epsilon * s2;
+  const double m00 = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
+  const double m01 = lumped_.beta + lumped_.epsilon * c2;
+  const double m11 = lumped_.beta;
+  const double gravity0 = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * c1);
+  const double gravity1 = gravityScale_ * lumped_.e1 * c12;
+  const double friction0 = lumped_.viscous[0] * qd[0] + lumped_.coulomb[0] * signum(qd[0]);
+  const double friction1 = lumped_.viscous[1] * qd[1] + lumped_.coulomb[1] * signum(qd[1]);
+  const double bias0 = (-b * qd[1]) * qd[0] + (-b * (qd[0] + qd[1])) * qd[1] + gravity0 + friction0;
+  const double bias1 = (b * qd[0]) * qd[0] + gravity1 + friction1;
   // Closed-form 2×2 solve (Cramer); det M > 0 by validate().
-  const double r0 = torque[0] - data.bias[0], r1 = torque[1] - data.bias[1];
-  const double m00 = data.mass(0, 0), m01 = data.mass(0, 1), m11 = data.mass(1, 1);
+  const double r0 = torque[0] - bias0, r1 = torque[1] - bias1;
   const double inverseDet = 1.0 / (m00 * m11 - m01 * m01);
   data.acceleration[0] = (m11 * r0 - m01 * r1) * inverseDet;
   data.acceleration[1] = (m00 * r1 - m01 * r0) * inverseDet;

@@ -1,5 +1,6 @@
 #include "armlab/sim/recording.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
 
@@ -62,6 +63,12 @@ void Recording::copyRowsTo(std::size_t first, std::size_t last, Recording& out) 
     if (first < last) out.columns_[c].values.insert(out.columns_[c].values.end(), source.begin() + first,
                                                     source.begin() + last);
   }
+}
+
+void Recording::eraseFirstRows(std::size_t count) {
+  count = std::min(count, rowCount());
+  for (auto& column : columns_)
+    column.values.erase(column.values.begin(), column.values.begin() + static_cast<std::ptrdiff_t>(count));
 }
 
 void writeCsvAtomically(const Recording& recording, const std::string& path, double fromTime, double toTime) {

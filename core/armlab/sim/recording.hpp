@@ -31,6 +31,9 @@ class Recording {
   void clear();
   /// Copies rows [first, last) into `out` (configured alike), for a GUI hand-off under a short lock.
   void copyRowsTo(std::size_t first, std::size_t last, Recording& out) const;
+  /// Removes the first `count` rows (all if fewer), keeping the columns' reserved storage, so that a holder that
+  /// has moved those rows elsewhere (the workbench spills them to disk) appends into the same memory again.
+  void eraseFirstRows(std::size_t count);
 
   // Column indices of the standard layout, for joint j (0-based).
   static constexpr int kTime = 0;
