@@ -1,5 +1,5 @@
 find_package(orocos_kdl REQUIRED)
-armlab_add_test(armlab_core_model_tests SOURCES test_two_link_arm.cpp test_two_link_kdl.cpp
+armlab_add_test(armlab_core_model_tests SOURCES test_two_link_arm.cpp test_two_link_kdl.cpp test_fast_trig.cpp
                 LIBS ${orocos_kdl_LIBRARIES})
 target_include_directories(armlab_core_model_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 armlab_add_test(armlab_core_sim_tests SOURCES test_simulator.cpp test_trajectory.cpp test_noise.cpp test_metrics.cpp)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "armlab/util/error.hpp"
+#include "armlab/util/fast_trig.hpp"
 
 namespace armlab {
 
@@ -136,7 +137,8 @@ Trig trigonometry(ConstVectorRef q) {
   };
   static thread_local TrigMemo memo;
   if (q[0] != memo.q0 || q[1] != memo.q1 || std::isnan(q[0]) || std::isnan(q[1])) {
-    memo = {q[0], q[1], {std::cos(q[0]), std::sin(q[0]), std::cos(q[1]), std::sin(q[1])}};
+    const SinCos first = sinCos(q[0]), second = sinCos(q[1]);  // armlab/util/fast_trig.hpp
+    memo = {q[0], q[1], {first.cos, first.sin, second.cos, second.sin}};
   }
   return memo.trig;
 }
