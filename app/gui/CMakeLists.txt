@@ -10,6 +10,7 @@ add_library(armlab_gui STATIC
   main_window.cpp
   osg_view_widget.cpp
   recording_export.cpp
+  recording_spill.cpp
   benchmark_mode.cpp
   ik_tab.cpp
   lmi_tab.cpp)

@@ -1,6 +1,8 @@
 #include "ik_tab.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
+#include <QElapsedTimer>
 #include <QGridLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -41,19 +43,41 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   runs_ = new QComboBox;
   bar->addWidget(runs_, 1);
   layout->addLayout(bar, 0, 0, 1, 2);
+  auto* dragBar = new QHBoxLayout;
+  dragToggle_ = new QCheckBox(tr("Drag target in 3D"));
+  dragToggle_->setObjectName("ikDragTarget");
+  dragToggle_->setToolTip(tr("Left-drag in the 3D view moves the target on the horizontal plane through it; the "
+                             "solver re-solves at every move (shift-drag pans, the right button zooms)"));
+  dragBar->addWidget(dragToggle_);
+  dragBar->addWidget(new QLabel(tr("Model")));
+  dragModel_ = new QComboBox;
+  for (const std::string& name : kinematicModelNames()) dragModel_->addItem(QString::fromStdString(name), QString::fromStdString(name));
+  dragBar->addWidget(dragModel_, 1);
+  dragBar->addWidget(new QLabel(tr("Point solver")));
+  dragSolver_ = new QComboBox;
+  for (const std::string& name : ikSolverNames()) dragSolver_->addItem(QString::fromStdString(name), QString::fromStdString(name));
+  dragSolver_->setCurrentIndex(std::max(0, dragSolver_->findData("lm")));
+  dragBar->addWidget(dragSolver_, 1);
+  layout->addLayout(dragBar, 1, 0, 1, 2);
+  dragStatus_ = new QLabel;
+  dragStatus_->setObjectName("ikDragStatus");
+  dragStatus_->setWordWrap(true);
+  dragStatus_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  dragStatus_->hide();
+  layout->addWidget(dragStatus_, 2, 0, 1, 2);
   status_ = new QLabel(tr("Pick an experiment and press Run."));
   status_->setWordWrap(true);
-  layout->addWidget(status_, 1, 0, 1, 2);
+  layout->addWidget(status_, 3, 0, 1, 2);
   jointChart_ = new widgets::TimeSeriesChart(tr("Joint solution q(t)"), tr("q [rad or m]"));
   errorChart_ = new widgets::TimeSeriesChart(tr("Task error e = x_d − x"), tr("e [m or rad]"));
-  layout->addWidget(jointChart_, 2, 0);
-  layout->addWidget(errorChart_, 2, 1);
+  layout->addWidget(jointChart_, 4, 0);
+  layout->addWidget(errorChart_, 4, 1);
   auto* replayBar = new QHBoxLayout;
   replayBar->addWidget(new QLabel(tr("Replay in 3D")));
   replay_ = new QSlider(Qt::Horizontal);
   replay_->setEnabled(false);
   replayBar->addWidget(replay_, 1);
-  layout->addLayout(replayBar, 3, 0, 1, 2);
+  layout->addLayout(replayBar, 5, 0, 1, 2);
   figures_ = new QTableWidget;
   figures_->setColumnCount(2);
   figures_->setHorizontalHeaderLabels({tr("figure"), tr("value")});
@@ -61,10 +85,19 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   figures_->verticalHeader()->setVisible(false);
   notes_ = new QPlainTextEdit;
   notes_->setReadOnly(true);
-  layout->addWidget(figures_, 4, 0);
-  layout->addWidget(notes_, 4, 1);
-  layout->setRowStretch(2, 3);
-  layout->setRowStretch(4, 2);
+  layout->addWidget(figures_, 6, 0);
+  layout->addWidget(notes_, 6, 1);
+  layout->setRowStretch(4, 3);
+  layout->setRowStretch(6, 2);
+
+  connect(dragToggle_, &QCheckBox::toggled, this, &IkTab::setDragMode);
+  // A new model or solver restarts drag mode with it.
+  for (QComboBox* combo : {dragModel_, dragSolver_})
+    connect(combo, &QComboBox::currentIndexChanged, this, [this] {
+      if (!dragMode()) return;
+      setDragMode(false);
+      setDragMode(true);
+    });
 
   connect(runButton_, &QPushButton::clicked, this, [this] { runPreset(presets_->currentData().toString()); });
   connect(runs_, &QComboBox::currentIndexChanged, this, [this] { showResult(); });
@@ -158,6 +191,92 @@ void IkTab::showResult() {
   replay_->setEnabled(!run.time.empty());
   replay_->setValue(replay_->maximum());
   showRunAt(replay_->value());
+}
+
+void IkTab::setDragMode(bool on) {
+  if (on == dragMode()) return;
+  {
+    const QSignalBlocker block(dragToggle_);
+    dragToggle_->setChecked(on);
+  }
+  dragResult_.reset();
+  if (!on) {
+    dragChain_.reset();
+    dragIk_.reset();
+    dragStatus_->hide();
+    emit dragModeChanged(false, dragTarget_);
+    return;
+  }
+  try {
+    dragChain_ = makeKinematicModel(dragModel_->currentData().toString().toStdString());
+    IkOptions options;
+    // Solved on the GUI thread at every mouse move: bounded so the view stays responsive (restarts included).
+    options.timeBudget = 0.02;
+    options.maxAttempts = 8;
+    dragIk_ = makeIkSolver(dragSolver_->currentData().toString().toStdString(), *dragChain_, options);
+    // Start away from the stretched-out singularity; prismatic joints a tenth into their travel (the SCARA's
+    // 15 m stroke would put mid-range far above the arm).
+    const Vector lower = dragChain_->lowerLimits(), upper = dragChain_->upperLimits();
+    dragQ_ = Vector::Constant(dragChain_->dof(), 0.4);
+    for (int i = 0; i < dragChain_->dof(); ++i)
+      if (dragChain_->joint(i).type == JointType::prismatic) dragQ_[i] = lower[i] + 0.1 * (upper[i] - lower[i]);
+    dragTarget_ = forwardKinematics(*dragChain_, dragQ_).translation();
+  } catch (const std::exception& e) {
+    dragChain_.reset();
+    dragIk_.reset();
+    emit failed(QString::fromUtf8(e.what()));
+    const QSignalBlocker block(dragToggle_);
+    dragToggle_->setChecked(false);
+    return;
+  }
+  dragStatus_->show();
+  emit dragModeChanged(true, dragTarget_);
+  solveDragTarget();
+}
+
+void IkTab::setDragTarget(const Eigen::Vector3d& p_WT) {
+  if (!dragMode() || !p_WT.allFinite()) return;
+  dragTarget_ = p_WT;
+  solveDragTarget();
+}
+
+void IkTab::solveDragTarget() {
+  QElapsedTimer clock;
+  clock.start();
+  try {
+    dragResult_ = dragIk_->solvePosition(dragTarget_, dragQ_);
+  } catch (const std::exception& e) {
+    emit failed(QString::fromUtf8(e.what()));
+    return;
+  }
+  dragSolveMs_ = clock.nsecsElapsed() * 1e-6;
+  // The next solve starts from this one (its closest point when the target is out of reach), so the arm moves
+  // continuously instead of jumping between branches.
+  dragQ_ = dragResult_->q;
+  dragStatus_->setText(dragStatusText());
+  emit dragTargetChanged(dragTarget_);
+  try {
+    emit poseChanged(scenes::chainPose(*dragChain_, dragResult_->q), dragChain_->reachBound());
+  } catch (const std::exception& e) {
+    emit failed(QString::fromUtf8(e.what()));
+  }
+}
+
+QString IkTab::dragStatusText() const {
+  if (!dragResult_ || !dragChain_) return {};
+  const IkResult& r = *dragResult_;
+  QStringList joints;
+  for (int i = 0; i < r.q.size(); ++i)
+    joints << QStringLiteral("%1 %2").arg(r.q[i], 0, 'f', 4).arg(dragChain_->joint(i).type == JointType::prismatic ? "m" : "rad");
+  const Eigen::Vector3d reached = r.achieved.translation();
+  QString text = tr("Target (%1, %2, %3) m — %4: ‖e‖ = %5 m after %6 iterations (%7 ms)")
+                     .arg(dragTarget_.x(), 0, 'f', 3).arg(dragTarget_.y(), 0, 'f', 3).arg(dragTarget_.z(), 0, 'f', 3)
+                     .arg(QString::fromUtf8(toString(r.status)))
+                     .arg(r.residual, 0, 'g', 3).arg(r.iterations).arg(dragSolveMs_, 0, 'f', 2);
+  if (r.status == IkStatus::unreachable)
+    text += tr(" — unreachable: the arm shows the closest point (%1, %2, %3) m")
+                .arg(reached.x(), 0, 'f', 3).arg(reached.y(), 0, 'f', 3).arg(reached.z(), 0, 'f', 3);
+  return text + tr("\nq = (%1)").arg(joints.join(", "));
 }
 
 void IkTab::showRunAt(int sliderPosition) {

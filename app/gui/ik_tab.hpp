@@ -1,7 +1,9 @@
 #pragma once
 // The inverse-kinematics tab (issue 3, item 7): pick one of the chapter-3 experiments (robot + solvers +
 // trajectory, ik_presets.hpp), run it off the GUI thread, then watch each solver's joint solution, task error,
-// status and figures; a time slider replays the run in the 3D scene.
+// status and figures; a time slider replays the run in the 3D scene. "Drag target": pick a model and a point
+// solver, then drag the target in the 3D view; the solver re-solves from the previous solution at every mouse move
+// and the tab shows the joints, the error, the status and the iterations.
 #include <QWidget>
 #include <atomic>
 #include <memory>
@@ -9,9 +11,11 @@
 #include <thread>
 
 #include "armlab/ik/ik_presets.hpp"
+#include "armlab/ik/ik_solver.hpp"
 #include "armlab/kinematics/kinematic_chain.hpp"
 #include "armlab/scenes/chain_pose.hpp"
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QPushButton;
@@ -35,15 +39,30 @@ class IkTab : public QWidget {
   bool busy() const { return worker_.joinable() && !finished_; }
   const std::optional<IkPresetResult>& result() const { return result_; }
 
+  /// Drag-target mode: on, the 3D view's left drag moves the target (MainWindow wires it).
+  void setDragMode(bool on);
+  bool dragMode() const { return dragChain_.has_value(); }
+  /// Moves the target (scene = the chain's base frame, m) and solves for it from the previous solution.
+  void setDragTarget(const Eigen::Vector3d& p_WT);
+  const Eigen::Vector3d& dragTarget() const { return dragTarget_; }
+  /// The last solve of drag mode (empty before the first).
+  const std::optional<IkResult>& dragResult() const { return dragResult_; }
+  const std::optional<KinematicChain>& dragChain() const { return dragChain_; }
+  QString dragStatusText() const;
+
  signals:
   /// The chain to draw at the replay time, and the reach for framing.
   void poseChanged(const armlab::scenes::ChainPose& pose, double reach);
   void failed(const QString& message);
   void finished();
+  /// Drag mode switched on or off, and the target it starts from.
+  void dragModeChanged(bool on, const Eigen::Vector3d& p_WT);
+  void dragTargetChanged(const Eigen::Vector3d& p_WT);
 
  private:
   void showResult();
   void showRunAt(int sliderPosition);
+  void solveDragTarget();
   QComboBox* presets_;
   QComboBox* runs_;
   QPushButton* runButton_;
@@ -57,6 +76,17 @@ class IkTab : public QWidget {
   std::atomic<bool> finished_{true};
   std::optional<IkPresetResult> result_;
   std::optional<KinematicChain> chain_;
+
+  QCheckBox* dragToggle_;
+  QComboBox* dragModel_;
+  QComboBox* dragSolver_;
+  QLabel* dragStatus_;
+  std::optional<KinematicChain> dragChain_;
+  std::unique_ptr<IkSolver> dragIk_;
+  Vector dragQ_;  ///< the last solution: the next solve's initial guess, so a drag follows one branch
+  Eigen::Vector3d dragTarget_ = Eigen::Vector3d::Zero();
+  std::optional<IkResult> dragResult_;
+  double dragSolveMs_ = 0;
 };
 
 }  // namespace armlab::gui

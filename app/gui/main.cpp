@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "armlab/scenario/presets.hpp"
+#include "armlab/util/process_memory.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "benchmark_mode.hpp"
 #include "ik_tab.hpp"
@@ -15,6 +16,7 @@
 #include "main_window.hpp"
 
 int main(int argc, char** argv) {
+  armlab::keepFreedMemoryForReuse();  // runs are reset and re-run: reuse their memory (armlab/util/process_memory.hpp)
   QApplication app(argc, argv);
   QApplication::setApplicationName("armlab");
   QApplication::setOrganizationName("ArmLab");
@@ -28,12 +30,17 @@ int main(int argc, char** argv) {
   const QCommandLineOption duration("duration", "run duration (s)", "seconds");
   const QCommandLineOption run("run", "start running at once");
   const QCommandLineOption ikPreset("ik", "open the inverse-kinematics tab and run this chapter-3 experiment", "name");
+  const QCommandLineOption ikDrag("ik-drag", "open the inverse-kinematics tab with a target to drag in the 3D view");
   const QCommandLineOption lmi("lmi", "open the LMI tab and synthesize gains");
   const QCommandLineOption no3d("no-3d", "no embedded 3D view (machines without OpenGL)");
   const QCommandLineOption speed("speed", "real-time factor (0: as fast as possible)", "factor");
   const QCommandLineOption bench("bench", "timing mode: run this many seconds of wall time, then report and quit", "seconds");
   const QCommandLineOption benchReport("bench-report", "write the timing report (JSON) here", "file");
-  parser.addOptions({ikPreset, lmi, preset, controllers, disturbance, duration, run, no3d, speed, bench, benchReport});
+  const QCommandLineOption benchRepaint("bench-repaint",
+                                        "timing mode: 'natural' (the paint each frame causes, default) or 'full' "
+                                        "(every chart and view repainted in full each frame)", "how", "natural");
+  parser.addOptions({ikPreset, ikDrag, lmi, preset, controllers, disturbance, duration, run, no3d, speed, bench, benchReport,
+                     benchRepaint});
   parser.process(app);
 
   armlab::gui::MainWindow::Options options;
@@ -69,7 +76,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (parser.isSet(bench)) {
-    auto* benchmark = new armlab::gui::BenchmarkMode(window, parser.value(bench).toDouble(), parser.value(benchReport));
+    const auto timing = parser.value(benchRepaint) == "full" ? armlab::gui::TimingMode::FullRepaint
+                                                             : armlab::gui::TimingMode::NaturalFlush;
+    auto* benchmark = new armlab::gui::BenchmarkMode(window, parser.value(bench).toDouble(), parser.value(benchReport), timing);
     QObject::connect(benchmark, &armlab::gui::BenchmarkMode::finished, &app, [&app](int code) { app.exit(code); });
     benchmark->start();
   } else if (parser.isSet(run)) {
@@ -78,6 +87,9 @@ int main(int argc, char** argv) {
   if (parser.isSet(ikPreset)) {
     window.showTab(1);
     window.ikTab()->runPreset(parser.value(ikPreset));
+  } else if (parser.isSet(ikDrag)) {
+    window.showTab(1);
+    window.ikTab()->setDragMode(true);
   } else if (parser.isSet(lmi)) {
     window.showTab(2);
     window.lmiTab()->compute();

@@ -1,6 +1,7 @@
 #include "main_window.hpp"
 
 #include <QApplication>
+#include <QChart>
 #include <QCheckBox>
 #include <QCloseEvent>
 #include <QComboBox>
@@ -102,8 +103,9 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     QMetaObject::invokeMethod(this, [this] { emit dataArrived(); scheduleRedraw(); }, Qt::QueuedConnection);
   });
   redrawTimer_.setSingleShot(true);
-  redrawTimer_.setInterval(16);  // coalesce: at most one redraw per ~60 Hz frame
+  redrawTimer_.setTimerType(Qt::PreciseTimer);
   connect(&redrawTimer_, &QTimer::timeout, this, &MainWindow::redraw);
+  sinceRedrawStart_.start();
 
   scene_ = std::make_unique<scenes::ArmScene>();
   buildMenus();
@@ -141,9 +143,31 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     if (view3d_) view3d_->update();
   });
   connect(ikTab_, &IkTab::failed, this, [this](const QString& message) { showError(tr("Inverse kinematics: %1").arg(message)); });
+  // Drag target: the view's left drag moves the IK target on the horizontal plane through it.
+  connect(ikTab_, &IkTab::dragModeChanged, this, [this](bool on, const Eigen::Vector3d& p_WT) {
+    const bool active = on && middleTabs_->currentIndex() == 1;
+    sceneControllerLabel_->setText(active ? tr("3D: drag the target (left button; shift pans)")
+                                          : tr("3D: inverse-kinematics replay"));
+    scene_->setTargetMarker(p_WT);
+    scene_->setTargetVisible(active);
+    scene_->clearTrail();
+    if (view3d_) {
+      view3d_->setPlaneDrag(active, p_WT.z());
+      view3d_->update();
+    }
+  });
+  connect(ikTab_, &IkTab::dragTargetChanged, this, [this](const Eigen::Vector3d& p_WT) {
+    scene_->setTargetMarker(p_WT);
+    if (view3d_) view3d_->update();
+  });
   connect(middleTabs_, &QTabWidget::currentChanged, this, [this](int index) {
-    sceneControllerLabel_->setText(index == 1 ? tr("3D: inverse-kinematics replay") : tr("3D: arm of"));
+    const bool dragging = index == 1 && ikTab_->dragMode();
+    sceneControllerLabel_->setText(dragging     ? tr("3D: drag the target (left button; shift pans)")
+                                   : index == 1 ? tr("3D: inverse-kinematics replay")
+                                                : tr("3D: arm of"));
     sceneController_->setVisible(index != 1);
+    scene_->setTargetVisible(dragging);
+    if (view3d_) view3d_->setPlaneDrag(dragging, ikTab_->dragTarget().z());
     scene_->clearTrail();
     lastTrailTime_ = -1;
     scene_->setReach(index == 0 ? dynamicsReach_ : scene_->reach());
@@ -184,7 +208,10 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   sceneLayout->addLayout(sceneBar);
   if (options_.with3dView) {
     view3d_ = new OsgViewWidget;
+    view3d_->setObjectName("view3d");
     view3d_->setScene(scene_->root());
+    connect(view3d_, &OsgViewWidget::planeDragged, this,
+            [this](const osg::Vec3d& p_W) { ikTab_->setDragTarget(Eigen::Vector3d(p_W.x(), p_W.y(), p_W.z())); });
     sceneLayout->addWidget(view3d_, 1);
   } else {
     auto* placeholder = new QLabel(tr("3D view off (no OpenGL display)"));
@@ -433,6 +460,8 @@ void MainWindow::rebuildCharts() {
       connect(chart, &widgets::TimeSeriesChart::followingChanged, this, [this](bool on) {
         if (on) setFollowing(true);
       });
+      // A new plot width (resize, wider axis labels) changes the decimation's column count: decimate again.
+      connect(chart->chart(), &QChart::plotAreaChanged, this, &MainWindow::scheduleRedraw);
       charts_[static_cast<std::size_t>(q)].push_back(chart);
       chartGrid_->addWidget(chart, q, j);
     }
@@ -517,6 +546,8 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   finalMetricsDone_ = false;
   awaitingChart_.clear();
   applied_.clear();
+  torqueChartShownTime_.clear();
+  chartStates_.clear();
   simulatedTime_ = 0;
   scene_->clearTrail();
   lastTrailTime_ = -1;
@@ -675,7 +706,12 @@ void MainWindow::updateRunButtons() {
 }
 
 void MainWindow::scheduleRedraw() {
-  if (!redrawTimer_.isActive()) redrawTimer_.start();
+  // Coalesce to one redraw per frame period counted from the previous redraw's start (not from the data's
+  // arrival, which would add the redraw's own duration to every period and cap the rate well below 60 Hz).
+  // Rounded down to whole milliseconds; the timer's own latency (~0.5–1 ms) brings the period to about 16.7 ms.
+  if (redrawTimer_.isActive()) return;
+  const double wait = kFramePeriodMs - sinceRedrawStart_.nsecsElapsed() * 1e-6;
+  redrawTimer_.start(static_cast<int>(std::clamp(std::floor(wait), 0.0, kFramePeriodMs)));
 }
 
 double MainWindow::latestTime() const {
@@ -688,6 +724,9 @@ double MainWindow::latestTime() const {
 void MainWindow::redraw() {
   QElapsedTimer clock;
   clock.start();
+  if (timingMode_ != TimingMode::Off && frameCount_ > 0) timings_.interval.push_back(sinceRedrawStart_.nsecsElapsed() * 1e-6);
+  sinceRedrawStart_.start();
+  ++frameCount_;
   Handoff handoff = runner_->take();
   if (handoff.generation != generation_) return;  // data of runs replaced since
   for (std::size_t c = 0; c < handoff.streams.size() && c < histories_.size(); ++c) {
@@ -697,6 +736,7 @@ void MainWindow::redraw() {
   }
   simulatedTime_ = handoff.simulatedTime;
   recordingBytes_ = handoff.recordingBytes;
+  spilledBytes_ = handoff.spilledBytes;
   realTimeFactor_ = handoff.realTimeFactor;
   if (playing_ != handoff.playing) {
     playing_ = handoff.playing;
@@ -718,25 +758,27 @@ void MainWindow::redraw() {
     awaitingChart_.push_back(std::move(applied));
   }
   if (!handoff.iae.empty()) metrics_->setLiveIae(handoff.iae);
-
-  updateCharts();
+  updateCharts(playing_);
   updateScene();
 
-  // A gain change is visible once its controller's chart holds samples computed after it.
-  const auto now = std::chrono::steady_clock::now();
+  // A gain change is visible once a torque chart has been redrawn with samples computed after it; the latency is
+  // taken at the end of this frame (after its paint in the benchmark mode).
+  std::vector<std::chrono::steady_clock::time_point> shownGainChanges;
   for (auto it = awaitingChart_.begin(); it != awaitingChart_.end();) {
     const auto c = static_cast<std::size_t>(it->controller);
-    if (c < histories_.size() && !histories_[c].empty() && histories_[c].lastTime() > it->simulatedTime) {
-      const double ms = std::chrono::duration<double, std::milli>(now - it->requested).count();
-      timings_.sliderToChart.push_back(ms);
-      latencyLabel_->setText(tr("gain → chart %1 ms").arg(ms, 0, 'f', 0));
+    if (c < torqueChartShownTime_.size() && torqueChartShownTime_[c] > it->simulatedTime) {
+      shownGainChanges.push_back(it->requested);
       it = awaitingChart_.erase(it);
     } else {
       ++it;
     }
   }
-  timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulatedTime_, 0, 'f', 3).arg(scenario_.simulation.duration, 0, 'f', 1));
-  rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : tr("paused"));
+  // The status texts at 10 Hz while playing: a new label text re-lays out the status bar.
+  if (!playing_ || !sinceStatusText_.isValid() || sinceStatusText_.elapsed() >= 100) {
+    sinceStatusText_.start();
+    timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulatedTime_, 0, 'f', 3).arg(scenario_.simulation.duration, 0, 'f', 1));
+    rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : tr("paused"));
+  }
 
   const bool allStopped = !statuses_.empty() && std::none_of(statuses_.begin(), statuses_.end(), [](SimulationStatus s) {
     return s == SimulationStatus::Running;
@@ -744,47 +786,128 @@ void MainWindow::redraw() {
   if (allStopped && !finalMetricsDone_) computeFinalMetrics();
 
   const double updateMs = clock.nsecsElapsed() * 1e-6;
-  if (timingMode_) {
+  if (timingMode_ != TimingMode::Off) {
     timings_.update.push_back(updateMs);
     QElapsedTimer paint;
     paint.start();
-    // The chart scenes process their changes through queued calls: deliver them, then paint synchronously.
-    QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
-    chartArea_->repaint();
-    metrics_->repaint();
-    if (view3d_) view3d_->repaint();
+    if (timingMode_ == TimingMode::FullRepaint) {
+      // The measure used before staggering: every chart, the IAE panel and the 3D view repainted in full.
+      QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
+      chartArea_->repaint();
+      metrics_->repaint();
+      if (view3d_) view3d_->repaint();
+    } else {
+      // What the event loop does next, done now so that it is timed: the chart scenes process their changes
+      // (queued calls), layouts run, and the window repaints its dirty regions and flushes them to the display.
+      // Each pass can post the next stage's events, hence a few passes.
+      for (int pass = 0; pass < 4; ++pass) QCoreApplication::sendPostedEvents();
+    }
     timings_.paint.push_back(paint.nsecsElapsed() * 1e-6);
+    timings_.total.push_back(clock.nsecsElapsed() * 1e-6);
     if (view3d_) timings_.scenePaint.push_back(view3d_->lastFrameMilliseconds());
+  }
+  const auto frameEnd = std::chrono::steady_clock::now();
+  for (const auto& requested : shownGainChanges) {
+    const double ms = std::chrono::duration<double, std::milli>(frameEnd - requested).count();
+    timings_.sliderToChart.push_back(ms);
+    latencyLabel_->setText(tr("gain → chart %1 ms").arg(ms, 0, 'f', 0));
   }
   emit redrawn();
 }
 
-void MainWindow::updateCharts() {
+void MainWindow::updateCharts(bool streaming) {
   const double latest = latestTime();
   double t0 = userT0_, t1 = userT1_;
-  if (!charts_.empty() && !charts_[0].empty()) {
-    if (following_) charts_[0][0]->visibleTimeRange(latest, t0, t1);
-  }
+  if (following_ && !charts_.empty() && !charts_[0].empty()) charts_[0][0]->visibleTimeRange(latest, t0, t1);
+  std::size_t chartCount = 0;
+  for (const auto& row : charts_) chartCount += row.size();
+  chartStates_.resize(chartCount);
+  torqueChartShownTime_.resize(histories_.size(), -1.0);
+  // While streaming, at most this many charts change an axis or re-settle (a full rebuild of their curves) in one
+  // frame; the others keep their previous range a few frames longer. Otherwise the follow window's step, which all
+  // charts take at the same moment, would put six rebuilds into one frame.
+  int rebuildsLeft = streaming ? kChartRebuildsPerFrame : std::numeric_limits<int>::max();
+
+  std::size_t index = 0;
   for (std::size_t q = 0; q < charts_.size(); ++q)
-    for (std::size_t j = 0; j < charts_[q].size(); ++j) {
+    for (std::size_t j = 0; j < charts_[q].size(); ++j, ++index) {
       widgets::TimeSeriesChart* chart = charts_[q][j];
-      chart->setTimeRange(t0, t1);
-      const int columns = chart->plotColumns();
-      const double flat = 0.5 * chart->valuePerPixel();
-      int series = 0;
-      double low = std::numeric_limits<double>::infinity(), high = -low;
-      const auto show = [&](const widgets::SampleView& samples) {
-        const QList<QPointF> points = widgets::decimateMinMax(samples, t0, t1, columns, flat);
-        for (const QPointF& p : points)
-          if (p.x() >= t0 && p.x() <= t1) low = std::min(low, p.y()), high = std::max(high, p.y());
-        chart->setPoints(series++, points);
-      };
-      const auto channel = [&](int k) { return kChannelsPerJoint * static_cast<int>(j) + k; };
+      ChartState& state = chartStates_[index];
       const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
-      for (const widgets::SeriesHistory& history : histories_)
-        if (series < chart->seriesCount()) show(history.view(channel(k)));
-      if (q == 0 && !histories_.empty() && series < chart->seriesCount()) show(histories_[0].view(channel(kDesiredPosition)));
-      if (following_) chart->fitValueAxis(low, high);
+      const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
+      // The curves in legend order: one per controller, then (positions) the desired trajectory.
+      std::vector<widgets::SampleView> curves;
+      for (const widgets::SeriesHistory& history : histories_) curves.push_back(history.view(channel(k)));
+      if (q == 0 && !histories_.empty()) curves.push_back(histories_[0].view(channel(kDesiredPosition)));
+      curves.resize(std::min<std::size_t>(curves.size(), static_cast<std::size_t>(chart->seriesCount())));
+
+      const bool rangeDiffers = chart->timeAxis()->min() != t0 || chart->timeAxis()->max() != t1;
+      const int columns = chart->plotColumns();
+      // A new value axis only changes the flat tolerance of the decimation; worth a re-settle when it is off by 2×.
+      const double toleranceRatio = 0.5 * chart->valuePerPixel() / std::max(1e-300, state.flatTolerance);
+      const bool stale = state.t0 != chart->timeAxis()->min() || state.t1 != chart->timeAxis()->max() ||
+                         state.columns != columns || !(toleranceRatio > 0.5 && toleranceRatio < 2.0);
+      const double columnWidth = (chart->timeAxis()->max() - chart->timeAxis()->min()) / columns;
+      const bool liveGrown = std::floor((latest - state.t0) / columnWidth) - state.splitColumn > columns / 8 + 2;
+      // Settle (re-decimate the settled part, and take the new time range) when the axes moved or the live data
+      // have grown past an eighth of the plot (a zoomed, non-following view of a running run); while streaming
+      // only within the frame's budget, otherwise always (one consistent full picture).
+      bool settle = !streaming || !state.valid;
+      if (!settle && (rangeDiffers || stale || liveGrown) && rebuildsLeft > 0) {
+        settle = true;
+        --rebuildsLeft;
+      }
+      const double c0 = settle ? t0 : chart->timeAxis()->min();
+      const double c1 = settle ? t1 : chart->timeAxis()->max();
+      if (settle) {
+        if (rangeDiffers) {
+          chart->clearPoints();  // so the range change does not re-map points about to be replaced
+          chart->setTimeRange(c0, c1);
+        }
+        const double settledWidth = (c1 - c0) / columns;
+        state.valid = true;
+        state.t0 = chart->timeAxis()->min();
+        state.t1 = chart->timeAxis()->max();
+        state.columns = columns;
+        state.flatTolerance = 0.5 * chart->valuePerPixel();
+        state.splitColumn = std::clamp(static_cast<int>(std::floor((latest - c0) / settledWidth)), 0, columns);
+        state.splitTime = c0 + state.splitColumn * settledWidth;
+        state.settledLow = std::numeric_limits<double>::infinity();
+        state.settledHigh = -state.settledLow;
+        for (std::size_t s = 0; s < curves.size(); ++s) {
+          const QList<QPointF> points =
+              state.splitColumn > 0 ? widgets::decimateMinMax(curves[s], c0, state.splitTime, state.splitColumn, state.flatTolerance)
+                                    : QList<QPointF>();
+          for (const QPointF& p : points)
+            if (p.x() >= c0 && p.x() <= c1) state.settledLow = std::min(state.settledLow, p.y()), state.settledHigh = std::max(state.settledHigh, p.y());
+          chart->setSettledPoints(static_cast<int>(s), points);
+        }
+        state.liveUntil = -1;
+      }
+      // The live part: from the split to the right edge, replaced only when new samples arrived.
+      if (settle || latest != state.liveUntil) {
+        double low = state.settledLow, high = state.settledHigh;
+        const double liveStart = state.splitTime, liveEnd = state.t1;
+        const int liveColumnCount = state.columns - state.splitColumn;
+        for (std::size_t s = 0; s < curves.size(); ++s) {
+          const QList<QPointF> points =
+              liveColumnCount > 0 ? widgets::decimateMinMax(curves[s], liveStart, liveEnd, liveColumnCount, state.flatTolerance)
+                                  : QList<QPointF>();
+          for (const QPointF& p : points)
+            if (p.x() >= state.t0 && p.x() <= state.t1) low = std::min(low, p.y()), high = std::max(high, p.y());
+          chart->setLivePoints(static_cast<int>(s), points);
+        }
+        state.liveUntil = latest;
+        // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
+        // clipped at the plot's edge for the frame or two it may wait).
+        if (following_ && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
+          if (streaming) --rebuildsLeft;
+          chart->fitValueAxis(low, high);
+        }
+      }
+      if (q == static_cast<std::size_t>(ChartQuantity::Torque))
+        for (std::size_t c = 0; c < histories_.size(); ++c)
+          if (!histories_[c].empty()) torqueChartShownTime_[c] = histories_[c].lastTime();
     }
 }
 

@@ -42,12 +42,25 @@ class LmiTab;
 
 enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
 
+/// How the benchmark mode times a frame.
+enum class TimingMode {
+  Off,
+  /// After the update, the posted events it caused are delivered at once (scene processing, layout, repaint of the
+  /// dirty regions, flush to the display): the work the event loop would do for this frame, timed.
+  NaturalFlush,
+  /// After the update, every chart, the IAE panel and the 3D view are repainted in full (the earlier measure).
+  FullRepaint,
+};
+
 /// Timings the benchmark mode collects (milliseconds).
 struct FrameTimings {
   std::vector<double> update;       ///< hand-off, history, decimation, series replace, scene pose
-  std::vector<double> paint;        ///< synchronous repaint of charts and 3D view (benchmark mode only)
+  std::vector<double> paint;        ///< what follows the update until the frame is on the display (TimingMode)
+  std::vector<double> total;        ///< update + paint: the whole frame
+  std::vector<double> interval;     ///< from one redraw's start to the next one's (1000 / frame rate)
   std::vector<double> scenePaint;   ///< the 3D view's paintGL alone
-  std::vector<double> sliderToChart;///< from a gain change to the first redraw showing samples computed with it
+  std::vector<double> sliderToChart;///< from a gain change to the end of the first frame whose torque chart shows
+                                    ///< samples computed with it
 };
 
 class MainWindow : public QMainWindow {
@@ -93,13 +106,14 @@ class MainWindow : public QMainWindow {
   int controllerCount() const { return static_cast<int>(histories_.size()); }
   SimulationRunner& runner() { return *runner_; }
   double latestTime() const;
-  /// Bytes held by the runs' full-rate recordings (as of the last hand-off).
+  /// Bytes of the runs' full-rate recordings held in memory, and spilled to disk (as of the last hand-off).
   std::size_t recordingBytes() const { return recordingBytes_; }
+  std::size_t spilledRecordingBytes() const { return spilledBytes_; }
   const FrameTimings& timings() const { return timings_; }
   /// Every gain change the simulation thread applied in the current runs, in order.
   const std::vector<AppliedParameter>& appliedParameters() const { return applied_; }
-  /// Benchmark mode: every redraw also repaints synchronously and is timed.
-  void setTimingMode(bool on) { timingMode_ = on; }
+  /// Benchmark mode: every redraw also delivers its paint synchronously and is timed.
+  void setTimingMode(TimingMode mode) { timingMode_ = mode; }
   void setFollowing(bool following);
 
  signals:
@@ -120,7 +134,9 @@ class MainWindow : public QMainWindow {
   Scenario scenarioFromControls() const;
   void scheduleRedraw();
   void redraw();
-  void updateCharts();
+  /// Redraws the charts from the histories. Streaming (the runs play): only the live parts past each chart's
+  /// split are replaced, and at most kChartRebuildsPerFrame charts re-settle; otherwise everything is redrawn.
+  void updateCharts(bool streaming);
   void updateScene();
   /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
   bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
@@ -140,19 +156,37 @@ class MainWindow : public QMainWindow {
   std::vector<SimulationStatus> statuses_;
   bool finalMetricsDone_ = false;
   double simulatedTime_ = 0, realTimeFactor_ = 0;
-  std::size_t recordingBytes_ = 0;
+  std::size_t recordingBytes_ = 0, spilledBytes_ = 0;
   bool playing_ = false;
   int dof_ = 2;
   std::vector<double> linkLengths_;
 
+  static constexpr double kFramePeriodMs = 16.0;
   QTimer redrawTimer_;
+  QElapsedTimer sinceRedrawStart_;
+  QElapsedTimer sinceStatusText_;
+  std::uint64_t frameCount_ = 0;
+  /// Per controller: the latest sample time a torque chart showed at its last refresh (slider → chart latency).
+  std::vector<double> torqueChartShownTime_;
+  /// What a chart's settled part was decimated for (TimeSeriesChart: settled and live parts).
+  struct ChartState {
+    bool valid = false;
+    double t0 = 0, t1 = 0, flatTolerance = 0;
+    int columns = 0;
+    int splitColumn = 0;   ///< pixel columns [0, splitColumn) are settled, the rest live
+    double splitTime = 0;
+    double settledLow = 0, settledHigh = 0;
+    double liveUntil = -1; ///< the latest sample time the live part holds
+  };
+  std::vector<ChartState> chartStates_;  ///< row-major over charts_
+  static constexpr int kChartRebuildsPerFrame = 1;
   bool following_ = true;
   double userT0_ = 0, userT1_ = 10;
 
   // Gain changes waiting for the chart: id → (controller, simulated time it acts from, request time).
   std::vector<AppliedParameter> awaitingChart_;
   std::vector<AppliedParameter> applied_;
-  bool timingMode_ = false;
+  TimingMode timingMode_ = TimingMode::Off;
   FrameTimings timings_;
   double lastTrailTime_ = -1;
 

@@ -7,6 +7,7 @@
 #include <QPainter>
 #include <QWheelEvent>
 #include <chrono>
+#include <cmath>
 #include <osgGA/TrackballManipulator>
 
 #include "armlab/scenes/arm_scene.hpp"
@@ -68,10 +69,7 @@ void OsgViewWidget::renderFrame() {
   const auto start = std::chrono::steady_clock::now();
   if (!framebuffer_ || framebuffer_->size() != size) {
     framebuffer_ = std::make_unique<QOpenGLFramebufferObject>(size, QOpenGLFramebufferObject::CombinedDepthStencil);
-    window_->resized(0, 0, size.width(), size.height());
-    events()->windowResize(0, 0, size.width(), size.height());
-    viewer_->getCamera()->setViewport(0, 0, size.width(), size.height());
-    viewer_->getCamera()->setProjectionMatrixAsPerspective(35.0, static_cast<double>(size.width()) / size.height(), 0.05, 200.0);
+    updateProjection(size);
   }
   framebuffer_->bind();
   window_->setDefaultFboId(framebuffer_->handle());
@@ -81,6 +79,47 @@ void OsgViewWidget::renderFrame() {
   framebuffer_->release();
   context_->doneCurrent();
   lastFrameMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+void OsgViewWidget::updateProjection(const QSize& pixels) {
+  window_->resized(0, 0, pixels.width(), pixels.height());
+  events()->windowResize(0, 0, pixels.width(), pixels.height());
+  viewer_->getCamera()->setViewport(0, 0, pixels.width(), pixels.height());
+  viewer_->getCamera()->setProjectionMatrixAsPerspective(35.0, static_cast<double>(pixels.width()) / pixels.height(), 0.05, 200.0);
+}
+
+osg::Matrixd OsgViewWidget::viewProjectionWindow() const {
+  const osg::Camera* camera = viewer_->getCamera();
+  // The manipulator's matrix, not the camera's: the camera takes it only in the next frame().
+  const osg::Matrixd view = viewer_->getCameraManipulator()->getInverseMatrix();
+  return view * camera->getProjectionMatrix() * camera->getViewport()->computeWindowMatrix();
+}
+
+bool OsgViewWidget::pointOnPlane(const QPointF& position, double height, osg::Vec3d& p_W) const {
+  const double ratio = devicePixelRatioF();
+  // OSG's window y grows upwards, Qt's downwards.
+  const double x = position.x() * ratio, y = static_cast<double>(viewer_->getCamera()->getViewport()->height()) - position.y() * ratio;
+  const osg::Matrixd inverse = osg::Matrixd::inverse(viewProjectionWindow());
+  const osg::Vec3d near = osg::Vec3d(x, y, 0.0) * inverse, far = osg::Vec3d(x, y, 1.0) * inverse;
+  const osg::Vec3d direction = far - near;
+  if (std::abs(direction.z()) < 1e-12) return false;
+  const double s = (height - near.z()) / direction.z();
+  if (!(s > 0.0)) return false;
+  p_W = near + direction * s;
+  return true;
+}
+
+QPointF OsgViewWidget::widgetPosition(const osg::Vec3d& p_W) const {
+  const double ratio = devicePixelRatioF();
+  const osg::Vec3d window = p_W * viewProjectionWindow();
+  return {window.x() / ratio, (static_cast<double>(viewer_->getCamera()->getViewport()->height()) - window.y()) / ratio};
+}
+
+void OsgViewWidget::setPlaneDrag(bool on, double height) {
+  planeDrag_ = on;
+  planeHeight_ = height;
+  draggingOnPlane_ = false;
+  setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
 }
 
 void OsgViewWidget::paintEvent(QPaintEvent* event) {
@@ -98,6 +137,9 @@ void OsgViewWidget::paintEvent(QPaintEvent* event) {
 
 void OsgViewWidget::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
+  // The projection follows the size at once (not only at the next rendered frame), so picking works before it.
+  const double ratio = devicePixelRatioF();
+  updateProjection(QSize(std::max(1, static_cast<int>(width() * ratio)), std::max(1, static_cast<int>(height() * ratio))));
   update();
 }
 
@@ -111,6 +153,13 @@ int OsgViewWidget::osgButton(const QMouseEvent* event) const {
 }
 
 void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
+  if (planeDrag_ && event->button() == Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
+    draggingOnPlane_ = true;
+    osg::Vec3d p_W;
+    if (pointOnPlane(event->position(), planeHeight_, p_W)) emit planeDragged(p_W);
+    event->accept();
+    return;
+  }
   events()->mouseButtonPress(static_cast<float>(event->position().x() * devicePixelRatioF()),
                              static_cast<float>(event->position().y() * devicePixelRatioF()),
                              static_cast<unsigned>(osgButton(event)));
@@ -118,6 +167,11 @@ void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
 }
 
 void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
+  if (draggingOnPlane_ && event->button() == Qt::LeftButton) {
+    draggingOnPlane_ = false;
+    event->accept();
+    return;
+  }
   events()->mouseButtonRelease(static_cast<float>(event->position().x() * devicePixelRatioF()),
                                static_cast<float>(event->position().y() * devicePixelRatioF()),
                                static_cast<unsigned>(osgButton(event)));
@@ -125,6 +179,12 @@ void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void OsgViewWidget::mouseMoveEvent(QMouseEvent* event) {
+  if (draggingOnPlane_) {
+    osg::Vec3d p_W;
+    if (pointOnPlane(event->position(), planeHeight_, p_W)) emit planeDragged(p_W);
+    event->accept();
+    return;
+  }
   events()->mouseMotion(static_cast<float>(event->position().x() * devicePixelRatioF()),
                         static_cast<float>(event->position().y() * devicePixelRatioF()));
   update();

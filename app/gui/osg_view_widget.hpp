@@ -4,6 +4,8 @@
 // usual choice, but it switches the whole top-level window to OpenGL composition: under Xvfb with llvmpipe every
 // chart repaint then cost ~200 ms instead of ~6 ms (measured, docs/gui.md). Orbit (left), pan (middle or
 // shift+left), zoom (wheel or right) with OSG's TrackballManipulator; double-click returns to the home view.
+// In plane-drag mode (the IK tab's "drag target") a plain left drag does not orbit: it reports where the mouse ray
+// meets the horizontal plane z = height (the plane of the target), in scene coordinates.
 #include <QImage>
 #include <QWidget>
 #include <memory>
@@ -33,6 +35,20 @@ class OsgViewWidget : public QWidget {
   /// The last rendered frame.
   const QImage& frame() const { return image_; }
 
+  /// Plane-drag mode on or off, and the height of the horizontal plane z = height (m) that drags move on.
+  void setPlaneDrag(bool on, double height);
+  bool planeDrag() const { return planeDrag_; }
+  void setPlaneHeight(double height) { planeHeight_ = height; }
+  /// Where the ray through widget position `position` (logical pixels) meets z = height; false if it is parallel
+  /// to the plane or meets it behind the eye. Uses the current camera, rendered or not.
+  bool pointOnPlane(const QPointF& position, double height, osg::Vec3d& p_W) const;
+  /// The widget position (logical pixels) where scene point p_W appears.
+  QPointF widgetPosition(const osg::Vec3d& p_W) const;
+
+ signals:
+  /// Plane-drag mode: the left button pressed or dragged to this point of the plane (scene coordinates, m).
+  void planeDragged(const osg::Vec3d& p_W);
+
  protected:
   void paintEvent(QPaintEvent* event) override;
   void resizeEvent(QResizeEvent* event) override;
@@ -44,6 +60,9 @@ class OsgViewWidget : public QWidget {
 
  private:
   void renderFrame();
+  void updateProjection(const QSize& pixels);
+  /// view · projection · window of the current camera (OSG row-vector convention), in device pixels.
+  osg::Matrixd viewProjectionWindow() const;
   osgGA::EventQueue* events() const { return window_->getEventQueue(); }
   int osgButton(const QMouseEvent* event) const;
   std::unique_ptr<QOpenGLContext> context_;
@@ -53,6 +72,9 @@ class OsgViewWidget : public QWidget {
   osg::ref_ptr<osgViewer::GraphicsWindowEmbedded> window_;
   QImage image_;
   double lastFrameMs_ = 0;
+  bool planeDrag_ = false;
+  bool draggingOnPlane_ = false;
+  double planeHeight_ = 0;
 };
 
 }  // namespace armlab::gui

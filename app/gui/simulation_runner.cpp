@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <future>
+#include <limits>
 
 #include "armlab/util/error.hpp"
+#include "recording_spill.hpp"
 
 namespace armlab::gui {
 
@@ -12,13 +14,17 @@ using Clock = std::chrono::steady_clock;
 
 struct SimulationRunner::Run {
   std::unique_ptr<Simulator> simulator;
-  std::size_t handedRows = 0;
+  /// The rows moved from the simulator's recording to disk (its first `spill->rows()` rows); null until the first.
+  std::unique_ptr<RecordingSpill> spill;
+  std::size_t spilledRows() const { return spill ? spill->rows() : 0; }
+  std::size_t handedRows = 0;  ///< rows handed to the GUI, counted from the run's start (spilled ones included)
   std::vector<double> iae;
   double lastTime = 0;
   std::vector<double> lastAbsError;
 };
 
-SimulationRunner::SimulationRunner(std::function<void()> notify) : notify_(std::move(notify)) {
+SimulationRunner::SimulationRunner(std::function<void()> notify, std::size_t spillThresholdRows)
+    : notify_(std::move(notify)), spillThresholdRows_(spillThresholdRows) {
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -133,6 +139,7 @@ Handoff SimulationRunner::take() {
     pending_.realTimeFactor = out.realTimeFactor;
     pending_.playing = out.playing;
     pending_.recordingBytes = out.recordingBytes;
+    pending_.spilledBytes = out.spilledBytes;
   }
   notified_ = false;
   return out;
@@ -142,11 +149,46 @@ std::vector<Recording> SimulationRunner::copyRecordings() {
   auto promise = std::make_shared<std::promise<std::vector<Recording>>>();
   auto future = promise->get_future();
   post([this, promise] {
-    std::vector<Recording> copies;
-    for (const auto& run : runs_) copies.push_back(run->simulator->recording());
-    promise->set_value(std::move(copies));
+    try {
+      std::vector<Recording> copies;
+      for (const auto& run : runs_) {
+        // The spilled rows from disk, then the tail still in memory.
+        const Recording& live = run->simulator->recording();
+        Recording whole;
+        live.copyRowsTo(0, 0, whole);  // configures `whole` like `live`
+        whole.reserve(run->spilledRows() + live.rowCount());
+        if (run->spill) run->spill->readInto(whole);
+        live.copyRowsTo(0, live.rowCount(), whole);
+        copies.push_back(std::move(whole));
+      }
+      promise->set_value(std::move(copies));
+    } catch (...) {
+      promise->set_exception(std::current_exception());
+    }
   });
   return future.get();
+}
+
+void SimulationRunner::spillHandedRows() {
+  for (auto& runPointer : runs_) {
+    Run& run = *runPointer;
+    Recording& recording = run.simulator->recording();
+    if (recording.rowCount() < spillThresholdRows_) continue;
+    // Only rows the GUI already has: the hand-off reads the in-memory rows after them.
+    const std::size_t handedInMemory = run.handedRows - run.spilledRows();
+    if (handedInMemory == 0) continue;
+    try {
+      if (!run.spill) run.spill = std::make_unique<RecordingSpill>();
+      run.spill->append(recording, handedInMemory);
+      recording.eraseFirstRows(handedInMemory);
+    } catch (const std::exception& e) {
+      // Keep recording in memory (it grows as before) and say so once.
+      spillThresholdRows_ = std::numeric_limits<std::size_t>::max();
+      std::lock_guard lock(handoffMutex_);
+      pending_.errors.push_back(std::string("recordings stay in memory: ") + e.what());
+      return;
+    }
+  }
 }
 
 std::vector<std::string> SimulationRunner::labels() const {
@@ -170,16 +212,18 @@ void SimulationRunner::handOff(bool force) {
     Run& run = *runs_[r];
     const Recording& recording = run.simulator->recording();
     const int dof = recording.dof();
+    // Row indices into the in-memory part: the spilled rows are gone from it.
     const std::size_t rows = recording.rowCount();
+    const std::size_t firstNew = run.handedRows - run.spilledRows();
     simulatedTime = std::max(simulatedTime, run.simulator->time());
-    if (rows <= run.handedRows) continue;
+    if (rows <= firstNew) continue;
     anyNew = true;
     ControllerStream& stream = fresh[r];
-    const std::size_t count = rows - run.handedRows;
+    const std::size_t count = rows - firstNew;
     stream.time.reserve(count);
     stream.values.reserve(count * static_cast<std::size_t>(kChannelsPerJoint * dof));
     const auto& time = recording.column(Recording::kTime).values;
-    for (std::size_t row = run.handedRows; row < rows; ++row) {
+    for (std::size_t row = firstNew; row < rows; ++row) {
       stream.time.push_back(time[row]);
       for (int j = 0; j < dof; ++j) {
         const double error = recording.column(recording.errorColumn(j)).values[row];
@@ -189,16 +233,18 @@ void SimulationRunner::handOff(bool force) {
         stream.values.push_back(recording.column(recording.torqueColumn(j)).values[row]);
         // eq. (4.102), trapezoidal like computeMetrics.
         const auto jj = static_cast<std::size_t>(j);
-        if (row > 0) run.iae[jj] += 0.5 * (std::abs(error) + run.lastAbsError[jj]) * (time[row] - run.lastTime);
+        if (row + run.spilledRows() > 0) run.iae[jj] += 0.5 * (std::abs(error) + run.lastAbsError[jj]) * (time[row] - run.lastTime);
         run.lastAbsError[jj] = std::abs(error);
       }
       run.lastTime = time[row];
     }
-    run.handedRows = rows;
+    run.handedRows = run.spilledRows() + rows;
   }
-  std::size_t recordingBytes = 0;
-  for (const auto& run : runs_)
+  std::size_t recordingBytes = 0, spilledBytes = 0;
+  for (const auto& run : runs_) {
     for (const RecordingColumn& column : run->simulator->recording().columns()) recordingBytes += column.values.size() * sizeof(double);
+    if (run->spill) spilledBytes += run->spill->bytes();
+  }
   const auto now = Clock::now();
   rateWindow_.emplace_back(now, simulatedTime);
   while (rateWindow_.size() > 2 && now - rateWindow_.front().first > std::chrono::seconds(1)) rateWindow_.pop_front();
@@ -227,6 +273,7 @@ void SimulationRunner::handOff(bool force) {
     pending_.realTimeFactor = playing_ ? rate : 0.0;
     pending_.playing = playing_;
     pending_.recordingBytes = recordingBytes;
+    pending_.spilledBytes = spilledBytes;
   }
   if ((anyNew || force) && !notified_.exchange(true) && notify_) notify_();
 }
@@ -262,6 +309,7 @@ void SimulationRunner::loop() {
       --stepsRequested_;
       stepAll();
       handOff(true);
+      spillHandedRows();
       continue;
     }
     if (!playing_) continue;
@@ -301,6 +349,7 @@ void SimulationRunner::loop() {
       }
     }
     handOff(false);
+    spillHandedRows();
   }
 }
 

@@ -3,7 +3,9 @@
 // steps in a background thread, paced to a real-time factor or as fast as possible. GUI requests (play, pause,
 // step, new gains, a new set of simulators) travel as atomics and a queue of actions applied between steps. New
 // samples of the plotted channels reach the GUI through a short hand-off under a lock; the simulators'
-// recordings stay in this thread, full rate, and are copied out on request for export.
+// recordings stay in this thread, full rate, and are copied out on request for export. Rows already handed to the
+// GUI move from a recording to an unnamed temporary spill file per run once it holds spillThresholdRows, so a
+// long run's memory stays flat; copyRecordings() reads them back.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -49,14 +51,17 @@ struct Handoff {
   double simulatedTime = 0;
   double realTimeFactor = 0;                   ///< achieved over the last second
   bool playing = false;
-  std::size_t recordingBytes = 0;             ///< the full-rate recordings' recorded samples
+  std::size_t recordingBytes = 0;             ///< the full-rate recordings' samples held in memory
+  std::size_t spilledBytes = 0;               ///< the full-rate recordings' samples spilled to disk
   std::uint64_t generation = 0;                ///< increments with every new set of simulators (load/reset)
 };
 
 class SimulationRunner {
  public:
   /// `notify` is called from the simulation thread when new data waits (at most once until the next take()).
-  explicit SimulationRunner(std::function<void()> notify);
+  /// Rows a recording holds in memory before its handed rows are spilled: 8192 rows, 8 s at 1 kHz.
+  static constexpr std::size_t kDefaultSpillThresholdRows = 8192;
+  explicit SimulationRunner(std::function<void()> notify, std::size_t spillThresholdRows = kDefaultSpillThresholdRows);
   ~SimulationRunner();
   SimulationRunner(const SimulationRunner&) = delete;
   SimulationRunner& operator=(const SimulationRunner&) = delete;
@@ -76,7 +81,8 @@ class SimulationRunner {
 
   /// Moves the samples gathered since the last call out (under the short hand-off lock).
   Handoff take();
-  /// Copies of the full recordings (blocks until the simulation thread reaches a step boundary).
+  /// Copies of the full recordings, spilled rows included (blocks until the simulation thread reaches a step
+  /// boundary). Throws std::runtime_error if a spill file cannot be read back.
   std::vector<Recording> copyRecordings();
   std::vector<std::string> labels() const;
 
@@ -86,6 +92,7 @@ class SimulationRunner {
   void post(Action action);
   void loop();
   void handOff(bool force);
+  void spillHandedRows();
   void anchorClock();
 
   std::function<void()> notify_;
@@ -106,6 +113,7 @@ class SimulationRunner {
   double anchorSimulated_ = 0;
   double anchoredSpeed_ = -1;
   std::deque<std::pair<std::chrono::steady_clock::time_point, double>> rateWindow_;
+  std::size_t spillThresholdRows_;
 
   mutable std::mutex handoffMutex_;
   Handoff pending_;

@@ -4,7 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QPainter>
+#include <QPen>
 #include <cmath>
 
 #include "armlab/widgets/decimation.hpp"
@@ -54,6 +56,8 @@ static void BM_HistoryAppendOneSample(benchmark::State& state) {
 BENCHMARK(BM_HistoryAppendOneSample);
 
 // One chart of the window: 5 series of ~2 points per column replaced and the chart repainted off-screen.
+// Arguments: pen width in tenths of a pixel (16: the old 1.6 px pen, 0: cosmetic 1 px), whether the time axis
+// moves every frame (1) or stays (0), and points per pixel column in tenths (20: a min/max pair everywhere).
 static void BM_ChartReplaceAndPaint(benchmark::State& state) {
   application();
   const SeriesHistory history = filledHistory(30.0);
@@ -62,20 +66,45 @@ static void BM_ChartReplaceAndPaint(benchmark::State& state) {
   std::vector<SeriesStyle> styles;
   for (int c = 0; c < 5; ++c) styles.push_back({QString::number(c), QColor::fromHsv(60 * c, 200, 200), c == 4, true});
   chart.setSeries(styles);
+  const double penWidth = state.range(0) / 10.0;
+  const bool axisMoves = state.range(1) != 0;
+  const double pointsPerColumn = state.range(2) / 10.0;
+  for (int c = 0; c < 5; ++c) {
+    QPen pen = chart.series(c)->pen();
+    pen.setWidthF(penWidth);
+    chart.series(c)->setPen(pen);
+  }
   chart.show();
   QImage target(chart.size(), QImage::Format_ARGB32_Premultiplied);
   double t1 = 20.0;
+  double replaceSeconds = 0, paintSeconds = 0;
+  QElapsedTimer clock;
   for (auto _ : state) {
-    for (int c = 0; c < 5; ++c) chart.setPoints(c, decimateMinMax(history.view(c), t1 - 10.0, t1, chart.plotColumns(), 0.0));
-    chart.setTimeRange(t1 - 10.0, t1);
+    clock.start();
+    const double w1 = axisMoves ? t1 : 20.0;
+    const int columns = std::max(1, static_cast<int>(chart.plotColumns() * pointsPerColumn / 2.0));
+    for (int c = 0; c < 5; ++c) chart.setPoints(c, decimateMinMax(history.view(c), t1 - 10.0, t1, columns, 0.0));
+    chart.setTimeRange(w1 - 10.0, w1);
     chart.fitValueAxis(-1.1, 1.1);
     QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
+    replaceSeconds += clock.nsecsElapsed() * 1e-9;
+    clock.start();
     QPainter painter(&target);
     chart.render(&painter);
+    paintSeconds += clock.nsecsElapsed() * 1e-9;
     t1 += 0.016;
     if (t1 > 30.0) t1 = 20.0;
   }
+  state.counters["replace_ms"] = benchmark::Counter(1e3 * replaceSeconds / state.iterations());
+  state.counters["paint_ms"] = benchmark::Counter(1e3 * paintSeconds / state.iterations());
 }
-BENCHMARK(BM_ChartReplaceAndPaint)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ChartReplaceAndPaint)
+    ->ArgNames({"pen10", "axis_moves", "points_per_column10"})
+    ->Args({16, 1, 20})
+    ->Args({0, 1, 20})
+    ->Args({16, 0, 20})
+    ->Args({0, 0, 20})
+    ->Args({0, 0, 10})
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

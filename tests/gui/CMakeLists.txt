@@ -18,5 +18,6 @@ endif()
 
 if(TARGET armlab_gui)
   armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
-  armlab_add_test(armlab_window_tests SOURCES window_test.cpp LIBS armlab_gui)
+  find_package(Qt6 REQUIRED COMPONENTS Test)
+  armlab_add_test(armlab_window_tests SOURCES window_test.cpp LIBS armlab_gui Qt6::Test)
 endif()

@@ -5,6 +5,7 @@
 #include <matio.h>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -14,7 +15,9 @@
 #include <QSlider>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
+#include <QTest>
 #include <QTextStream>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 
@@ -24,6 +27,7 @@
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "main_window.hpp"
+#include "osg_view_widget.hpp"
 
 using armlab::gui::ChartQuantity;
 using armlab::gui::MainWindow;
@@ -290,13 +294,68 @@ TEST(WorkbenchWindow, LongRunKeepsTheDisplayMemoryBounded) {
   EXPECT_LE(history.size(), history.capacity());
   EXPECT_EQ(history.memoryBytes(), bytesAt40);  // 40 s at 1 kHz already filled the bins; nothing grew since
   EXPECT_GT(history.samplesPerBin(), 1u);
-  // What the charts hold stays at about two points per pixel column.
+  // What the charts hold stays at about two points per pixel column (once redrawn: while streaming, a chart's
+  // settled part may still be the one decimated for its previous width).
   window->setFollowing(false);
   auto* chart = window->chart(ChartQuantity::Torque, 0);
   chart->timeAxis()->setRange(0, 120);
+  bool redrawn = false;
+  QObject::connect(window.get(), &MainWindow::redrawn, [&] { redrawn = true; });
   window->setFollowing(false);
-  ASSERT_TRUE(waitUntil([&] { return chart->series(0)->count() > 0; }));
+  ASSERT_TRUE(waitUntil([&] { return redrawn && chart->series(0)->count() > 0; }));
   EXPECT_LE(chart->series(0)->count(), 2 * chart->plotColumns() + 8);
+}
+
+// Issue 3: a long run's full-rate recording moves to disk as it goes, so the runner's memory stays bounded, and the
+// export still holds every row, equal to a headless run of the same scenario.
+TEST(WorkbenchWindow, LongRunSpillsTheRecordingToDiskAndStillExportsEveryRow) {
+  auto window = makeWindow();
+  const armlab::Scenario scenario = defaultScenario(120.0);
+  ASSERT_TRUE(window->setScenario(scenario));
+  window->setSpeed(0.0);
+  window->play();
+  std::size_t mostInMemory = 0;
+  ASSERT_TRUE(waitUntil([&] {
+    mostInMemory = std::max(mostInMemory, window->recordingBytes());
+    return window->latestTime() >= 120.0 - 1e-9 && !window->runner().playing();
+  }, 180000));
+
+  armlab::Simulator headless(armlab::buildSimulation(scenario, 0));
+  while (headless.status() == armlab::SimulationStatus::Running) headless.step();
+  const armlab::Recording& expected = headless.recording();
+  const std::size_t rowBytes = static_cast<std::size_t>(expected.columnCount()) * sizeof(double);
+  // Bounded: the spill threshold plus what arrives between two hand-offs (8 ms bursts), far below 120 s of rows.
+  EXPECT_LE(mostInMemory, (armlab::gui::SimulationRunner::kDefaultSpillThresholdRows + 20000) * rowBytes);
+  EXPECT_LT(mostInMemory, expected.rowCount() * rowBytes / 3);
+  EXPECT_GT(window->spilledRecordingBytes(), expected.rowCount() * rowBytes / 2) << "nothing was spilled";
+
+  const armlab::Recording whole = window->runner().copyRecordings().front();
+  const double dt = scenario.simulation.step;
+  ASSERT_EQ(whole.rowCount(), static_cast<std::size_t>(std::llround(120.0 / dt)) + 1);
+  ASSERT_EQ(whole.rowCount(), expected.rowCount());
+  ASSERT_EQ(whole.columnCount(), expected.columnCount());
+  for (int c = 0; c < whole.columnCount(); ++c)
+    ASSERT_EQ(whole.column(c).values, expected.column(c).values) << "column " << whole.column(c).name;
+
+  // The CSV export reads the spilled rows back too: every row, the values as recorded.
+  QTemporaryDir dir;
+  const QString csv = dir.filePath("long.csv");
+  ASSERT_TRUE(window->exportCsv(csv, false)) << window->lastError().toStdString();
+  QFile file(csv);
+  ASSERT_TRUE(file.open(QIODevice::ReadOnly));
+  QTextStream text(&file);
+  text.readLine();
+  std::size_t rows = 0;
+  const auto& tau = expected.column(expected.torqueColumn(0)).values;
+  while (!text.atEnd()) {
+    const QStringList cells = text.readLine().split(',');
+    ASSERT_EQ(cells.size(), expected.columnCount());
+    if (rows % 9973 == 0) {
+      EXPECT_EQ(cells[expected.torqueColumn(0)].toDouble(), tau[rows]) << "row " << rows;
+    }
+    ++rows;
+  }
+  EXPECT_EQ(rows, expected.rowCount());
 }
 
 TEST(WorkbenchWindow, InverseKinematicsTabRunsAThesisExperimentAndShowsItsSolution) {
@@ -317,6 +376,68 @@ TEST(WorkbenchWindow, InverseKinematicsTabRunsAThesisExperimentAndShowsItsSoluti
   tab->runPreset("no_such_experiment");
   ASSERT_TRUE(waitUntil([&] { return !tab->busy(); }, 10000));
   EXPECT_TRUE(window->lastError().contains("no_such_experiment")) << window->lastError().toStdString();
+}
+
+// Issue 3: in the IK tab's drag mode, a mouse drag in the 3D view moves the target on the plane through it and the
+// solver follows: FK of the solution at the new target when reachable, a clear "unreachable" beyond the reach.
+TEST(WorkbenchWindow, DraggingTheIkTargetInTheViewReSolvesLive) {
+  application();
+  MainWindow::Options options;
+  options.with3dView = true;  // picking needs the camera only, not a rendered frame (no OpenGL under offscreen)
+  options.quietErrors = true;
+  auto window = std::make_unique<MainWindow>(options);
+  window->resize(1400, 900);
+  window->show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  auto* view = window->findChild<armlab::gui::OsgViewWidget*>("view3d");
+  ASSERT_NE(view, nullptr);
+  auto* toggle = tab->findChild<QCheckBox*>("ikDragTarget");
+  ASSERT_NE(toggle, nullptr);
+  toggle->setChecked(true);
+  ASSERT_TRUE(tab->dragMode());
+  ASSERT_EQ(tab->dragChain()->name(), "planar_2link");  // the first model: links of 1 m, reach 2 m
+  ASSERT_TRUE(tab->dragResult().has_value());
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(view->planeDrag());
+  const Eigen::Vector3d start = tab->dragTarget();
+  const armlab::Vector startQ = tab->dragResult()->q;
+
+  // Drag from the current target to a reachable point of the plane z = start.z, through a midpoint.
+  const auto screen = [&](const Eigen::Vector3d& p) { return view->widgetPosition(osg::Vec3d(p.x(), p.y(), p.z())).toPoint(); };
+  const Eigen::Vector3d reachable(0.6, 1.3, start.z());
+  const QPoint from = screen(start), to = screen(reachable);
+  ASSERT_TRUE(view->rect().contains(from) && view->rect().contains(to)) << "points off the view";
+  QTest::mousePress(view, Qt::LeftButton, {}, from);
+  QTest::mouseMove(view, (from + to) / 2);
+  QTest::mouseMove(view, to);
+  QTest::mouseRelease(view, Qt::LeftButton, {}, to);
+  const Eigen::Vector3d moved = tab->dragTarget();
+  EXPECT_NEAR(moved.z(), start.z(), 1e-9) << "the target left its plane";
+  EXPECT_LT((moved - reachable).norm(), 0.03) << "the target is not under the mouse";  // about a pixel
+  const armlab::IkResult& solved = *tab->dragResult();
+  EXPECT_EQ(solved.status, armlab::IkStatus::converged) << armlab::toString(solved.status);
+  const Eigen::Vector3d reached = armlab::forwardKinematics(*tab->dragChain(), solved.q).translation();
+  EXPECT_LT((reached - moved).norm(), 1e-5);
+  EXPECT_GT((solved.q - startQ).norm(), 0.1) << "the joints did not follow the target";
+  EXPECT_TRUE(tab->findChild<QLabel*>("ikDragStatus")->text().contains("converged"));
+
+  // Beyond the 2 m reach: the closest point, stretched towards the target, and the status says so.
+  const Eigen::Vector3d far(2.3, 0.8, start.z());
+  QTest::mousePress(view, Qt::LeftButton, {}, to);
+  QTest::mouseMove(view, screen(far));
+  QTest::mouseRelease(view, Qt::LeftButton, {}, screen(far));
+  const armlab::IkResult& out = *tab->dragResult();
+  EXPECT_EQ(out.status, armlab::IkStatus::unreachable) << armlab::toString(out.status);
+  const Eigen::Vector3d target = tab->dragTarget();
+  const Eigen::Vector3d closest = 2.0 * target / target.norm();
+  EXPECT_LT((out.achieved.translation() - closest).norm(), 1e-3);
+  EXPECT_TRUE(tab->findChild<QLabel*>("ikDragStatus")->text().contains("unreachable"));
+
+  // Leaving drag mode gives the left button back to the orbit.
+  toggle->setChecked(false);
+  EXPECT_FALSE(view->planeDrag());
 }
 
 TEST(WorkbenchWindow, LmiGainsReachTheHybridControllerOfTheNextRun) {

@@ -1,5 +1,6 @@
 #include "armlab/sim/simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -111,7 +112,10 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
   recording_.configure(n_, internalNames);
   row_.setZero(recording_.columnCount());
-  recording_.reserve(static_cast<std::size_t>(totalSteps_ / config.recordEvery + 2));
+  // Reserve the whole run up to 2^20 rows (8 MiB a column); longer runs (the workbench allows 1e5 s) grow by
+  // doubling instead of asking for gigabytes up front.
+  constexpr std::int64_t kReservedRowsAtMost = std::int64_t{1} << 20;
+  recording_.reserve(static_cast<std::size_t>(std::min(totalSteps_ / config.recordEvery + 2, kReservedRowsAtMost)));
   desiredOnGrid_ = setup_.trajectory->gridSampler(0.5 * config.step);
   noisyFeedback_ = feedbackIsNoisy();
   setup_.trajectory->evaluate(0.0, desiredNow_);

@@ -73,6 +73,7 @@ struct ArmScene::ChainNodes {
 
 ArmScene::ArmScene(int trailCapacity)
     : root_(new osg::Group), floor_(new osg::Group), ghostSwitch_(new osg::Switch), trailSwitch_(new osg::Switch),
+      targetSwitch_(new osg::Switch),
       arm_(new ChainNodes), ghost_(new ChainNodes), trailCapacity_(std::max(2, trailCapacity)) {
   osg::StateSet* state = root_->getOrCreateStateSet();
   // Links are unit shapes scaled per frame: renormalise so lighting stays right.
@@ -106,6 +107,25 @@ ArmScene::ArmScene(int trailCapacity)
   trailGeode->addDrawable(trail_);
   trailSwitch_->addChild(trailGeode, true);
   root_->addChild(trailSwitch_);
+
+  // The target: a translucent shell larger than the end effector, so the tip shows inside it once it arrives.
+  auto targetGroup = new osg::Group;
+  targetSphere_ = addShape(targetGroup, new osg::Sphere(osg::Vec3(), 1.0f), toVec4(ScenePalette::target));
+  osg::StateSet* targetState = targetSphere_->getOrCreateStateSet();
+  targetState->setAttributeAndModes(new osg::BlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA), osg::StateAttribute::ON);
+  targetState->setAttributeAndModes(new osg::Depth(osg::Depth::LESS, 0.0, 1.0, false), osg::StateAttribute::ON);
+  targetState->setRenderingHint(osg::StateSet::TRANSPARENT_BIN);
+  targetDropLine_ = new osg::Vec3Array(2);
+  auto targetColour = new osg::Vec4Array;
+  targetColour->push_back(toVec4(ScenePalette::target));
+  targetDropGeometry_ = lineGeometry(targetDropLine_.get(), targetColour, GL_LINES);
+  targetDropGeometry_->setUseDisplayList(false);
+  targetDropGeometry_->setDataVariance(osg::Object::DYNAMIC);
+  auto dropGeode = new osg::Geode;
+  dropGeode->addDrawable(targetDropGeometry_);
+  targetGroup->addChild(dropGeode);
+  targetSwitch_->addChild(targetGroup, false);
+  root_->addChild(targetSwitch_);
   rebuildFloor();
 }
 
@@ -120,6 +140,7 @@ void ArmScene::setReach(double reach) {
   rebuildFloor();
   arm_->types.clear();  // radii depend on the reach: rebuild at the next setPose
   ghost_->types.clear();
+  setTargetMarker(p_WT_);  // its size and drop line follow the reach
 }
 
 void ArmScene::rebuildFloor() {
@@ -245,6 +266,20 @@ void ArmScene::clearTrail() {
 }
 
 int ArmScene::trailSize() const { return static_cast<int>(trailVertices_->size()); }
+
+void ArmScene::setTargetMarker(const Eigen::Vector3d& p_WT) {
+  p_WT_ = p_WT;
+  const double r = 0.08 * reach_;  // the end effector's sphere is 0.051 reach
+  targetSphere_->setMatrix(osg::Matrixd::scale(r, r, r) * osg::Matrixd::translate(p_WT.x(), p_WT.y(), p_WT.z()));
+  const auto x = static_cast<float>(p_WT.x()), y = static_cast<float>(p_WT.y());
+  (*targetDropLine_)[0] = osg::Vec3(x, y, static_cast<float>(p_WT.z()));
+  (*targetDropLine_)[1] = osg::Vec3(x, y, static_cast<float>(-1.05 * reach_));  // the floor (rebuildFloor)
+  targetDropLine_->dirty();
+  targetDropGeometry_->dirtyBound();
+}
+
+void ArmScene::setTargetVisible(bool visible) { targetSwitch_->setValue(0, visible); }
+bool ArmScene::targetVisible() const { return targetSwitch_->getValue(0); }
 
 void ArmScene::setGhostVisible(bool visible) { ghostSwitch_->setValue(0, visible); }
 void ArmScene::setTrailVisible(bool visible) { trailSwitch_->setValue(0, visible); }

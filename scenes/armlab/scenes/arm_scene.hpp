@@ -27,6 +27,7 @@ struct ScenePalette {
   static constexpr float ghost[4] = {0.10f, 0.85f, 0.25f, 0.35f};
   static constexpr float trail[4] = {0.95f, 0.85f, 0.10f, 1.0f};
   static constexpr float background[4] = {0.16f, 0.17f, 0.20f, 1.0f};
+  static constexpr float target[4] = {0.15f, 0.80f, 1.00f, 0.45f};
 };
 
 class ArmScene {
@@ -47,6 +48,10 @@ class ArmScene {
   void clearTrail();
   void setGhostVisible(bool visible);
   void setTrailVisible(bool visible);
+  /// The IK target marker (a sphere with a vertical line down to the floor, to read its height) at p_WT.
+  void setTargetMarker(const Eigen::Vector3d& p_WT);
+  void setTargetVisible(bool visible);
+  bool targetVisible() const;
   /// Sizes the grid, axes and drawing radii to a chain of this reach (m).
   void setReach(double reach);
   double reach() const { return reach_; }
@@ -67,6 +72,11 @@ class ArmScene {
   osg::ref_ptr<osg::Group> floor_;
   osg::ref_ptr<osg::Switch> ghostSwitch_;
   osg::ref_ptr<osg::Switch> trailSwitch_;
+  osg::ref_ptr<osg::Switch> targetSwitch_;
+  osg::ref_ptr<osg::MatrixTransform> targetSphere_;
+  osg::ref_ptr<osg::Vec3Array> targetDropLine_;
+  osg::ref_ptr<osg::Geometry> targetDropGeometry_;
+  Eigen::Vector3d p_WT_ = Eigen::Vector3d::Zero();
   osg::ref_ptr<osg::Geometry> trail_;
   osg::ref_ptr<osg::Vec3Array> trailVertices_;
   ChainNodes* arm_;

@@ -10,6 +10,8 @@
 #include <QWidget>
 #include <stdexcept>
 
+#include "armlab/widgets/time_series_chart.hpp"
+
 namespace armlab::widgets {
 
 namespace {
@@ -25,15 +27,24 @@ void exportWidget(QWidget* view, const QString& path) {
   QSaveFile file(path);
   if (!file.open(QIODevice::WriteOnly)) fail(path, file.errorString());
   const QSize size = view->size();
-  // Live charts draw without antialiasing for speed; files get it.
+  // Live charts draw aliased thin lines for speed; files get antialiasing (and a time-series chart its thicker
+  // print pens).
   auto* graphicsView = qobject_cast<QGraphicsView*>(view);
+  auto* timeSeries = qobject_cast<TimeSeriesChart*>(view);
   const bool antialiased = graphicsView && graphicsView->renderHints().testFlag(QPainter::Antialiasing);
+  const bool printLook = timeSeries && timeSeries->printLook();
   if (graphicsView) graphicsView->setRenderHint(QPainter::Antialiasing, true);
+  if (timeSeries) timeSeries->setPrintLook(true);
   struct Restore {
     QGraphicsView* view;
     bool on;
-    ~Restore() { if (view) view->setRenderHint(QPainter::Antialiasing, on); }
-  } restore{graphicsView, antialiased};
+    TimeSeriesChart* chart;
+    bool print;
+    ~Restore() {
+      if (chart) chart->setPrintLook(print);
+      if (view) view->setRenderHint(QPainter::Antialiasing, on);
+    }
+  } restore{graphicsView, antialiased, timeSeries, printLook};
   if (suffix == "png") {
     const QImage image = view->grab().toImage();
     if (image.isNull() || !image.save(&file, "PNG")) fail(path, "could not encode the PNG");

@@ -23,10 +23,16 @@ QList<QPointF> decimateMinMax(const SampleView& samples, double t0, double t1, i
     // Samples outside [t0, t1] (the edge neighbours) each get their own column.
     const double t = samples.time[i];
     const long column = static_cast<long>(std::floor((t - t0) / columnWidth));
+    // Samples clearly before the column's end are in it without a division; only those near the edge take the
+    // exact floor() test, so the grouping is the same as floor((t - t0) / width) for every sample.
+    const double surelyInside = t0 + (static_cast<double>(column) + 1.0 - 1e-6) * columnWidth;
+    const auto inColumn = [&](double time) {
+      return time < surelyInside || static_cast<long>(std::floor((time - t0) / columnWidth)) == column;
+    };
     std::size_t j = i;
     double low = samples.minimum[i], high = samples.maximum[i];
     std::size_t lowAt = i, highAt = i;
-    while (j + 1 < last && static_cast<long>(std::floor((samples.time[j + 1] - t0) / columnWidth)) == column) {
+    while (j + 1 < last && inColumn(samples.time[j + 1])) {
       ++j;
       if (samples.minimum[j] < low) low = samples.minimum[j], lowAt = j;
       if (samples.maximum[j] > high) high = samples.maximum[j], highAt = j;

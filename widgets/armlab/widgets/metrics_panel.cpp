@@ -8,11 +8,16 @@
 #include <QHeaderView>
 #include <QTableWidget>
 #include <QVBoxLayout>
-#include <QValueAxis>
+#include <QLogValueAxis>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace armlab::widgets {
+
+namespace {
+constexpr double kInitialLogFloor = 1e-3;  ///< rad·s: the IAE axis' floor before any run has data
+}  // namespace
 
 MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTableWidget), barView_(new QChartView) {
   auto* layout = new QVBoxLayout(this);
@@ -55,16 +60,21 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
   for (int c = 0; c < labels.size(); ++c) {
     auto* set = new QBarSet(labels[c]);
     set->setColor(c < static_cast<int>(colours.size()) ? colours[static_cast<std::size_t>(c)] : QColor(Qt::gray));
-    for (int j = 0; j < dof; ++j) set->append(0.0);
+    // Empty bars sit at the log axis' floor: a value ≤ 0 has no logarithm (Qt warns at every layout).
+    for (int j = 0; j < dof; ++j) set->append(kInitialLogFloor);
     bars_->append(set);
     barSets_.push_back(set);
   }
   chart->addSeries(bars_);
   categories_ = new QBarCategoryAxis;
   for (int j = 0; j < dof; ++j) categories_->append(tr("joint %1").arg(j + 1));
-  barAxis_ = new QValueAxis;
-  barAxis_->setTitleText(tr("IAE [rad·s]"));
-  barAxis_->setLabelFormat("%.3g");
+  // Logarithmic: compared controllers' IAE often differ by decades (an SMC at 0.008 beside a P-SMC at 20 rad·s
+  // under C11), which a linear axis shows as one bar and flat lines.
+  barAxis_ = new QLogValueAxis;
+  barAxis_->setBase(10.0);
+  barAxis_->setTitleText(tr("IAE [rad·s], log scale"));
+  barAxis_->setLabelFormat("%g");
+  barAxis_->setRange(kInitialLogFloor, 1.0);
   QFont axisFont = barAxis_->labelsFont();
   axisFont.setPointSize(8);
   barAxis_->setLabelsFont(axisFont);
@@ -98,23 +108,42 @@ void MetricsPanel::setStatus(int controller, const QString& status) {
 }
 
 void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae) {
-  double highest = 0.0;
+  double highest = 0.0, lowest = std::numeric_limits<double>::infinity();
+  for (const auto& joints : iae)
+    for (double v : joints)
+      if (std::isfinite(v) && v > 0) highest = std::max(highest, v), lowest = std::min(lowest, v);
+  // Whole decades from below the smallest bar to above the largest: the range (and the chart's layout) changes
+  // only when a bar crosses a decade, not every frame as the IAE grows.
+  if (barAxis_ && highest > 0) {
+    const double low = std::pow(10.0, std::floor(std::log10(lowest))), high = std::pow(10.0, std::ceil(std::log10(highest * 1.0001)));
+    if (low != barAxis_->min() || high != barAxis_->max()) barAxis_->setRange(low, std::max(high, 10.0 * low));
+  }
+  // A bar is replaced (each replace re-lays out the series) only when it would move by a pixel or more.
+  const double decadesPerPixel =
+      barAxis_ ? std::log10(barAxis_->max() / barAxis_->min()) / std::max(1.0, barView_->chart()->plotArea().height()) : 0.0;
+  const auto moves = [&](double shown, double v) {
+    if (!(shown > 0) || !(v > 0)) return shown != v;
+    return !(std::abs(std::log10(v / shown)) < decadesPerPixel);
+  };
+  const QTableWidgetItem* header = table_->horizontalHeaderItem(1);
+  // The table's numbers at a readable 4 Hz: each cell change makes the header re-measure its columns
+  // (ResizeToContents), which cost more than the bars themselves at 60 Hz.
+  const bool liveTable = header && header->text() == tr("status") &&
+                         (!sinceTableUpdate_.isValid() || sinceTableUpdate_.elapsed() >= 250);
+  if (liveTable) sinceTableUpdate_.start();
   for (std::size_t c = 0; c < iae.size() && c < barSets_.size(); ++c)
     for (int j = 0; j < dof_ && j < static_cast<int>(iae[c].size()); ++j) {
       const double v = iae[c][static_cast<std::size_t>(j)];
-      barSets_[c]->replace(j, v);
-      if (std::isfinite(v)) highest = std::max(highest, v);
-      const QTableWidgetItem* header = table_->horizontalHeaderItem(1);
-      if (header && header->text() == tr("status") && table_->columnCount() > 2 + j) {
+      // Below the axis (0 at the start of a run): drawn as an empty bar at the floor.
+      const double shown = barAxis_ ? std::max(v, barAxis_->min()) : v;
+      if (std::isfinite(shown) && moves(barSets_[c]->at(j), shown)) barSets_[c]->replace(j, shown);
+      if (liveTable && table_->columnCount() > 2 + j) {
         QTableWidgetItem* item = table_->item(static_cast<int>(c), 2 + j);
         if (!item) table_->setItem(static_cast<int>(c), 2 + j, item = new QTableWidgetItem);
-        item->setText(QString::number(v, 'g', 4));
+        const QString text = QString::number(v, 'g', 4);
+        if (item->text() != text) item->setText(text);
       }
     }
-  if (barAxis_) {
-    barAxis_->setRange(0.0, highest > 0 ? highest * 1.1 : 1.0);
-    barAxis_->applyNiceNumbers();
-  }
 }
 
 void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {

@@ -1,7 +1,8 @@
 #pragma once
-// The live IAE (eq. (4.102)) per controller and joint as bars and a table; after a run, the full metrics table
+// The live IAE (eq. (4.102)) per controller and joint as bars on a log axis and a table; after a run, the full metrics table
 // (metricDescriptors(), computed from the recording).
 #include <QColor>
+#include <QElapsedTimer>
 #include <QStringList>
 #include <QWidget>
 #include <vector>
@@ -13,7 +14,7 @@ class QBarSet;
 class QBarSeries;
 class QChartView;
 class QBarCategoryAxis;
-class QValueAxis;
+class QLogValueAxis;
 
 namespace armlab::widgets {
 
@@ -40,9 +41,10 @@ class MetricsPanel : public QWidget {
   QBarSeries* bars_ = nullptr;
   std::vector<QBarSet*> barSets_;
   QBarCategoryAxis* categories_ = nullptr;
-  QValueAxis* barAxis_ = nullptr;
+  QLogValueAxis* barAxis_ = nullptr;
   QStringList labels_;
   int dof_ = 0;
+  QElapsedTimer sinceTableUpdate_;
 };
 
 }  // namespace armlab::widgets

@@ -35,36 +35,76 @@ TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisT
   chart->addAxis(valueAxis_, Qt::AlignLeft);
   setChart(chart);
   // Live drawing without antialiasing: it costs several times the paint time at ~2 points per pixel column
-  // (docs/gui.md); exports switch it on (chart_export.cpp).
+  // (docs/gui.md); exports switch it on with the print look (chart_export.cpp).
   setRenderHint(QPainter::Antialiasing, false);
   setRubberBand(QChartView::RectangleRubberBand);
   setMinimumSize(220, 150);
 }
 
 void TimeSeriesChart::setSeries(const std::vector<SeriesStyle>& styles) {
-  for (QLineSeries* s : series_) {
-    chart()->removeSeries(s);
-    delete s;
+  for (std::vector<QLineSeries*>* parts : {&settled_, &live_}) {
+    for (QLineSeries* s : *parts) {
+      chart()->removeSeries(s);
+      delete s;
+    }
+    parts->clear();
   }
-  series_.clear();
+  styles_ = styles;
   for (const SeriesStyle& style : styles) {
-    auto* s = new QLineSeries;
-    s->setName(style.name);
-    QPen pen(style.colour);
-    pen.setWidthF(style.dashed ? 1.4 : 1.6);
-    if (style.dashed) pen.setStyle(Qt::DashLine);
-    s->setPen(pen);
-    chart()->addSeries(s);
-    s->attachAxis(timeAxis_);
-    s->attachAxis(valueAxis_);
-    series_.push_back(s);
-    if (!style.inLegend)
-      for (QLegendMarker* marker : chart()->legend()->markers(s)) marker->setVisible(false);
+    // Settled then live, curve by curve, so a later curve (the dashed desired line) is drawn over both parts of
+    // the earlier ones.
+    for (std::vector<QLineSeries*>* parts : {&settled_, &live_}) {
+      auto* s = new QLineSeries;
+      s->setName(style.name);
+      s->setPen(linePen(style, printLook_));
+      chart()->addSeries(s);
+      s->attachAxis(timeAxis_);
+      s->attachAxis(valueAxis_);
+      parts->push_back(s);
+      if (!style.inLegend || parts == &live_)
+        for (QLegendMarker* marker : chart()->legend()->markers(s)) marker->setVisible(false);
+    }
+  }
+}
+
+QPen TimeSeriesChart::linePen(const SeriesStyle& style, bool printLook) {
+  QPen pen(style.colour);
+  // Live: a cosmetic 1 px pen. The raster engine draws it with its fast line stroker; the 1.6 px pen took 2.4×
+  // the paint time of a chart (armlab_chart_bench). Files get the thicker, antialiased lines.
+  pen.setWidthF(printLook ? (style.dashed ? 1.4 : 1.6) : 0.0);
+  if (style.dashed) pen.setStyle(Qt::DashLine);
+  return pen;
+}
+
+void TimeSeriesChart::setPrintLook(bool on) {
+  if (printLook_ == on) return;
+  printLook_ = on;
+  setRenderHint(QPainter::Antialiasing, on);
+  for (std::size_t i = 0; i < settled_.size() && i < styles_.size(); ++i) {
+    settled_[i]->setPen(linePen(styles_[i], on));
+    live_[i]->setPen(linePen(styles_[i], on));
   }
 }
 
 void TimeSeriesChart::setPoints(int index, const QList<QPointF>& points) {
-  series_[static_cast<std::size_t>(index)]->replace(points);
+  setSettledPoints(index, points);
+  setLivePoints(index, {});
+}
+
+void TimeSeriesChart::setSettledPoints(int index, const QList<QPointF>& points) {
+  settled_[static_cast<std::size_t>(index)]->replace(points);
+}
+
+void TimeSeriesChart::setLivePoints(int index, const QList<QPointF>& points) {
+  QLineSeries* live = live_[static_cast<std::size_t>(index)];
+  if (points.isEmpty() && live->count() == 0) return;
+  live->replace(points);
+}
+
+void TimeSeriesChart::clearPoints() {
+  for (std::vector<QLineSeries*>* parts : {&settled_, &live_})
+    for (QLineSeries* s : *parts)
+      if (s->count() > 0) s->clear();
 }
 
 void TimeSeriesChart::setFollowing(bool following) {
@@ -75,7 +115,10 @@ void TimeSeriesChart::setFollowing(bool following) {
 
 void TimeSeriesChart::visibleTimeRange(double latestTime, double& t0, double& t1) const {
   if (following_) {
-    t1 = std::max(latestTime, followWindow_);
+    // The right edge advances in steps of a tenth of the window, not every frame: a new axis range re-lays out the
+    // tick labels and re-maps every series, which took half of a chart's update time (armlab_chart_bench).
+    const double step = 0.1 * followWindow_;
+    t1 = std::max(followWindow_, std::ceil(latestTime / step - 1e-9) * step);
     t0 = t1 - followWindow_;
   } else {
     t0 = timeAxis_->min();
@@ -90,7 +133,9 @@ void TimeSeriesChart::setTimeRange(double t0, double t1) {
 void TimeSeriesChart::fitValueAxis() {
   double low = std::numeric_limits<double>::infinity(), high = -low;
   const double t0 = timeAxis_->min(), t1 = timeAxis_->max();
-  for (QLineSeries* s : series_) {
+  std::vector<QLineSeries*> all = settled_;
+  all.insert(all.end(), live_.begin(), live_.end());
+  for (QLineSeries* s : all) {
     if (!s->isVisible()) continue;
     for (const QPointF& p : s->points()) {
       if (p.x() < t0 || p.x() > t1 || !std::isfinite(p.y())) continue;
@@ -101,16 +146,57 @@ void TimeSeriesChart::fitValueAxis() {
   fitValueAxis(low, high);
 }
 
-void TimeSeriesChart::fitValueAxis(double low, double high) {
-  if (!(high >= low) || !std::isfinite(low) || !std::isfinite(high)) return;
+namespace {
+// Qt's own nice-number rule (QValueAxis::applyNiceNumbers, AbstractDomain::looseNiceNumbers), computed here
+// without touching the axis: applyNiceNumbers sets the range twice (raw, then nice), and every range change
+// re-maps all the chart's curves.
+double niceNumber(double x, bool ceiling) {
+  const double z = std::pow(10.0, std::floor(std::log10(x)));
+  double q = x / z;
+  if (ceiling) q = q <= 1.0 ? 1.0 : q <= 2.0 ? 2.0 : q <= 5.0 ? 5.0 : 10.0;
+  else q = q < 1.5 ? 1.0 : q < 3.0 ? 2.0 : q < 7.0 ? 5.0 : 10.0;
+  return q * z;
+}
+void looseNiceNumbers(double& min, double& max, int& ticks) {
+  const double range = niceNumber(max - min, true);
+  const double step = niceNumber(range / (ticks - 1), false);
+  min = std::floor(min / step);
+  max = std::ceil(max / step);
+  ticks = static_cast<int>(max - min) + 1;
+  min *= step;
+  max *= step;
+}
+}  // namespace
+
+bool TimeSeriesChart::fittedValueRange(double low, double high, double& min, double& max, int& ticks) const {
+  if (!(high >= low) || !std::isfinite(low) || !std::isfinite(high)) return false;
   const double currentLow = valueAxis_->min(), currentHigh = valueAxis_->max();
   const bool inside = low >= currentLow && high <= currentHigh;
   const bool fillsEnough = (high - low) >= 0.5 * (currentHigh - currentLow);
-  if (inside && fillsEnough) return;
+  if (inside && fillsEnough) return false;
   double span = high - low;
   if (span < 1e-9) span = std::max(1e-6, std::abs(high) * 0.1);
-  valueAxis_->setRange(low - 0.08 * span, high + 0.08 * span);
-  valueAxis_->applyNiceNumbers();
+  // Growing data (a disturbance building up) gets more headroom, so the axis does not grow again every frame.
+  const double margin = inside ? 0.08 : 0.2;
+  min = low - margin * span;
+  max = high + margin * span;
+  ticks = kValueTicks;
+  looseNiceNumbers(min, max, ticks);
+  return min != currentLow || max != currentHigh || ticks != valueAxis_->tickCount();
+}
+
+bool TimeSeriesChart::valueAxisNeedsFit(double low, double high) const {
+  double min = 0, max = 0;
+  int ticks = 0;
+  return fittedValueRange(low, high, min, max, ticks);
+}
+
+void TimeSeriesChart::fitValueAxis(double low, double high) {
+  double min = 0, max = 0;
+  int ticks = 0;
+  if (!fittedValueRange(low, high, min, max, ticks)) return;
+  valueAxis_->setTickCount(ticks);
+  valueAxis_->setRange(min, max);
 }
 
 int TimeSeriesChart::plotColumns() const {

@@ -4,10 +4,16 @@
 // double-click (or setFollowing(true)) to follow the run again. Data arrives already decimated and replaces a
 // series' points in one call: never append point by point to a series in a chart (quadratic in Qt 6.4,
 // stack-notes).
+//
+// Each curve is two QLineSeries of the same pen: a settled part, replaced only when the axes change, and a live
+// part after it that takes the new samples. Qt Charts rebuilds a series' whole path and its stroked outline on
+// every replace (LineChartItem::updateGeometry), the largest cost of a frame; with the split a streaming frame
+// rebuilds only the few columns since the last settling.
 #include <QChartView>
 #include <QColor>
 #include <QLineSeries>
 #include <QList>
+#include <QPen>
 #include <QPointF>
 #include <QString>
 #include <QValueAxis>
@@ -28,12 +34,25 @@ class TimeSeriesChart : public QChartView {
   TimeSeriesChart(const QString& title, const QString& valueAxisTitle, QWidget* parent = nullptr);
 
   void setSeries(const std::vector<SeriesStyle>& styles);
-  int seriesCount() const { return static_cast<int>(series_.size()); }
-  QLineSeries* series(int index) const { return series_[static_cast<std::size_t>(index)]; }
-  /// Replaces the points of one series (one QXYSeries::replace call).
+  int seriesCount() const { return static_cast<int>(settled_.size()); }
+  /// The settled part of curve `index` (all of it after setPoints).
+  QLineSeries* series(int index) const { return settled_[static_cast<std::size_t>(index)]; }
+  QLineSeries* liveSeries(int index) const { return live_[static_cast<std::size_t>(index)]; }
+  /// Print look (exports): antialiasing and 1.6 px lines. Off (live): aliased cosmetic 1 px lines, much cheaper.
+  void setPrintLook(bool on);
+  bool printLook() const { return printLook_; }
+  /// Replaces the points of curve `index` (its settled part; the live part is cleared).
   void setPoints(int index, const QList<QPointF>& points);
+  /// Replaces only the settled part of curve `index`.
+  void setSettledPoints(int index, const QList<QPointF>& points);
+  /// Replaces only the live part of curve `index`.
+  void setLivePoints(int index, const QList<QPointF>& points);
+  /// Empties every part of every curve: a cheap state to change the axes from, so that the change does not
+  /// re-map points about to be replaced anyway.
+  void clearPoints();
 
-  /// Following: the time axis shows the last `window` seconds of the run and the value axis fits the data.
+  /// Following: the time axis shows the last `window` seconds of the run (its right edge moving in steps of a tenth
+  /// of the window) and the value axis fits the data.
   bool following() const { return following_; }
   void setFollowing(bool following);
   void setFollowWindow(double seconds) { followWindow_ = seconds; }
@@ -42,11 +61,15 @@ class TimeSeriesChart : public QChartView {
   void visibleTimeRange(double latestTime, double& t0, double& t1) const;
   /// Sets the time axis (without leaving follow mode); used to keep every chart on the same range.
   void setTimeRange(double t0, double t1);
-  /// Fits the value axis to the points currently in the series (with a margin).
+  /// Fits the value axis to the points currently in the curves (with a margin).
   void fitValueAxis();
   /// Fits the value axis to [low, high] with a margin; it grows at once but shrinks only when the data fill less
   /// than half of it, so the axis (and the chart's layout) does not change every frame.
   void fitValueAxis(double low, double high);
+  /// Whether fitValueAxis(low, high) would change the axis.
+  bool valueAxisNeedsFit(double low, double high) const;
+  /// Tick count the value axis aims at (nice numbers may give one or two more).
+  static constexpr int kValueTicks = 5;
   /// Width of the plot area in pixels: the decimation's column count.
   int plotColumns() const;
   /// Value units per pixel on the value axis (for the decimation's flat tolerance).
@@ -68,9 +91,14 @@ class TimeSeriesChart : public QChartView {
 
  private:
   void leaveFollowing();
+  /// The range (and tick count) fitValueAxis(low, high) would set; false if it would keep the axis as it is.
+  bool fittedValueRange(double low, double high, double& min, double& max, int& ticks) const;
+  static QPen linePen(const SeriesStyle& style, bool printLook);
   QValueAxis* timeAxis_;
   QValueAxis* valueAxis_;
-  std::vector<QLineSeries*> series_;
+  std::vector<QLineSeries*> settled_, live_;
+  std::vector<SeriesStyle> styles_;
+  bool printLook_ = false;
   bool following_ = true;
   double followWindow_ = 10.0;
   bool panning_ = false;
