@@ -107,6 +107,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   plantData_.resize(n_);
   for (Vector* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &xStage_, &xNew_, &xError_}) v->setZero(x_.size());
   adaptiveStep_ = config.step;
+  stagePlant_ = setup_.plant.get();
 
   const auto internalNames = setup_.controller->internalNames();
   internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
@@ -136,11 +137,11 @@ bool Simulator::feedbackIsNoisy() const {
   return setup_.positionNoise.amplitude() != 0.0 || setup_.velocityNoise.amplitude() != 0.0;
 }
 
-void Simulator::desiredAt(double t, std::int64_t halfStep) {
+void Simulator::sampleDesired(double t, std::int64_t halfStep) {
   // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: on that grid the sampler
   // remembers the last points and advances sums of sines by rotation (trajectory.hpp).
   if (halfStep >= 0) {
-    if (halfStep != desiredHalfStep_) desiredOnGrid_->sample(halfStep, desired_);  // else desired_ holds it
+    desiredOnGrid_->sample(halfStep, desired_);
     desiredHalfStep_ = halfStep;
     return;
   }
@@ -202,8 +203,7 @@ void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vec
     for (int j = 0; j < n_; ++j) netTorque_[j] = torque_[j] - disturbance_[j];  // (2.20): τ_d on the left side
     applied = &netTorque_;
   }
-  const DynamicsModel& plant = activePlant(stageStartTime_);
-  plant.forwardDynamics(x.head(n_), x.segment(n_, n_), *applied, plantData_);
+  stagePlant_->forwardDynamics(x.head(n_), x.segment(n_, n_), *applied, plantData_);
   const double* acceleration = plantData_.acceleration.data();
   for (int j = 0; j < n_; ++j) {
     d[j] = xv[n_ + j];
@@ -301,11 +301,12 @@ void Simulator::recordRow(double t) {
   recording_.append(row_.data());
 }
 
-bool Simulator::checkDivergence(double t) {
+bool Simulator::checkDivergence(double t, bool stateAlreadyChecked) {
   const double bound = setup_.config.stateBound;
   // Fast path: every state within the bound and every torque finite (NaN fails both comparisons).
   bool healthy = true;
-  for (Eigen::Index i = 0; i < x_.size(); ++i) healthy &= std::abs(x_[i]) <= bound;
+  if (!stateAlreadyChecked)
+    for (Eigen::Index i = 0; i < x_.size(); ++i) healthy &= std::abs(x_[i]) <= bound;
   for (int j = 0; j < n_; ++j) healthy &= std::isfinite(torqueRecorded_[j]);
   if (healthy) return true;
   auto check = [&](double value, const std::string& what) {
@@ -335,6 +336,7 @@ SimulationStatus Simulator::step() {
   const double dt = config.step;
   const double t0 = time();
   stageStartTime_ = t0;
+  stagePlant_ = &activePlant(t0);
   const auto k = static_cast<std::uint64_t>(stepIndex_);
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
 
@@ -366,7 +368,8 @@ SimulationStatus Simulator::step() {
   }
   // The continuous RK4 first stage has just evaluated τ_d(t0); the other paths have not.
   if (setup_.disturbance && !(continuous && rk4)) setup_.disturbance->evaluate(t0, disturbance_);
-  if (!checkDivergence(t0)) {
+  // In continuous mode x_ is the state checked at the end of the previous step; only the new torque needs checking.
+  if (!checkDivergence(t0, continuous && stepIndex_ > 0)) {
     status_ = SimulationStatus::Diverged;
     return status_;
   }
@@ -393,6 +396,7 @@ SimulationStatus Simulator::step() {
   if (stepIndex_ >= totalSteps_) {
     // Final row at t_N, with the control law evaluated there.
     stageStartTime_ = t1;
+    stagePlant_ = &activePlant(t1);
     if (continuous) {
       evaluateController(t1, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
     } else {

@@ -90,11 +90,15 @@ class Simulator {
   void derivative(double t, std::int64_t halfStep, const Vector& x, Vector& dx, bool evaluateController);
   void measure(const Vector& x);
   bool feedbackIsNoisy() const;
-  void desiredAt(double t, std::int64_t halfStep);
+  void desiredAt(double t, std::int64_t halfStep) {
+    if (halfStep >= 0 && halfStep == desiredHalfStep_) return;  // desired_ holds it: three of five RK4 asks
+    sampleDesired(t, halfStep);
+  }
+  void sampleDesired(double t, std::int64_t halfStep);
   void evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
                           Vector& controllerDerivative);
   void recordRow(double t);
-  bool checkDivergence(double t);
+  bool checkDivergence(double t, bool stateAlreadyChecked = false);
   void integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady);
   bool integrateDormandPrince(double t0, double t1);
   const DynamicsModel& activePlant(double t) const;
@@ -119,6 +123,7 @@ class Simulator {
   Vector k1_, k2_, k3_, k4_, k5_, k6_, k7_, xStage_, xNew_, xError_;
   double adaptiveStep_ = 0.0;
   double stageStartTime_ = 0.0;  // the payload switches at step boundaries
+  const DynamicsModel* stagePlant_ = nullptr;  // activePlant(stageStartTime_), fixed over a step's stages
   Vector row_, internals_;
   struct CachedSample {
     bool valid = false;
