@@ -118,6 +118,25 @@ TEST(SeriesHistory, KeepsEverySampleBelowCapacity) {
   EXPECT_EQ(history.view(0).maximum[17], 8.5);
 }
 
+TEST(SeriesHistory, CopiesNeverReallocateBeforeCapacity) {
+  // The workbench makes its histories by copying a prototype (std::vector::assign); a copy must keep the
+  // reservation, or the bins reallocate mid-run (a 10–17 ms frame at 8192 and 16384 samples).
+  std::vector<SeriesHistory> histories;
+  histories.assign(2, SeriesHistory(3, 4096));
+  SeriesHistory assigned;
+  assigned = histories[1];
+  for (SeriesHistory* history : {&histories[0], &histories[1], &assigned}) {
+    const double values[3] = {0.0, 1.0, 2.0};
+    history->append(0.0, values);
+    const double* time = history->view(0).time;
+    const double* maximum = history->view(2).maximum;
+    for (int i = 1; i < 4096; ++i) history->append(i, values);
+    EXPECT_EQ(history->view(0).time, time);
+    EXPECT_EQ(history->view(2).maximum, maximum);
+    EXPECT_EQ(history->samplesPerBin(), 1u);
+  }
+}
+
 // Slider ↔ value mapping of the generated gain sliders.
 #include "armlab/widgets/gain_panel.hpp"
 

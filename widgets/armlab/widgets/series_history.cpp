@@ -1,11 +1,39 @@
 #include "armlab/widgets/series_history.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace armlab::widgets {
 
 SeriesHistory::SeriesHistory(int channels, std::size_t capacity) : capacity_(std::max<std::size_t>(4, capacity & ~std::size_t{1})) {
   reset(channels);
+}
+
+SeriesHistory::SeriesHistory(const SeriesHistory& other)
+    : channels_(other.channels_),
+      capacity_(other.capacity_),
+      samplesPerBin_(other.samplesPerBin_),
+      samplesInLastBin_(other.samplesInLastBin_),
+      lastTime_(other.lastTime_),
+      time_(other.time_),
+      minimum_(other.minimum_),
+      maximum_(other.maximum_),
+      lastValues_(other.lastValues_) {
+  reserveBins();
+}
+
+SeriesHistory& SeriesHistory::operator=(const SeriesHistory& other) {
+  if (this != &other) {
+    SeriesHistory copy(other);
+    *this = std::move(copy);
+  }
+  return *this;
+}
+
+void SeriesHistory::reserveBins() {
+  time_.reserve(capacity_);
+  for (auto& bins : minimum_) bins.reserve(capacity_);
+  for (auto& bins : maximum_) bins.reserve(capacity_);
 }
 
 void SeriesHistory::reset(int channels) {
@@ -14,11 +42,7 @@ void SeriesHistory::reset(int channels) {
   maximum_.assign(static_cast<std::size_t>(channels), {});
   lastValues_.assign(static_cast<std::size_t>(channels), 0.0);
   time_.clear();
-  time_.reserve(capacity_);
-  for (int c = 0; c < channels; ++c) {
-    minimum_[static_cast<std::size_t>(c)].reserve(capacity_);
-    maximum_[static_cast<std::size_t>(c)].reserve(capacity_);
-  }
+  reserveBins();
   samplesPerBin_ = 1;
   samplesInLastBin_ = 0;
 }

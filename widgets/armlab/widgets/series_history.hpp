@@ -14,6 +14,13 @@ class SeriesHistory {
  public:
   /// `capacity`: maximum number of bins (even, ≥ 4).
   explicit SeriesHistory(int channels = 0, std::size_t capacity = std::size_t{1} << 16);
+  /// Copies keep the full reservation: a copied std::vector has capacity == size, and the bins growing by doubling
+  /// later (reallocating 17 vectors of 8192 → 16384 doubles per run in one frame) made 10–17 ms GUI updates at
+  /// t = 8.2 s and 16.4 s. No allocation happens in append() before capacity() bins.
+  SeriesHistory(const SeriesHistory& other);
+  SeriesHistory& operator=(const SeriesHistory& other);
+  SeriesHistory(SeriesHistory&&) noexcept = default;
+  SeriesHistory& operator=(SeriesHistory&&) noexcept = default;
   void reset(int channels);
   /// Appends one sample at time t (not earlier than the last); `values` has channels() entries.
   void append(double t, const double* values);
@@ -35,6 +42,7 @@ class SeriesHistory {
 
  private:
   void compact();
+  void reserveBins();
   int channels_ = 0;
   std::size_t capacity_;
   std::size_t samplesPerBin_ = 1;
