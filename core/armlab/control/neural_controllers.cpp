@@ -32,7 +32,8 @@ void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) 
   const double scale = -1.0 / (2.0 * width * width);
   for (int j = 0; j < kNeuralNodes; ++j) {
     const double centre = -span + 2.0 * span * j / (kNeuralNodes - 1);
-    const double distanceSquared = std::max(0.0, sumSquares - 2.0 * centre * sum + static_cast<double>(m) * centre * centre);
+    const double distanceSquared =
+        std::max(0.0, sumSquares - 2.0 * centre * sum + static_cast<double>(m) * centre * centre);
     h[j] = std::exp(distanceSquared * scale);
   }
 }

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "armlab/control/neural_controllers.hpp"  // jointLyapunov
 #include "armlab/util/error.hpp"
 
 namespace armlab::lmi {
@@ -94,27 +95,14 @@ Vector inverseFormStart(const Matrix& A) {
   return (Vector(4) << epsilon, 0.0, epsilon, t).finished();
 }
 
-// Direct form, y = (P, β): the Lyapunov solution of AᵀP + PA = −2I (exists when A is Hurwitz) with β = 2‖P‖²
-// gives AᵀP + PA + I + P²/β ⪯ −I/2. For a non-Hurwitz A no start exists (the problem is infeasible): empty.
-Vector directFormStart(const Matrix& A) {
-  // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major 2×2.
-  Eigen::Matrix4d lyapunov = Eigen::Matrix4d::Zero();
-  for (int i = 0; i < 2; ++i) {
-    for (int j = 0; j < 2; ++j) {
-      for (int k = 0; k < 2; ++k) {
-        lyapunov(2 * j + i, 2 * j + k) += A(k, i);  // (AᵀP)_ij = Σ_k A_ki P_kj
-        lyapunov(2 * j + i, 2 * k + i) += A(k, j);  // (PA)_ij = Σ_k P_ik A_kj
-      }
-    }
-  }
-  const Eigen::Vector4d rhs(-2.0, 0.0, 0.0, -2.0);
-  const Eigen::FullPivLU<Eigen::Matrix4d> lu(lyapunov);
-  if (!lu.isInvertible()) return {};
-  const Eigen::Vector4d p = lu.solve(rhs);
-  const Eigen::Matrix2d P = (Eigen::Matrix2d() << p[0], p[2], p[1], p[3]).finished();
-  if (!(Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(P).eigenvalues().minCoeff() > 0.0)) return {};
-  const double norm = P.norm();
-  return (Vector(4) << P(0, 0), 0.5 * (P(0, 1) + P(1, 0)), P(1, 1), 2.0 * norm * norm).finished();
+// Direct form, y = (P, β): the Lyapunov solution of AᵀP + PA = −2I (jointLyapunov, closed form; it exists when A is
+// Hurwitz, i.e. kp, kv > 0) with β = 2‖P‖² gives AᵀP + PA + I + P²/β ⪯ −I/2. Otherwise no start exists (the problem
+// is infeasible): empty.
+Vector directFormStart(double kp, double kv) {
+  if (!(kp > 0.0 && kv > 0.0)) return {};
+  const JointLyapunov p = jointLyapunov(kp, kv, 2.0);
+  const double normSquared = p.p11 * p.p11 + 2.0 * p.p12 * p.p12 + p.p22 * p.p22;  // Frobenius ≥ spectral
+  return (Vector(4) << p.p11, p.p12, p.p22, 2.0 * normSquared).finished();
 }
 
 // The analysis SDP of one joint, A_i = [[0, 1], [−kp, −kv]]. Two equivalent forms:
@@ -146,7 +134,7 @@ JointAnalysis analyzeJoint(double kp, double kv, bool inverseForm, const SdpSett
   }));
   // P ⪰ 0 (4.56); implied by the first block when A_i is Hurwitz, kept so that the printed problem is solved as is.
   problem.blocks.push_back(affineBlock(m, [&](const Vector& y) { return jointBlockMatrix(y, 1); }));
-  problem.initialPoint = inverseForm ? inverseFormStart(A) : directFormStart(A);
+  problem.initialPoint = inverseForm ? inverseFormStart(A) : directFormStart(kp, kv);
   JointAnalysis joint;
   joint.solution = solveSdp(problem, settings);
   if (inverseForm && joint.solution.status == SdpStatus::Optimal && !(joint.solution.y[scalarIndex] > 1e-8)) {

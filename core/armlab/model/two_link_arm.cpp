@@ -96,40 +96,14 @@ TwoLinkArm::TwoLinkArm(const TwoLinkPhysicalParameters& parameters, bool gravity
   validate(lumped_);
 }
 
-void TwoLinkArm::massMatrix(ConstVectorRef q, MatrixRef mass) const {
-  const double c2 = std::cos(q[1]);
-  mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
-  mass(0, 1) = mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;
-  mass(1, 1) = lumped_.beta;
-}
-
-void TwoLinkArm::coriolisMatrix(ConstVectorRef q, ConstVectorRef qd, MatrixRef coriolis) const {
-  // thesis E1: the printed N = [[−2b q̇2, −b q̇2], [b q̇1, 0]] has the right product N q̇ but Ṁ − 2N is not skew;
-  // the Christoffel form below is, and SMC/adaptive laws use N q̇_r, where the choice matters.
-  const double b = lumped_.epsilon * std::sin(q[1]);
-  coriolis(0, 0) = -b * qd[1];
-  coriolis(0, 1) = -b * (qd[0] + qd[1]);
-  coriolis(1, 0) = b * qd[0];
-  coriolis(1, 1) = 0.0;
-}
-
-void TwoLinkArm::gravity(ConstVectorRef q, VectorRef gravity) const {
-  const double c12 = std::cos(q[0] + q[1]);
-  gravity[0] = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * std::cos(q[0]));
-  gravity[1] = gravityScale_ * lumped_.e1 * c12;
-}
-
-void TwoLinkArm::friction(ConstVectorRef qd, VectorRef friction) const {
-  for (int i = 0; i < 2; ++i) friction[i] = lumped_.viscous[i] * qd[i] + lumped_.coulomb[i] * signum(qd[i]);
-}
-
 namespace {
 struct Trig {
   double c1, s1, c2, s2;
 };
 // The plant and the controller's nominal model are evaluated at the same q at every RK4 stage when the feedback is
 // noise-free: a one-entry, per-thread memo of the trigonometry (keyed on the exact bits of q) halves the sin/cos
-// calls, which dominate the step (bench/core, callgrind). Results are bit-identical with or without it.
+// calls, which dominate the step (bench/core, callgrind). Results are bit-identical with or without it. Every term
+// below takes its sin/cos from here, so M, N, G of the separate accessors equal computeTerms' bit for bit.
 Trig trigonometry(ConstVectorRef q) {
   struct TrigMemo {
     double q0 = 0.0, q1 = 0.0;
@@ -142,49 +116,86 @@ Trig trigonometry(ConstVectorRef q) {
   }
   return memo.trig;
 }
+
+// The scalar terms of (2.30) at (q, q̇): M's three entries, b = ε sin q2 of the Christoffel N (thesis E1), G, F and
+// the bias N q̇ + G + F. computeTerms stores them; forwardDynamics uses them in registers.
+struct ArmTerms {
+  double m00, m01, m11, b, gravity0, gravity1, friction0, friction1, bias0, bias1;
+};
+ArmTerms armTerms(const TwoLinkLumpedParameters& p, double gravityScale, ConstVectorRef q, ConstVectorRef qd) {
+  const auto [c1, s1, c2, s2] = trigonometry(q);
+  const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
+  ArmTerms t{};
+  t.m00 = p.alpha + 2.0 * p.epsilon * c2;
+  t.m01 = p.beta + p.epsilon * c2;
+  t.m11 = p.beta;
+  t.b = p.epsilon * s2;
+  t.gravity0 = gravityScale * (p.e1 * c12 + p.e2 * c1);
+  t.gravity1 = gravityScale * p.e1 * c12;
+  t.friction0 = p.viscous[0] * qd[0] + p.coulomb[0] * signum(qd[0]);
+  t.friction1 = p.viscous[1] * qd[1] + p.coulomb[1] * signum(qd[1]);
+  // N = [[−b q̇2, −b (q̇1 + q̇2)], [b q̇1, 0]]
+  t.bias0 = (-t.b * qd[1]) * qd[0] + (-t.b * (qd[0] + qd[1])) * qd[1] + t.gravity0 + t.friction0;
+  t.bias1 = (t.b * qd[0]) * qd[0] + t.gravity1 + t.friction1;
+  return t;
+}
 }  // namespace
+
+void TwoLinkArm::massMatrix(ConstVectorRef q, MatrixRef mass) const {
+  const double c2 = trigonometry(q).c2;
+  mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
+  mass(0, 1) = mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;
+  mass(1, 1) = lumped_.beta;
+}
+
+void TwoLinkArm::coriolisMatrix(ConstVectorRef q, ConstVectorRef qd, MatrixRef coriolis) const {
+  // thesis E1: the printed N = [[−2b q̇2, −b q̇2], [b q̇1, 0]] has the right product N q̇ but Ṁ − 2N is not skew;
+  // the Christoffel form below is, and SMC/adaptive laws use N q̇_r, where the choice matters.
+  const double b = lumped_.epsilon * trigonometry(q).s2;
+  coriolis(0, 0) = -b * qd[1];
+  coriolis(0, 1) = -b * (qd[0] + qd[1]);
+  coriolis(1, 0) = b * qd[0];
+  coriolis(1, 1) = 0.0;
+}
+
+void TwoLinkArm::gravity(ConstVectorRef q, VectorRef gravity) const {
+  const auto [c1, s1, c2, s2] = trigonometry(q);
+  const double c12 = c1 * c2 - s1 * s2;
+  gravity[0] = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * c1);
+  gravity[1] = gravityScale_ * lumped_.e1 * c12;
+}
+
+void TwoLinkArm::friction(ConstVectorRef qd, VectorRef friction) const {
+  for (int i = 0; i < 2; ++i) friction[i] = lumped_.viscous[i] * qd[i] + lumped_.coulomb[i] * signum(qd[i]);
+}
 
 void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const {
   // Same terms as the generic path, with shared trigonometry: this is the integrator's inner loop.
-  const auto [c1, s1, c2, s2] = trigonometry(q);
-  const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
-  const double b = lumped_.epsilon * s2;
-  data.mass(0, 0) = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
-  data.mass(0, 1) = data.mass(1, 0) = lumped_.beta + lumped_.epsilon * c2;
-  data.mass(1, 1) = lumped_.beta;
-  data.coriolis(0, 0) = -b * qd[1];
-  data.coriolis(0, 1) = -b * (qd[0] + qd[1]);
-  data.coriolis(1, 0) = b * qd[0];
+  const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
+  data.mass(0, 0) = t.m00;
+  data.mass(0, 1) = data.mass(1, 0) = t.m01;
+  data.mass(1, 1) = t.m11;
+  data.coriolis(0, 0) = -t.b * qd[1];
+  data.coriolis(0, 1) = -t.b * (qd[0] + qd[1]);
+  data.coriolis(1, 0) = t.b * qd[0];
   data.coriolis(1, 1) = 0.0;
-  data.gravity[0] = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * c1);
-  data.gravity[1] = gravityScale_ * lumped_.e1 * c12;
-  for (int i = 0; i < 2; ++i)
-    data.friction[i] = lumped_.viscous[i] * qd[i] + lumped_.coulomb[i] * signum(qd[i]);
-  data.bias[0] = data.coriolis(0, 0) * qd[0] + data.coriolis(0, 1) * qd[1] + data.gravity[0] + data.friction[0];
-  data.bias[1] = data.coriolis(1, 0) * qd[0] + data.gravity[1] + data.friction[1];
+  data.gravity[0] = t.gravity0;
+  data.gravity[1] = t.gravity1;
+  data.friction[0] = t.friction0;
+  data.friction[1] = t.friction1;
+  data.bias[0] = t.bias0;
+  data.bias[1] = t.bias1;
 }
 
 void TwoLinkArm::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,
                                  DynamicsData& data) const {
-  // The integrator's plant call needs only q̈: M and N q̇ + G + F are formed in registers, with the same
-  // expressions as computeTerms (so q̈ is bit-identical), and only `data.acceleration` is written.
-  const auto [c1, s1, c2, s2] = trigonometry(q);
-  const double c12 = c1 * c2 - s1 * s2;
-  const double b = lumped_.epsilon * s2;
-  const double m00 = lumped_.alpha + 2.0 * lumped_.epsilon * c2;
-  const double m01 = lumped_.beta + lumped_.epsilon * c2;
-  const double m11 = lumped_.beta;
-  const double gravity0 = gravityScale_ * (lumped_.e1 * c12 + lumped_.e2 * c1);
-  const double gravity1 = gravityScale_ * lumped_.e1 * c12;
-  const double friction0 = lumped_.viscous[0] * qd[0] + lumped_.coulomb[0] * signum(qd[0]);
-  const double friction1 = lumped_.viscous[1] * qd[1] + lumped_.coulomb[1] * signum(qd[1]);
-  const double bias0 = (-b * qd[1]) * qd[0] + (-b * (qd[0] + qd[1])) * qd[1] + gravity0 + friction0;
-  const double bias1 = (b * qd[0]) * qd[0] + gravity1 + friction1;
+  // The integrator's plant call needs only q̈: only `data.acceleration` is written (dynamics_model.hpp allows it).
+  const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
   // Closed-form 2×2 solve (Cramer); det M > 0 by validate().
-  const double r0 = torque[0] - bias0, r1 = torque[1] - bias1;
-  const double inverseDet = 1.0 / (m00 * m11 - m01 * m01);
-  data.acceleration[0] = (m11 * r0 - m01 * r1) * inverseDet;
-  data.acceleration[1] = (m00 * r1 - m01 * r0) * inverseDet;
+  const double r0 = torque[0] - t.bias0, r1 = torque[1] - t.bias1;
+  const double inverseDet = 1.0 / (t.m00 * t.m11 - t.m01 * t.m01);
+  data.acceleration[0] = (t.m11 * r0 - t.m01 * r1) * inverseDet;
+  data.acceleration[1] = (t.m00 * r1 - t.m01 * r0) * inverseDet;
 }
 
 double TwoLinkArm::potentialEnergy(ConstVectorRef q) const {
