@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "armlab/control/neural_controllers.hpp"
 #include "armlab/model/two_link_arm.hpp"
@@ -51,6 +52,41 @@ TEST(GaussianLayer, MatchesTheFormula) {
   }
   Vector wrong(3);
   EXPECT_THROW(gaussianRbfLayer(x, 1.5, 10.0, wrong), InputError);
+}
+
+// The layer walks out from the node nearest to x by ratios (four exp() calls): it must equal the formula at every
+// node wherever x is — at a centre, between two, beyond the outermost, far enough for nodes to underflow — and for
+// wide and narrow widths and other input sizes.
+TEST(GaussianLayer, RecurrenceMatchesTheFormulaEverywhere) {
+  int compared = 0;
+  for (const int m : {2, 4, 6}) {
+    for (const double width : {10.0, 1.0, 0.3, 0.05}) {
+      for (double mean = -2.6; mean <= 2.6; mean += 0.125) {
+        Vector x(m);
+        for (int i = 0; i < m; ++i) x[i] = mean + 0.07 * std::sin(3.1 * i + mean);  // spread around the mean
+        Vector h(kNeuralNodes);
+        gaussianRbfLayer(x, 1.5, width, h);
+        for (int j = 0; j < kNeuralNodes; ++j) {
+          const double c = -1.5 + 0.5 * j;
+          const double d2 = (x.array() - c).square().sum();
+          const double expected = std::exp(-d2 / (2.0 * width * width));
+          // The layer's documented rounding: a few ε times the expanded sums Σx² + 2|c Σx| + m c² over 2b² (the
+          // two-sum form of the distance), plus a few ulp per ratio step.
+          const double expandedMagnitude =
+              (x.squaredNorm() + 2.0 * std::abs(c * x.sum()) + m * c * c) / (2.0 * width * width);
+          const double tolerance = 16.0 * std::numeric_limits<double>::epsilon() * (8.0 + expandedMagnitude);
+          ASSERT_NEAR(h[j], expected, tolerance * expected + 1e-300)
+              << "m " << m << " width " << width << " mean " << mean << " node " << j;
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3 * 4 * 42 * kNeuralNodes);
+  // A NaN input gives NaN everywhere (the divergence check then names it), not a silently finite layer.
+  Vector h(kNeuralNodes);
+  gaussianRbfLayer((Vector(4) << 0.1, std::nan(""), 0.0, 0.0).finished(), 1.5, 10.0, h);
+  for (int j = 0; j < kNeuralNodes; ++j) EXPECT_TRUE(std::isnan(h[j]));
 }
 
 TEST(JointLyapunov, SolvesTheLyapunovEquation) {

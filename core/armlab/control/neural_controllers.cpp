@@ -29,12 +29,37 @@ void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) 
     sum += xv[i];
     sumSquares += xv[i] * xv[i];
   }
+  const double md = static_cast<double>(m);
   const double scale = -1.0 / (2.0 * width * width);
-  for (int j = 0; j < kNeuralNodes; ++j) {
-    const double centre = -span + 2.0 * span * j / (kNeuralNodes - 1);
-    const double distanceSquared =
-        std::max(0.0, sumSquares - 2.0 * centre * sum + static_cast<double>(m) * centre * centre);
-    h[j] = std::exp(distanceSquared * scale);
+  const double spacing = 2.0 * span / (kNeuralNodes - 1);
+  auto exponent = [&](int j) {
+    const double centre = -span + spacing * j;
+    // max(d, 0) with d first keeps a NaN distance NaN (max(0, NaN) would return 0, i.e. h = 1).
+    return std::max(sumSquares - 2.0 * centre * sum + md * centre * centre, 0.0) * scale;
+  };
+  // The exponent is a parabola in j with a constant second difference κ = 2·scale·m·Δ² < 0, so from the node
+  // nearest to x outwards each h is the previous one times a ratio, and each ratio the previous one times
+  // exp(κ): four exp() calls instead of seven (exp was a fifth of an RBF-CTC step, bench/core perf). Starting at
+  // the nearest node keeps every ratio ≤ 1: nothing overflows, and a far node underflows to 0 as its own exp would.
+  // Relative error: a few ulp per node on top of the sums' rounding (test GaussianLayer.RecurrenceMatchesTheFormula…).
+  if (m == 0 || !std::isfinite(sum + sumSquares) || !(spacing > 0.0)) {
+    // No input, NaN/inf in x, or a single centre: node by node.
+    for (int j = 0; j < kNeuralNodes; ++j) h[j] = std::exp(exponent(j));
+    return;
+  }
+  // The nearest centre to x is the one nearest to the mean of x (the minimiser of Σx² − 2cΣx + mc²).
+  const double nearestPosition = std::clamp((sum / md + span) / spacing, 0.0, kNeuralNodes - 1.0);
+  const int nearest = static_cast<int>(std::lround(nearestPosition));
+  const double peak = exponent(nearest);
+  const double curvatureFactor = std::exp(2.0 * scale * md * spacing * spacing);
+  h[nearest] = std::exp(peak);
+  if (nearest + 1 < kNeuralNodes) {
+    double ratio = std::exp(exponent(nearest + 1) - peak);  // h_{j*+1}/h_{j*}
+    for (int j = nearest + 1; j < kNeuralNodes; ++j, ratio *= curvatureFactor) h[j] = h[j - 1] * ratio;
+  }
+  if (nearest > 0) {
+    double ratio = std::exp(exponent(nearest - 1) - peak);  // h_{j*−1}/h_{j*}
+    for (int j = nearest - 1; j >= 0; --j, ratio *= curvatureFactor) h[j] = h[j + 1] * ratio;
   }
 }
 

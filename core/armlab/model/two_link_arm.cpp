@@ -101,20 +101,26 @@ struct Trig {
   double c1, s1, c2, s2;
 };
 // The plant and the controller's nominal model are evaluated at the same q at every RK4 stage when the feedback is
-// noise-free: a one-entry, per-thread memo of the trigonometry (keyed on the exact bits of q) halves the sin/cos
+// noise-free: a one-entry, per-thread memo of the trigonometry (keyed on the values of q) halves the sin/cos
 // calls, which dominate the step (bench/core, callgrind). Results are bit-identical with or without it. Every term
 // below takes its sin/cos from here, so M, N, G of the separate accessors equal computeTerms' bit for bit.
-Trig trigonometry(ConstVectorRef q) {
+// The result is built in registers and returned from them, never re-read from the memo: re-reading it loaded with
+// 16-byte moves what had just been stored with 8-byte ones, a store-forwarding stall that was a third of a CTC step
+// (perf annotate of bench/core). A NaN compares unequal to everything, so a NaN q is never served from the memo.
+[[gnu::always_inline]] inline Trig trigonometry(ConstVectorRef q) {
   struct TrigMemo {
     double q0 = 0.0, q1 = 0.0;
     Trig trig{1.0, 0.0, 1.0, 0.0};
   };
   static thread_local TrigMemo memo;
-  if (q[0] != memo.q0 || q[1] != memo.q1 || std::isnan(q[0]) || std::isnan(q[1])) {
-    const SinCos first = sinCos(q[0]), second = sinCos(q[1]);  // armlab/util/fast_trig.hpp
-    memo = {q[0], q[1], {first.cos, first.sin, second.cos, second.sin}};
-  }
-  return memo.trig;
+  const double q0 = q[0], q1 = q[1];
+  if (q0 == memo.q0 && q1 == memo.q1) return memo.trig;
+  const SinCos first = sinCos(q0), second = sinCos(q1);  // armlab/util/fast_trig.hpp
+  const Trig trig{first.cos, first.sin, second.cos, second.sin};
+  memo.q0 = q0;
+  memo.q1 = q1;
+  memo.trig = trig;
+  return trig;
 }
 
 // The scalar terms of (2.30) at (q, q̇): M's three entries, b = ε sin q2 of the Christoffel N (thesis E1), G, F and
