@@ -49,7 +49,7 @@ void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) 
   }
   // The nearest centre to x is the one nearest to the mean of x (the minimiser of Σx² − 2cΣx + mc²).
   const double nearestPosition = std::clamp((sum / md + span) / spacing, 0.0, kNeuralNodes - 1.0);
-  const int nearest = static_cast<int>(std::lround(nearestPosition));
+  const int nearest = static_cast<int>(nearestPosition + 0.5);  // round half up; ≥ 0 (lround was a libm call)
   const double peak = exponent(nearest);
   const double curvatureFactor = std::exp(2.0 * scale * md * spacing * spacing);
   h[nearest] = std::exp(peak);

@@ -64,7 +64,9 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
     for (std::size_t j = 0; j < trajectory.terms().size(); ++j) {
       for (const SineTerm& term : trajectory.terms()[j]) {
         Phase phase;
-        phase.term = term;
+        phase.amplitude = term.amplitude;
+        phase.frequency = term.frequency;
+        phase.phase = term.phase;
         phase.velocityScale = term.amplitude * term.frequency;
         phase.accelerationScale = term.amplitude * term.frequency * term.frequency;
         phase.stepCos = std::cos(term.frequency * spacing);
@@ -78,15 +80,16 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
 
   void sample(std::int64_t k, TrajectorySample& sample) override {
     if (k != current_) {
-      const bool rotate = k == current_ + 1 && k % kExactEvery != 0;
-      for (Phase& p : phases_) {
-        if (rotate) {
+      if (k == current_ + 1 && k % kExactEvery != 0) {
+        for (Phase& p : phases_) {
           const double s = p.sin * p.stepCos + p.cos * p.stepSin;
           const double c = p.cos * p.stepCos - p.sin * p.stepSin;
           p.sin = s;
           p.cos = c;
-        } else {
-          const double angle = p.term.frequency * (static_cast<double>(k) * spacing_) + p.term.phase;
+        }
+      } else {
+        for (Phase& p : phases_) {
+          const double angle = p.frequency * (static_cast<double>(k) * spacing_) + p.phase;
           p.sin = std::sin(angle);
           p.cos = std::cos(angle);
         }
@@ -95,25 +98,29 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
     }
     // Per joint, accumulated in locals: the stores into the sample cannot then alias the phases being read.
     const Phase* phase = phases_.data();
-    for (std::size_t j = 0; j < offsets_.size(); ++j) {
+    double* position = sample.position.data();
+    double* velocity = sample.velocity.data();
+    double* acceleration = sample.acceleration.data();
+    for (std::size_t j = 0, joints = offsets_.size(); j < joints; ++j) {
       double q = offsets_[j], qd = 0.0, qdd = 0.0;
       for (const Phase* end = phases_.data() + jointEnd_[j]; phase != end; ++phase) {
-        q += phase->term.amplitude * phase->sin;
+        q += phase->amplitude * phase->sin;
         qd += phase->velocityScale * phase->cos;
         qdd -= phase->accelerationScale * phase->sin;
       }
-      sample.position[j] = q;
-      sample.velocity[j] = qd;
-      sample.acceleration[j] = qdd;
+      position[j] = q;
+      velocity[j] = qd;
+      acceleration[j] = qdd;
     }
   }
 
  private:
+  // The fields a sample reads, side by side (one or two cache lines per term).
   struct Phase {
-    SineTerm term;
-    double velocityScale = 0, accelerationScale = 0;
-    double stepCos = 1, stepSin = 0;
     double sin = 0, cos = 1;
+    double stepCos = 1, stepSin = 0;
+    double amplitude = 0, velocityScale = 0, accelerationScale = 0;
+    double frequency = 0, phase = 0;
   };
   double spacing_;
   std::vector<double> offsets_;
