@@ -179,6 +179,12 @@ namespace {
 // out = a + h·b over `size` entries. The integrator's vectors hold a handful of entries (6 for the 2-link arm with
 // an adaptive controller): a plain loop costs a few instructions per entry, where a dynamic-size Eigen expression
 // spends tens on size checks and packet peeling (bench/core, callgrind).
+// out[0, size) = source[0, size), into a vector already of that size (for the same reason).
+inline void copyEntries(const double* source, Eigen::Index size, Vector& out) {
+  double* po = out.data();
+  for (Eigen::Index i = 0; i < size; ++i) po[i] = source[i];
+}
+
 inline void addScaled(const Vector& a, double h, const Vector& b, Vector& out) {
   const double* pa = a.data();
   const double* pb = b.data();
@@ -359,7 +365,7 @@ SimulationStatus Simulator::step() {
   const bool rk4 = config.scheme == IntegratorScheme::RungeKutta4;
   if (continuous && rk4) {
     derivative(t0, 2 * stepIndex_, x_, k1_, true);
-    torqueRecorded_ = torque_;
+    copyEntries(torque_.data(), n_, torqueRecorded_);
   } else if (continuous) {
     evaluateController(t0, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
   } else {
@@ -383,11 +389,13 @@ SimulationStatus Simulator::step() {
   }
   ++stepIndex_;
   const double t1 = time();
-  q_ = x_.head(n_);
-  qd_ = x_.segment(n_, n_);
-  xc_ = x_.tail(nc_);
+  copyEntries(x_.data(), n_, q_);
+  copyEntries(x_.data() + n_, n_, qd_);
+  copyEntries(x_.data() + 2 * n_, nc_, xc_);
   desiredAt(t1, 2 * stepIndex_);
-  desiredNow_ = desired_;
+  copyEntries(desired_.position.data(), n_, desiredNow_.position);
+  copyEntries(desired_.velocity.data(), n_, desiredNow_.velocity);
+  copyEntries(desired_.acceleration.data(), n_, desiredNow_.acceleration);
 
   if (!checkDivergence(t1)) {
     status_ = SimulationStatus::Diverged;
