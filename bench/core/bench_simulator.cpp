@@ -5,6 +5,8 @@
 // The counter "realtime" is simulated seconds per wall second (e.g. 3000 means 10 s in 3.3 ms).
 #include <benchmark/benchmark.h>
 
+#include <vector>
+
 #include "armlab/control/registry.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/scenario.hpp"
@@ -48,6 +50,18 @@ const int registered = [] {
   benchmark::RegisterBenchmark("TenSecondRun/hybrid/s4_14_from_rest",
                                [](benchmark::State& s) { runTenSeconds(s, "hybrid", "s4_14_from_rest"); })
       ->Unit(benchmark::kMillisecond);
+  // A control for the machine, not ArmLab code: this shared 2-core VM has slow phases lasting seconds in which the
+  // TenSecondRuns take 1.5–1.7× longer, and so does a plain write of 1.4 MB (a 10 s run's recording) interleaved
+  // with them in one process, while a CPU-bound loop does not change (docs/models.md, Speed). Read the figures above
+  // against this one: ~0.06 ms in a quiet phase, 0.09–0.2 ms in a slow one.
+  benchmark::RegisterBenchmark("MachineReference/write_1.4MB", [](benchmark::State& s) {
+    std::vector<double> memory(175000);
+    for (auto _ : s) {
+      for (std::size_t i = 0; i < memory.size(); ++i) memory[i] = 0.5 * static_cast<double>(i);
+      benchmark::DoNotOptimize(memory.data());
+      benchmark::ClobberMemory();
+    }
+  })->Unit(benchmark::kMillisecond);
   return 0;
 }();
 
