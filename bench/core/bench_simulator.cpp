@@ -15,7 +15,7 @@
 namespace {
 
 void runTenSeconds(benchmark::State& state, const std::string& kind, const std::string& preset,
-                   bool sampled = false) {
+                   bool sampled = false, int recordEvery = 1) {
   armlab::Scenario scenario = armlab::loadPreset(preset);
   if (sampled) {
     // A digital controller at 1 kHz: the law is evaluated once per step and held (zero-order hold).
@@ -26,6 +26,7 @@ void runTenSeconds(benchmark::State& state, const std::string& kind, const std::
   scenario.controllers[0].kind = kind;
   scenario.simulation.duration = 10.0;
   scenario.simulation.step = 1e-3;
+  scenario.simulation.recordEvery = recordEvery;
   for (auto _ : state) {
     armlab::Simulator simulator(armlab::buildSimulation(scenario));
     const auto status = simulator.run();
@@ -46,6 +47,10 @@ const int registered = [] {
                                  [kind = info.kind](benchmark::State& s) { runTenSeconds(s, kind, "default", true); })
         ->Unit(benchmark::kMillisecond);
   }
+  // What the recording costs: the same CTC run keeping one row in 1000 (11 rows instead of 10,001).
+  benchmark::RegisterBenchmark("TenSecondRun/ctc/default/record_every_1000",
+                               [](benchmark::State& s) { runTenSeconds(s, "ctc", "default", false, 1000); })
+      ->Unit(benchmark::kMillisecond);
   // The perturbed §4.14 case (plant ≠ model, staged disturbance) for the proposed hybrid controller.
   benchmark::RegisterBenchmark("TenSecondRun/hybrid/s4_14_from_rest",
                                [](benchmark::State& s) { runTenSeconds(s, "hybrid", "s4_14_from_rest"); })
