@@ -12,6 +12,7 @@ add_library(armlab_gui STATIC
   recording_export.cpp
   recording_spill.cpp
   benchmark_mode.cpp
+  frame_profiler.cpp
   ik_tab.cpp
   lmi_tab.cpp)
 set_target_properties(armlab_gui PROPERTIES AUTOMOC ON)

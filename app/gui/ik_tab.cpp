@@ -41,6 +41,11 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   bar->addWidget(runButton_);
   bar->addWidget(new QLabel(tr("Solver")));
   runs_ = new QComboBox;
+  runs_->setObjectName("ikRunSolver");
+  // It lists the solvers of the last experiment run; before one (e.g. in drag mode) it says so instead of being an
+  // empty box. The drag target's solver is the "Point solver" below.
+  runs_->setPlaceholderText(tr("run an experiment first"));
+  runs_->setEnabled(false);
   bar->addWidget(runs_, 1);
   layout->addLayout(bar, 0, 0, 1, 2);
   auto* dragBar = new QHBoxLayout;
@@ -106,8 +111,10 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
     if (worker_.joinable()) worker_.join();
     runButton_->setEnabled(true);
     runs_->clear();
+    runs_->setEnabled(result_.has_value() && !result_->runs.empty());
     if (!result_) return;
     for (const IkPresetRun& run : result_->runs) runs_->addItem(QString::fromStdString(run.label));
+    runs_->setCurrentIndex(0);  // with a placeholder text the first item is not selected by itself
     showResult();
   });
 }

@@ -11,13 +11,19 @@
 #include "armlab/util/process_memory.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "benchmark_mode.hpp"
+#include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "main_window.hpp"
 
 int main(int argc, char** argv) {
+  // Mesa's software renderer (llvmpipe, e.g. under Xvfb) rasterizes on worker threads by default; the 3D view's
+  // read-back waits for them every frame, and on a busy 2-core machine each wait can become a scheduling delay of
+  // several ms (OSG frame max 95 ms vs 11 ms in 30 s benchmark runs, docs/gui.md). The view is small enough to
+  // rasterize on the GUI thread itself. Only if the user has not chosen; ignored by hardware drivers.
+  if (!qEnvironmentVariableIsSet("LP_NUM_THREADS")) qputenv("LP_NUM_THREADS", "0");
   armlab::keepFreedMemoryForReuse();  // runs are reset and re-run: reuse their memory (armlab/util/process_memory.hpp)
-  QApplication app(argc, argv);
+  armlab::gui::TimedApplication app(argc, argv);  // a QApplication that can time each frame's paint (--bench)
   QApplication::setApplicationName("armlab");
   QApplication::setOrganizationName("ArmLab");
   QCommandLineParser parser;
@@ -46,7 +52,6 @@ int main(int argc, char** argv) {
   armlab::gui::MainWindow::Options options;
   options.with3dView = QGuiApplication::platformName() != "offscreen" && !parser.isSet(no3d);
   armlab::gui::MainWindow window(options);
-  window.show();
 
   bool ok = true;
   if (!parser.positionalArguments().isEmpty()) ok = window.loadScenarioFile(parser.positionalArguments().first());
@@ -71,6 +76,11 @@ int main(int argc, char** argv) {
   if (parser.isSet(duration)) scenario.simulation.duration = parser.value(duration).toDouble(), changed = true;
   if (changed) ok = window.setScenario(scenario) && ok;
   if (parser.isSet(speed)) window.setSpeed(parser.value(speed).toDouble());
+  // Shown once the scenario is in place (setting it after show laid out and painted the window twice), and drawn
+  // once off screen before: that lays the window out, fills the glyph caches and renders the first OSG frame (its
+  // shaders compiled), so the first frame on screen costs about what a later full repaint does.
+  window.grab();
+  window.show();
   if (!ok && parser.isSet(bench)) {
     std::cerr << "armlab: " << window.lastError().toStdString() << "\n";
     return 2;

@@ -24,14 +24,17 @@
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
+#include <QTableWidget>
 #include <QTabWidget>
 #include <QStatusBar>
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <functional>
 #include <limits>
+#include <sys/resource.h>
 
 #include "armlab/control/registry.hpp"
 #include "armlab/scenario/presets.hpp"
@@ -42,6 +45,7 @@
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "osg_view_widget.hpp"
@@ -86,6 +90,20 @@ QDoubleSpinBox* makeSpin(double minimum, double maximum, int decimals, const QSt
   spin->setSuffix(suffix);
   spin->setToolTip(tip);
   return spin;
+}
+
+/// CPU time and context switches of the calling thread (benchmark mode: did a slow frame run, or wait?).
+struct ThreadUsage {
+  std::int64_t cpuNanoseconds = 0;
+  long voluntarySwitches = 0, involuntarySwitches = 0;
+};
+ThreadUsage threadUsage() {
+  ThreadUsage usage;
+  timespec cpu{};
+  if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu) == 0) usage.cpuNanoseconds = std::int64_t{cpu.tv_sec} * 1000000000 + cpu.tv_nsec;
+  rusage self{};
+  if (getrusage(RUSAGE_THREAD, &self) == 0) usage.voluntarySwitches = self.ru_nvcsw, usage.involuntarySwitches = self.ru_nivcsw;
+  return usage;
 }
 
 const char* quantityName(int quantity) {
@@ -233,6 +251,17 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   timeLabel_ = new QLabel;
   rateLabel_ = new QLabel;
   latencyLabel_ = new QLabel;
+  // Each fixed to its widest text: a label whose size can change asks its layout to run again at every new text
+  // (the time and rate at 10 Hz, the latency at each gain change), re-laying out and repainting the status bar.
+  const auto fixToWidest = [](QLabel* label, const QString& widest) {
+    label->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    label->setText(widest);
+    label->setFixedSize(label->sizeHint());
+    label->clear();
+  };
+  fixToWidest(timeLabel_, tr("t = 88888.888 s / 88888.8 s"));
+  fixToWidest(rateLabel_, tr("real-time factor 888.88×"));
+  fixToWidest(latencyLabel_, tr("gain → chart 88888 ms"));
   statusBar()->addPermanentWidget(latencyLabel_);
   statusBar()->addPermanentWidget(rateLabel_);
   statusBar()->addPermanentWidget(timeLabel_);
@@ -724,7 +753,14 @@ double MainWindow::latestTime() const {
 void MainWindow::redraw() {
   QElapsedTimer clock;
   clock.start();
-  if (timingMode_ != TimingMode::Off && frameCount_ > 0) timings_.interval.push_back(sinceRedrawStart_.nsecsElapsed() * 1e-6);
+  const bool timed = timingMode_ != TimingMode::Off;
+  if (timed && frameCount_ > 0) timings_.interval.push_back(sinceRedrawStart_.nsecsElapsed() * 1e-6);
+  ThreadUsage usageAtStart;
+  if (timed) {
+    frameDetail_ = {};
+    frameDetail_.startMs = sinceTimingStart_.nsecsElapsed() * 1e-6;
+    usageAtStart = threadUsage();
+  }
   sinceRedrawStart_.start();
   ++frameCount_;
   Handoff handoff = runner_->take();
@@ -757,9 +793,31 @@ void MainWindow::redraw() {
     applied_.push_back(applied);
     awaitingChart_.push_back(std::move(applied));
   }
-  if (!handoff.iae.empty()) metrics_->setLiveIae(handoff.iae);
-  updateCharts(playing_);
+  const qint64 chartsStart = clock.nsecsElapsed();
+  const int chartRebuilds = updateCharts(playing_);
+  const qint64 sceneStart = clock.nsecsElapsed();
   updateScene();
+  if (timed) {
+    frameDetail_.chartsMs = (sceneStart - chartsStart) * 1e-6;
+    frameDetail_.sceneMs = (clock.nsecsElapsed() - sceneStart) * 1e-6;
+    frameDetail_.trailPoints = scene_->trailSize();
+  }
+  // While streaming, a frame does at most one of the periodic extras: a chart rebuild (above), the IAE table's
+  // numbers, the status texts. Each costs 1–4 ms; frames with two of them went over 16 ms several times as often
+  // (docs/gui.md). What yields waits a frame or two.
+  bool frameBusy = playing_ && chartRebuilds > 0;
+  if (!handoff.iae.empty()) {
+    const qint64 iaeStart = clock.nsecsElapsed();
+    metrics_->setLiveIae(handoff.iae, !frameBusy);
+    const widgets::MetricsPanel::LiveIaeChange& change = metrics_->lastLiveIaeChange();
+    frameBusy = frameBusy || (playing_ && change.tableChanged);
+    if (timed) {
+      frameDetail_.iaeMs = (clock.nsecsElapsed() - iaeStart) * 1e-6;
+      frameDetail_.iaeTableChanged = change.tableChanged;
+      frameDetail_.iaeAxisChanged = change.axisChanged;
+      frameDetail_.iaeBarsReplaced = change.barsReplaced;
+    }
+  }
 
   // A gain change is visible once a torque chart has been redrawn with samples computed after it; the latency is
   // taken at the end of this frame (after its paint in the benchmark mode).
@@ -773,9 +831,10 @@ void MainWindow::redraw() {
       ++it;
     }
   }
-  // The status texts at 10 Hz while playing: a new label text re-lays out the status bar.
-  if (!playing_ || !sinceStatusText_.isValid() || sinceStatusText_.elapsed() >= 100) {
+  // The status texts at 10 Hz while playing (in fixed-size labels, so no relayout), in a frame without another extra.
+  if (!playing_ || !sinceStatusText_.isValid() || (sinceStatusText_.elapsed() >= 100 && !frameBusy)) {
     sinceStatusText_.start();
+    frameDetail_.statusTextChanged = true;
     timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulatedTime_, 0, 'f', 3).arg(scenario_.simulation.duration, 0, 'f', 1));
     rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : tr("paused"));
   }
@@ -790,6 +849,8 @@ void MainWindow::redraw() {
     timings_.update.push_back(updateMs);
     QElapsedTimer paint;
     paint.start();
+    const std::uint64_t renderedFramesAtStart = view3d_ ? view3d_->renderedFrames() : 0;
+    if (profiler_) profiler_->beginFrame();
     if (timingMode_ == TimingMode::FullRepaint) {
       // The measure used before staggering: every chart, the IAE panel and the 3D view repainted in full.
       QCoreApplication::sendPostedEvents(nullptr, QEvent::MetaCall);
@@ -802,9 +863,18 @@ void MainWindow::redraw() {
       // Each pass can post the next stage's events, hence a few passes.
       for (int pass = 0; pass < 4; ++pass) QCoreApplication::sendPostedEvents();
     }
+    if (profiler_) frameDetail_.paintParts = profiler_->endFrame();
     timings_.paint.push_back(paint.nsecsElapsed() * 1e-6);
     timings_.total.push_back(clock.nsecsElapsed() * 1e-6);
-    if (view3d_) timings_.scenePaint.push_back(view3d_->lastFrameMilliseconds());
+    // 0 when the view did not render in this frame (the first frame's last render was the warm-up before show).
+    if (view3d_) {
+      timings_.scenePaint.push_back(view3d_->renderedFrames() != renderedFramesAtStart ? view3d_->lastFrameMilliseconds() : 0.0);
+    }
+    const ThreadUsage usageAtEnd = threadUsage();
+    frameDetail_.threadCpuMs = (usageAtEnd.cpuNanoseconds - usageAtStart.cpuNanoseconds) * 1e-6;
+    frameDetail_.voluntarySwitches = usageAtEnd.voluntarySwitches - usageAtStart.voluntarySwitches;
+    frameDetail_.involuntarySwitches = usageAtEnd.involuntarySwitches - usageAtStart.involuntarySwitches;
+    timings_.detail.push_back(std::move(frameDetail_));
   }
   const auto frameEnd = std::chrono::steady_clock::now();
   for (const auto& requested : shownGainChanges) {
@@ -815,7 +885,7 @@ void MainWindow::redraw() {
   emit redrawn();
 }
 
-void MainWindow::updateCharts(bool streaming) {
+int MainWindow::updateCharts(bool streaming) {
   const double latest = latestTime();
   double t0 = userT0_, t1 = userT1_;
   if (following_ && !charts_.empty() && !charts_[0].empty()) charts_[0][0]->visibleTimeRange(latest, t0, t1);
@@ -827,6 +897,9 @@ void MainWindow::updateCharts(bool streaming) {
   // frame; the others keep their previous range a few frames longer. Otherwise the follow window's step, which all
   // charts take at the same moment, would put six rebuilds into one frame.
   int rebuildsLeft = streaming ? kChartRebuildsPerFrame : std::numeric_limits<int>::max();
+  int rebuilds = 0;
+  // The chart whose value axis was just fitted: it settles again at once on the new axis (once).
+  std::size_t refitted = std::numeric_limits<std::size_t>::max();
 
   std::size_t index = 0;
   for (std::size_t q = 0; q < charts_.size(); ++q)
@@ -852,11 +925,15 @@ void MainWindow::updateCharts(bool streaming) {
       // Settle (re-decimate the settled part, and take the new time range) when the axes moved or the live data
       // have grown past an eighth of the plot (a zoomed, non-following view of a running run); while streaming
       // only within the frame's budget, otherwise always (one consistent full picture).
-      bool settle = !streaming || !state.valid;
+      bool settle = !streaming || !state.valid || index == refitted;
       if (!settle && (rangeDiffers || stale || liveGrown) && rebuildsLeft > 0) {
         settle = true;
         --rebuildsLeft;
       }
+      if (settle) ++rebuilds;
+      if (settle && timingMode_ != TimingMode::Off)
+        frameDetail_.settledCharts += QString::number(index) +
+                                      (!state.valid ? 'i' : index == refitted ? 'v' : rangeDiffers ? 'r' : stale ? 's' : liveGrown ? 'g' : '-');
       const double c0 = settle ? t0 : chart->timeAxis()->min();
       const double c1 = settle ? t1 : chart->timeAxis()->max();
       if (settle) {
@@ -899,16 +976,25 @@ void MainWindow::updateCharts(bool streaming) {
         }
         state.liveUntil = latest;
         // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
-        // clipped at the plot's edge for the frame or two it may wait).
-        if (following_ && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
+        // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled
+        // again at once for the new scale (its decimation tolerance changes with it): one rebuild, where the
+        // re-map followed by the re-settle it made due later were two (a fit frame went over 16 ms 9 % of the
+        // time, docs/gui.md).
+        if (following_ && index != refitted && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
           if (streaming) --rebuildsLeft;
+          chart->clearPoints();
           chart->fitValueAxis(low, high);
+          if (timingMode_ != TimingMode::Off) frameDetail_.valueAxisFits += QString::number(index);
+          refitted = index;
+          --j, --index;  // the loop's increment brings it back to this chart (unsigned wrap-around is defined)
+          continue;
         }
       }
       if (q == static_cast<std::size_t>(ChartQuantity::Torque))
         for (std::size_t c = 0; c < histories_.size(); ++c)
           if (!histories_[c].empty()) torqueChartShownTime_[c] = histories_[c].lastTime();
     }
+  return rebuilds;
 }
 
 int MainWindow::applyLmiGains(const std::vector<double>& kp, const std::vector<double>& kv) {
@@ -926,6 +1012,18 @@ int MainWindow::applyLmiGains(const std::vector<double>& kp, const std::vector<d
     return 0;
   }
   return setScenario(changed) ? count : 0;
+}
+
+void MainWindow::setFrameProfiler(FrameProfiler* profiler) {
+  profiler_ = profiler;
+  if (!profiler_) return;
+  for (std::size_t q = 0; q < charts_.size(); ++q)
+    for (std::size_t j = 0; j < charts_[q].size(); ++j)
+      profiler_->registerWidget(charts_[q][j], QStringLiteral("chart_%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1));
+  profiler_->registerWidget(metrics_->barChart(), "iae_bars");
+  profiler_->registerWidget(metrics_->table(), "iae_table");
+  profiler_->registerWidget(view3d_, "view3d");
+  profiler_->registerWidget(statusBar(), "status_bar");
 }
 
 void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }

@@ -37,6 +37,7 @@ class ArmScene;
 namespace armlab::gui {
 
 class OsgViewWidget;
+class FrameProfiler;
 class IkTab;
 class LmiTab;
 
@@ -52,15 +53,35 @@ enum class TimingMode {
   FullRepaint,
 };
 
+/// What a frame did besides its total time, to tell the slow frames apart (benchmark mode; milliseconds).
+struct FrameDetail {
+  double startMs = 0;         ///< the frame's start, since the timing mode was set (the benchmark's start)
+  double chartsMs = 0;        ///< parts of the update: the charts (decimation, replace, axes),
+  double iaeMs = 0;           ///< the IAE bars and table,
+  double sceneMs = 0;         ///< the 3D scene's pose and trail
+  double threadCpuMs = 0;     ///< CPU time the GUI thread got during the frame (less than the total: it waited)
+  long voluntarySwitches = 0;   ///< GUI thread context switches during the frame: it blocked (e.g. on the display)
+  long involuntarySwitches = 0; ///< it was preempted (another thread or process took the core)
+  QString settledCharts;      ///< charts that re-settled, e.g. "3r": index (row-major) and why (r time range,
+                              ///< s stale columns or value scale, g live part grown, i first)
+  QString valueAxisFits;      ///< charts whose value axis changed
+  bool iaeTableChanged = false, iaeAxisChanged = false;
+  int iaeBarsReplaced = 0;
+  bool statusTextChanged = false;
+  int trailPoints = 0;
+  std::vector<double> paintParts;  ///< FrameProfiler::partNames() order (empty without a profiler)
+};
+
 /// Timings the benchmark mode collects (milliseconds).
 struct FrameTimings {
   std::vector<double> update;       ///< hand-off, history, decimation, series replace, scene pose
   std::vector<double> paint;        ///< what follows the update until the frame is on the display (TimingMode)
   std::vector<double> total;        ///< update + paint: the whole frame
   std::vector<double> interval;     ///< from one redraw's start to the next one's (1000 / frame rate)
-  std::vector<double> scenePaint;   ///< the 3D view's paintGL alone
+  std::vector<double> scenePaint;   ///< the 3D view's OSG frame and read-back alone (0: it did not render)
   std::vector<double> sliderToChart;///< from a gain change to the end of the first frame whose torque chart shows
                                     ///< samples computed with it
+  std::vector<FrameDetail> detail;  ///< per frame, as update
 };
 
 class MainWindow : public QMainWindow {
@@ -113,7 +134,12 @@ class MainWindow : public QMainWindow {
   /// Every gain change the simulation thread applied in the current runs, in order.
   const std::vector<AppliedParameter>& appliedParameters() const { return applied_; }
   /// Benchmark mode: every redraw also delivers its paint synchronously and is timed.
-  void setTimingMode(TimingMode mode) { timingMode_ = mode; }
+  void setTimingMode(TimingMode mode) {
+    timingMode_ = mode;
+    sinceTimingStart_.start();
+  }
+  /// Benchmark mode: charges each frame's paint to the window's parts (registered here) through `profiler`.
+  void setFrameProfiler(FrameProfiler* profiler);
   void setFollowing(bool following);
 
  signals:
@@ -136,7 +162,8 @@ class MainWindow : public QMainWindow {
   void redraw();
   /// Redraws the charts from the histories. Streaming (the runs play): only the live parts past each chart's
   /// split are replaced, and at most kChartRebuildsPerFrame charts re-settle; otherwise everything is redrawn.
-  void updateCharts(bool streaming);
+  /// Returns how many charts were rebuilt (re-settled, or a new value axis).
+  int updateCharts(bool streaming);
   void updateScene();
   /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
   bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
@@ -188,6 +215,9 @@ class MainWindow : public QMainWindow {
   std::vector<AppliedParameter> applied_;
   TimingMode timingMode_ = TimingMode::Off;
   FrameTimings timings_;
+  FrameProfiler* profiler_ = nullptr;
+  QElapsedTimer sinceTimingStart_;
+  FrameDetail frameDetail_;  ///< the frame being drawn (benchmark mode)
   double lastTrailTime_ = -1;
 
   QString lastError_;

@@ -4,6 +4,7 @@
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFramebufferObject>
+#include <QOpenGLFunctions>
 #include <QPainter>
 #include <QWheelEvent>
 #include <chrono>
@@ -74,11 +75,39 @@ void OsgViewWidget::renderFrame() {
   framebuffer_->bind();
   window_->setDefaultFboId(framebuffer_->handle());
   viewer_->frame();
-  image_ = framebuffer_->toImage();
+  readBack(size);
   image_.setDevicePixelRatio(ratio);
   framebuffer_->release();
   context_->doneCurrent();
   lastFrameMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  ++renderedFrames_;
+}
+
+void OsgViewWidget::readBack(const QSize& size) {
+#if Q_BYTE_ORDER == Q_LITTLE_ENDIAN
+  // Straight into the kept image: GL_BGRA bytes are QImage's RGB32 on a little-endian machine, so there is no
+  // allocation and no format conversion per frame (toImage() allocated and converted every frame, the conversion
+  // spread over Qt's thread pool whose wake-ups preempted the GUI thread mid-frame), and an opaque RGB32 image is
+  // painted by a plain copy.
+  if (image_.size() != size || image_.format() != QImage::Format_RGB32) image_ = QImage(size, QImage::Format_RGB32);
+  QOpenGLFunctions* gl = context_->functions();
+  gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  gl->glReadPixels(0, 0, size.width(), size.height(), GL_BGRA, GL_UNSIGNED_BYTE, image_.bits());
+  // OpenGL's rows run bottom-up; and RGB32 wants an opaque alpha byte, which blended translucent parts (the ghost)
+  // may have lowered in the framebuffer.
+  const int width = size.width();
+  for (int top = 0, bottom = size.height() - 1; top <= bottom; ++top, --bottom) {
+    auto* a = reinterpret_cast<quint32*>(image_.scanLine(top));
+    auto* b = reinterpret_cast<quint32*>(image_.scanLine(bottom));
+    for (int x = 0; x < width; ++x) {
+      const quint32 upper = a[x] | 0xff000000u;
+      a[x] = b[x] | 0xff000000u;
+      b[x] = upper;
+    }
+  }
+#else
+  image_ = framebuffer_->toImage();
+#endif
 }
 
 void OsgViewWidget::updateProjection(const QSize& pixels) {

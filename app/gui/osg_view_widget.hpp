@@ -8,6 +8,7 @@
 // meets the horizontal plane z = height (the plane of the target), in scene coordinates.
 #include <QImage>
 #include <QWidget>
+#include <cstdint>
 #include <memory>
 #include <osg/ref_ptr>
 #include <osgViewer/GraphicsWindow>
@@ -32,6 +33,8 @@ class OsgViewWidget : public QWidget {
   void goHome();
   /// Duration of the last OSG frame with its read-back (ms), for the benchmark mode.
   double lastFrameMilliseconds() const { return lastFrameMs_; }
+  /// Frames rendered so far (the benchmark counts only the frames in which the view rendered).
+  std::uint64_t renderedFrames() const { return renderedFrames_; }
   /// The last rendered frame.
   const QImage& frame() const { return image_; }
 
@@ -60,6 +63,8 @@ class OsgViewWidget : public QWidget {
 
  private:
   void renderFrame();
+  /// The rendered framebuffer (bound, `size` device pixels) into image_, top row first.
+  void readBack(const QSize& size);
   void updateProjection(const QSize& pixels);
   /// view · projection · window of the current camera (OSG row-vector convention), in device pixels.
   osg::Matrixd viewProjectionWindow() const;
@@ -72,6 +77,7 @@ class OsgViewWidget : public QWidget {
   osg::ref_ptr<osgViewer::GraphicsWindowEmbedded> window_;
   QImage image_;
   double lastFrameMs_ = 0;
+  std::uint64_t renderedFrames_ = 0;
   bool planeDrag_ = false;
   bool draggingOnPlane_ = false;
   double planeHeight_ = 0;

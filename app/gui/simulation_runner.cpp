@@ -4,6 +4,10 @@
 #include <cmath>
 #include <future>
 #include <limits>
+#ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
+#endif
 
 #include "armlab/util/error.hpp"
 #include "recording_spill.hpp"
@@ -279,6 +283,13 @@ void SimulationRunner::handOff(bool force) {
 }
 
 void SimulationRunner::loop() {
+#ifdef __linux__
+  // Batch scheduling: a wake-up of this thread does not preempt a running thread of normal policy, so on a busy
+  // machine it waits for the GUI thread's frame instead of interrupting it (and maybe handing the core to another
+  // process for a whole time slice). Its pacing tolerates that delay; it still gets its fair share of the CPU.
+  sched_param batch{};
+  pthread_setschedparam(pthread_self(), SCHED_BATCH, &batch);
+#endif
   while (!quit_) {
     std::deque<Action> actions;
     {
@@ -332,8 +343,11 @@ void SimulationRunner::loop() {
         anchorClock();
         target = simulated + step;
       }
-      if (target < simulated + 0.5 * step) {
-        const double wait = (simulated + step - target) / speed;
+      // Wake when a burst of steps is due, not for every step: at 1 kHz steps a wake-up per step was ~16 per
+      // frame, each a chance to preempt the GUI thread mid-frame (the benchmark counts its context switches).
+      const double burst = std::max(step, kPacingBurstSeconds * speed);
+      if (target < simulated + burst - 0.5 * step) {
+        const double wait = (simulated + burst - target) / speed;
         std::unique_lock lock(actionMutex_);
         wake_.wait_for(lock, std::chrono::duration<double>(std::min(wait, 0.005)), [this] { return !actions_.empty(); });
         continue;

@@ -61,6 +61,8 @@ class SimulationRunner {
   /// `notify` is called from the simulation thread when new data waits (at most once until the next take()).
   /// Rows a recording holds in memory before its handed rows are spilled: 8192 rows, 8 s at 1 kHz.
   static constexpr std::size_t kDefaultSpillThresholdRows = 8192;
+  /// Paced runs advance in bursts of this much wall time (at most this far behind real time, a quarter frame).
+  static constexpr double kPacingBurstSeconds = 0.004;
   explicit SimulationRunner(std::function<void()> notify, std::size_t spillThresholdRows = kDefaultSpillThresholdRows);
   ~SimulationRunner();
   SimulationRunner(const SimulationRunner&) = delete;

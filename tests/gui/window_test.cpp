@@ -6,6 +6,12 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
+#include <QLogValueAxis>
+#include <QScrollBar>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QThread>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -23,7 +29,9 @@
 
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/gain_panel.hpp"
+#include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "main_window.hpp"
@@ -465,4 +473,192 @@ TEST(WorkbenchWindow, LmiGainsReachTheHybridControllerOfTheNextRun) {
   EXPECT_EQ(window->scenario().controllers[1].parameters.at("kv"), kv);
   EXPECT_EQ(window->scenario().controllers[0].parameters.count("kp"), 0u);
   EXPECT_NEAR(window->gainPanel()->spinBox(1, "kp1")->value(), kp[0], 1e-3 * std::max(1.0, kp[0]));
+}
+
+// The final metrics table (every metric of metricDescriptors for four controllers) fits the panel's width: it
+// scrolled sideways when each metric was a column.
+TEST(MetricsPanelTest, FinalMetricsTableFitsThePanelWidth) {
+  application();
+  armlab::widgets::MetricsPanel panel;
+  panel.resize(430, 420);
+  panel.setControllers({"CTC", "SMC (sat)", "P-SMC", "Hybrid CTC-SMC"}, {Qt::blue, Qt::red, Qt::green, Qt::darkYellow}, 2);
+  std::vector<armlab::RunMetrics> metrics(4);
+  for (std::size_t c = 0; c < metrics.size(); ++c) {
+    metrics[c].joints.resize(2);
+    for (auto& joint : metrics[c].joints) joint.iae = 0.0081412 * static_cast<double>(c + 1), joint.chattering = 123.456;
+  }
+  panel.setFinalMetrics(metrics);
+  panel.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
+  QCoreApplication::processEvents();
+  QTableWidget* table = panel.table();
+  EXPECT_EQ(table->columnCount(), 5);  // metric, then one per controller
+  EXPECT_EQ(table->rowCount(), static_cast<int>(armlab::metricDescriptors().size()) * 2);
+  EXPECT_EQ(table->horizontalScrollBar()->maximum(), 0) << "the table scrolls sideways";
+  // The numbers are not elided: each value column is wider than its widest number.
+  for (int c = 1; c < table->columnCount(); ++c)
+    for (int r = 0; r < table->rowCount(); ++r) {
+      if (const QTableWidgetItem* item = table->item(r, c)) {
+        EXPECT_GE(table->columnWidth(c), QFontMetrics(table->font()).horizontalAdvance(item->text()) + 4) << r << "," << c;
+      }
+    }
+}
+
+// The live IAE table's numbers change at 4 Hz without re-measuring its columns (fixed widths that fit any number),
+// and wait when the caller says its frame is busy.
+TEST(MetricsPanelTest, LiveIaeTableKeepsItsColumnWidthsAndCanWait) {
+  application();
+  armlab::widgets::MetricsPanel panel;
+  panel.resize(430, 420);
+  panel.setControllers({"CTC", "P-SMC"}, {Qt::blue, Qt::green}, 2);
+  panel.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&panel));
+  QTableWidget* table = panel.table();
+  std::vector<int> widths;
+  for (int c = 0; c < table->columnCount(); ++c) widths.push_back(table->columnWidth(c));
+  panel.setLiveIae({{0.00123456, 0.2}, {12.3456, 0.9}});
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(panel.lastLiveIaeChange().tableChanged);
+  EXPECT_EQ(table->item(1, 2)->text(), "12.35");
+  for (int c = 0; c < table->columnCount(); ++c) EXPECT_EQ(table->columnWidth(c), widths[static_cast<std::size_t>(c)]) << c;
+  for (int c = 2; c < table->columnCount(); ++c)
+    EXPECT_GE(table->columnWidth(c), QFontMetrics(table->font()).horizontalAdvance("8.888e-08"));
+  QTest::qWait(300);  // past the 4 Hz period
+  panel.setLiveIae({{0.002, 0.3}, {13.0, 1.0}}, false);
+  EXPECT_FALSE(panel.lastLiveIaeChange().tableChanged);
+  EXPECT_EQ(table->item(1, 2)->text(), "12.35");
+  panel.setLiveIae({{0.002, 0.3}, {13.0, 1.0}});
+  EXPECT_EQ(table->item(1, 2)->text(), "13");
+}
+
+// While streaming, a frame does at most one of the periodic extras (a chart rebuild, the IAE table's numbers, the
+// status texts): frames with two of them went over 16 ms several times as often.
+TEST(WorkbenchWindow, StreamingFramesDoAtMostOnePeriodicExtra) {
+  auto window = makeWindow();
+  armlab::Scenario s = defaultScenario(30.0);
+  s.controllers.resize(2);
+  s.controllers[1].kind = "smc_sat";
+  ASSERT_TRUE(window->setScenario(s));
+  window->setTimingMode(armlab::gui::TimingMode::NaturalFlush);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > 3.5; }, 20000));
+  window->pause();
+  const auto& frames = window->timings().detail;
+  ASSERT_GT(frames.size(), 60u);
+  int rebuilds = 0, tables = 0, statuses = 0;
+  for (std::size_t i = 10; i < frames.size(); ++i) {
+    const armlab::gui::FrameDetail& f = frames[i];
+    const bool rebuilt = !f.settledCharts.isEmpty() || !f.valueAxisFits.isEmpty();
+    rebuilds += rebuilt, tables += f.iaeTableChanged, statuses += f.statusTextChanged;
+    EXPECT_LE(int(rebuilt) + int(f.iaeTableChanged) + int(f.statusTextChanged), 1)
+        << "frame " << i << ": settled [" << f.settledCharts.toStdString() << "] fits [" << f.valueAxisFits.toStdString()
+        << "] table " << f.iaeTableChanged << " status " << f.statusTextChanged;
+  }
+  // Each still happens (the charts step their time axis every second, the table at 4 Hz, the status at 10 Hz).
+  EXPECT_GT(rebuilds, 6);
+  EXPECT_GT(tables, 6);
+  EXPECT_GT(statuses, 15);
+}
+
+// The IAE bars' log axis keeps a label at both end decades: Qt Charts labels whole powers from ceil(log10(min)) on,
+// and log10(0.001) rounds to just above -3, so a range from exactly 0.001 lost its "0.001".
+TEST(MetricsPanelTest, IaeLogAxisLabelsItsLowestAndHighestDecade) {
+  application();
+  armlab::widgets::MetricsPanel panel;
+  panel.setControllers({"CTC", "P-SMC"}, {Qt::blue, Qt::green}, 2);
+  const auto labelledDecades = [&](int& lowest, int& highest) {
+    const QLogValueAxis* axis = panel.iaeAxis();
+    lowest = static_cast<int>(std::ceil(std::log10(axis->min())));
+    highest = static_cast<int>(std::floor(std::log10(axis->max())));
+  };
+  int lowest = 0, highest = 0;
+  labelledDecades(lowest, highest);
+  EXPECT_EQ(lowest, -3);  // the initial 0.001 … 1
+  EXPECT_EQ(highest, 0);
+  panel.setLiveIae({{0.004, 0.2}, {9.9, 0.9}});
+  labelledDecades(lowest, highest);
+  EXPECT_EQ(lowest, -3);
+  EXPECT_EQ(highest, 1);
+}
+
+// The status texts (time and real-time factor at 10 Hz) change without laying the status bar out again.
+TEST(WorkbenchWindow, StatusTextsDoNotReLayOutTheStatusBar) {
+  auto window = makeWindow();
+  ASSERT_TRUE(window->setScenario(defaultScenario(30.0)));
+  struct LayoutCounter : QObject {
+    int requests = 0;
+    bool eventFilter(QObject*, QEvent* event) override {
+      if (event->type() == QEvent::LayoutRequest) ++requests;
+      return false;
+    }
+  } counter;
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > 0.2; }));
+  QCoreApplication::processEvents();
+  window->statusBar()->installEventFilter(&counter);
+  const double from = window->latestTime();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > from + 0.6; }));  // six status updates at 10 Hz
+  window->pause();
+  window->statusBar()->removeEventFilter(&counter);
+  EXPECT_EQ(counter.requests, 0);
+}
+
+// The experiment row's solver picker lists the solvers of the last experiment run; before a run (drag mode opens
+// without one) it says so instead of being an empty box.
+TEST(WorkbenchWindow, IkSolverPickerSaysWhatItListsBeforeAnExperimentRuns) {
+  auto window = makeWindow();
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  tab->setDragMode(true);
+  auto* runs = tab->findChild<QComboBox*>("ikRunSolver");
+  ASSERT_NE(runs, nullptr);
+  EXPECT_EQ(runs->count(), 0);
+  EXPECT_FALSE(runs->isEnabled());
+  EXPECT_FALSE(runs->placeholderText().isEmpty());
+  tab->setDragMode(false);
+  tab->runPreset("two_link_fuzzy_vs_dls");
+  ASSERT_TRUE(waitUntil([&] { return !tab->busy() && tab->result().has_value(); }, 60000));
+  EXPECT_EQ(runs->count(), 2);
+  EXPECT_TRUE(runs->isEnabled());
+}
+
+// The benchmark's paint breakdown charges an event its own time: a registered widget's paint (children included)
+// to that widget, and the window's update request, less the paints inside it, to the backing store and flush.
+TEST(FrameProfilerTest, ChargesEachEventItsOwnTimeToItsPart) {
+  application();
+  QWidget window;
+  auto* chart = new QWidget(&window);
+  auto* viewport = new QWidget(chart);
+  armlab::gui::FrameProfiler profiler;
+  profiler.registerWidget(chart, "chart");
+  const auto busy = [](int ms) {
+    QElapsedTimer clock;
+    clock.start();
+    while (clock.elapsed() < ms) {
+    }
+  };
+  QEvent updateRequest(QEvent::UpdateRequest);
+  QPaintEvent paint(QRect(0, 0, 10, 10));
+  profiler.beginFrame();
+  profiler.timed(&window, &updateRequest, [&] {
+    busy(4);
+    profiler.timed(viewport, &paint, [&] {
+      busy(20);
+      return true;
+    });
+    return true;
+  });
+  const std::vector<double> parts = profiler.endFrame();
+  const QStringList names = profiler.partNames();
+  ASSERT_EQ(static_cast<int>(parts.size()), names.size());
+  const double chartMs = parts[static_cast<std::size_t>(names.indexOf("chart"))];
+  const double flushMs = parts[static_cast<std::size_t>(names.indexOf("backing_store_flush"))];
+  EXPECT_GE(chartMs, 20.0);
+  EXPECT_LT(chartMs, 200.0);
+  EXPECT_GE(flushMs, 4.0);
+  EXPECT_LT(flushMs, 19.0) << "the paint inside the update request was charged twice";
+  // Outside a frame nothing is charged.
+  profiler.timed(viewport, &paint, [&] { return true; });
+  profiler.beginFrame();
+  for (double ms : profiler.endFrame()) EXPECT_EQ(ms, 0.0);
 }

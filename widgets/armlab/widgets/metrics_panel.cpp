@@ -17,6 +17,14 @@ namespace armlab::widgets {
 
 namespace {
 constexpr double kInitialLogFloor = 1e-3;  ///< rad·s: the IAE axis' floor before any run has data
+
+/// Sets a log axis to [low, high] (whole decades) so that both ends get their label. Qt Charts places the labels
+/// at the whole powers from ceil(log10(min)) on, and log10(0.001) is -2.9999999999999996 in doubles, so a
+/// range from exactly 0.001 had no "0.001" label; a range a hair wider keeps the end decades.
+void setDecadeRange(QLogValueAxis* axis, double low, double high) {
+  constexpr double kEdge = 1e-9;
+  axis->setRange(low * (1.0 - kEdge), high * (1.0 + kEdge));
+}
 }  // namespace
 
 MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTableWidget), barView_(new QChartView) {
@@ -33,7 +41,9 @@ MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTable
   chart->legend()->setFont(QFont(font().family(), 8));
   chart->setAnimationOptions(QChart::NoAnimation);
   barView_->setChart(chart);
-  barView_->setRenderHint(QPainter::Antialiasing, true);
+  // No antialiasing: the bars and grid lines are axis-aligned rectangles, and antialiased repaints of the chart
+  // (each time a bar grows by a pixel, a quarter of the frames) cost 0.8 ms median, up to 5 ms (docs/gui.md).
+  barView_->setRenderHint(QPainter::Antialiasing, false);
   barView_->setMinimumHeight(170);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->verticalHeader()->setVisible(false);
@@ -74,7 +84,8 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
   barAxis_->setBase(10.0);
   barAxis_->setTitleText(tr("IAE [rad·s], log scale"));
   barAxis_->setLabelFormat("%g");
-  barAxis_->setRange(kInitialLogFloor, 1.0);
+  decadeLow_ = kInitialLogFloor, decadeHigh_ = 1.0;
+  setDecadeRange(barAxis_, decadeLow_, decadeHigh_);
   QFont axisFont = barAxis_->labelsFont();
   axisFont.setPointSize(8);
   barAxis_->setLabelsFont(axisFont);
@@ -85,7 +96,9 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
   bars_->attachAxis(categories_);
   bars_->attachAxis(barAxis_);
 
+  colours_ = colours;
   table_->clear();
+  table_->setWordWrap(true);
   table_->setColumnCount(2 + dof);
   QStringList header{tr("controller"), tr("status")};
   for (int j = 0; j < dof; ++j) header << tr("IAE q%1 [rad·s]").arg(j + 1);
@@ -95,8 +108,15 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
     auto* item = new QTableWidgetItem(labels[c]);
     if (c < static_cast<int>(colours.size())) item->setForeground(colours[static_cast<std::size_t>(c)].darker(130));
     table_->setItem(c, 0, item);
-    table_->setItem(c, 1, new QTableWidgetItem(tr("running")));
+    table_->setItem(c, 1, new QTableWidgetItem(tr("diverged")));  // the widest status, for the column's width
   }
+  // Sized once for the widest text each column will hold, then fixed: with ResizeToContents every new number
+  // re-measured the column (~1 ms per 4 Hz update for four controllers).
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::Interactive);
+  table_->resizeColumnsToContents();
+  const int numberWidth = QFontMetrics(table_->font()).horizontalAdvance(QStringLiteral("8.888e-08")) + 12;
+  for (int c = 2; c < table_->columnCount(); ++c) table_->setColumnWidth(c, std::max(table_->columnWidth(c), numberWidth));
+  for (int c = 0; c < labels.size(); ++c) table_->setItem(c, 1, new QTableWidgetItem(tr("running")));
 }
 
 void MetricsPanel::setStatus(int controller, const QString& status) {
@@ -107,7 +127,8 @@ void MetricsPanel::setStatus(int controller, const QString& status) {
   if (!item || item->text() != status) table_->setItem(controller, 1, new QTableWidgetItem(status));
 }
 
-void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae) {
+void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae, bool tableMayChange) {
+  lastChange_ = {};
   double highest = 0.0, lowest = std::numeric_limits<double>::infinity();
   for (const auto& joints : iae)
     for (double v : joints)
@@ -116,7 +137,11 @@ void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae) {
   // only when a bar crosses a decade, not every frame as the IAE grows.
   if (barAxis_ && highest > 0) {
     const double low = std::pow(10.0, std::floor(std::log10(lowest))), high = std::pow(10.0, std::ceil(std::log10(highest * 1.0001)));
-    if (low != barAxis_->min() || high != barAxis_->max()) barAxis_->setRange(low, std::max(high, 10.0 * low));
+    if (low != decadeLow_ || std::max(high, 10.0 * low) != decadeHigh_) {
+      decadeLow_ = low, decadeHigh_ = std::max(high, 10.0 * low);
+      setDecadeRange(barAxis_, decadeLow_, decadeHigh_);
+      lastChange_.axisChanged = true;
+    }
   }
   // A bar is replaced (each replace re-lays out the series) only when it would move by a pixel or more.
   const double decadesPerPixel =
@@ -126,45 +151,74 @@ void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae) {
     return !(std::abs(std::log10(v / shown)) < decadesPerPixel);
   };
   const QTableWidgetItem* header = table_->horizontalHeaderItem(1);
-  // The table's numbers at a readable 4 Hz: each cell change makes the header re-measure its columns
-  // (ResizeToContents), which cost more than the bars themselves at 60 Hz.
-  const bool liveTable = header && header->text() == tr("status") &&
+  // The table's numbers at a readable 4 Hz (at 60 Hz they cost more than the bars themselves). Its columns have
+  // fixed widths (setControllers), so a new number does not make the header re-measure every row.
+  const bool liveTable = tableMayChange && header && header->text() == tr("status") &&
                          (!sinceTableUpdate_.isValid() || sinceTableUpdate_.elapsed() >= 250);
   if (liveTable) sinceTableUpdate_.start();
   for (std::size_t c = 0; c < iae.size() && c < barSets_.size(); ++c)
     for (int j = 0; j < dof_ && j < static_cast<int>(iae[c].size()); ++j) {
       const double v = iae[c][static_cast<std::size_t>(j)];
       // Below the axis (0 at the start of a run): drawn as an empty bar at the floor.
-      const double shown = barAxis_ ? std::max(v, barAxis_->min()) : v;
-      if (std::isfinite(shown) && moves(barSets_[c]->at(j), shown)) barSets_[c]->replace(j, shown);
+      const double shown = barAxis_ ? std::max(v, decadeLow_) : v;
+      if (std::isfinite(shown) && moves(barSets_[c]->at(j), shown)) {
+        barSets_[c]->replace(j, shown);
+        ++lastChange_.barsReplaced;
+      }
       if (liveTable && table_->columnCount() > 2 + j) {
         QTableWidgetItem* item = table_->item(static_cast<int>(c), 2 + j);
         if (!item) table_->setItem(static_cast<int>(c), 2 + j, item = new QTableWidgetItem);
         const QString text = QString::number(v, 'g', 4);
-        if (item->text() != text) item->setText(text);
+        if (item->text() != text) {
+          item->setText(text);
+          lastChange_.tableChanged = true;
+        }
       }
     }
 }
 
 void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
+  // One row per metric and joint, one column per controller: ten metrics side by side were three times as wide
+  // as the panel (it scrolled sideways); the controllers are few, so their columns share the panel's width.
   const auto& descriptors = metricDescriptors();
-  QStringList header{tr("controller"), tr("joint")};
-  for (const MetricDescriptor& d : descriptors) header << QStringLiteral("%1 [%2]").arg(d.label, d.unit);
+  QStringList header{tr("metric")};
+  std::size_t joints = 0;
+  for (std::size_t c = 0; c < metrics.size(); ++c) {
+    header << (c < static_cast<std::size_t>(labels_.size()) ? labels_[static_cast<int>(c)] : QString());
+    joints = std::max(joints, metrics[c].joints.size());
+  }
   table_->clear();
   table_->setColumnCount(static_cast<int>(header.size()));
   table_->setHorizontalHeaderLabels(header);
-  int rows = 0;
-  for (const RunMetrics& m : metrics) rows += static_cast<int>(m.joints.size());
-  table_->setRowCount(rows);
+  for (int c = 1; c < header.size(); ++c) {
+    QTableWidgetItem* item = table_->horizontalHeaderItem(c);
+    item->setToolTip(item->text());
+    if (c - 1 < static_cast<int>(colours_.size())) item->setForeground(colours_[static_cast<std::size_t>(c - 1)].darker(130));
+  }
+  table_->setRowCount(static_cast<int>(descriptors.size() * joints));
   int row = 0;
-  for (std::size_t c = 0; c < metrics.size(); ++c)
-    for (std::size_t j = 0; j < metrics[c].joints.size(); ++j, ++row) {
-      table_->setItem(row, 0, new QTableWidgetItem(c < static_cast<std::size_t>(labels_.size()) ? labels_[static_cast<int>(c)] : QString()));
-      table_->setItem(row, 1, new QTableWidgetItem(QString::number(j + 1)));
-      for (std::size_t d = 0; d < descriptors.size(); ++d)
-        table_->setItem(row, 2 + static_cast<int>(d),
-                        new QTableWidgetItem(QString::number(metrics[c].joints[j].*(descriptors[d].member), 'g', 5)));
+  for (const MetricDescriptor& d : descriptors)
+    for (std::size_t j = 0; j < joints; ++j, ++row) {
+      auto* name = new QTableWidgetItem(QStringLiteral("%1 q%2 [%3]").arg(d.label).arg(j + 1).arg(d.unit));
+      name->setToolTip(name->text());
+      table_->setItem(row, 0, name);
+      for (std::size_t c = 0; c < metrics.size(); ++c)
+        if (j < metrics[c].joints.size()) {
+          const double value = metrics[c].joints[j].*(d.member);
+          auto* item = new QTableWidgetItem(QString::number(value, 'g', 3));
+          item->setToolTip(QString::number(value, 'g', 10));  // every digit on hover (and in the report's metrics.csv)
+          table_->setItem(row, 1 + static_cast<int>(c), item);
+        }
     }
+  // Numbers are elided rather than broken over two lines; the metric names take at most a third of the width (the
+  // rest elided, the whole name in the tooltip), the controllers share the remainder (names elided at the right).
+  table_->setWordWrap(false);
+  QHeaderView* columns = table_->horizontalHeader();
+  columns->setTextElideMode(Qt::ElideRight);
+  columns->setSectionResizeMode(QHeaderView::Stretch);
+  columns->setSectionResizeMode(0, QHeaderView::Interactive);
+  table_->resizeColumnToContents(0);
+  table_->setColumnWidth(0, std::min(table_->columnWidth(0), std::max(80, table_->viewport()->width() / 3)));
 }
 
 QString MetricsPanel::tableCsv() const {

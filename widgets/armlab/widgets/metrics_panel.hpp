@@ -24,15 +24,24 @@ class MetricsPanel : public QWidget {
   explicit MetricsPanel(QWidget* parent = nullptr);
   /// Controllers in legend order with their colours, and the joint count.
   void setControllers(const QStringList& labels, const std::vector<QColor>& colours, int dof);
-  /// Live IAE (rad·s), iae[controller][joint].
-  void setLiveIae(const std::vector<std::vector<double>>& iae);
+  /// Live IAE (rad·s), iae[controller][joint]. The table's numbers change at most at 4 Hz, and not in this call
+  /// if `tableMayChange` is false (the caller's frame is busy); they follow in a later call.
+  void setLiveIae(const std::vector<std::vector<double>>& iae, bool tableMayChange = true);
+  /// What the last setLiveIae changed (the benchmark mode tells slow frames apart with it).
+  struct LiveIaeChange {
+    bool tableChanged = false;
+    bool axisChanged = false;
+    int barsReplaced = 0;
+  };
+  const LiveIaeChange& lastLiveIaeChange() const { return lastChange_; }
   /// Run status shown next to the live IAE (e.g. "running", "finished", "diverged").
   void setStatus(int controller, const QString& status);
   /// Final metrics per controller (empty RunMetrics: not finished); replaces the table's columns.
   void setFinalMetrics(const std::vector<RunMetrics>& metrics);
   QTableWidget* table() const { return table_; }
   QChartView* barChart() const { return barView_; }
-  /// The table as CSV text (header + one row per controller and joint).
+  QLogValueAxis* iaeAxis() const { return barAxis_; }
+  /// The table as CSV text: the header, then its rows (per controller while running, per metric and joint after).
   QString tableCsv() const;
 
  private:
@@ -43,8 +52,11 @@ class MetricsPanel : public QWidget {
   QBarCategoryAxis* categories_ = nullptr;
   QLogValueAxis* barAxis_ = nullptr;
   QStringList labels_;
+  std::vector<QColor> colours_;
+  double decadeLow_ = 0, decadeHigh_ = 0;  ///< the whole decades the IAE axis shows
   int dof_ = 0;
   QElapsedTimer sinceTableUpdate_;
+  LiveIaeChange lastChange_;
 };
 
 }  // namespace armlab::widgets
