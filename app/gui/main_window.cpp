@@ -904,95 +904,99 @@ int MainWindow::updateCharts(bool streaming) {
   std::size_t index = 0;
   for (std::size_t q = 0; q < charts_.size(); ++q)
     for (std::size_t j = 0; j < charts_[q].size(); ++j, ++index) {
-      widgets::TimeSeriesChart* chart = charts_[q][j];
-      ChartState& state = chartStates_[index];
-      const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
-      const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
-      // The curves in legend order: one per controller, then (positions) the desired trajectory.
-      std::vector<widgets::SampleView> curves;
-      for (const widgets::SeriesHistory& history : histories_) curves.push_back(history.view(channel(k)));
-      if (q == 0 && !histories_.empty()) curves.push_back(histories_[0].view(channel(kDesiredPosition)));
-      curves.resize(std::min<std::size_t>(curves.size(), static_cast<std::size_t>(chart->seriesCount())));
+      // A chart whose value axis was just fitted goes through once more (refitted), to settle on the new axis.
+      for (bool again = true; again;) {
+        again = false;
+        widgets::TimeSeriesChart* chart = charts_[q][j];
+        ChartState& state = chartStates_[index];
+        const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
+        const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
+        // The curves in legend order: one per controller, then (positions) the desired trajectory.
+        std::vector<widgets::SampleView> curves;
+        for (const widgets::SeriesHistory& history : histories_) curves.push_back(history.view(channel(k)));
+        if (q == 0 && !histories_.empty()) curves.push_back(histories_[0].view(channel(kDesiredPosition)));
+        curves.resize(std::min<std::size_t>(curves.size(), static_cast<std::size_t>(chart->seriesCount())));
 
-      const bool rangeDiffers = chart->timeAxis()->min() != t0 || chart->timeAxis()->max() != t1;
-      const int columns = chart->plotColumns();
-      // A new value axis only changes the flat tolerance of the decimation; worth a re-settle when it is off by 2×.
-      const double toleranceRatio = 0.5 * chart->valuePerPixel() / std::max(1e-300, state.flatTolerance);
-      const bool stale = state.t0 != chart->timeAxis()->min() || state.t1 != chart->timeAxis()->max() ||
-                         state.columns != columns || !(toleranceRatio > 0.5 && toleranceRatio < 2.0);
-      const double columnWidth = (chart->timeAxis()->max() - chart->timeAxis()->min()) / columns;
-      const bool liveGrown = std::floor((latest - state.t0) / columnWidth) - state.splitColumn > columns / 8 + 2;
-      // Settle (re-decimate the settled part, and take the new time range) when the axes moved or the live data
-      // have grown past an eighth of the plot (a zoomed, non-following view of a running run); while streaming
-      // only within the frame's budget, otherwise always (one consistent full picture).
-      bool settle = !streaming || !state.valid || index == refitted;
-      if (!settle && (rangeDiffers || stale || liveGrown) && rebuildsLeft > 0) {
-        settle = true;
-        --rebuildsLeft;
-      }
-      if (settle) ++rebuilds;
-      if (settle && timingMode_ != TimingMode::Off)
-        frameDetail_.settledCharts += QString::number(index) +
-                                      (!state.valid ? 'i' : index == refitted ? 'v' : rangeDiffers ? 'r' : stale ? 's' : liveGrown ? 'g' : '-');
-      const double c0 = settle ? t0 : chart->timeAxis()->min();
-      const double c1 = settle ? t1 : chart->timeAxis()->max();
-      if (settle) {
-        if (rangeDiffers) {
-          chart->clearPoints();  // so the range change does not re-map points about to be replaced
-          chart->setTimeRange(c0, c1);
+        const bool rangeDiffers = chart->timeAxis()->min() != t0 || chart->timeAxis()->max() != t1;
+        const int columns = chart->plotColumns();
+        // A new value axis only changes the flat tolerance of the decimation; worth a re-settle when it is off by 2×.
+        const double toleranceRatio = 0.5 * chart->valuePerPixel() / std::max(1e-300, state.flatTolerance);
+        const bool stale = state.t0 != chart->timeAxis()->min() || state.t1 != chart->timeAxis()->max() ||
+                           state.columns != columns || !(toleranceRatio > 0.5 && toleranceRatio < 2.0);
+        const double columnWidth = (chart->timeAxis()->max() - chart->timeAxis()->min()) / columns;
+        const bool liveGrown = std::floor((latest - state.t0) / columnWidth) - state.splitColumn > columns / 8 + 2;
+        // Settle (re-decimate the settled part, and take the new time range) when the axes moved or the live data
+        // have grown past an eighth of the plot (a zoomed, non-following view of a running run); while streaming
+        // only within the frame's budget, otherwise always (one consistent full picture).
+        bool settle = !streaming || !state.valid || index == refitted;
+        if (!settle && (rangeDiffers || stale || liveGrown) && rebuildsLeft > 0) {
+          settle = true;
+          --rebuildsLeft;
         }
-        const double settledWidth = (c1 - c0) / columns;
-        state.valid = true;
-        state.t0 = chart->timeAxis()->min();
-        state.t1 = chart->timeAxis()->max();
-        state.columns = columns;
-        state.flatTolerance = 0.5 * chart->valuePerPixel();
-        state.splitColumn = std::clamp(static_cast<int>(std::floor((latest - c0) / settledWidth)), 0, columns);
-        state.splitTime = c0 + state.splitColumn * settledWidth;
-        state.settledLow = std::numeric_limits<double>::infinity();
-        state.settledHigh = -state.settledLow;
-        for (std::size_t s = 0; s < curves.size(); ++s) {
-          const QList<QPointF> points =
-              state.splitColumn > 0 ? widgets::decimateMinMax(curves[s], c0, state.splitTime, state.splitColumn, state.flatTolerance)
+        if (settle) ++rebuilds;
+        if (settle && timingMode_ != TimingMode::Off)
+          frameDetail_.settledCharts += QString::number(index) +
+                                        (!state.valid ? 'i' : index == refitted ? 'v' : rangeDiffers ? 'r' : stale ? 's' : liveGrown ? 'g' : '-');
+        const double c0 = settle ? t0 : chart->timeAxis()->min();
+        const double c1 = settle ? t1 : chart->timeAxis()->max();
+        if (settle) {
+          if (rangeDiffers) {
+            chart->clearPoints();  // so the range change does not re-map points about to be replaced
+            chart->setTimeRange(c0, c1);
+          }
+          const double settledWidth = (c1 - c0) / columns;
+          state.valid = true;
+          state.t0 = chart->timeAxis()->min();
+          state.t1 = chart->timeAxis()->max();
+          state.columns = columns;
+          state.flatTolerance = 0.5 * chart->valuePerPixel();
+          state.splitColumn = std::clamp(static_cast<int>(std::floor((latest - c0) / settledWidth)), 0, columns);
+          state.splitTime = c0 + state.splitColumn * settledWidth;
+          state.settledLow = std::numeric_limits<double>::infinity();
+          state.settledHigh = -state.settledLow;
+          for (std::size_t s = 0; s < curves.size(); ++s) {
+            const QList<QPointF> points =
+                state.splitColumn > 0 ? widgets::decimateMinMax(curves[s], c0, state.splitTime, state.splitColumn, state.flatTolerance)
+                                      : QList<QPointF>();
+            for (const QPointF& p : points)
+              if (p.x() >= c0 && p.x() <= c1) state.settledLow = std::min(state.settledLow, p.y()), state.settledHigh = std::max(state.settledHigh, p.y());
+            chart->setSettledPoints(static_cast<int>(s), points);
+          }
+          state.liveUntil = -1;
+        }
+        // The live part: from the split to the right edge, replaced only when new samples arrived.
+        if (settle || latest != state.liveUntil) {
+          double low = state.settledLow, high = state.settledHigh;
+          const double liveStart = state.splitTime, liveEnd = state.t1;
+          const int liveColumnCount = state.columns - state.splitColumn;
+          for (std::size_t s = 0; s < curves.size(); ++s) {
+            const QList<QPointF> points =
+                liveColumnCount > 0 ? widgets::decimateMinMax(curves[s], liveStart, liveEnd, liveColumnCount, state.flatTolerance)
                                     : QList<QPointF>();
-          for (const QPointF& p : points)
-            if (p.x() >= c0 && p.x() <= c1) state.settledLow = std::min(state.settledLow, p.y()), state.settledHigh = std::max(state.settledHigh, p.y());
-          chart->setSettledPoints(static_cast<int>(s), points);
+            for (const QPointF& p : points)
+              if (p.x() >= state.t0 && p.x() <= state.t1) low = std::min(low, p.y()), high = std::max(high, p.y());
+            chart->setLivePoints(static_cast<int>(s), points);
+          }
+          state.liveUntil = latest;
+          // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
+          // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled
+          // again at once for the new scale (its decimation tolerance changes with it): one rebuild, where the
+          // re-map followed by the re-settle it made due later were two (a fit frame went over 16 ms 9 % of the
+          // time, docs/gui.md).
+          if (following_ && index != refitted && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
+            if (streaming) --rebuildsLeft;
+            chart->clearPoints();
+            chart->fitValueAxis(low, high);
+            if (timingMode_ != TimingMode::Off) frameDetail_.valueAxisFits += QString::number(index);
+            refitted = index;
+            again = true;  // this chart once more, settling on the new axis
+            continue;
+          }
         }
-        state.liveUntil = -1;
+        if (q == static_cast<std::size_t>(ChartQuantity::Torque))
+          for (std::size_t c = 0; c < histories_.size(); ++c)
+            if (!histories_[c].empty()) torqueChartShownTime_[c] = histories_[c].lastTime();
       }
-      // The live part: from the split to the right edge, replaced only when new samples arrived.
-      if (settle || latest != state.liveUntil) {
-        double low = state.settledLow, high = state.settledHigh;
-        const double liveStart = state.splitTime, liveEnd = state.t1;
-        const int liveColumnCount = state.columns - state.splitColumn;
-        for (std::size_t s = 0; s < curves.size(); ++s) {
-          const QList<QPointF> points =
-              liveColumnCount > 0 ? widgets::decimateMinMax(curves[s], liveStart, liveEnd, liveColumnCount, state.flatTolerance)
-                                  : QList<QPointF>();
-          for (const QPointF& p : points)
-            if (p.x() >= state.t0 && p.x() <= state.t1) low = std::min(low, p.y()), high = std::max(high, p.y());
-          chart->setLivePoints(static_cast<int>(s), points);
-        }
-        state.liveUntil = latest;
-        // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
-        // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled
-        // again at once for the new scale (its decimation tolerance changes with it): one rebuild, where the
-        // re-map followed by the re-settle it made due later were two (a fit frame went over 16 ms 9 % of the
-        // time, docs/gui.md).
-        if (following_ && index != refitted && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
-          if (streaming) --rebuildsLeft;
-          chart->clearPoints();
-          chart->fitValueAxis(low, high);
-          if (timingMode_ != TimingMode::Off) frameDetail_.valueAxisFits += QString::number(index);
-          refitted = index;
-          --j, --index;  // the loop's increment brings it back to this chart (unsigned wrap-around is defined)
-          continue;
-        }
-      }
-      if (q == static_cast<std::size_t>(ChartQuantity::Torque))
-        for (std::size_t c = 0; c < histories_.size(); ++c)
-          if (!histories_[c].empty()) torqueChartShownTime_[c] = histories_[c].lastTime();
     }
   return rebuilds;
 }
