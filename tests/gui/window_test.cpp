@@ -23,6 +23,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextStream>
+#include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -87,6 +88,35 @@ QByteArray readAll(const QString& path) {
 }
 
 }  // namespace
+
+// Qt labels fixed ticks at min + i·(max − min)/(ticks − 1); with decimal steps the zero tick used to come out at
+// −3e−17, labelled "-0.00" (seen on an error chart). Every fitted axis that spans zero must put that tick at ≥ 0.
+TEST(TimeSeriesChartAxis, ZeroTickIsNeverNegative) {
+  application();
+  int spanningZero = 0;
+  armlab::widgets::TimeSeriesChart chart("t", "v");
+  for (int a = 0; a < 40; ++a) {
+    for (int b = 0; b < 40; ++b) {
+      // Ranges from 1e-3 to 1e2 on each side of zero, as the error and torque charts see them.
+      const double low = -std::pow(10.0, -3.0 + 5.0 * a / 39.0), high = std::pow(10.0, -3.0 + 5.0 * b / 39.0);
+      chart.fitValueAxis(0.0, 1e-12);  // a fresh axis each time (the fit keeps an axis that already fits)
+      chart.fitValueAxis(low, high);
+      const QValueAxis* axis = chart.valueAxis();
+      const double min = axis->min(), max = axis->max();
+      const int ticks = axis->tickCount();
+      ASSERT_LE(min, low);
+      ASSERT_GE(max, high);
+      for (int i = 0; i < ticks; ++i) {
+        const double value = min + (i * (max - min) / (ticks - 1));  // Qt's ChartAxisElement::createValueLabels
+        if (std::abs(value) < 1e-9 * (max - min)) {
+          EXPECT_GE(value, 0.0) << "axis [" << min << ", " << max << "], " << ticks << " ticks";
+          ++spanningZero;
+        }
+      }
+    }
+  }
+  EXPECT_GT(spanningZero, 800);  // most of these ranges have a zero tick
+}
 
 TEST(WorkbenchWindow, OpensReadyToRunTheThesisDefault) {
   auto window = makeWindow();

@@ -166,6 +166,20 @@ void looseNiceNumbers(double& min, double& max, int& ticks) {
   min *= step;
   max *= step;
 }
+// Qt Charts places fixed ticks at min + i·(max − min)/(ticks − 1) (ChartAxisElement::createValueLabels). With a
+// decimal step the tick meant to be 0 can come out at −3e−17 and is labelled "-0.00" (seen on the error charts).
+// Raising min by an ulp or a few, invisible on screen, puts that tick at +0 or a tiny positive value instead.
+void avoidNegativeZeroTick(double& min, double max, int ticks) {
+  if (!(min < 0.0 && max > 0.0 && ticks > 1)) return;
+  const double step = (max - min) / (ticks - 1);
+  const int zeroTick = static_cast<int>(std::lround(-min / step));
+  if (zeroTick <= 0 || zeroTick >= ticks - 1) return;
+  for (int attempt = 0; attempt < 64; ++attempt) {
+    const double value = min + (zeroTick * (max - min) / (ticks - 1));  // Qt's expression, operation for operation
+    if (value >= 0.0) return;
+    min = std::nextafter(min, 0.0);
+  }
+}
 }  // namespace
 
 bool TimeSeriesChart::fittedValueRange(double low, double high, double& min, double& max, int& ticks) const {
@@ -182,6 +196,7 @@ bool TimeSeriesChart::fittedValueRange(double low, double high, double& min, dou
   max = high + margin * span;
   ticks = kValueTicks;
   looseNiceNumbers(min, max, ticks);
+  avoidNegativeZeroTick(min, max, ticks);
   return min != currentLow || max != currentHigh || ticks != valueAxis_->tickCount();
 }
 
