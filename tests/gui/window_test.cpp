@@ -15,6 +15,7 @@
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
+#include <QHeaderView>
 #include <QFile>
 #include <QImage>
 #include <QLabel>
@@ -525,6 +526,14 @@ TEST(MetricsPanelTest, FinalMetricsTableFitsThePanelWidth) {
   EXPECT_EQ(table->columnCount(), 5);  // metric, then one per controller
   EXPECT_EQ(table->rowCount(), static_cast<int>(armlab::metricDescriptors().size()) * 2);
   EXPECT_EQ(table->horizontalScrollBar()->maximum(), 0) << "the table scrolls sideways";
+  // Each controller's name is on its header, one word per line, every line within its column.
+  const QFontMetrics headerMetrics(table->horizontalHeader()->font());
+  for (int c = 1; c < table->columnCount(); ++c) {
+    const QString text = table->horizontalHeaderItem(c)->text();
+    EXPECT_EQ(QString(text).replace('\n', ' '), table->horizontalHeaderItem(c)->toolTip());
+    for (const QString& line : text.split('\n'))
+      EXPECT_LE(headerMetrics.horizontalAdvance(line), table->columnWidth(c)) << line.toStdString();
+  }
   // The numbers are not elided: each value column is wider than its widest number.
   for (int c = 1; c < table->columnCount(); ++c)
     for (int r = 0; r < table->rowCount(); ++r) {

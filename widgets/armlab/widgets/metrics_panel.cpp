@@ -193,6 +193,9 @@ void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
   for (int c = 1; c < header.size(); ++c) {
     QTableWidgetItem* item = table_->horizontalHeaderItem(c);
     item->setToolTip(item->text());
+    // One word per line: the columns share the panel's width, and Qt 6.4's header cut a long name ("Hybrid
+    // CTC-SMC") at both sides instead of eliding it. The header grows to the lines it needs.
+    item->setText(item->text().split(QLatin1Char(' '), Qt::SkipEmptyParts).join(QLatin1Char('\n')));
     if (c - 1 < static_cast<int>(colours_.size())) item->setForeground(colours_[static_cast<std::size_t>(c - 1)].darker(130));
   }
   table_->setRowCount(static_cast<int>(descriptors.size() * joints));
@@ -226,7 +229,7 @@ QString MetricsPanel::tableCsv() const {
   for (int c = 0; c < table_->columnCount(); ++c) {
     if (c) csv += ',';
     const QTableWidgetItem* h = table_->horizontalHeaderItem(c);
-    csv += '"' + (h ? h->text() : QString()) + '"';
+    csv += '"' + (h ? h->text().replace(QLatin1Char('\n'), QLatin1Char(' ')) : QString()) + '"';
   }
   csv += '\n';
   for (int r = 0; r < table_->rowCount(); ++r) {
