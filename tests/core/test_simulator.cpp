@@ -95,7 +95,9 @@ TEST(Simulator, SampledControllerHoldsItsTorqueOverThePeriod) {
   ASSERT_EQ(simulator.run(), SimulationStatus::Finished);
   const auto& tau = simulator.recording().column(simulator.recording().torqueColumn(0)).values;
   for (std::size_t r = 0; r + 1 < tau.size() - 1; ++r) {
-    if ((r + 1) % 5 != 0) EXPECT_EQ(tau[r + 1], tau[r]) << "row " << r;
+    if ((r + 1) % 5 != 0) {
+      EXPECT_EQ(tau[r + 1], tau[r]) << "row " << r;
+    }
   }
   EXPECT_NE(tau[5], tau[4]);
   // A 5 ms zero-order hold still tracks (the closed-loop bandwidth is ~5 rad/s).

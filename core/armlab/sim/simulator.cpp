@@ -176,15 +176,17 @@ void Simulator::evaluateController(double t, std::int64_t halfStep, const Vector
 }
 
 namespace {
-// out = a + h·b over `size` entries. The integrator's vectors hold a handful of entries (6 for the 2-link arm with
-// an adaptive controller): a plain loop costs a few instructions per entry, where a dynamic-size Eigen expression
-// spends tens on size checks and packet peeling (bench/core, callgrind).
-// out[0, size) = source[0, size), into a vector already of that size (for the same reason).
+// The integrator's vectors hold a handful of entries (6 for the 2-link arm with an adaptive controller): a plain
+// loop costs a few instructions per entry, where a dynamic-size Eigen expression spends tens on size checks and
+// packet peeling (bench/core, callgrind).
+
+// out[0, size) = source[0, size), into a vector already of that size.
 inline void copyEntries(const double* source, Eigen::Index size, Vector& out) {
   double* po = out.data();
   for (Eigen::Index i = 0; i < size; ++i) po[i] = source[i];
 }
 
+// out = a + h·b, all of a's size.
 inline void addScaled(const Vector& a, double h, const Vector& b, Vector& out) {
   const double* pa = a.data();
   const double* pb = b.data();
@@ -341,7 +343,6 @@ SimulationStatus Simulator::step() {
   const SimulatorConfig& config = setup_.config;
   const double dt = config.step;
   const double t0 = time();
-  stageStartTime_ = t0;
   stagePlant_ = &activePlant(t0);
   const auto k = static_cast<std::uint64_t>(stepIndex_);
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
@@ -403,7 +404,6 @@ SimulationStatus Simulator::step() {
   }
   if (stepIndex_ >= totalSteps_) {
     // Final row at t_N, with the control law evaluated there.
-    stageStartTime_ = t1;
     stagePlant_ = &activePlant(t1);
     if (continuous) {
       evaluateController(t1, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);

@@ -122,8 +122,8 @@ class Simulator {
   DynamicsData plantData_;
   Vector k1_, k2_, k3_, k4_, k5_, k6_, k7_, xStage_, xNew_, xError_;
   double adaptiveStep_ = 0.0;
-  double stageStartTime_ = 0.0;  // the payload switches at step boundaries
-  const DynamicsModel* stagePlant_ = nullptr;  // activePlant(stageStartTime_), fixed over a step's stages
+  // activePlant(t) at the step's start, fixed over its stages: the payload switches at step boundaries.
+  const DynamicsModel* stagePlant_ = nullptr;
   Vector row_, internals_;
   struct CachedSample {
     bool valid = false;

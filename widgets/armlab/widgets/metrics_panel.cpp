@@ -214,7 +214,7 @@ void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
         }
     }
   // Numbers are elided rather than broken over two lines; the metric names take at most a third of the width (the
-  // rest elided, the whole name in the tooltip), the controllers share the remainder (names elided at the right).
+  // rest elided, the whole name in the tooltip), the controllers share the remainder (their names one word per line, above).
   table_->setWordWrap(false);
   QHeaderView* columns = table_->horizontalHeader();
   columns->setTextElideMode(Qt::ElideRight);
@@ -222,25 +222,6 @@ void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
   columns->setSectionResizeMode(0, QHeaderView::Interactive);
   table_->resizeColumnToContents(0);
   table_->setColumnWidth(0, std::min(table_->columnWidth(0), std::max(80, table_->viewport()->width() / 3)));
-}
-
-QString MetricsPanel::tableCsv() const {
-  QString csv;
-  for (int c = 0; c < table_->columnCount(); ++c) {
-    if (c) csv += ',';
-    const QTableWidgetItem* h = table_->horizontalHeaderItem(c);
-    csv += '"' + (h ? h->text().replace(QLatin1Char('\n'), QLatin1Char(' ')) : QString()) + '"';
-  }
-  csv += '\n';
-  for (int r = 0; r < table_->rowCount(); ++r) {
-    for (int c = 0; c < table_->columnCount(); ++c) {
-      if (c) csv += ',';
-      const QTableWidgetItem* item = table_->item(r, c);
-      csv += '"' + (item ? item->text() : QString()) + '"';
-    }
-    csv += '\n';
-  }
-  return csv;
 }
 
 }  // namespace armlab::widgets

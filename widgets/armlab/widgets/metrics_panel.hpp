@@ -41,8 +41,6 @@ class MetricsPanel : public QWidget {
   QTableWidget* table() const { return table_; }
   QChartView* barChart() const { return barView_; }
   QLogValueAxis* iaeAxis() const { return barAxis_; }
-  /// The table as CSV text: the header, then its rows (per controller while running, per metric and joint after).
-  QString tableCsv() const;
 
  private:
   QTableWidget* table_;
