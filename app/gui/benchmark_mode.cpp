@@ -1,12 +1,15 @@
 #include "benchmark_mode.hpp"
 
+#include <QCoreApplication>
 #include <QDateTime>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QSaveFile>
 #include <QSlider>
+#include <QWindow>
 #include <algorithm>
 #include <fstream>
 #include <iostream>
@@ -52,6 +55,19 @@ BenchmarkMode::BenchmarkMode(MainWindow& window, double seconds, QString reportP
 }
 
 void BenchmarkMode::start() {
+  // The window's first paint on the display is start-up, not streaming: the X server maps the window and takes
+  // its first full image (under Xvfb 35–80 ms, nearly all of it a wait in that first flush, docs/gui.md). It is
+  // done and timed here, once the window is exposed, and reported on its own (`first_paint_on_screen_ms`); the
+  // frames are timed from the first streaming frame on.
+  {
+    QElapsedTimer firstPaint;
+    firstPaint.start();
+    while (!(window_.windowHandle() && window_.windowHandle()->isExposed()) && firstPaint.elapsed() < 5000)
+      QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    firstPaint.restart();
+    window_.repaint();  // paints and flushes to the display at once
+    firstPaintOnScreenMs_ = firstPaint.nsecsElapsed() * 1e-6;
+  }
   window_.setTimingMode(timing_);
   // The paint breakdown needs the TimedApplication of main.cpp; under another QApplication the parts stay zero.
   profiler_.install();
@@ -106,6 +122,7 @@ void BenchmarkMode::finish() {
   report["start_epoch_ms"] = static_cast<double>(startEpochMs_);
   report["simulated_seconds"] = window_.latestTime();
   report["controllers"] = window_.controllerCount();
+  report["first_paint_on_screen_ms"] = firstPaintOnScreenMs_;
   report["frame_update"] = summary(t.update, 16.0);
   report["frame_paint"] = summary(t.paint, 16.0);
   report["frame_total"] = summary(t.total, 16.0);

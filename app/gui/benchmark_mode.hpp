@@ -36,6 +36,7 @@ class BenchmarkMode : public QObject {
   QTimer sliderTimer_, memoryTimer_, endTimer_;
   QElapsedTimer clock_;
   qint64 startEpochMs_ = 0;  ///< wall clock at start, to line frames up with system samples taken outside
+  double firstPaintOnScreenMs_ = -1;  ///< the window's first paint and flush to the display, before the frames
   FrameProfiler profiler_;
   int sliderMoves_ = 0;
   std::vector<std::pair<double, double>> residentMiB_;  // (wall s, MiB)

@@ -125,7 +125,6 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   connect(&redrawTimer_, &QTimer::timeout, this, &MainWindow::redraw);
   sinceRedrawStart_.start();
 
-  scene_ = std::make_unique<scenes::ArmScene>();
   buildMenus();
 
   auto* splitter = new QSplitter(Qt::Horizontal);
@@ -147,18 +146,14 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   middleTabs_->addTab(ikTab_, tr("Inverse kinematics (ch. 3)"));
   connect(ikTab_, &IkTab::poseChanged, this, [this](const scenes::ChainPose& pose, double reach) {
     if (middleTabs_->currentIndex() != 1) return;
-    if (reach != scene_->reach()) {
-      scene_->setReach(reach);
-      scene_->clearTrail();
-      if (view3d_) {
-        osg::Vec3d eye, center, up;
-        scene_->homeView(eye, center, up);
-        view3d_->setHome(eye, center, up);
-      }
+    if (reach != sceneReach_) {
+      frameScene(reach);
+      changeScene([](scenes::ArmScene& scene) { scene.clearTrail(); });
     }
-    scene_->setPose(pose, pose);
-    scene_->appendTrailPoint(pose.endEffector.translation());
-    if (view3d_) view3d_->update();
+    changeScene([pose](scenes::ArmScene& scene) {
+      scene.setPose(pose, pose);
+      scene.appendTrailPoint(pose.endEffector.translation());
+    });
   });
   connect(ikTab_, &IkTab::failed, this, [this](const QString& message) { showError(tr("Inverse kinematics: %1").arg(message)); });
   // Drag target: the view's left drag moves the IK target on the horizontal plane through it.
@@ -166,17 +161,15 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     const bool active = on && middleTabs_->currentIndex() == 1;
     sceneControllerLabel_->setText(active ? tr("3D: drag the target (left button; shift pans)")
                                           : tr("3D: inverse-kinematics replay"));
-    scene_->setTargetMarker(p_WT);
-    scene_->setTargetVisible(active);
-    scene_->clearTrail();
-    if (view3d_) {
-      view3d_->setPlaneDrag(active, p_WT.z());
-      view3d_->update();
-    }
+    changeScene([p_WT, active](scenes::ArmScene& scene) {
+      scene.setTargetMarker(p_WT);
+      scene.setTargetVisible(active);
+      scene.clearTrail();
+    });
+    if (view3d_) view3d_->setPlaneDrag(active, p_WT.z());
   });
   connect(ikTab_, &IkTab::dragTargetChanged, this, [this](const Eigen::Vector3d& p_WT) {
-    scene_->setTargetMarker(p_WT);
-    if (view3d_) view3d_->update();
+    changeScene([p_WT](scenes::ArmScene& scene) { scene.setTargetMarker(p_WT); });
   });
   connect(middleTabs_, &QTabWidget::currentChanged, this, [this](int index) {
     const bool dragging = index == 1 && ikTab_->dragMode();
@@ -184,16 +177,13 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
                                    : index == 1 ? tr("3D: inverse-kinematics replay")
                                                 : tr("3D: arm of"));
     sceneController_->setVisible(index != 1);
-    scene_->setTargetVisible(dragging);
+    changeScene([dragging](scenes::ArmScene& scene) {
+      scene.setTargetVisible(dragging);
+      scene.clearTrail();
+    });
     if (view3d_) view3d_->setPlaneDrag(dragging, ikTab_->dragTarget().z());
-    scene_->clearTrail();
     lastTrailTime_ = -1;
-    scene_->setReach(index == 0 ? dynamicsReach_ : scene_->reach());
-    if (view3d_) {
-      osg::Vec3d eye, center, up;
-      scene_->homeView(eye, center, up);
-      view3d_->setHome(eye, center, up);
-    }
+    frameScene(index == 0 ? dynamicsReach_ : sceneReach_);
     if (index == 0) updateScene();
   });
   lmiTab_ = new LmiTab;
@@ -218,7 +208,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   sceneController_ = new QComboBox;
   sceneController_->setToolTip(tr("Which compared controller the 3D arm shows; the green ghost is the desired pose"));
   connect(sceneController_, &QComboBox::currentIndexChanged, this, [this] {
-    scene_->clearTrail();
+    changeScene([](scenes::ArmScene& scene) { scene.clearTrail(); });
     lastTrailTime_ = -1;
     updateScene();
   });
@@ -227,7 +217,6 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   if (options_.with3dView) {
     view3d_ = new OsgViewWidget;
     view3d_->setObjectName("view3d");
-    view3d_->setScene(scene_->root());
     connect(view3d_, &OsgViewWidget::planeDragged, this,
             [this](const osg::Vec3d& p_W) { ikTab_->setDragTarget(Eigen::Vector3d(p_W.x(), p_W.y(), p_W.z())); });
     sceneLayout->addWidget(view3d_, 1);
@@ -347,11 +336,11 @@ void MainWindow::buildMenus() {
   ghost->setCheckable(true);
   ghost->setChecked(true);
   ghost->setToolTip(tr("Show the desired pose as a translucent ghost"));
-  connect(ghost, &QAction::toggled, this, [this](bool on) { scene_->setGhostVisible(on); if (view3d_) view3d_->update(); });
+  connect(ghost, &QAction::toggled, this, [this](bool on) { changeScene([on](scenes::ArmScene& scene) { scene.setGhostVisible(on); }); });
   QAction* trail = bar->addAction(tr("Trail"));
   trail->setCheckable(true);
   trail->setChecked(true);
-  connect(trail, &QAction::toggled, this, [this](bool on) { scene_->setTrailVisible(on); if (view3d_) view3d_->update(); });
+  connect(trail, &QAction::toggled, this, [this](bool on) { changeScene([on](scenes::ArmScene& scene) { scene.setTrailVisible(on); }); });
   bar->addAction(tr("Home view"), this, [this] { if (view3d_) view3d_->goHome(); });
 }
 
@@ -521,11 +510,7 @@ widgets::TimeSeriesChart* MainWindow::chart(ChartQuantity quantity, int joint) c
   return charts_[q][static_cast<std::size_t>(joint)];
 }
 
-QStringList MainWindow::labels() const {
-  QStringList names;
-  for (const std::string& label : runner_->labels()) names << QString::fromStdString(label);
-  return names;
-}
+QStringList MainWindow::labels() const { return controllerLabels_; }
 
 bool MainWindow::setScenario(const Scenario& scenario) {
   std::vector<std::unique_ptr<Simulator>> simulators;
@@ -561,14 +546,13 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   if (scenes::canDraw(plant)) {
     const Vector q0 = simulators.front()->position();
     dynamicsReach_ = scenes::chainReach(scenes::robotPose(plant, q0));
-    scene_->setReach(dynamicsReach_);
-    if (view3d_) {
-      osg::Vec3d eye, center, up;
-      scene_->homeView(eye, center, up);
-      view3d_->setHome(eye, center, up);
-    }
+    frameScene(dynamicsReach_);
   }
-  generation_ = runner_->load(std::move(simulators), labels);
+  // The window keeps the labels itself. (The runner used to keep them, set on its thread when it took the runs:
+  // read back right after load(), they could still be the previous run's, and the charts got too few curves.)
+  controllerLabels_.clear();
+  for (const std::string& label : labels) controllerLabels_ << QString::fromStdString(label);
+  generation_ = runner_->load(std::move(simulators));
   if (lmiTab_) lmiTab_->setDof(dof_);
   histories_.assign(labels.size(), widgets::SeriesHistory(kChannelsPerJoint * dof_, std::size_t{1} << 15));
   statuses_.assign(labels.size(), SimulationStatus::Running);
@@ -578,7 +562,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   torqueChartShownTime_.clear();
   chartStates_.clear();
   simulatedTime_ = 0;
-  scene_->clearTrail();
+  changeScene([](scenes::ArmScene& scene) { scene.clearTrail(); });
   lastTrailTime_ = -1;
   playing_ = false;
 
@@ -800,7 +784,7 @@ void MainWindow::redraw() {
   if (timed) {
     frameDetail_.chartsMs = (sceneStart - chartsStart) * 1e-6;
     frameDetail_.sceneMs = (clock.nsecsElapsed() - sceneStart) * 1e-6;
-    frameDetail_.trailPoints = scene_->trailSize();
+    frameDetail_.trailPoints = view3d_ ? view3d_->trailSize() : 0;
   }
   // While streaming, a frame does at most one of the periodic extras: a chart rebuild (above), the IAE table's
   // numbers, the status texts. Each costs 1–4 ms; frames with two of them went over 16 ms several times as often
@@ -849,7 +833,6 @@ void MainWindow::redraw() {
     timings_.update.push_back(updateMs);
     QElapsedTimer paint;
     paint.start();
-    const std::uint64_t renderedFramesAtStart = view3d_ ? view3d_->renderedFrames() : 0;
     if (profiler_) profiler_->beginFrame();
     if (timingMode_ == TimingMode::FullRepaint) {
       // The measure used before staggering: every chart, the IAE panel and the 3D view repainted in full.
@@ -866,9 +849,11 @@ void MainWindow::redraw() {
     if (profiler_) frameDetail_.paintParts = profiler_->endFrame();
     timings_.paint.push_back(paint.nsecsElapsed() * 1e-6);
     timings_.total.push_back(clock.nsecsElapsed() * 1e-6);
-    // 0 when the view did not render in this frame (the first frame's last render was the warm-up before show).
+    // The render thread's last frame if it finished one since the previous GUI frame, else 0.
     if (view3d_) {
-      timings_.scenePaint.push_back(view3d_->renderedFrames() != renderedFramesAtStart ? view3d_->lastFrameMilliseconds() : 0.0);
+      const std::uint64_t rendered = view3d_->renderedFrames();
+      timings_.scenePaint.push_back(rendered != renderedFramesSeen_ ? view3d_->lastFrameMilliseconds() : 0.0);
+      renderedFramesSeen_ = rendered;
     }
     const ThreadUsage usageAtEnd = threadUsage();
     frameDetail_.threadCpuMs = (usageAtEnd.cpuNanoseconds - usageAtStart.cpuNanoseconds) * 1e-6;
@@ -1043,13 +1028,27 @@ void MainWindow::updateScene() {
     q[j] = history.lastValue(kChannelsPerJoint * j + kPosition);
     qd[j] = history.lastValue(kChannelsPerJoint * j + kDesiredPosition);
   }
-  const scenes::ChainPose actual = scenes::planarChainPose(linkLengths_, q);
-  scene_->setPose(actual, scenes::planarChainPose(linkLengths_, qd));
-  if (history.lastTime() > lastTrailTime_) {
-    scene_->appendTrailPoint(actual.endEffector.translation());
-    lastTrailTime_ = history.lastTime();
-  }
-  if (view3d_) view3d_->update();
+  if (!view3d_) return;
+  const bool extendsTrail = history.lastTime() > lastTrailTime_;
+  if (extendsTrail) lastTrailTime_ = history.lastTime();
+  changeScene([actual = scenes::planarChainPose(linkLengths_, q), desired = scenes::planarChainPose(linkLengths_, qd),
+               extendsTrail](scenes::ArmScene& scene) {
+    scene.setPose(actual, desired);
+    if (extendsTrail) scene.appendTrailPoint(actual.endEffector.translation());
+  });
+}
+
+void MainWindow::changeScene(std::function<void(scenes::ArmScene&)> change) {
+  if (view3d_) view3d_->changeScene(std::move(change));
+}
+
+void MainWindow::frameScene(double reach) {
+  sceneReach_ = reach;
+  changeScene([reach](scenes::ArmScene& scene) { scene.setReach(reach); });
+  if (!view3d_) return;
+  osg::Vec3d eye, center, up;
+  scenes::ArmScene::homeViewForReach(reach, eye, center, up);
+  view3d_->setHome(eye, center, up);
 }
 
 void MainWindow::computeFinalMetrics() {

@@ -165,6 +165,10 @@ class MainWindow : public QMainWindow {
   /// Returns how many charts were rebuilt (re-settled, or a new value axis).
   int updateCharts(bool streaming);
   void updateScene();
+  /// Applies `change` to the 3D scene before the view's next frame; nothing without a 3D view.
+  void changeScene(std::function<void(scenes::ArmScene&)> change);
+  /// Sizes the scene to `reach` and puts the camera at the home view for it.
+  void frameScene(double reach);
   /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
   bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
   void showError(const QString& message);
@@ -258,7 +262,10 @@ class MainWindow : public QMainWindow {
   IkTab* ikTab_ = nullptr;
   LmiTab* lmiTab_ = nullptr;
   double dynamicsReach_ = 2.6;
-  std::unique_ptr<scenes::ArmScene> scene_;
+  /// The reach the 3D scene is sized to, as last set here (the scene itself lives on the view's render thread).
+  QStringList controllerLabels_;  ///< the loaded runs' legend labels, in run order
+  double sceneReach_ = 2.6;
+  std::uint64_t renderedFramesSeen_ = 0;  ///< the view's finished frames at the previous timed GUI frame
 };
 
 }  // namespace armlab::gui

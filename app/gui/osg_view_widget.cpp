@@ -1,32 +1,229 @@
 #include "osg_view_widget.hpp"
 
+#include <QCoreApplication>
+#include <QElapsedTimer>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions>
 #include <QPainter>
+#include <QPointer>
+#include <QThread>
 #include <QWheelEvent>
 #include <chrono>
 #include <cmath>
-#include <osgGA/TrackballManipulator>
+#include <condition_variable>
+#include <mutex>
+#include <osgViewer/Viewer>
+#include <sched.h>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <vector>
 
 #include "armlab/scenes/arm_scene.hpp"
 
 namespace armlab::gui {
 
-OsgViewWidget::OsgViewWidget(QWidget* parent) : QWidget(parent), viewer_(new osgViewer::Viewer) {
-  window_ = viewer_->setUpViewerAsEmbeddedInWindow(0, 0, std::max(1, width()), std::max(1, height()));
-  viewer_->setThreadingModel(osgViewer::Viewer::SingleThreaded);
-  const float* bg = scenes::ScenePalette::background;
-  viewer_->getCamera()->setClearColor(osg::Vec4(bg[0], bg[1], bg[2], bg[3]));
-  auto* manipulator = new osgGA::TrackballManipulator;
-  manipulator->setAllowThrow(false);
-  viewer_->setCameraManipulator(manipulator);
-  events()->getCurrentEventState()->setMouseYOrientation(osgGA::GUIEventAdapter::Y_INCREASING_DOWNWARDS);
+namespace {
+
+/// What a frame is drawn with: the GUI thread's camera at the time of the request.
+struct Camera {
+  osg::Matrixd view;
+  osg::Matrixd projection;
+  QSize pixels{1, 1};
+  double ratio = 1;
+};
+
+/// The manipulator's side of osgViewer's action adapter, for handling events outside a viewer: every camera move
+/// is published by the caller after handling, so there is nothing to request.
+class CameraOnlyActions : public osgGA::GUIActionAdapter {
+ public:
+  void requestRedraw() override {}
+  void requestContinuousUpdate(bool) override {}
+  void requestWarpPointer(float, float) override {}
+};
+
+}  // namespace
+
+/// The render thread: owns the GL context, the framebuffer, the OSG viewer and, while it runs, the scene graph.
+/// Everything it shares with the GUI thread is below `mutex`; the GUI thread holds it only to queue a request and
+/// to draw the last image (no GL work, no scene traversal under it).
+class OsgViewWidget::Renderer {
+ public:
+  Renderer(OsgViewWidget* widget, scenes::ArmScene* scene, std::unique_ptr<QOpenGLContext> context,
+           std::unique_ptr<QOffscreenSurface> surface)
+      : widget_(widget), scene_(scene), context_(std::move(context)), surface_(std::move(surface)),
+        viewer_(new osgViewer::Viewer) {
+    viewer_->setThreadingModel(osgViewer::Viewer::SingleThreaded);
+    viewer_->setUpViewerAsEmbeddedInWindow(0, 0, 1, 1);
+    osg::Camera* camera = viewer_->getCamera();
+    const float* bg = scenes::ScenePalette::background;
+    camera->setClearColor(osg::Vec4(bg[0], bg[1], bg[2], bg[3]));
+    // The projection is the GUI thread's. OSG still fits near and far to the scene at each cull (depth precision);
+    // that leaves every pixel's ray, which is all picking uses, unchanged.
+    viewer_->setSceneData(scene_->root());
+    thread_.reset(QThread::create([this] { run(); }));
+    thread_->setObjectName("armlab-osg-render");
+    context_->moveToThread(thread_.get());
+    thread_->start();
+  }
+
+  ~Renderer() {
+    {
+      std::lock_guard lock(mutex);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_->wait();
+  }
+
+  /// Queues `change` (may be empty) and the camera for the next frame; `request` numbers this request.
+  void request(SceneChange change, const Camera& camera, std::uint64_t request) {
+    {
+      std::lock_guard lock(mutex);
+      if (change) pending_.push_back(std::move(change));
+      camera_ = camera;
+      latestRequest_ = request;
+      dirty_ = true;
+    }
+    wake_.notify_one();
+  }
+
+  // Shared with the GUI thread, under `mutex`.
+  mutable std::mutex mutex;
+  QImage front;                    ///< the last finished frame
+  std::uint64_t frontRequest = 0;  ///< the newest request it includes
+
+ private:
+  void run() {
+    // The GUI thread goes first when both want a core: its frames are what the user sees late, while a scene frame
+    // that starts a few ms later is shown in the next GUI frame either way. SCHED_BATCH (no wake-up preemption of
+    // the GUI thread, as the simulation thread) and nice 10 (a tenth of the GUI thread's share when both run; a
+    // scene frame needs about a sixth of one core at 60 fps, so it still gets its frames on an idle second core).
+    sched_param none{};
+    sched_setscheduler(0, SCHED_BATCH, &none);
+    setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
+    for (;;) {
+      std::vector<SceneChange> changes;
+      Camera camera;
+      std::uint64_t request = 0;
+      {
+        std::unique_lock lock(mutex);
+        wake_.wait(lock, [this] { return stop_ || dirty_; });
+        if (stop_) break;
+        changes.swap(pending_);
+        camera = camera_;
+        request = latestRequest_;
+        dirty_ = false;
+      }
+      const auto start = std::chrono::steady_clock::now();
+      for (SceneChange& change : changes) change(*scene_);
+      widget_->trailSize_.store(scene_->trailSize(), std::memory_order_relaxed);
+      if (!render(camera)) continue;
+      {
+        std::lock_guard lock(mutex);
+        std::swap(front, back_);
+        frontRequest = request;
+      }
+      widget_->lastFrameMs_.store(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count(),
+                                  std::memory_order_relaxed);
+      widget_->renderedFrames_.fetch_add(1, std::memory_order_release);
+      // One queued notice at a time: the GUI thread paints the newest image whenever it gets to it.
+      if (!widget_->finishPosted_.exchange(true))
+        QMetaObject::invokeMethod(widget_, [widget = widget_] { widget->frameFinished(); }, Qt::QueuedConnection);
+    }
+    // OSG releases its GL objects with the context current, in the thread that owns it.
+    if (context_->makeCurrent(surface_.get())) {
+      viewer_ = nullptr;
+      framebuffer_.reset();
+      context_->doneCurrent();
+    }
+    viewer_ = nullptr;
+    context_.reset();
+  }
+
+  /// One frame into back_; false if the context could not be made current.
+  bool render(const Camera& camera) {
+    if (!context_->makeCurrent(surface_.get())) return false;
+    if (!framebuffer_ || framebuffer_->size() != camera.pixels) {
+      framebuffer_ = std::make_unique<QOpenGLFramebufferObject>(camera.pixels, QOpenGLFramebufferObject::CombinedDepthStencil);
+      auto* window = static_cast<osgViewer::GraphicsWindowEmbedded*>(viewer_->getCamera()->getGraphicsContext());
+      window->resized(0, 0, camera.pixels.width(), camera.pixels.height());
+      viewer_->getCamera()->setViewport(0, 0, camera.pixels.width(), camera.pixels.height());
+    }
+    framebuffer_->bind();
+    static_cast<osgViewer::GraphicsWindowEmbedded*>(viewer_->getCamera()->getGraphicsContext())
+        ->setDefaultFboId(framebuffer_->handle());
+    viewer_->getCamera()->setViewMatrix(camera.view);
+    viewer_->getCamera()->setProjectionMatrix(camera.projection);
+    viewer_->frame();
+    readBack(camera.pixels);
+    back_.setDevicePixelRatio(camera.ratio);
+    framebuffer_->release();
+    context_->doneCurrent();
+    return true;
+  }
+
+  /// The rendered framebuffer (bound, `size` device pixels) into back_, top row first.
+  void readBack(const QSize& size) {
+#if Q_BYTE_ORDER == Q_LITTLE_ENDIAN
+    // Straight into the kept image: GL_BGRA bytes are QImage's RGB32 on a little-endian machine, so there is no
+    // allocation and no format conversion per frame (toImage() allocated and converted every frame, spreading the
+    // conversion over Qt's thread pool), and an opaque RGB32 image is painted by a plain copy. back_ is never
+    // shared (frame() hands out `front`), so bits() does not detach.
+    if (back_.size() != size || back_.format() != QImage::Format_RGB32) back_ = QImage(size, QImage::Format_RGB32);
+    QOpenGLFunctions* gl = context_->functions();
+    gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl->glReadPixels(0, 0, size.width(), size.height(), GL_BGRA, GL_UNSIGNED_BYTE, back_.bits());
+    // OpenGL's rows run bottom-up; and RGB32 wants an opaque alpha byte, which blended translucent parts (the
+    // ghost) may have lowered in the framebuffer.
+    const int width = size.width();
+    for (int top = 0, bottom = size.height() - 1; top <= bottom; ++top, --bottom) {
+      auto* a = reinterpret_cast<quint32*>(back_.scanLine(top));
+      auto* b = reinterpret_cast<quint32*>(back_.scanLine(bottom));
+      for (int x = 0; x < width; ++x) {
+        const quint32 upper = a[x] | 0xff000000u;
+        a[x] = b[x] | 0xff000000u;
+        b[x] = upper;
+      }
+    }
+#else
+    back_ = framebuffer_->toImage();
+#endif
+  }
+
+  OsgViewWidget* widget_;
+  scenes::ArmScene* scene_;
+  std::unique_ptr<QOpenGLContext> context_;
+  std::unique_ptr<QOffscreenSurface> surface_;
+  std::unique_ptr<QOpenGLFramebufferObject> framebuffer_;
+  osg::ref_ptr<osgViewer::Viewer> viewer_;
+  QImage back_;
+  std::unique_ptr<QThread> thread_;
+  // Under `mutex`:
+  std::condition_variable wake_;
+  std::vector<SceneChange> pending_;
+  Camera camera_;
+  std::uint64_t latestRequest_ = 0;
+  bool dirty_ = false;
+  bool stop_ = false;
+};
+
+OsgViewWidget::OsgViewWidget(QWidget* parent)
+    : QWidget(parent), scene_(std::make_unique<scenes::ArmScene>()), manipulator_(new osgGA::TrackballManipulator),
+      events_(new osgGA::EventQueue) {
+  manipulator_->setAllowThrow(false);
+  manipulator_->setNode(scene_->root());  // its zoom limits scale with the scene's size
+  events_->getCurrentEventState()->setMouseYOrientation(osgGA::GUIEventAdapter::Y_INCREASING_DOWNWARDS);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(260, 220);
   setAttribute(Qt::WA_OpaquePaintEvent);
+  updateProjection(devicePixels());
+  osg::Vec3d eye, center, up;
+  scene_->homeView(eye, center, up);
+  manipulator_->setHomePosition(eye, center, up);
+  manipulator_->home(0.0);
 
   QSurfaceFormat format;
   format.setDepthBufferSize(24);
@@ -34,100 +231,106 @@ OsgViewWidget::OsgViewWidget(QWidget* parent) : QWidget(parent), viewer_(new osg
   format.setProfile(QSurfaceFormat::CompatibilityProfile);
   auto context = std::make_unique<QOpenGLContext>();
   context->setFormat(format);
-  surface_ = std::make_unique<QOffscreenSurface>();
-  surface_->setFormat(format);
-  surface_->create();
-  if (context->create() && surface_->isValid() && context->makeCurrent(surface_.get())) {
+  // The surface is made on the GUI thread (Qt requires it) and used by the render thread.
+  auto surface = std::make_unique<QOffscreenSurface>();
+  surface->setFormat(format);
+  surface->create();
+  if (context->create() && surface->isValid() && context->makeCurrent(surface.get())) {
     context->doneCurrent();
-    context_ = std::move(context);
+    renderer_ = std::make_unique<Renderer>(this, scene_.get(), std::move(context), std::move(surface));
+    publishCamera();
   }
 }
 
 OsgViewWidget::~OsgViewWidget() {
-  if (context_ && context_->makeCurrent(surface_.get())) {
-    viewer_ = nullptr;  // OSG releases its GL objects with the context current
-    framebuffer_.reset();
-    context_->doneCurrent();
-  }
+  renderer_.reset();  // joins the render thread, which releases its GL objects; the scene goes after it
 }
 
-void OsgViewWidget::setScene(osg::Node* scene) { viewer_->setSceneData(scene); }
+bool OsgViewWidget::valid() const { return renderer_ != nullptr; }
+
+void OsgViewWidget::changeScene(SceneChange change) {
+  if (!change) return;
+  if (!renderer_) {
+    change(*scene_);  // no render thread: the scene is the GUI thread's
+    trailSize_.store(scene_->trailSize(), std::memory_order_relaxed);
+    return;
+  }
+  requestFrame(std::move(change));
+}
+
+void OsgViewWidget::publishCamera() {
+  if (renderer_) requestFrame({});
+}
+
+void OsgViewWidget::requestFrame(SceneChange change) {
+  Camera camera;
+  camera.view = manipulator_->getInverseMatrix();
+  camera.projection = projection_;
+  camera.pixels = pixels_;
+  camera.ratio = devicePixelRatioF();
+  renderer_->request(std::move(change), camera, ++requestedFrames_);
+}
+
+QImage OsgViewWidget::frame() const {
+  if (!renderer_) return {};
+  std::lock_guard lock(renderer_->mutex);
+  return renderer_->front;
+}
+
+bool OsgViewWidget::waitForFrame(int timeoutMs) {
+  if (!renderer_) return false;
+  const std::uint64_t wanted = requestedFrames_;
+  QElapsedTimer clock;
+  clock.start();
+  while (paintedRequest_ < wanted) {
+    if (clock.elapsed() > timeoutMs) return false;
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    {
+      std::lock_guard lock(renderer_->mutex);
+      if (renderer_->frontRequest < wanted) continue;
+    }
+    repaint();  // paints the finished image now, so paintedRequest_ follows
+  }
+  return true;
+}
+
+void OsgViewWidget::frameFinished() {
+  finishPosted_.store(false);
+  update();
+}
 
 void OsgViewWidget::setHome(const osg::Vec3d& eye, const osg::Vec3d& center, const osg::Vec3d& up) {
-  viewer_->getCameraManipulator()->setHomePosition(eye, center, up);
+  manipulator_->setHomePosition(eye, center, up);
   goHome();
 }
 
 void OsgViewWidget::goHome() {
-  viewer_->home();
-  update();
+  manipulator_->home(0.0);
+  publishCamera();
 }
 
-void OsgViewWidget::renderFrame() {
+QSize OsgViewWidget::devicePixels() const {
   const double ratio = devicePixelRatioF();
-  const QSize size(std::max(1, static_cast<int>(width() * ratio)), std::max(1, static_cast<int>(height() * ratio)));
-  if (!context_ || !context_->makeCurrent(surface_.get())) return;
-  const auto start = std::chrono::steady_clock::now();
-  if (!framebuffer_ || framebuffer_->size() != size) {
-    framebuffer_ = std::make_unique<QOpenGLFramebufferObject>(size, QOpenGLFramebufferObject::CombinedDepthStencil);
-    updateProjection(size);
-  }
-  framebuffer_->bind();
-  window_->setDefaultFboId(framebuffer_->handle());
-  viewer_->frame();
-  readBack(size);
-  image_.setDevicePixelRatio(ratio);
-  framebuffer_->release();
-  context_->doneCurrent();
-  lastFrameMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  ++renderedFrames_;
-}
-
-void OsgViewWidget::readBack(const QSize& size) {
-#if Q_BYTE_ORDER == Q_LITTLE_ENDIAN
-  // Straight into the kept image: GL_BGRA bytes are QImage's RGB32 on a little-endian machine, so there is no
-  // allocation and no format conversion per frame (toImage() allocated and converted every frame, the conversion
-  // spread over Qt's thread pool whose wake-ups preempted the GUI thread mid-frame), and an opaque RGB32 image is
-  // painted by a plain copy.
-  if (image_.size() != size || image_.format() != QImage::Format_RGB32) image_ = QImage(size, QImage::Format_RGB32);
-  QOpenGLFunctions* gl = context_->functions();
-  gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
-  gl->glReadPixels(0, 0, size.width(), size.height(), GL_BGRA, GL_UNSIGNED_BYTE, image_.bits());
-  // OpenGL's rows run bottom-up; and RGB32 wants an opaque alpha byte, which blended translucent parts (the ghost)
-  // may have lowered in the framebuffer.
-  const int width = size.width();
-  for (int top = 0, bottom = size.height() - 1; top <= bottom; ++top, --bottom) {
-    auto* a = reinterpret_cast<quint32*>(image_.scanLine(top));
-    auto* b = reinterpret_cast<quint32*>(image_.scanLine(bottom));
-    for (int x = 0; x < width; ++x) {
-      const quint32 upper = a[x] | 0xff000000u;
-      a[x] = b[x] | 0xff000000u;
-      b[x] = upper;
-    }
-  }
-#else
-  image_ = framebuffer_->toImage();
-#endif
+  return {std::max(1, static_cast<int>(width() * ratio)), std::max(1, static_cast<int>(height() * ratio))};
 }
 
 void OsgViewWidget::updateProjection(const QSize& pixels) {
-  window_->resized(0, 0, pixels.width(), pixels.height());
-  events()->windowResize(0, 0, pixels.width(), pixels.height());
-  viewer_->getCamera()->setViewport(0, 0, pixels.width(), pixels.height());
-  viewer_->getCamera()->setProjectionMatrixAsPerspective(35.0, static_cast<double>(pixels.width()) / pixels.height(), 0.05, 200.0);
+  pixels_ = pixels;
+  events_->windowResize(0, 0, pixels.width(), pixels.height());
+  projection_ = osg::Matrixd::perspective(35.0, static_cast<double>(pixels.width()) / pixels.height(), 0.05, 200.0);
 }
 
 osg::Matrixd OsgViewWidget::viewProjectionWindow() const {
-  const osg::Camera* camera = viewer_->getCamera();
-  // The manipulator's matrix, not the camera's: the camera takes it only in the next frame().
-  const osg::Matrixd view = viewer_->getCameraManipulator()->getInverseMatrix();
-  return view * camera->getProjectionMatrix() * camera->getViewport()->computeWindowMatrix();
+  // The same matrices the next frame is drawn with (OSG's viewport window matrix for pixels_).
+  const osg::Matrixd window = osg::Matrixd::translate(1.0, 1.0, 1.0) *
+                              osg::Matrixd::scale(0.5 * pixels_.width(), 0.5 * pixels_.height(), 0.5);
+  return manipulator_->getInverseMatrix() * projection_ * window;
 }
 
 bool OsgViewWidget::pointOnPlane(const QPointF& position, double height, osg::Vec3d& p_W) const {
   const double ratio = devicePixelRatioF();
   // OSG's window y grows upwards, Qt's downwards.
-  const double x = position.x() * ratio, y = static_cast<double>(viewer_->getCamera()->getViewport()->height()) - position.y() * ratio;
+  const double x = position.x() * ratio, y = static_cast<double>(pixels_.height()) - position.y() * ratio;
   const osg::Matrixd inverse = osg::Matrixd::inverse(viewProjectionWindow());
   const osg::Vec3d near = osg::Vec3d(x, y, 0.0) * inverse, far = osg::Vec3d(x, y, 1.0) * inverse;
   const osg::Vec3d direction = far - near;
@@ -141,7 +344,7 @@ bool OsgViewWidget::pointOnPlane(const QPointF& position, double height, osg::Ve
 QPointF OsgViewWidget::widgetPosition(const osg::Vec3d& p_W) const {
   const double ratio = devicePixelRatioF();
   const osg::Vec3d window = p_W * viewProjectionWindow();
-  return {window.x() / ratio, (static_cast<double>(viewer_->getCamera()->getViewport()->height()) - window.y()) / ratio};
+  return {window.x() / ratio, (static_cast<double>(pixels_.height()) - window.y()) / ratio};
 }
 
 void OsgViewWidget::setPlaneDrag(bool on, double height) {
@@ -153,23 +356,25 @@ void OsgViewWidget::setPlaneDrag(bool on, double height) {
 
 void OsgViewWidget::paintEvent(QPaintEvent* event) {
   (void)event;
-  renderFrame();
   QPainter painter(this);
-  if (image_.isNull()) {
-    painter.fillRect(rect(), QColor(40, 43, 51));
-    painter.setPen(Qt::white);
-    painter.drawText(rect(), Qt::AlignCenter, tr("3D view unavailable: no OpenGL context"));
-    return;
+  if (renderer_) {
+    std::lock_guard lock(renderer_->mutex);  // the render thread waits for this copy only to swap its next image in
+    if (!renderer_->front.isNull()) {
+      painter.drawImage(QPoint(0, 0), renderer_->front);
+      paintedRequest_ = renderer_->frontRequest;
+      return;
+    }
   }
-  painter.drawImage(QPoint(0, 0), image_);
+  painter.fillRect(rect(), QColor(40, 43, 51));
+  painter.setPen(Qt::white);
+  painter.drawText(rect(), Qt::AlignCenter, renderer_ ? tr("3D view: rendering…") : tr("3D view unavailable: no OpenGL context"));
 }
 
 void OsgViewWidget::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
   // The projection follows the size at once (not only at the next rendered frame), so picking works before it.
-  const double ratio = devicePixelRatioF();
-  updateProjection(QSize(std::max(1, static_cast<int>(width() * ratio)), std::max(1, static_cast<int>(height() * ratio))));
-  update();
+  updateProjection(devicePixels());
+  publishCamera();
 }
 
 int OsgViewWidget::osgButton(const QMouseEvent* event) const {
@@ -181,6 +386,15 @@ int OsgViewWidget::osgButton(const QMouseEvent* event) const {
   }
 }
 
+void OsgViewWidget::handleEvents() {
+  osgGA::EventQueue::Events queued;
+  events_->takeEvents(queued);
+  CameraOnlyActions actions;
+  for (const osg::ref_ptr<osgGA::Event>& event : queued)
+    if (const osgGA::GUIEventAdapter* adapter = event->asGUIEventAdapter()) manipulator_->handle(*adapter, actions);
+  publishCamera();
+}
+
 void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
   if (planeDrag_ && event->button() == Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
     draggingOnPlane_ = true;
@@ -189,10 +403,10 @@ void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  events()->mouseButtonPress(static_cast<float>(event->position().x() * devicePixelRatioF()),
-                             static_cast<float>(event->position().y() * devicePixelRatioF()),
-                             static_cast<unsigned>(osgButton(event)));
-  update();
+  events_->mouseButtonPress(static_cast<float>(event->position().x() * devicePixelRatioF()),
+                            static_cast<float>(event->position().y() * devicePixelRatioF()),
+                            static_cast<unsigned>(osgButton(event)));
+  handleEvents();
 }
 
 void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
@@ -201,10 +415,10 @@ void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  events()->mouseButtonRelease(static_cast<float>(event->position().x() * devicePixelRatioF()),
-                               static_cast<float>(event->position().y() * devicePixelRatioF()),
-                               static_cast<unsigned>(osgButton(event)));
-  update();
+  events_->mouseButtonRelease(static_cast<float>(event->position().x() * devicePixelRatioF()),
+                              static_cast<float>(event->position().y() * devicePixelRatioF()),
+                              static_cast<unsigned>(osgButton(event)));
+  handleEvents();
 }
 
 void OsgViewWidget::mouseMoveEvent(QMouseEvent* event) {
@@ -214,9 +428,9 @@ void OsgViewWidget::mouseMoveEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  events()->mouseMotion(static_cast<float>(event->position().x() * devicePixelRatioF()),
-                        static_cast<float>(event->position().y() * devicePixelRatioF()));
-  update();
+  events_->mouseMotion(static_cast<float>(event->position().x() * devicePixelRatioF()),
+                       static_cast<float>(event->position().y() * devicePixelRatioF()));
+  handleEvents();
 }
 
 void OsgViewWidget::mouseDoubleClickEvent(QMouseEvent* event) {
@@ -225,9 +439,9 @@ void OsgViewWidget::mouseDoubleClickEvent(QMouseEvent* event) {
 }
 
 void OsgViewWidget::wheelEvent(QWheelEvent* event) {
-  events()->mouseScroll(event->angleDelta().y() > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
-                                                    : osgGA::GUIEventAdapter::SCROLL_DOWN);
-  update();
+  events_->mouseScroll(event->angleDelta().y() > 0 ? osgGA::GUIEventAdapter::SCROLL_UP
+                                                   : osgGA::GUIEventAdapter::SCROLL_DOWN);
+  handleEvents();
 }
 
 }  // namespace armlab::gui

@@ -46,7 +46,7 @@ void SimulationRunner::post(Action action) {
   wake_.notify_all();
 }
 
-std::uint64_t SimulationRunner::load(std::vector<std::unique_ptr<Simulator>> simulators, std::vector<std::string> labels) {
+std::uint64_t SimulationRunner::load(std::vector<std::unique_ptr<Simulator>> simulators) {
   std::uint64_t generation;
   {
     std::lock_guard lock(handoffMutex_);
@@ -54,7 +54,7 @@ std::uint64_t SimulationRunner::load(std::vector<std::unique_ptr<Simulator>> sim
   }
   // Simulators are not copyable; the action owns them through a shared holder until the thread takes them.
   auto holder = std::make_shared<std::vector<std::unique_ptr<Simulator>>>(std::move(simulators));
-  post([this, holder, labels = std::move(labels), generation] {
+  post([this, holder, generation] {
     runs_.clear();
     for (auto& simulator : *holder) {
       auto run = std::make_unique<Run>();
@@ -72,7 +72,6 @@ std::uint64_t SimulationRunner::load(std::vector<std::unique_ptr<Simulator>> sim
       pending_ = Handoff{};
       pending_.generation = generation;
       pending_.streams.resize(runs_.size());
-      labels_ = labels;
     }
     handOff(true);
   });
@@ -193,11 +192,6 @@ void SimulationRunner::spillHandedRows() {
       return;
     }
   }
-}
-
-std::vector<std::string> SimulationRunner::labels() const {
-  std::lock_guard lock(handoffMutex_);
-  return labels_;
 }
 
 void SimulationRunner::anchorClock() {

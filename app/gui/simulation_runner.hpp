@@ -69,7 +69,7 @@ class SimulationRunner {
   SimulationRunner& operator=(const SimulationRunner&) = delete;
 
   /// Replaces the runs (paused, at t = 0) by these simulators at the next step boundary; returns the generation.
-  std::uint64_t load(std::vector<std::unique_ptr<Simulator>> simulators, std::vector<std::string> labels);
+  std::uint64_t load(std::vector<std::unique_ptr<Simulator>> simulators);
   void play();
   void pause();
   /// One output step of every run (pauses first).
@@ -86,7 +86,6 @@ class SimulationRunner {
   /// Copies of the full recordings, spilled rows included (blocks until the simulation thread reaches a step
   /// boundary). Throws std::runtime_error if a spill file cannot be read back.
   std::vector<Recording> copyRecordings();
-  std::vector<std::string> labels() const;
 
  private:
   struct Run;
@@ -119,7 +118,6 @@ class SimulationRunner {
 
   mutable std::mutex handoffMutex_;
   Handoff pending_;
-  std::vector<std::string> labels_;
   std::uint64_t generation_ = 0;
 
   std::thread thread_;

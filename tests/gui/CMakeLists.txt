@@ -20,4 +20,17 @@ if(TARGET armlab_gui)
   armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
   find_package(Qt6 REQUIRED COMPONENTS Test)
   armlab_add_test(armlab_window_tests SOURCES window_test.cpp LIBS armlab_gui Qt6::Test)
+  # The 3D view's render thread needs OpenGL, which the offscreen platform lacks: these run on the xcb platform
+  # under their own Xvfb (xvfb-run -a picks a free display, so they can run beside the others).
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_executable(armlab_view_tests view_test.cpp)
+    target_link_libraries(armlab_view_tests PRIVATE armlab_gui Qt6::Test GTest::gtest GTest::gtest_main)
+    target_compile_options(armlab_view_tests PRIVATE -Wall -Wextra)
+    add_test(NAME armlab_view_tests
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:armlab_view_tests>)
+    set_tests_properties(armlab_view_tests PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LP_NUM_THREADS=0" TIMEOUT 300)
+  else()
+    message(WARNING "xvfb-run not found: the 3D view's render-thread tests are not built (scripts/setup.sh installs xvfb)")
+  endif()
 endif()

@@ -132,6 +132,28 @@ TEST(WorkbenchWindow, OpensReadyToRunTheThesisDefault) {
   EXPECT_NE(window->chart(ChartQuantity::Torque, 1), nullptr);
 }
 
+// A comparison gets one curve per controller in every chart, the moment the scenario is set: the window used to
+// read the legend labels back from the simulation thread, which takes a new set of runs a little later, and then
+// built the charts with the previous scenario's controllers (seen on a screenshot: three compared, one curve).
+TEST(WorkbenchWindow, ComparisonChartsHaveACurvePerControllerAsSoonAsTheScenarioIsSet) {
+  auto window = makeWindow();
+  for (int round = 0; round < 5; ++round) {
+    armlab::Scenario one = defaultScenario(1.0);
+    ASSERT_TRUE(window->setScenario(one));
+    armlab::Scenario three = defaultScenario(1.0);
+    three.controllers = {armlab::ControllerSpec{"ctc", "", {}}, armlab::ControllerSpec{"smc_sat", "", {}},
+                         armlab::ControllerSpec{"hybrid", "", {}}};
+    ASSERT_TRUE(window->setScenario(three));  // no event processing in between: nothing waits for the runner
+    for (int joint = 0; joint < 2; ++joint) {
+      ASSERT_NE(window->chart(ChartQuantity::Torque, joint), nullptr);
+      EXPECT_EQ(window->chart(ChartQuantity::Position, joint)->seriesCount(), 4) << "3 controllers and the desired";
+      EXPECT_EQ(window->chart(ChartQuantity::Error, joint)->seriesCount(), 3);
+      EXPECT_EQ(window->chart(ChartQuantity::Torque, joint)->seriesCount(), 3);
+    }
+    EXPECT_EQ(window->chart(ChartQuantity::Torque, 1)->series(2)->name(), "Hybrid CTC-SMC");
+  }
+}
+
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
   auto window = makeWindow();
   const armlab::Scenario scenario = defaultScenario(60.0);

@@ -292,10 +292,10 @@ void ArmScene::frontView(int width, int height, osg::Matrixd& view, osg::Matrixd
                        half / std::min(1.0, aspect), 0.1 * reach_, 10.0 * reach_);
 }
 
-void ArmScene::homeView(osg::Vec3d& eye, osg::Vec3d& center, osg::Vec3d& up) const {
+void ArmScene::homeViewForReach(double reach, osg::Vec3d& eye, osg::Vec3d& center, osg::Vec3d& up) {
   // Far enough that the whole reach (a sphere of radius `reach` round the base) and the floor fit a 35° view.
-  center = osg::Vec3d(0.2 * reach_, 0, -0.3 * reach_);
-  eye = center + osg::Vec3d(0.45, -1.0, 0.32) * (3.9 * reach_);
+  center = osg::Vec3d(0.2 * reach, 0, -0.3 * reach);
+  eye = center + osg::Vec3d(0.45, -1.0, 0.32) * (3.9 * reach);
   up = osg::Vec3d(0, 0, 1);
 }
 

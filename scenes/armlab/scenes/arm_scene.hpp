@@ -60,7 +60,9 @@ class ArmScene {
   /// A front view of the x–z plane (looking along +y) that frames a chain of the scene's reach, for a w×h image.
   void frontView(int width, int height, osg::Matrixd& view, osg::Matrixd& projection) const;
   /// A perspective three-quarter view, the window's starting camera.
-  void homeView(osg::Vec3d& eye, osg::Vec3d& center, osg::Vec3d& up) const;
+  void homeView(osg::Vec3d& eye, osg::Vec3d& center, osg::Vec3d& up) const { homeViewForReach(reach_, eye, center, up); }
+  /// The same view for a scene sized to `reach` (for a camera kept apart from the scene, as the window's is).
+  static void homeViewForReach(double reach, osg::Vec3d& eye, osg::Vec3d& center, osg::Vec3d& up);
 
  private:
   struct ChainNodes;
