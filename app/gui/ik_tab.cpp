@@ -56,6 +56,7 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   dragBar->addWidget(dragToggle_);
   dragBar->addWidget(new QLabel(tr("Model")));
   dragModel_ = new QComboBox;
+  dragModel_->setObjectName("ikDragModel");
   for (const std::string& name : kinematicModelNames()) dragModel_->addItem(QString::fromStdString(name), QString::fromStdString(name));
   dragBar->addWidget(dragModel_, 1);
   dragBar->addWidget(new QLabel(tr("Point solver")));

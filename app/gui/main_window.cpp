@@ -159,21 +159,22 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   // Drag target: the view's left drag moves the IK target on the horizontal plane through it.
   connect(ikTab_, &IkTab::dragModeChanged, this, [this](bool on, const Eigen::Vector3d& p_WT) {
     const bool active = on && middleTabs_->currentIndex() == 1;
-    sceneControllerLabel_->setText(active ? tr("3D: drag the target (left button; shift pans)")
+    sceneControllerLabel_->setText(active ? tr("3D: drag the target (Ctrl: height; Shift pans)")
                                           : tr("3D: inverse-kinematics replay"));
     changeScene([p_WT, active](scenes::ArmScene& scene) {
       scene.setTargetMarker(p_WT);
       scene.setTargetVisible(active);
       scene.clearTrail();
     });
-    if (view3d_) view3d_->setPlaneDrag(active, p_WT.z());
+    if (view3d_) view3d_->setPlaneDrag(active, osg::Vec3d(p_WT.x(), p_WT.y(), p_WT.z()));
   });
   connect(ikTab_, &IkTab::dragTargetChanged, this, [this](const Eigen::Vector3d& p_WT) {
     changeScene([p_WT](scenes::ArmScene& scene) { scene.setTargetMarker(p_WT); });
+    if (view3d_) view3d_->setDragTarget(osg::Vec3d(p_WT.x(), p_WT.y(), p_WT.z()));
   });
   connect(middleTabs_, &QTabWidget::currentChanged, this, [this](int index) {
     const bool dragging = index == 1 && ikTab_->dragMode();
-    sceneControllerLabel_->setText(dragging     ? tr("3D: drag the target (left button; shift pans)")
+    sceneControllerLabel_->setText(dragging     ? tr("3D: drag the target (Ctrl: height; Shift pans)")
                                    : index == 1 ? tr("3D: inverse-kinematics replay")
                                                 : tr("3D: arm of"));
     sceneController_->setVisible(index != 1);
@@ -181,7 +182,10 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
       scene.setTargetVisible(dragging);
       scene.clearTrail();
     });
-    if (view3d_) view3d_->setPlaneDrag(dragging, ikTab_->dragTarget().z());
+    if (view3d_) {
+      const Eigen::Vector3d p_WT = ikTab_->dragTarget();
+      view3d_->setPlaneDrag(dragging, osg::Vec3d(p_WT.x(), p_WT.y(), p_WT.z()));
+    }
     lastTrailTime_ = -1;
     frameScene(index == 0 ? dynamicsReach_ : sceneReach_);
     if (index == 0) updateScene();
@@ -1054,12 +1058,16 @@ void MainWindow::frameScene(double reach) {
 void MainWindow::computeFinalMetrics() {
   finalMetricsDone_ = true;
   try {
+    // One run's whole recording at a time (visitRecordings): a 10-minute comparison of four runs would otherwise
+    // read ~340 MB of spilled rows back at once.
     std::vector<RunMetrics> all;
-    for (const Recording& recording : runner_->copyRecordings()) {
-      if (recording.rowCount() < 2) return;
-      all.push_back(computeMetrics(recording, scenario_.metrics));
-    }
-    metrics_->setFinalMetrics(all);
+    bool complete = true;
+    const MetricsOptions options = scenario_.metrics;
+    runner_->visitRecordings([&](std::size_t, const Recording& recording) {
+      if (recording.rowCount() < 2) complete = false;
+      if (complete) all.push_back(computeMetrics(recording, options));
+    });
+    if (complete) metrics_->setFinalMetrics(all);
   } catch (const std::exception& e) {
     showError(tr("Metrics: %1").arg(QString::fromUtf8(e.what())));
   }
@@ -1081,26 +1089,28 @@ bool MainWindow::exportCsv(const QString& path, bool zoomedRangeOnly) {
     to = chart(ChartQuantity::Position, 0)->timeAxis()->max();
   }
   return guarded(tr("CSV export failed: %1"), tr("Wrote %1").arg(path), [&] {
-    const std::vector<Recording> recordings = runner_->copyRecordings();
     const QStringList names = labels();
-    for (std::size_t c = 0; c < recordings.size(); ++c) {
+    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
       // One file per compared controller: name.csv for one run, name_<label>.csv for several.
       QString target = path;
-      if (recordings.size() > 1) {
+      if (names.size() > 1) {
         const QFileInfo info(path);
         target = info.dir().filePath(info.completeBaseName() + "_" +
                                      QString::fromStdString(matlabName(names.value(static_cast<int>(c)).toStdString())) + ".csv");
       }
-      writeCsvAtomically(recordings[c], target.toStdString(), from, to);
-    }
+      writeCsvAtomically(recording, target.toStdString(), from, to);
+    });
   });
 }
 
 bool MainWindow::exportMat(const QString& path) {
   return guarded(tr("MAT export failed: %1"), tr("Wrote %1").arg(path), [&] {
-    std::vector<std::string> names;
-    for (const QString& label : labels()) names.push_back(label.toStdString());
-    writeMatFile(names, runner_->copyRecordings(), path.toStdString());
+    const QStringList names = labels();
+    MatFileWriter writer(path.toStdString());
+    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
+      writer.add(names.value(static_cast<int>(c)).toStdString(), recording);
+    });
+    writer.commit();
   });
 }
 
@@ -1119,7 +1129,6 @@ bool MainWindow::writeReport(const QString& folder) {
   try {
     QDir dir(folder);
     if (!dir.exists() && !QDir().mkpath(folder)) throw std::runtime_error("cannot create the folder " + folder.toStdString());
-    const std::vector<Recording> recordings = runner_->copyRecordings();
     const QStringList names = labels();
     QString markdown = tr("# %1\n\n%2\n\n").arg(QString::fromStdString(scenario_.name), QString::fromStdString(scenario_.description));
     for (std::size_t q = 0; q < charts_.size(); ++q)
@@ -1140,9 +1149,10 @@ bool MainWindow::writeReport(const QString& folder) {
     }
     csv += "\n";
     table += "\n" + rule + "\n";
-    for (std::size_t c = 0; c < recordings.size(); ++c) {
-      if (recordings[c].rowCount() < 2) continue;
-      const RunMetrics metrics = computeMetrics(recordings[c], scenario_.metrics);
+    const MetricsOptions options = scenario_.metrics;
+    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
+      if (recording.rowCount() < 2) return;
+      const RunMetrics metrics = computeMetrics(recording, options);
       const QString label = names.value(static_cast<int>(c));
       for (std::size_t j = 0; j < metrics.joints.size(); ++j) {
         csv += QStringLiteral("\"%1\",%2").arg(label).arg(j + 1);
@@ -1155,8 +1165,8 @@ bool MainWindow::writeReport(const QString& folder) {
         csv += "\n";
         table += "\n";
       }
-      writeCsvAtomically(recordings[c], dir.filePath(QString::fromStdString("run_" + matlabName(label.toStdString()) + ".csv")).toStdString());
-    }
+      writeCsvAtomically(recording, dir.filePath(QString::fromStdString("run_" + matlabName(label.toStdString()) + ".csv")).toStdString());
+    });
     markdown += table;
     markdown += tr("\nRun to t = %1 s of %2 s. Full-rate data in run_*.csv; scenario in scenario.json.\n")
                     .arg(simulatedTime_).arg(scenario_.simulation.duration);

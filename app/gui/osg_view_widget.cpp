@@ -327,18 +327,45 @@ osg::Matrixd OsgViewWidget::viewProjectionWindow() const {
   return manipulator_->getInverseMatrix() * projection_ * window;
 }
 
-bool OsgViewWidget::pointOnPlane(const QPointF& position, double height, osg::Vec3d& p_W) const {
+void OsgViewWidget::mouseRay(const QPointF& position, osg::Vec3d& near, osg::Vec3d& direction) const {
   const double ratio = devicePixelRatioF();
   // OSG's window y grows upwards, Qt's downwards.
   const double x = position.x() * ratio, y = static_cast<double>(pixels_.height()) - position.y() * ratio;
   const osg::Matrixd inverse = osg::Matrixd::inverse(viewProjectionWindow());
-  const osg::Vec3d near = osg::Vec3d(x, y, 0.0) * inverse, far = osg::Vec3d(x, y, 1.0) * inverse;
-  const osg::Vec3d direction = far - near;
+  near = osg::Vec3d(x, y, 0.0) * inverse;
+  direction = osg::Vec3d(x, y, 1.0) * inverse - near;
+}
+
+bool OsgViewWidget::pointOnPlane(const QPointF& position, double height, osg::Vec3d& p_W) const {
+  osg::Vec3d near, direction;
+  mouseRay(position, near, direction);
   if (std::abs(direction.z()) < 1e-12) return false;
   const double s = (height - near.z()) / direction.z();
   if (!(s > 0.0)) return false;
   p_W = near + direction * s;
   return true;
+}
+
+bool OsgViewWidget::pointOnVerticalLine(const QPointF& position, const osg::Vec3d& through, osg::Vec3d& p_W) const {
+  osg::Vec3d near, direction;
+  mouseRay(position, near, direction);
+  // The plane's normal is the ray's horizontal direction, so the plane faces the viewer whatever the orbit.
+  osg::Vec3d normal(direction.x(), direction.y(), 0.0);
+  if (normal.length() < 1e-9 * direction.length()) return false;  // looking straight down: no height to read
+  normal.normalize();
+  const double s = (normal * (through - near)) / (normal * direction);
+  if (!(s > 0.0)) return false;
+  p_W = osg::Vec3d(through.x(), through.y(), (near + direction * s).z());
+  return true;
+}
+
+bool OsgViewWidget::dragPoint(const QPointF& position, osg::Vec3d& p_W) const {
+  if (targetDrag_ == TargetDrag::Vertical) {
+    if (!pointOnVerticalLine(position, dragTarget_, p_W)) return false;
+    p_W.z() -= verticalGrabOffset_;
+    return true;
+  }
+  return targetDrag_ == TargetDrag::Horizontal && pointOnPlane(position, dragTarget_.z(), p_W);
 }
 
 QPointF OsgViewWidget::widgetPosition(const osg::Vec3d& p_W) const {
@@ -347,10 +374,10 @@ QPointF OsgViewWidget::widgetPosition(const osg::Vec3d& p_W) const {
   return {window.x() / ratio, (static_cast<double>(pixels_.height()) - window.y()) / ratio};
 }
 
-void OsgViewWidget::setPlaneDrag(bool on, double height) {
+void OsgViewWidget::setPlaneDrag(bool on, const osg::Vec3d& target) {
   planeDrag_ = on;
-  planeHeight_ = height;
-  draggingOnPlane_ = false;
+  dragTarget_ = target;
+  targetDrag_ = TargetDrag::None;
   setCursor(on ? Qt::CrossCursor : Qt::ArrowCursor);
 }
 
@@ -397,9 +424,16 @@ void OsgViewWidget::handleEvents() {
 
 void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
   if (planeDrag_ && event->button() == Qt::LeftButton && !(event->modifiers() & Qt::ShiftModifier)) {
-    draggingOnPlane_ = true;
+    targetDrag_ = (event->modifiers() & Qt::ControlModifier) ? TargetDrag::Vertical : TargetDrag::Horizontal;
+    // A press moves the target under the mouse on the horizontal plane. A Ctrl press only grabs the height: the
+    // drag then moves the target by as much as the mouse moves along the line, so it does not jump to the mouse.
     osg::Vec3d p_W;
-    if (pointOnPlane(event->position(), planeHeight_, p_W)) emit planeDragged(p_W);
+    verticalGrabOffset_ = 0;
+    if (targetDrag_ == TargetDrag::Vertical) {
+      if (pointOnVerticalLine(event->position(), dragTarget_, p_W)) verticalGrabOffset_ = p_W.z() - dragTarget_.z();
+    } else if (dragPoint(event->position(), p_W)) {
+      emit planeDragged(p_W);
+    }
     event->accept();
     return;
   }
@@ -410,8 +444,8 @@ void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
 }
 
 void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
-  if (draggingOnPlane_ && event->button() == Qt::LeftButton) {
-    draggingOnPlane_ = false;
+  if (targetDrag_ != TargetDrag::None && event->button() == Qt::LeftButton) {
+    targetDrag_ = TargetDrag::None;
     event->accept();
     return;
   }
@@ -422,9 +456,9 @@ void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
 }
 
 void OsgViewWidget::mouseMoveEvent(QMouseEvent* event) {
-  if (draggingOnPlane_) {
+  if (targetDrag_ != TargetDrag::None) {
     osg::Vec3d p_W;
-    if (pointOnPlane(event->position(), planeHeight_, p_W)) emit planeDragged(p_W);
+    if (dragPoint(event->position(), p_W)) emit planeDragged(p_W);
     event->accept();
     return;
   }

@@ -10,8 +10,9 @@
 // frame. The camera belongs to the GUI thread: mouse events go to a TrackballManipulator here and each frame takes
 // a copy of its view and projection, so picking (pointOnPlane) is exact and never waits for a frame.
 // Orbit (left), pan (middle or shift+left), zoom (wheel or right); double-click returns to the home view.
-// In plane-drag mode (the IK tab's "drag target") a plain left drag does not orbit: it reports where the mouse ray
-// meets the horizontal plane z = height (the plane of the target), in scene coordinates.
+// In target-drag mode (the IK tab's "drag target") a plain left drag does not orbit: it moves the target on the
+// horizontal plane through it (where the mouse ray meets that plane); with Ctrl held it moves the target up and
+// down the vertical line through it (where the ray meets the vertical plane through the target that faces it).
 #include <QImage>
 #include <QWidget>
 #include <atomic>
@@ -59,18 +60,22 @@ class OsgViewWidget : public QWidget {
   /// finished and painted, or `timeoutMs` passed; false on timeout or without a context. For tests and exports.
   bool waitForFrame(int timeoutMs = 5000);
 
-  /// Plane-drag mode on or off, and the height of the horizontal plane z = height (m) that drags move on.
-  void setPlaneDrag(bool on, double height);
+  /// Target-drag mode on or off, with the target's position (scene coordinates, m).
+  void setPlaneDrag(bool on, const osg::Vec3d& target);
   bool planeDrag() const { return planeDrag_; }
-  void setPlaneHeight(double height) { planeHeight_ = height; }
+  /// The target moved (by a drag or otherwise): the next drag starts from here.
+  void setDragTarget(const osg::Vec3d& target) { dragTarget_ = target; }
   /// Where the ray through widget position `position` (logical pixels) meets z = height; false if it is parallel
   /// to the plane or meets it behind the eye. Uses the current camera, rendered or not.
   bool pointOnPlane(const QPointF& position, double height, osg::Vec3d& p_W) const;
+  /// The point of the vertical line through `through` nearest the ray through widget position `position`, taken
+  /// where the ray meets the vertical plane through `through` that faces it; false if the ray is vertical.
+  bool pointOnVerticalLine(const QPointF& position, const osg::Vec3d& through, osg::Vec3d& p_W) const;
   /// The widget position (logical pixels) where scene point p_W appears with the current camera.
   QPointF widgetPosition(const osg::Vec3d& p_W) const;
 
  signals:
-  /// Plane-drag mode: the left button pressed or dragged to this point of the plane (scene coordinates, m).
+  /// Target-drag mode: the left button pressed or dragged the target to this point (scene coordinates, m).
   void planeDragged(const osg::Vec3d& p_W);
 
  protected:
@@ -96,6 +101,10 @@ class OsgViewWidget : public QWidget {
   /// view · projection · window of the current camera (OSG row-vector convention), in device pixels.
   osg::Matrixd viewProjectionWindow() const;
   int osgButton(const QMouseEvent* event) const;
+  /// The mouse ray through widget position `position` (logical pixels): a point on it and its direction.
+  void mouseRay(const QPointF& position, osg::Vec3d& near, osg::Vec3d& direction) const;
+  /// Where a target drag in progress puts the target for the mouse at `position`; false if nowhere.
+  bool dragPoint(const QPointF& position, osg::Vec3d& p_W) const;
   /// Called (queued) from the render thread when it finished a frame.
   void frameFinished();
 
@@ -111,9 +120,11 @@ class OsgViewWidget : public QWidget {
   std::atomic<bool> finishPosted_{false};
   std::uint64_t requestedFrames_ = 0;  // frame requests made so far (GUI thread)
   std::uint64_t paintedRequest_ = 0;   // the newest request included in a painted image (GUI thread)
+  enum class TargetDrag { None, Horizontal, Vertical };
   bool planeDrag_ = false;
-  bool draggingOnPlane_ = false;
-  double planeHeight_ = 0;
+  TargetDrag targetDrag_ = TargetDrag::None;
+  osg::Vec3d dragTarget_;
+  double verticalGrabOffset_ = 0;  ///< a vertical drag: the grabbed point's height above the target's
 };
 
 }  // namespace armlab::gui

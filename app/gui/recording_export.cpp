@@ -4,7 +4,6 @@
 
 #include <cctype>
 #include <filesystem>
-#include <set>
 #include <stdexcept>
 
 namespace armlab::gui {
@@ -17,51 +16,69 @@ std::string matlabName(const std::string& text) {
   return name;
 }
 
+MatFileWriter::MatFileWriter(std::string path) : path_(std::move(path)), temporary_(path_ + ".tmp.mat") {
+  file_ = Mat_CreateVer(temporary_.c_str(), nullptr, MAT_FT_MAT5);
+  if (!file_) throw std::runtime_error("MAT export: cannot create " + path_);
+}
+
+MatFileWriter::~MatFileWriter() {
+  if (!file_) return;
+  Mat_Close(file_);
+  std::error_code ignored;
+  std::filesystem::remove(temporary_, ignored);
+}
+
+void MatFileWriter::add(const std::string& label, const Recording& recording, double fromTime, double toTime) {
+  if (!file_) throw std::runtime_error("MAT export: " + path_ + " is already closed");
+  std::string prefix = matlabName(label);
+  while (used_.count(prefix)) prefix += "_";
+  used_.insert(prefix);
+  if (recording.columnCount() == 0) return;
+  const auto& time = recording.column(Recording::kTime).values;
+  std::size_t first = 0, last = time.size();
+  while (first < last && time[first] < fromTime) ++first;
+  while (last > first && time[last - 1] > toTime) --last;
+  const auto write = [&](const std::string& name, matio_classes type, matio_types data, std::size_t rows, std::size_t cols,
+                         void* values) {
+    size_t dims[2] = {rows, cols};
+    matvar_t* variable = Mat_VarCreate(name.c_str(), type, data, 2, dims, values, MAT_F_DONT_COPY_DATA);
+    const bool ok = variable && Mat_VarWrite(file_, variable, MAT_COMPRESSION_NONE) == 0;
+    if (variable) Mat_VarFree(variable);
+    if (!ok) throw std::runtime_error("MAT export: writing " + name + " to " + path_ + " failed");
+  };
+  std::string units;
+  for (int c = 0; c < recording.columnCount(); ++c) {
+    const RecordingColumn& column = recording.column(c);
+    // matio takes a non-const pointer; with MAT_F_DONT_COPY_DATA it only reads the values (and does not free them).
+    write(matlabName(prefix + "_" + column.name), MAT_C_DOUBLE, MAT_T_DOUBLE, last - first, 1,
+          const_cast<double*>(column.values.data() + first));
+    units += column.name + " [" + column.unit + "]\n";
+  }
+  write(matlabName(prefix + "_columns"), MAT_C_CHAR, MAT_T_UINT8, 1, units.size(), units.data());
+}
+
+void MatFileWriter::commit() {
+  if (!file_) throw std::runtime_error("MAT export: " + path_ + " is already closed");
+  const int closed = Mat_Close(file_);
+  file_ = nullptr;
+  std::error_code error;
+  if (closed != 0) {
+    std::filesystem::remove(temporary_, error);
+    throw std::runtime_error("MAT export: closing " + path_ + " failed");
+  }
+  std::filesystem::rename(temporary_, path_, error);
+  if (error) {
+    std::filesystem::remove(temporary_, error);
+    throw std::runtime_error("MAT export: " + path_ + ": " + error.message());
+  }
+}
+
 void writeMatFile(const std::vector<std::string>& labels, const std::vector<Recording>& recordings,
                   const std::string& path, double fromTime, double toTime) {
   if (labels.size() != recordings.size()) throw std::runtime_error("MAT export: labels and recordings differ in number");
-  const std::string temporary = path + ".tmp.mat";
-  mat_t* file = Mat_CreateVer(temporary.c_str(), nullptr, MAT_FT_MAT5);
-  if (!file) throw std::runtime_error("MAT export: cannot create " + path);
-  std::set<std::string> used;
-  bool ok = true;
-  for (std::size_t r = 0; r < recordings.size() && ok; ++r) {
-    const Recording& recording = recordings[r];
-    std::string prefix = matlabName(labels[r]);
-    while (used.count(prefix)) prefix += "_";
-    used.insert(prefix);
-    if (recording.columnCount() == 0) continue;
-    const auto& time = recording.column(Recording::kTime).values;
-    std::size_t first = 0, last = time.size();
-    while (first < last && time[first] < fromTime) ++first;
-    while (last > first && time[last - 1] > toTime) --last;
-    std::string units;
-    for (int c = 0; c < recording.columnCount() && ok; ++c) {
-      const RecordingColumn& column = recording.column(c);
-      std::vector<double> values(column.values.begin() + static_cast<long>(first), column.values.begin() + static_cast<long>(last));
-      size_t dims[2] = {values.size(), 1};
-      const std::string name = matlabName(prefix + "_" + column.name);
-      matvar_t* variable = Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, values.data(), 0);
-      ok = variable && Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
-      if (variable) Mat_VarFree(variable);
-      units += column.name + " [" + column.unit + "]\n";
-    }
-    if (ok) {
-      size_t dims[2] = {1, units.size()};
-      const std::string name = matlabName(prefix + "_columns");
-      matvar_t* variable = Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT8, 2, dims, units.data(), 0);
-      ok = variable && Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
-      if (variable) Mat_VarFree(variable);
-    }
-  }
-  Mat_Close(file);
-  std::error_code error;
-  if (!ok) {
-    std::filesystem::remove(temporary, error);
-    throw std::runtime_error("MAT export: writing " + path + " failed");
-  }
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error("MAT export: " + path + ": " + error.message());
+  MatFileWriter writer(path);
+  for (std::size_t r = 0; r < recordings.size(); ++r) writer.add(labels[r], recordings[r], fromTime, toTime);
+  writer.commit();
 }
 
 }  // namespace armlab::gui

@@ -148,28 +148,34 @@ Handoff SimulationRunner::take() {
   return out;
 }
 
-std::vector<Recording> SimulationRunner::copyRecordings() {
-  auto promise = std::make_shared<std::promise<std::vector<Recording>>>();
+void SimulationRunner::visitRecordings(const std::function<void(std::size_t run, const Recording& whole)>& visit) {
+  auto promise = std::make_shared<std::promise<void>>();
   auto future = promise->get_future();
-  post([this, promise] {
+  post([this, promise, &visit] {
     try {
-      std::vector<Recording> copies;
-      for (const auto& run : runs_) {
+      for (std::size_t r = 0; r < runs_.size(); ++r) {
         // The spilled rows from disk, then the tail still in memory.
-        const Recording& live = run->simulator->recording();
+        const Run& run = *runs_[r];
+        const Recording& live = run.simulator->recording();
         Recording whole;
         live.copyRowsTo(0, 0, whole);  // configures `whole` like `live`
-        whole.reserve(run->spilledRows() + live.rowCount());
-        if (run->spill) run->spill->readInto(whole);
+        whole.reserve(run.spilledRows() + live.rowCount());
+        if (run.spill) run.spill->readInto(whole);
         live.copyRowsTo(0, live.rowCount(), whole);
-        copies.push_back(std::move(whole));
+        visit(r, whole);
       }
-      promise->set_value(std::move(copies));
+      promise->set_value();
     } catch (...) {
       promise->set_exception(std::current_exception());
     }
   });
-  return future.get();
+  future.get();  // `visit` stays alive until here
+}
+
+std::vector<Recording> SimulationRunner::copyRecordings() {
+  std::vector<Recording> copies;
+  visitRecordings([&copies](std::size_t, const Recording& whole) { copies.push_back(whole); });
+  return copies;
 }
 
 void SimulationRunner::spillHandedRows() {

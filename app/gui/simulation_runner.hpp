@@ -83,8 +83,13 @@ class SimulationRunner {
 
   /// Moves the samples gathered since the last call out (under the short hand-off lock).
   Handoff take();
-  /// Copies of the full recordings, spilled rows included (blocks until the simulation thread reaches a step
-  /// boundary). Throws std::runtime_error if a spill file cannot be read back.
+  /// Calls visit(run, whole) for each run in order with its full recording (spilled rows read back, then the rows
+  /// still in memory), all at one step boundary: the simulation thread runs `visit` and waits meanwhile, and the
+  /// caller blocks until the last run. Only one run's whole recording exists at a time (a 600 s run at 1 kHz is
+  /// ~85 MB), so exports and final metrics never hold every run at once. `visit` must not touch widgets. Throws
+  /// what `visit` throws, or std::runtime_error if a spill file cannot be read back.
+  void visitRecordings(const std::function<void(std::size_t run, const Recording& whole)>& visit);
+  /// Copies of every full recording at once (visitRecordings into a vector; for short runs and tests).
   std::vector<Recording> copyRecordings();
 
  private:

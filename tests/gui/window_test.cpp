@@ -66,10 +66,12 @@ bool waitUntil(const std::function<bool()>& done, int timeoutMs = 10000) {
   return true;
 }
 
-std::unique_ptr<MainWindow> makeWindow() {
+// with3dView: the view without OpenGL under offscreen (no render thread), enough for picking, which needs the
+// camera only. Off by default: the offscreen platform has no OpenGL (stack-notes).
+std::unique_ptr<MainWindow> makeWindow(bool with3dView = false) {
   application();
   MainWindow::Options options;
-  options.with3dView = false;  // QOpenGLWidget is not supported by the offscreen platform (stack-notes)
+  options.with3dView = with3dView;
   options.quietErrors = true;
   auto window = std::make_unique<MainWindow>(options);
   window->resize(1400, 900);
@@ -442,13 +444,7 @@ TEST(WorkbenchWindow, InverseKinematicsTabRunsAThesisExperimentAndShowsItsSoluti
 // Issue 3: in the IK tab's drag mode, a mouse drag in the 3D view moves the target on the plane through it and the
 // solver follows: FK of the solution at the new target when reachable, a clear "unreachable" beyond the reach.
 TEST(WorkbenchWindow, DraggingTheIkTargetInTheViewReSolvesLive) {
-  application();
-  MainWindow::Options options;
-  options.with3dView = true;  // picking needs the camera only, not a rendered frame (no OpenGL under offscreen)
-  options.quietErrors = true;
-  auto window = std::make_unique<MainWindow>(options);
-  window->resize(1400, 900);
-  window->show();
+  auto window = makeWindow(true);
   ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
   window->showTab(1);
   armlab::gui::IkTab* tab = window->ikTab();
@@ -499,6 +495,60 @@ TEST(WorkbenchWindow, DraggingTheIkTargetInTheViewReSolvesLive) {
   // Leaving drag mode gives the left button back to the orbit.
   toggle->setChecked(false);
   EXPECT_FALSE(view->planeDrag());
+}
+
+// Ctrl + left drag moves the IK target up and down the vertical line through it (the horizontal plane cannot
+// change its height): on the SCARA the stroke d3 follows; the next plain drag moves on the plane at the new height.
+TEST(WorkbenchWindow, CtrlDraggingTheIkTargetChangesItsHeight) {
+  auto window = makeWindow(true);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  auto* view = window->findChild<armlab::gui::OsgViewWidget*>("view3d");
+  auto* model = tab->findChild<QComboBox*>("ikDragModel");
+  ASSERT_TRUE(view && model);
+  model->setCurrentIndex(model->findData("scara"));
+  tab->findChild<QCheckBox*>("ikDragTarget")->setChecked(true);
+  ASSERT_TRUE(tab->dragMode());
+  ASSERT_EQ(tab->dragChain()->name(), "scara");
+  QCoreApplication::processEvents();
+  const Eigen::Vector3d start = tab->dragTarget();
+  const armlab::Vector startQ = tab->dragResult()->q;
+  const auto screen = [&](const Eigen::Vector3d& p) { return view->widgetPosition(osg::Vec3d(p.x(), p.y(), p.z())).toPoint(); };
+
+  // The height 3 m of stroke away (the SCARA's scene is sized to its 15 m stroke, so a pixel is ~0.3 m here).
+  armlab::Vector strokeMoved = startQ;
+  strokeMoved[2] += 3.0;
+  const Eigen::Vector3d raised = armlab::forwardKinematics(*tab->dragChain(), strokeMoved).translation();
+  ASSERT_NEAR((raised - start).head<2>().norm(), 0.0, 1e-9) << "the stroke is not vertical";
+  // Grab a little beside the target (a relative drag: the target must not jump to the mouse), then drag.
+  const QPoint grab = screen(start) + QPoint(6, 0);
+  const QPoint to = screen(raised) + QPoint(6, 0);
+  const double pixels = (to - grab).manhattanLength();
+  ASSERT_GT(pixels, 6) << "3 m is too few pixels to test";
+  const double metresPerPixel = std::abs(raised.z() - start.z()) / pixels;
+  QTest::mousePress(view, Qt::LeftButton, Qt::ControlModifier, grab);
+  EXPECT_LT((tab->dragTarget() - start).norm(), 1e-12) << "a Ctrl press moved the target";
+  QTest::mouseMove(view, (grab + to) / 2, Qt::ControlModifier);
+  QTest::mouseMove(view, to, Qt::ControlModifier);
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::ControlModifier, to);
+  const Eigen::Vector3d moved = tab->dragTarget();
+  EXPECT_NEAR(moved.x(), start.x(), 1e-9) << "a vertical drag moved the target across";
+  EXPECT_NEAR(moved.y(), start.y(), 1e-9);
+  // Integer mouse positions: within a pixel of the height dragged to.
+  EXPECT_NEAR(moved.z(), raised.z(), metresPerPixel) << "the height does not follow the mouse";
+  const armlab::IkResult& solved = *tab->dragResult();
+  ASSERT_EQ(solved.status, armlab::IkStatus::converged) << armlab::toString(solved.status);
+  EXPECT_LT((armlab::forwardKinematics(*tab->dragChain(), solved.q).translation() - moved).norm(), 1e-5);
+  EXPECT_NEAR(solved.q[2], strokeMoved[2], metresPerPixel) << "the stroke d3 did not take the height";
+
+  // A plain drag now moves on the horizontal plane at the new height.
+  const Eigen::Vector3d acrossFar = moved + Eigen::Vector3d(2.0, -2.0, 0);
+  QTest::mousePress(view, Qt::LeftButton, {}, screen(moved));
+  QTest::mouseMove(view, screen(acrossFar));
+  QTest::mouseRelease(view, Qt::LeftButton, {}, screen(acrossFar));
+  EXPECT_NEAR(tab->dragTarget().z(), moved.z(), 1e-9) << "the plane did not follow the new height";
+  EXPECT_LT((tab->dragTarget() - acrossFar).norm(), 2.0 * metresPerPixel);
 }
 
 TEST(WorkbenchWindow, LmiGainsReachTheHybridControllerOfTheNextRun) {
