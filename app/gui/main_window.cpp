@@ -758,6 +758,10 @@ void MainWindow::redraw() {
     const std::size_t channels = static_cast<std::size_t>(histories_[c].channels());
     for (std::size_t i = 0; i < stream.time.size(); ++i) histories_[c].append(stream.time[i], &stream.values[i * channels]);
   }
+  // The compared runs fill their histories at the same moment, and four compactions in one frame took 5–14 ms (the
+  // 600 s bench's frames at t = 131 s and 524 s). So at most one history compacts per frame, a little early.
+  for (widgets::SeriesHistory& history : histories_)
+    if (history.compactIfAtLeast(history.capacity() - history.capacity() / 16)) break;
   simulatedTime_ = handoff.simulatedTime;
   recordingBytes_ = handoff.recordingBytes;
   spilledBytes_ = handoff.spilledBytes;

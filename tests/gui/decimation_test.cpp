@@ -106,6 +106,47 @@ TEST(SeriesHistory, MemoryStaysBoundedAndExtremesSurviveCompaction) {
   for (std::size_t i = 1; i < spike.size; ++i) EXPECT_LT(spike.time[i - 1], spike.time[i]);
 }
 
+// An early compaction (the window spreads the runs' compactions over frames) may meet an odd number of bins: the
+// pairs merge, the odd last bin moves on alone and keeps filling to the new bin size.
+TEST(SeriesHistory, EarlyCompactionOfAnOddBinCountKeepsEverySample) {
+  SeriesHistory history(1, 64);
+  for (int i = 0; i < 41; ++i) {
+    const double v = (i % 2 ? 1.0 : -1.0) * i;
+    history.append(i, &v);
+  }
+  EXPECT_FALSE(history.compactIfAtLeast(42));
+  ASSERT_TRUE(history.compactIfAtLeast(41));
+  ASSERT_EQ(history.size(), 21u);
+  EXPECT_EQ(history.samplesPerBin(), 2u);
+  const SampleView bins = history.view(0);
+  for (std::size_t i = 0; i < 20; ++i) {  // bin i = samples 2i (−2i) and 2i + 1 (+(2i + 1))
+    EXPECT_EQ(bins.time[i], 2.0 * i);
+    EXPECT_EQ(bins.minimum[i], -2.0 * i);
+    EXPECT_EQ(bins.maximum[i], 2.0 * i + 1);
+  }
+  EXPECT_EQ(bins.time[20], 40.0);
+  EXPECT_EQ(bins.minimum[20], -40.0);
+  // The odd bin holds one sample of two: the next sample joins it, the one after opens a bin.
+  const double next = 99.0, after = -7.0;
+  history.append(41, &next);
+  ASSERT_EQ(history.size(), 21u);
+  EXPECT_EQ(history.view(0).maximum[20], 99.0);
+  EXPECT_EQ(history.view(0).minimum[20], -40.0);
+  history.append(42, &after);
+  ASSERT_EQ(history.size(), 22u);
+  EXPECT_EQ(history.view(0).time[21], 42.0);
+  // An even count: the merged last bin is full (two old bins), so the next sample opens a bin.
+  SeriesHistory even(1, 64);
+  for (int i = 0; i < 40; ++i) {
+    const double v = i;
+    even.append(i, &v);
+  }
+  ASSERT_TRUE(even.compactIfAtLeast(40));
+  ASSERT_EQ(even.size(), 20u);
+  even.append(40, &next);
+  EXPECT_EQ(even.size(), 21u);
+}
+
 TEST(SeriesHistory, KeepsEverySampleBelowCapacity) {
   SeriesHistory history(1, 64);
   for (int i = 0; i < 50; ++i) {

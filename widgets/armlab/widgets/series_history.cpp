@@ -69,20 +69,34 @@ void SeriesHistory::append(double t, const double* values) {
   samplesInLastBin_ = 1;
 }
 
+bool SeriesHistory::compactIfAtLeast(std::size_t bins) {
+  if (time_.size() < std::max<std::size_t>(bins, 2)) return false;
+  compact();
+  return true;
+}
+
 void SeriesHistory::compact() {
-  const std::size_t half = time_.size() / 2;
-  for (std::size_t i = 0; i < half; ++i) time_[i] = time_[2 * i];
-  time_.resize(half);
+  // Bins 2i and 2i+1 merge into bin i; an odd last bin (an early compaction) moves on alone, still partly filled.
+  const std::size_t bins = time_.size(), pairs = bins / 2;
+  const bool oddLast = bins % 2 == 1;
+  for (std::size_t i = 0; i < pairs; ++i) time_[i] = time_[2 * i];
+  if (oddLast) time_[pairs] = time_[bins - 1];
+  time_.resize(pairs + (oddLast ? 1 : 0));
   for (std::size_t c = 0; c < static_cast<std::size_t>(channels_); ++c) {
-    for (std::size_t i = 0; i < half; ++i) {
+    for (std::size_t i = 0; i < pairs; ++i) {
       minimum_[c][i] = std::min(minimum_[c][2 * i], minimum_[c][2 * i + 1]);
       maximum_[c][i] = std::max(maximum_[c][2 * i], maximum_[c][2 * i + 1]);
     }
-    minimum_[c].resize(half);
-    maximum_[c].resize(half);
+    if (oddLast) {
+      minimum_[c][pairs] = minimum_[c][bins - 1];
+      maximum_[c][pairs] = maximum_[c][bins - 1];
+    }
+    minimum_[c].resize(time_.size());
+    maximum_[c].resize(time_.size());
   }
+  // The new last bin holds its own samples, plus a full old bin's if it was merged with one.
+  if (!oddLast) samplesInLastBin_ += samplesPerBin_;
   samplesPerBin_ *= 2;
-  samplesInLastBin_ = samplesPerBin_;  // the merged last bin is full
 }
 
 SampleView SeriesHistory::view(int channel) const {

@@ -25,6 +25,9 @@ class SeriesHistory {
   /// Appends one sample at time t (not earlier than the last); `values` has channels() entries.
   void append(double t, const double* values);
   void clear();
+  /// Compacts now if at least `bins` bins are in use; returns whether it did. An owner of several histories that
+  /// fill together (the compared runs) spreads their compactions over frames with it: four at once took 5–14 ms.
+  bool compactIfAtLeast(std::size_t bins);
 
   int channels() const { return channels_; }
   std::size_t size() const { return time_.size(); }
