@@ -1026,6 +1026,7 @@ void MainWindow::setFrameProfiler(FrameProfiler* profiler) {
 void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }
 
 void MainWindow::updateScene() {
+  if (!view3d_) return;
   if (middleTabs_ && middleTabs_->currentIndex() == 1) return;  // the IK tab drives the scene itself
   const int c = sceneController_->currentIndex();
   if (c < 0 || c >= static_cast<int>(histories_.size()) || histories_[static_cast<std::size_t>(c)].empty()) return;
@@ -1036,7 +1037,6 @@ void MainWindow::updateScene() {
     q[j] = history.lastValue(kChannelsPerJoint * j + kPosition);
     qd[j] = history.lastValue(kChannelsPerJoint * j + kDesiredPosition);
   }
-  if (!view3d_) return;
   const bool extendsTrail = history.lastTime() > lastTrailTime_;
   if (extendsTrail) lastTrailTime_ = history.lastTime();
   changeScene([actual = scenes::planarChainPose(linkLengths_, q), desired = scenes::planarChainPose(linkLengths_, qd),

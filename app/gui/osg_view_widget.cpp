@@ -8,7 +8,6 @@
 #include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions>
 #include <QPainter>
-#include <QPointer>
 #include <QThread>
 #include <QWheelEvent>
 #include <chrono>
@@ -170,8 +169,9 @@ class OsgViewWidget::Renderer {
 #if Q_BYTE_ORDER == Q_LITTLE_ENDIAN
     // Straight into the kept image: GL_BGRA bytes are QImage's RGB32 on a little-endian machine, so there is no
     // allocation and no format conversion per frame (toImage() allocated and converted every frame, spreading the
-    // conversion over Qt's thread pool), and an opaque RGB32 image is painted by a plain copy. back_ is never
-    // shared (frame() hands out `front`), so bits() does not detach.
+    // conversion over Qt's thread pool), and an opaque RGB32 image is painted by a plain copy. In the window back_
+    // is not shared, so bits() does not detach; if a caller of frame() still holds the image that is now back_,
+    // bits() copies it first and the caller keeps its frame.
     if (back_.size() != size || back_.format() != QImage::Format_RGB32) back_ = QImage(size, QImage::Format_RGB32);
     QOpenGLFunctions* gl = context_->functions();
     gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
