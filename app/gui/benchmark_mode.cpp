@@ -208,7 +208,8 @@ void BenchmarkMode::finish() {
     report["slowest_frames"] = slowest;
   }
   {
-    // The OSG frame with its read-back, over the frames in which the 3D view rendered.
+    // The render thread's scene frame (scene changes, OSG frame, read-back), over the GUI frames in which one had
+    // finished since the previous GUI frame.
     std::vector<double> rendered;
     for (double ms : t.scenePaint)
       if (ms > 0) rendered.push_back(ms);

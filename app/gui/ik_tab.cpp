@@ -51,8 +51,9 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   auto* dragBar = new QHBoxLayout;
   dragToggle_ = new QCheckBox(tr("Drag target in 3D"));
   dragToggle_->setObjectName("ikDragTarget");
-  dragToggle_->setToolTip(tr("Left-drag in the 3D view moves the target on the horizontal plane through it; the "
-                             "solver re-solves at every move (shift-drag pans, the right button zooms)"));
+  dragToggle_->setToolTip(tr("Left-drag in the 3D view moves the target on the horizontal plane through it, "
+                             "Ctrl+left-drag moves it up and down; the solver re-solves at every move (shift-drag "
+                             "pans, the right button zooms)"));
   dragBar->addWidget(dragToggle_);
   dragBar->addWidget(new QLabel(tr("Model")));
   dragModel_ = new QComboBox;

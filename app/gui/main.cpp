@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   // Mesa's software renderer (llvmpipe, e.g. under Xvfb) rasterizes on worker threads by default; the 3D view's
   // read-back waits for them every frame, and on a busy 2-core machine each wait can become a scheduling delay of
   // several ms (OSG frame max 95 ms vs 11 ms in 30 s benchmark runs, docs/gui.md). The view is small enough to
-  // rasterize on the GUI thread itself. Only if the user has not chosen; ignored by hardware drivers.
+  // rasterize on its own render thread (osg_view_widget.hpp). Only if the user has not chosen; ignored by hardware
+  // drivers.
   if (!qEnvironmentVariableIsSet("LP_NUM_THREADS")) qputenv("LP_NUM_THREADS", "0");
   armlab::keepFreedMemoryForReuse();  // runs are reset and re-run: reuse their memory (armlab/util/process_memory.hpp)
   armlab::gui::TimedApplication app(argc, argv);  // a QApplication that can time each frame's paint (--bench)
@@ -77,8 +78,8 @@ int main(int argc, char** argv) {
   if (changed) ok = window.setScenario(scenario) && ok;
   if (parser.isSet(speed)) window.setSpeed(parser.value(speed).toDouble());
   // Shown once the scenario is in place (setting it after show laid out and painted the window twice), and drawn
-  // once off screen before: that lays the window out, fills the glyph caches and renders the first OSG frame (its
-  // shaders compiled), so the first frame on screen costs about what a later full repaint does.
+  // once off screen before: that lays the window out and fills the glyph caches, so the first frame on screen costs
+  // about what a later full repaint does. (The 3D view's first frame is drawn meanwhile on its render thread.)
   window.grab();
   window.show();
   if (!ok && parser.isSet(bench)) {

@@ -106,6 +106,9 @@ ThreadUsage threadUsage() {
   return usage;
 }
 
+osg::Vec3d toOsg(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+Eigen::Vector3d toEigen(const osg::Vec3d& p) { return {p.x(), p.y(), p.z()}; }
+
 const char* quantityName(int quantity) {
   static const char* names[] = {"position", "error", "torque"};
   return names[quantity];
@@ -157,35 +160,13 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   });
   connect(ikTab_, &IkTab::failed, this, [this](const QString& message) { showError(tr("Inverse kinematics: %1").arg(message)); });
   // Drag target: the view's left drag moves the IK target on the horizontal plane through it.
-  connect(ikTab_, &IkTab::dragModeChanged, this, [this](bool on, const Eigen::Vector3d& p_WT) {
-    const bool active = on && middleTabs_->currentIndex() == 1;
-    sceneControllerLabel_->setText(active ? tr("3D: drag the target (Ctrl: height; Shift pans)")
-                                          : tr("3D: inverse-kinematics replay"));
-    changeScene([p_WT, active](scenes::ArmScene& scene) {
-      scene.setTargetMarker(p_WT);
-      scene.setTargetVisible(active);
-      scene.clearTrail();
-    });
-    if (view3d_) view3d_->setPlaneDrag(active, osg::Vec3d(p_WT.x(), p_WT.y(), p_WT.z()));
-  });
+  connect(ikTab_, &IkTab::dragModeChanged, this, [this] { showSceneMode(); });
   connect(ikTab_, &IkTab::dragTargetChanged, this, [this](const Eigen::Vector3d& p_WT) {
     changeScene([p_WT](scenes::ArmScene& scene) { scene.setTargetMarker(p_WT); });
-    if (view3d_) view3d_->setDragTarget(osg::Vec3d(p_WT.x(), p_WT.y(), p_WT.z()));
+    if (view3d_) view3d_->setDragTarget(toOsg(p_WT));
   });
   connect(middleTabs_, &QTabWidget::currentChanged, this, [this](int index) {
-    const bool dragging = index == 1 && ikTab_->dragMode();
-    sceneControllerLabel_->setText(dragging     ? tr("3D: drag the target (Ctrl: height; Shift pans)")
-                                   : index == 1 ? tr("3D: inverse-kinematics replay")
-                                                : tr("3D: arm of"));
-    sceneController_->setVisible(index != 1);
-    changeScene([dragging](scenes::ArmScene& scene) {
-      scene.setTargetVisible(dragging);
-      scene.clearTrail();
-    });
-    if (view3d_) {
-      const Eigen::Vector3d p_WT = ikTab_->dragTarget();
-      view3d_->setPlaneDrag(dragging, osg::Vec3d(p_WT.x(), p_WT.y(), p_WT.z()));
-    }
+    showSceneMode();
     lastTrailTime_ = -1;
     frameScene(index == 0 ? dynamicsReach_ : sceneReach_);
     if (index == 0) updateScene();
@@ -222,7 +203,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
     view3d_ = new OsgViewWidget;
     view3d_->setObjectName("view3d");
     connect(view3d_, &OsgViewWidget::planeDragged, this,
-            [this](const osg::Vec3d& p_W) { ikTab_->setDragTarget(Eigen::Vector3d(p_W.x(), p_W.y(), p_W.z())); });
+            [this](const osg::Vec3d& p_W) { ikTab_->setDragTarget(toEigen(p_W)); });
     sceneLayout->addWidget(view3d_, 1);
   } else {
     auto* placeholder = new QLabel(tr("3D view off (no OpenGL display)"));
@@ -1048,6 +1029,22 @@ void MainWindow::updateScene() {
 
 void MainWindow::changeScene(std::function<void(scenes::ArmScene&)> change) {
   if (view3d_) view3d_->changeScene(std::move(change));
+}
+
+void MainWindow::showSceneMode() {
+  const int tab = middleTabs_->currentIndex();
+  const bool dragging = tab == 1 && ikTab_->dragMode();
+  sceneControllerLabel_->setText(dragging ? tr("3D: drag the target (Ctrl: height; Shift pans)")
+                                 : tab == 1 ? tr("3D: inverse-kinematics replay")
+                                            : tr("3D: arm of"));
+  sceneController_->setVisible(tab != 1);
+  const Eigen::Vector3d p_WT = ikTab_->dragTarget();
+  changeScene([p_WT, dragging](scenes::ArmScene& scene) {
+    scene.setTargetMarker(p_WT);
+    scene.setTargetVisible(dragging);
+    scene.clearTrail();
+  });
+  if (view3d_) view3d_->setPlaneDrag(dragging, toOsg(p_WT));
 }
 
 void MainWindow::frameScene(double reach) {

@@ -78,7 +78,8 @@ struct FrameTimings {
   std::vector<double> paint;        ///< what follows the update until the frame is on the display (TimingMode)
   std::vector<double> total;        ///< update + paint: the whole frame
   std::vector<double> interval;     ///< from one redraw's start to the next one's (1000 / frame rate)
-  std::vector<double> scenePaint;   ///< the 3D view's OSG frame and read-back alone (0: it did not render)
+  std::vector<double> scenePaint;   ///< the render thread's last scene frame, if one finished since the previous
+                                    ///< GUI frame (0: none)
   std::vector<double> sliderToChart;///< from a gain change to the end of the first frame whose torque chart shows
                                     ///< samples computed with it
   std::vector<FrameDetail> detail;  ///< per frame, as update
@@ -169,6 +170,9 @@ class MainWindow : public QMainWindow {
   void changeScene(std::function<void(scenes::ArmScene&)> change);
   /// Sizes the scene to `reach` and puts the camera at the home view for it.
   void frameScene(double reach);
+  /// The 3D view's mode from the middle tab and the IK tab's drag mode: the label above it, the controller picker,
+  /// the IK target marker and plane dragging; clears the trail.
+  void showSceneMode();
   /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
   bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
   void showError(const QString& message);
@@ -262,8 +266,8 @@ class MainWindow : public QMainWindow {
   IkTab* ikTab_ = nullptr;
   LmiTab* lmiTab_ = nullptr;
   double dynamicsReach_ = 2.6;
-  /// The reach the 3D scene is sized to, as last set here (the scene itself lives on the view's render thread).
   QStringList controllerLabels_;  ///< the loaded runs' legend labels, in run order
+  /// The reach the 3D scene is sized to, as last set here (the scene itself lives on the view's render thread).
   double sceneReach_ = 2.6;
   std::uint64_t renderedFramesSeen_ = 0;  ///< the view's finished frames at the previous timed GUI frame
 };

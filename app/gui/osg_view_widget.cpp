@@ -417,9 +417,11 @@ void OsgViewWidget::handleEvents() {
   osgGA::EventQueue::Events queued;
   events_->takeEvents(queued);
   CameraOnlyActions actions;
+  bool handled = false;
   for (const osg::ref_ptr<osgGA::Event>& event : queued)
-    if (const osgGA::GUIEventAdapter* adapter = event->asGUIEventAdapter()) manipulator_->handle(*adapter, actions);
-  publishCamera();
+    if (const osgGA::GUIEventAdapter* adapter = event->asGUIEventAdapter())
+      handled = manipulator_->handle(*adapter, actions) || handled;
+  if (handled) publishCamera();  // a frame only when the camera may have moved
 }
 
 void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
@@ -437,9 +439,8 @@ void OsgViewWidget::mousePressEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  events_->mouseButtonPress(static_cast<float>(event->position().x() * devicePixelRatioF()),
-                            static_cast<float>(event->position().y() * devicePixelRatioF()),
-                            static_cast<unsigned>(osgButton(event)));
+  const QPointF p = event->position() * devicePixelRatioF();
+  events_->mouseButtonPress(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<unsigned>(osgButton(event)));
   handleEvents();
 }
 
@@ -449,9 +450,8 @@ void OsgViewWidget::mouseReleaseEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  events_->mouseButtonRelease(static_cast<float>(event->position().x() * devicePixelRatioF()),
-                              static_cast<float>(event->position().y() * devicePixelRatioF()),
-                              static_cast<unsigned>(osgButton(event)));
+  const QPointF p = event->position() * devicePixelRatioF();
+  events_->mouseButtonRelease(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<unsigned>(osgButton(event)));
   handleEvents();
 }
 
@@ -462,8 +462,8 @@ void OsgViewWidget::mouseMoveEvent(QMouseEvent* event) {
     event->accept();
     return;
   }
-  events_->mouseMotion(static_cast<float>(event->position().x() * devicePixelRatioF()),
-                       static_cast<float>(event->position().y() * devicePixelRatioF()));
+  const QPointF p = event->position() * devicePixelRatioF();
+  events_->mouseMotion(static_cast<float>(p.x()), static_cast<float>(p.y()));
   handleEvents();
 }
 

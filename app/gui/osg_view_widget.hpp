@@ -92,7 +92,7 @@ class OsgViewWidget : public QWidget {
   /// The widget's size in device pixels (at least 1×1).
   QSize devicePixels() const;
   void updateProjection(const QSize& pixels);
-  /// Hands the events queued in events_ to the manipulator, then the new camera to the render thread.
+  /// Hands the events queued in events_ to the manipulator, then (if it handled one) the camera to the render thread.
   void handleEvents();
   /// The current camera to the render thread (with a frame request).
   void publishCamera();

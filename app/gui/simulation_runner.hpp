@@ -3,9 +3,9 @@
 // steps in a background thread, paced to a real-time factor or as fast as possible. GUI requests (play, pause,
 // step, new gains, a new set of simulators) travel as atomics and a queue of actions applied between steps. New
 // samples of the plotted channels reach the GUI through a short hand-off under a lock; the simulators'
-// recordings stay in this thread, full rate, and are copied out on request for export. Rows already handed to the
+// recordings stay in this thread, full rate, and are visited on request for export. Rows already handed to the
 // GUI move from a recording to an unnamed temporary spill file per run once it holds spillThresholdRows, so a
-// long run's memory stays flat; copyRecordings() reads them back.
+// long run's memory stays flat; visitRecordings() reads them back, one run at a time.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
