@@ -37,3 +37,19 @@ set_source_files_properties(
   ${CMAKE_CURRENT_SOURCE_DIR}/armlab/model/two_link_arm.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/armlab/trajectory/trajectory.cpp
   PROPERTIES COMPILE_OPTIONS "-fno-tree-vectorize")
+
+# Sweeps (issue 12): oneTBB runs the draws on every core; the MAT export of the rows uses libmatio.
+find_package(TBB REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+target_link_libraries(armlab_core PUBLIC TBB::tbb PRIVATE PkgConfig::MATIO)
+# Sweep presets: resources/sweeps/*.json embedded like the scenario presets.
+file(GLOB ARMLAB_SWEEP_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/sweeps/*.json)
+set(ARMLAB_SWEEP_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_sweep_presets.cpp)
+add_custom_command(
+  OUTPUT ${ARMLAB_SWEEP_PRESETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ARMLAB_SWEEP_PRESETS_CPP} -DINPUT_DIR=${PROJECT_SOURCE_DIR}/resources/sweeps
+          -DHEADER=armlab/sweep/sweep_presets.hpp -DFUNCTION=embeddedSweepPresets
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  DEPENDS ${ARMLAB_SWEEP_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  COMMENT "Embedding sweep presets")
+target_sources(armlab_core PRIVATE ${ARMLAB_SWEEP_PRESETS_CPP})

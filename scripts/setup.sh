@@ -9,6 +9,7 @@ PACKAGES=(
   libdsdp-dev liblapack-dev libblas-dev
   libmuparser-dev nlohmann-json3-dev liborocos-kdl-dev libmatio-dev
   xvfb xauth imagemagick x11-utils
+  libtbb-dev libopenmpi-dev openmpi-bin python3-scipy
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
