@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -237,16 +238,31 @@ int runSweep(const SweepOptions& o) {
   MpiWorld world = startMpiIfLaunched();
   require(!(world.active && world.size > 1 && o.shards > 0), "--shard is for batch tasks; under mpirun each rank is a shard");
   SweepSpec spec;
+  // Errors are held until every rank has heard of them (anyRank), then rethrown as what they were: bad input
+  // stays exit 2.
   std::string error;
-  try {
+  bool inputError = false;
+  auto attempt = [&](const std::function<void()>& work) {
+    try {
+      work();
+    } catch (const InputError& e) {
+      error = e.what();
+      inputError = true;
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  };
+  auto rethrow = [&] {
+    if (inputError) throw InputError(error);
+    throw std::runtime_error(error);
+  };
+  attempt([&] {
     spec = specFrom(o);
     if (world.rank == 0) prepareFolder(spec, o.outFolder);
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
+  });
   if (anyRank(world, !error.empty())) {
     stopMpi(world);
-    if (!error.empty()) throw InputError(error);
+    if (!error.empty()) rethrow();
     return 2;
   }
   std::signal(SIGINT, onInterrupt);
@@ -266,18 +282,16 @@ int runSweep(const SweepOptions& o) {
   std::uint64_t resumed = 0;
   options.progress = [&](std::uint64_t done, std::uint64_t total) { bar.update(done, total, resumed); };
   ShardResult result;
-  try {
+  attempt([&] {
     result = runShard(spec, o.outFolder, options);
     resumed = result.resumedDraws;
-  } catch (const std::exception& e) {
-    error = e.what();
-  }
+  });
   bar.finish();
   const bool failed = anyRank(world, !error.empty());
   const bool stopped = anyRank(world, !result.complete);
   if (failed || stopped) {
     stopMpi(world);
-    if (!error.empty()) throw std::runtime_error(error);
+    if (!error.empty()) rethrow();
     if (failed) return 1;
     if (world.rank == 0)
       std::cerr << "armlab-cli sweep: interrupted: " << result.doneDraws << " of "
@@ -288,18 +302,16 @@ int runSweep(const SweepOptions& o) {
   // A batch task (--shard) only writes its shard; a local run or the MPI job joins them here.
   int exitCode = 0;
   if (o.shards == 0 && world.rank == 0) {
-    try {
+    attempt([&] {
       finishSweep(spec, o.outFolder, options.shards);
       if (!o.quiet)
         std::cout << "sweep " << spec.name << ": " << spec.drawCount() << " draws x " << spec.controllerCount()
                   << " controllers -> " << (fs::path(o.outFolder) / "rows.csv").string() << ", rows.mat, summary.json\n";
-    } catch (const std::exception& e) {
-      error = e.what();
-    }
+    });
   }
   if (anyRank(world, !error.empty())) exitCode = 1;
   stopMpi(world);
-  if (!error.empty()) throw std::runtime_error(error);
+  if (!error.empty()) rethrow();
   return exitCode;
 }
 

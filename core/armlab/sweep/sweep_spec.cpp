@@ -324,8 +324,9 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
   require(json.contains("base") && json.at("base").is_object(),
           "sweep: base is required: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
   const Json& base = json.at("base");
-  rejectUnknownKeys(base, {"preset", "file", "scenario"}, "base");
-  require(base.size() == 1, "sweep: base needs exactly one of preset, file, scenario");
+  rejectUnknownKeys(base, {"preset", "file", "scenario", "set"}, "base");
+  require(base.contains("preset") + base.contains("file") + base.contains("scenario") == 1,
+          "sweep: base needs exactly one of preset, file, scenario");
   try {
     if (base.contains("preset")) {
       require(base.at("preset").is_string(), "sweep: base.preset must be a string");
@@ -343,6 +344,25 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
     }
   } catch (const InputError& error) {
     throw InputError(std::string("sweep: base: ") + error.what());
+  }
+  if (base.contains("set")) {
+    // Fixed changes to the base by key path, before any factor (e.g. a sine disturbance in place of the preset's
+    // staged one, so that its amplitudes can be factors).
+    const Json& set = base.at("set");
+    require(set.is_object(), "sweep: base.set must be an object of key path: value");
+    OrderedJson scenarioJson = OrderedJson::parse(serializeScenario(spec.base));
+    for (auto it = set.begin(); it != set.end(); ++it) {
+      try {
+        setAtPath(scenarioJson, it.key(), OrderedJson::parse(it.value().dump()));
+      } catch (const InputError& error) {
+        throw InputError("sweep: base.set." + it.key() + ": " + error.what());
+      }
+    }
+    try {
+      spec.base = parseScenario(scenarioJson.dump());
+    } catch (const InputError& error) {
+      throw InputError(std::string("sweep: base.set: ") + error.what());
+    }
   }
   spec.baseScenarioJson = serializeScenario(spec.base);
 
