@@ -47,6 +47,7 @@
 #include "armlab/widgets/time_series_chart.hpp"
 #include "frame_profiler.hpp"
 #include "ik_tab.hpp"
+#include "robustness_tab.hpp"
 #include "lmi_tab.hpp"
 #include "osg_view_widget.hpp"
 #include "recording_export.hpp"
@@ -180,6 +181,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
       play();
     }
   });
+  addRobustnessTab(middleTabs_);
   middleLayout->addWidget(middleTabs_, 1);
   splitter->addWidget(middle);
 
@@ -1005,6 +1007,19 @@ void MainWindow::setFrameProfiler(FrameProfiler* profiler) {
 }
 
 void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }
+
+void MainWindow::addRobustnessTab(QTabWidget* tabs) {
+  // Issue 12: sweeps of the current scenario; a clicked draw becomes the window's scenario and runs.
+  auto* robustness = new RobustnessTab;
+  tabs->addTab(robustness, tr("Robustness (sweeps)"));
+  connect(tabs, &QTabWidget::currentChanged, robustness, [this, robustness] { robustness->setScenario(scenario_); });
+  connect(robustness, &RobustnessTab::failed, this, [this](const QString& message) { showError(tr("Robustness: %1").arg(message)); });
+  connect(robustness, &RobustnessTab::openDraw, this, [this](const Scenario& scenario) {
+    if (!setScenario(scenario)) return;
+    showTab(0);
+    play();
+  });
+}
 
 void MainWindow::updateScene() {
   if (!view3d_) return;

@@ -157,6 +157,7 @@ class MainWindow : public QMainWindow {
   QWidget* buildScenarioPanel();
   QWidget* buildChartGrid();
   void rebuildCharts();
+  void addRobustnessTab(QTabWidget* tabs);
   void showScenarioInControls();
   Scenario scenarioFromControls() const;
   void scheduleRedraw();

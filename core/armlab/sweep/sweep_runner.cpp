@@ -53,22 +53,6 @@ void appendCsvText(std::string& out, const std::string& text) {
   out += '"';
 }
 
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> fields(1);
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
-      else if (c == '"') quoted = false;
-      else fields.back() += c;
-    } else if (c == '"') quoted = true;
-    else if (c == ',') fields.emplace_back();
-    else fields.back() += c;
-  }
-  return fields;
-}
-
 int jointCount(const SweepSpec& spec) { return buildSimulation(spec.base, 0).nominal->dof(); }
 
 std::vector<std::string> baseLabels(const SweepSpec& spec) {
@@ -315,6 +299,22 @@ void writeSummary(const SweepSpec& spec, const std::string& folder, const std::v
 
 }  // namespace
 
+std::vector<std::string> splitCsvRecord(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') fields.back() += '"', ++i;
+      else if (c == '"') quoted = false;
+      else fields.back() += c;
+    } else if (c == '"') quoted = true;
+    else if (c == ',') fields.emplace_back();
+    else fields.back() += c;
+  }
+  return fields;
+}
+
 std::uint64_t bootstrapSeed(const SweepSpec& spec) { return spec.seed ^ 0xB0075742A9ull; }
 
 std::uint64_t shardBegin(std::uint64_t draws, std::uint64_t shard, std::uint64_t shards) {
@@ -524,7 +524,7 @@ void finishSweep(const SweepSpec& spec, const std::string& folder, std::uint64_t
     std::string line;
     std::getline(in, line);
     while (std::getline(in, line)) {
-      const std::vector<std::string> fields = splitCsvLine(line);
+      const std::vector<std::string> fields = splitCsvRecord(line);
       require(fields.size() == names.size() && fields[0] == std::to_string(rows / controllers) &&
                   fields[1] == std::to_string(rows % controllers),
               "sweep: " + rowsPath + ": row " + std::to_string(rows + 1) + " is not draw " +

@@ -60,6 +60,9 @@ void finishSweep(const SweepSpec& spec, const std::string& folder, std::uint64_t
 /// Reads the canonical spec kept in DIR/sweep.json.
 SweepSpec loadFolderSpec(const std::string& folder);
 
+/// Splits one CSV record of the sweep's files (RFC 4180 quoting: labels may hold commas).
+std::vector<std::string> splitCsvRecord(const std::string& line);
+
 /// Summary settings: bootstrap resamples and the fixed seed they use.
 constexpr int kBootstrapResamples = 2000;
 std::uint64_t bootstrapSeed(const SweepSpec& spec);
