@@ -128,14 +128,15 @@ class ProgressBar {
     if (rate > 0 && done < total) line << "  ETA " << std::setprecision(0) << static_cast<double>(total - done) / rate << " s";
     line << "   ";
     std::cerr << line.str() << std::flush;
-    if (done == total) std::cerr << '\n';
+    drawn_ = true;
   }
   void finish() {
-    if (enabled_) std::cerr << '\n';
+    if (enabled_ && drawn_) std::cerr << '\n';
   }
 
  private:
   bool enabled_;
+  bool drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

@@ -66,6 +66,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   bar->addWidget(sweepChoice_, 1);
   bar->addWidget(new QLabel(tr("Draws")));
   draws_ = new QSpinBox;
+  draws_->setObjectName("robustnessDraws");
   draws_->setRange(1, 1000000);
   draws_->setValue(1000);
   bar->addWidget(draws_);
@@ -87,6 +88,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   layout->addLayout(bar);
 
   factorTable_ = new QTableWidget(0, 5);
+  factorTable_->setObjectName("robustnessFactors");
   factorTable_->setHorizontalHeaderLabels({tr("scenario key path"), tr("distribution"), tr("min"), tr("max"), tr("integer")});
   factorTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   factorTable_->verticalHeader()->setVisible(false);
@@ -109,6 +111,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   boxView_ = makeChartView();
   histogramView_ = makeChartView();
   scatterView_ = makeChartView();
+  scatterView_->setObjectName("robustnessScatter");
   charts->addWidget(boxView_);
   charts->addWidget(histogramView_);
   charts->addWidget(scatterView_);
