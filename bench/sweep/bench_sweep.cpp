@@ -66,9 +66,9 @@ void plainRuns(benchmark::State& state, const std::string& kind) {
   state.counters["draws_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-/// A whole shard (40 CTC draws) through the oneTBB pipeline at state.range(0) threads.
+/// A whole shard (200 CTC draws) through the oneTBB pipeline at state.range(0) threads.
 void shardThreads(benchmark::State& state) {
-  constexpr int draws = 40;
+  constexpr int draws = 200;
   const SweepSpec spec = parseSweepSpec(specText("ctc", draws));
   for (auto _ : state) {
     state.PauseTiming();
@@ -87,14 +87,14 @@ void shardThreads(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(draws * state.iterations()), benchmark::Counter::kIsRate);
 }
 
-/// armlab-cli sweep of 200 CTC draws under mpirun -np state.range(0), one thread per rank (process start included).
+/// armlab-cli sweep of 600 CTC draws under mpirun -np state.range(0), one thread per rank (process start included).
 void mpiRanks(benchmark::State& state) {
   const std::string mpirun = ARMLAB_MPIRUN;
   if (mpirun.empty()) {
     state.SkipWithError("mpirun not found");
     return;
   }
-  constexpr int draws = 200;
+  constexpr int draws = 600;
   const fs::path spec = scratch("mpi.json");
   std::ofstream(spec) << specText("ctc", draws);
   for (auto _ : state) {
@@ -123,9 +123,9 @@ const int registered = [] {
                                  [kind = info.kind](benchmark::State& s) { plainRuns(s, kind); })
         ->Unit(benchmark::kMillisecond);
   }
-  benchmark::RegisterBenchmark("SweepShard/ctc_40_draws/threads", shardThreads)
+  benchmark::RegisterBenchmark("SweepShard/ctc_200_draws/threads", shardThreads)
       ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::RegisterBenchmark("SweepMpi/ctc_200_draws/ranks", mpiRanks)
+  benchmark::RegisterBenchmark("SweepMpi/ctc_600_draws/ranks", mpiRanks)
       ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
   return 0;
 }();

@@ -53,8 +53,6 @@ void appendCsvText(std::string& out, const std::string& text) {
   out += '"';
 }
 
-int jointCount(const SweepSpec& spec) { return buildSimulation(spec.base, 0).nominal->dof(); }
-
 std::vector<std::string> baseLabels(const SweepSpec& spec) {
   std::vector<std::string> labels;
   for (int c = 0; c < spec.controllerCount(); ++c) {
@@ -326,8 +324,7 @@ std::vector<std::string> columnNames(const SweepSpec& spec) {
   std::vector<std::string> names = {"draw", "controller", "label"};
   for (const auto& f : spec.factors) names.push_back(f.path);
   names.insert(names.end(), {"status", "diverged_time", "diverged_joint"});
-  const int joints = jointCount(spec);
-  for (int j = 1; j <= joints; ++j)
+  for (int j = 1; j <= spec.joints; ++j)
     for (const auto& d : metricDescriptors()) names.push_back(std::string(d.key) + "_" + std::to_string(j));
   return names;
 }
@@ -341,10 +338,7 @@ std::string drawRows(const SweepSpec& spec, std::uint64_t draw) {
   } catch (const InputError& error) {
     rejected = error.what();
   }
-  const int joints = spec.base.robot.kind == scenario.robot.kind && rejected.empty()
-                         ? buildSimulation(scenario, 0).nominal->dof()
-                         : jointCount(spec);
-  const std::size_t metricCount = static_cast<std::size_t>(joints) * metricDescriptors().size();
+  const std::size_t metricCount = static_cast<std::size_t>(spec.joints) * metricDescriptors().size();
   std::string text;
   for (int c = 0; c < spec.controllerCount(); ++c) {
     RunResult run;

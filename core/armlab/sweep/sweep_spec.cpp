@@ -365,6 +365,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
     }
   }
   spec.baseScenarioJson = serializeScenario(spec.base);
+  spec.joints = buildSimulation(spec.base, 0).nominal->dof();
 
   require(json.contains("factors") && json.at("factors").is_array(), "sweep: factors must be an array");
   const Json& factors = json.at("factors");

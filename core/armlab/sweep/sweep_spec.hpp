@@ -38,6 +38,7 @@ struct SweepSpec {
   std::string baseDescription;    ///< "preset s4_6_2_noise" or "file base.json", for the summary
   std::string baseScenarioJson;   ///< the base scenario, serialised in full (serializeScenario)
   Scenario base;
+  int joints = 0;                 ///< the base robot's joint count (a sweep's factors never change the robot)
   std::vector<Factor> factors;
   Design design = Design::MonteCarlo;
   std::uint64_t samples = 0;      ///< Monte-Carlo draw count
