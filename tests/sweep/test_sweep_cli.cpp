@@ -135,6 +135,28 @@ TEST_F(SweepCli, SameBytesAtOneAndTwoThreadsAndAsMergedShards) {
   EXPECT_GE(iae["mean_ci95"][1].get<double>(), iae["mean"].get<double>());
 }
 
+TEST_F(SweepCli, MatFileReadsBackInScipy) {
+  // An independent reader (scipy.io.loadmat, Debian python3-scipy) must load rows.mat and find rows.csv's numbers.
+  const std::string spec = write("spec.json", kSpec);
+  ASSERT_EQ(runCli("sweep " + spec + " --out " + path("out") + " --quiet").exitCode, 0);
+  const std::string script = write("check.py", R"(import csv, math, sys
+import scipy.io
+m = scipy.io.loadmat(sys.argv[1] + "/rows.mat")
+rows = list(csv.DictReader(open(sys.argv[1] + "/rows.csv")))
+assert m["iae_1"].shape == (len(rows), 1), m["iae_1"].shape
+for i, r in enumerate(rows):
+    assert m["iae_1"][i, 0] == float(r["iae_1"]), (i, m["iae_1"][i, 0], r["iae_1"])
+    assert m["factor_perturbations_mass_percent"][i, 0] == float(r["perturbations.mass_percent"])
+    assert m["status"][i, 0] == {"ok": 0, "diverged": 1, "failed": 2}[r["status"]]
+    assert m["labels"][int(r["controller"])].strip() == r["label"], (m["labels"], r["label"])
+assert [p.strip() for p in m["factor_paths"]][3] == "controllers[1].parameters.k"
+print("scipy ok", len(rows))
+)");
+  const CliResult check = runShell("/usr/bin/python3 " + script + " " + path("out"));
+  ASSERT_EQ(check.exitCode, 0) << check.output;
+  EXPECT_NE(check.output.find("scipy ok 72"), std::string::npos) << check.output;
+}
+
 TEST_F(SweepCli, SlurmScriptBodyRunsEachShard) {
   const std::string spec = write("spec.json", kSpec);
   const CliResult emit = runCli("sweep " + spec + " --out " + path("slurm") + " --emit-slurm " + path("job.sh") +
