@@ -81,16 +81,14 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   stopButton_->setEnabled(false);
   bar->addWidget(runButton_);
   bar->addWidget(stopButton_);
-  progress_ = new QProgressBar;
-  progress_->setFormat(tr("%v / %m draws"));
-  progress_->setMinimumWidth(170);
-  bar->addWidget(progress_, 1);
+  bar->addStretch(1);
   layout->addLayout(bar);
 
   factorTable_ = new QTableWidget(0, 5);
   factorTable_->setObjectName("robustnessFactors");
   factorTable_->setHorizontalHeaderLabels({tr("scenario key path"), tr("distribution"), tr("min"), tr("max"), tr("integer")});
-  factorTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  factorTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  factorTable_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
   factorTable_->verticalHeader()->setVisible(false);
   factorTable_->setMaximumHeight(130);
   layout->addWidget(factorTable_);
@@ -102,6 +100,9 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   choices->addWidget(new QLabel(tr("Scatter against factor")));
   factorChoice_ = new QComboBox;
   choices->addWidget(factorChoice_, 1);
+  progress_ = new QProgressBar;
+  progress_->setFormat(tr("%v / %m draws"));
+  choices->addWidget(progress_, 1);
   status_ = new QLabel(tr("A sweep runs every controller of the scenario on the same seeded draws (docs/sweeps.md)."));
   status_->setWordWrap(true);
   choices->addWidget(status_, 2);
@@ -387,6 +388,9 @@ void RobustnessTab::showResults() {
   auto* xAxis = new QValueAxis;
   auto* yAxis = new QValueAxis;
   xAxis->setTitleText(factorChoice_->currentText());
+  xAxis->setLabelFormat("%.3g");
+  xAxis->setTickCount(4);
+  yAxis->setLabelFormat("%.3g");
   yAxis->setTitleText(metricTitle);
   scatter->addAxis(xAxis, Qt::AlignBottom);
   scatter->addAxis(yAxis, Qt::AlignLeft);
