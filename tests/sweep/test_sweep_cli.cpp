@@ -321,6 +321,13 @@ TEST_F(SweepCli, BadInputIsExitTwoNamingIt) {
   EXPECT_EQ(runCli("sweep " + spec).exitCode, 2);
   EXPECT_EQ(runCli("sweep --preset s4_6_mass_noise --out " + path("x") + " --shard 3/3").exitCode, 2);
   EXPECT_EQ(runCli("sweep-merge " + path("nothing")).exitCode, 2);
+  // A folder holds one sweep: another spec (here another seed) into it is refused, naming sweep.json.
+  std::string other = kSpec;
+  other.replace(other.find("\"seed\": 11"), 10, "\"seed\": 12");
+  ASSERT_EQ(runCli("sweep " + write("a.json", kSpec) + " --out " + path("one") + " --quiet").exitCode, 0);
+  const CliResult different = runCli("sweep " + write("b.json", other) + " --out " + path("one") + " --resume");
+  EXPECT_EQ(different.exitCode, 2);
+  EXPECT_NE(different.output.find("sweep.json differs"), std::string::npos) << different.output;
   for (const char* help : {"sweep --help", "sweep -h", "sweep-merge --help", "sweep-merge -h"}) {
     const CliResult usage = runCli(help);
     EXPECT_EQ(usage.exitCode, 0) << help;
