@@ -227,6 +227,7 @@ TEST_F(SweepCli, ResumeAfterKillGivesTheFullIdenticalOutput) {
   // 10 s runs: each draw takes tens of milliseconds, so the kill lands mid-sweep.
   std::string spec = kSpec;
   spec.replace(spec.find("\"values\": [1]"), 13, "\"values\": [10]");
+  spec.replace(spec.find("\"samples\": 24"), 13, "\"samples\": 48");  // ~0.5 s at one thread on a quiet machine
   const std::string specPath = write("spec.json", spec);
   ASSERT_EQ(runCli("sweep " + specPath + " --out " + path("reference") + " --quiet --threads 2").exitCode, 0);
   const pid_t child = fork();
@@ -246,7 +247,7 @@ TEST_F(SweepCli, ResumeAfterKillGivesTheFullIdenticalOutput) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it was killed";
   const std::size_t kept = lines(readFile(partial)).size();
   EXPECT_GE(kept, 12u);
-  EXPECT_LT(kept, 72u);
+  EXPECT_LT(kept, 144u);
   EXPECT_FALSE(fs::exists(path("killed") + "/rows.csv"));
   // Without --resume the folder is not overwritten.
   const CliResult refused = runCli("sweep " + specPath + " --out " + path("killed") + " --quiet");
@@ -260,6 +261,7 @@ TEST_F(SweepCli, ResumeAfterKillGivesTheFullIdenticalOutput) {
 TEST_F(SweepCli, CtrlCKeepsFinishedRowsAndResumes) {
   std::string spec = kSpec;
   spec.replace(spec.find("\"values\": [1]"), 13, "\"values\": [10]");
+  spec.replace(spec.find("\"samples\": 24"), 13, "\"samples\": 48");  // ~0.5 s at one thread on a quiet machine
   const std::string specPath = write("spec.json", spec);
   const pid_t child = fork();
   if (child == 0) {
