@@ -135,6 +135,20 @@ TEST_F(SweepCli, SameBytesAtOneAndTwoThreadsAndAsMergedShards) {
   EXPECT_GE(iae["mean_ci95"][1].get<double>(), iae["mean"].get<double>());
 }
 
+TEST_F(SweepCli, EveryControllerKindGivesTheSameBytesAtTwoThreads) {
+  // Controllers with internal state (adaptive, neural) run concurrently in one process: nothing may be shared.
+  const std::string spec = write("kinds.json", R"({"name": "kinds", "base": {"preset": "s4_6_2_noise", "set": {
+      "simulation.duration": 0.5, "controllers": [{"kind": "pid"}, {"kind": "ctc"}, {"kind": "smc_sign"},
+      {"kind": "smc_sat"}, {"kind": "psmc"}, {"kind": "hybrid"}, {"kind": "adaptive_pdsmc"}, {"kind": "hji_nn"},
+      {"kind": "rbf_ctc"}]}},
+    "design": {"kind": "monte_carlo", "samples": 12},
+    "factors": [{"path": "perturbations.mass_percent", "distribution": {"kind": "uniform", "min": -20, "max": 20}}]})");
+  ASSERT_EQ(runCli("sweep " + spec + " --out " + path("one") + " --threads 1 --quiet").exitCode, 0);
+  ASSERT_EQ(runCli("sweep " + spec + " --out " + path("two") + " --threads 2 --quiet").exitCode, 0);
+  expectSameOutputs(path("one"), path("two"));
+  EXPECT_EQ(lines(readFile(path("one") + "/rows.csv")).size(), 1u + 12 * 9);
+}
+
 TEST_F(SweepCli, MatFileReadsBackInScipy) {
   // An independent reader (scipy.io.loadmat, Debian python3-scipy) must load rows.mat and find rows.csv's numbers.
   const std::string spec = write("spec.json", kSpec);
