@@ -1,5 +1,6 @@
 #include "armlab/sweep/sweep_runner.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -551,7 +552,10 @@ void finishSweep(const SweepSpec& spec, const std::string& folder, std::uint64_t
     for (std::size_t i = 0, column = 0; i < names.size(); ++i) {
       if (i == 2) continue;
       const bool isFactor = i >= kFixedColumnsBeforeFactors && i < statusColumn;
-      const std::string variable = matlabName(isFactor ? "factor_" + names[i] : names[i]);
+      std::string variable = matlabName(isFactor ? "factor_" + names[i] : names[i]);
+      // Two long paths can share their first 63 characters: the column number keeps the names apart.
+      if (std::find(variableNames.begin(), variableNames.end(), variable) != variableNames.end())
+        variable = variable.substr(0, 55) + "_col" + std::to_string(i);
       std::vector<double> values = store.load(column++, rows);
       writeDoubleColumn(mat, variable, values);
       variableNames.push_back(variable);
