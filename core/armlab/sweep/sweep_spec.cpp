@@ -431,7 +431,9 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
         setAtPath(scenarioJson, spec.factors[f].path, valueJson(spec.factors[f], roundIfInteger(spec.factors[f], edge)));
         parseScenario(scenarioJson.dump());
       } catch (const InputError& error) {
-        throw InputError("sweep: " + factorName(spec, f) + " at " + formatNumber(edge) + ": " + error.what());
+        std::string why = error.what();
+        if (why.rfind("sweep: ", 0) == 0) why = why.substr(7);  // the prefix once
+        throw InputError("sweep: " + factorName(spec, f) + " at " + formatNumber(edge) + ": " + why);
       }
     }
   }
