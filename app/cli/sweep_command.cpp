@@ -20,6 +20,8 @@
 #include <mpi.h>
 #endif
 
+#include <nlohmann/json.hpp>
+
 #include "armlab/sweep/sweep_presets.hpp"
 #include "armlab/sweep/sweep_runner.hpp"
 #include "armlab/util/atomic_file.hpp"
@@ -139,6 +141,35 @@ class ProgressBar {
   bool drawn_ = false;
   std::chrono::steady_clock::time_point start_, last_;
 };
+
+/// A few lines from summary.json: per controller the finished and diverged counts and the IAE of each joint with
+/// its interval (every other metric is in the summary files).
+void printSummary(const std::string& folder) {
+  std::ifstream in(fs::path(folder) / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  std::cout << std::left << std::setw(34) << "controller" << std::right << std::setw(7) << "ok" << std::setw(10)
+            << "diverged";
+  const auto& first = summary["controllers"][0]["metrics"];
+  std::vector<std::string> iae;
+  for (auto it = first.begin(); it != first.end(); ++it)
+    if (it.key().rfind("iae_", 0) == 0) iae.push_back(it.key());
+  for (const auto& key : iae) std::cout << "  " << std::left << std::setw(30) << (key + " mean [95 % CI]");
+  std::cout << '\n';
+  for (const auto& c : summary["controllers"]) {
+    std::cout << std::left << std::setw(34) << c["label"].get<std::string>().substr(0, 33) << std::right << std::setw(7)
+              << c["ok"].get<int>() << std::setw(10) << c["diverged"].get<int>();
+    for (const auto& key : iae) {
+      const auto& m = c["metrics"][key];
+      std::ostringstream cell;
+      if (m["mean"].is_null()) cell << "-";
+      else
+        cell << std::setprecision(4) << m["mean"].get<double>() << " [" << m["mean_ci95"][0].get<double>() << ", "
+             << m["mean_ci95"][1].get<double>() << "]";
+      std::cout << "  " << std::left << std::setw(30) << cell.str();
+    }
+    std::cout << '\n';
+  }
+}
 
 SweepSpec specFrom(const SweepOptions& o) {
   require(o.specPath.empty() != o.preset.empty(),
@@ -305,9 +336,11 @@ int runSweep(const SweepOptions& o) {
   if (o.shards == 0 && world.rank == 0) {
     attempt([&] {
       finishSweep(spec, o.outFolder, options.shards);
-      if (!o.quiet)
+      if (!o.quiet) {
         std::cout << "sweep " << spec.name << ": " << spec.drawCount() << " draws x " << spec.controllerCount()
                   << " controllers -> " << (fs::path(o.outFolder) / "rows.csv").string() << ", rows.mat, summary.json\n";
+        printSummary(o.outFolder);
+      }
     });
   }
   if (anyRank(world, !error.empty())) exitCode = 1;
