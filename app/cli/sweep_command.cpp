@@ -209,6 +209,8 @@ int emitSlurm(const SweepOptions& o, const SweepSpec& spec) {
          << "\"$ARMLAB_CLI\" sweep " << source << " --out " << shellQuote(folder) << " --shard \"${SLURM_ARRAY_TASK_ID}/"
          << o.slurmShards << "\" --threads \"${SLURM_CPUS_PER_TASK:-" << threads << "}\" --resume --quiet\n";
   const std::string text = script.str();
+  // The folder must exist when the job is submitted: Slurm opens the tasks' --output files in it.
+  prepareFolder(spec, folder);
   writeFileAtomically(o.slurmPath, [&](std::ostream& out) { out << text; });
   fs::permissions(o.slurmPath, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
   std::cout << "wrote " << o.slurmPath << ": sbatch it, then sweep-merge " << folder << '\n';
