@@ -4,6 +4,9 @@ file(GLOB_RECURSE ARMLAB_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 add_library(armlab_core STATIC ${ARMLAB_CORE_SOURCES})
 target_include_directories(armlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armlab_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json muparser::muparser)
+# URDF import (model/urdf_import.*, issue 13): urdfdom (BSD) parses the files.
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+target_link_libraries(armlab_core PRIVATE PkgConfig::URDFDOM)
 target_compile_options(armlab_core PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(armlab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -26,6 +29,17 @@ add_custom_command(
   DEPENDS ${ARMLAB_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
   COMMENT "Embedding scenario presets")
 target_sources(armlab_core PRIVATE ${ARMLAB_PRESETS_CPP})
+
+# The shipped robots, resources/robots/*.urdf, embedded the same way (model/robot_library.hpp).
+file(GLOB ARMLAB_ROBOT_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/robots/*.urdf)
+set(ARMLAB_ROBOTS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp)
+add_custom_command(
+  OUTPUT ${ARMLAB_ROBOTS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ARMLAB_ROBOTS_CPP} -DINPUT_DIR=${PROJECT_SOURCE_DIR}/resources/robots
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_robots.cmake
+  DEPENDS ${ARMLAB_ROBOT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_robots.cmake
+  COMMENT "Embedding robot URDFs")
+target_sources(armlab_core PRIVATE ${ARMLAB_ROBOTS_CPP})
 
 # The integrator's inner loop (simulator, controllers, the 2-link model, trajectories) runs loops over 2–6 entries.
 # GCC's loop vectoriser wraps each in run-time alias checks and peeling that cost more than they save at that size

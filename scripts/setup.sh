@@ -8,6 +8,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libdsdp-dev liblapack-dev libblas-dev
   libmuparser-dev nlohmann-json3-dev liborocos-kdl-dev libmatio-dev
+  liburdfdom-dev libkdl-parser-dev libdart-dev libdart-utils-urdf-dev
   xvfb xauth imagemagick x11-utils
 )
 missing=()

@@ -126,7 +126,45 @@ SerialChainDynamics makePuma560Dynamics(bool gravity, bool includeDrives) {
   return SerialChainDynamics("puma560", makePuma560(), std::move(parameters), gravity);
 }
 
-std::vector<std::string> dynamicRobotNames() { return {"planar_2link_chain", "scara", "puma560"}; }
+namespace {
+
+const std::vector<std::string> kDhRobotNames = {"planar_2link_chain", "scara", "puma560"};
+
+std::string kindOfFile(const std::string& fileName) {
+  for (const std::string& name : kDhRobotNames)
+    if (name == fileName) return fileName + "_urdf";
+  return fileName;
+}
+
+}  // namespace
+
+std::vector<std::string> shippedUrdfRobotNames() {
+  std::vector<std::string> names;
+  for (const EmbeddedRobotFile& file : embeddedRobotFiles()) names.push_back(kindOfFile(file.name));
+  return names;
+}
+
+std::string shippedUrdfRobot(const std::string& kind) {
+  std::string known;
+  for (const EmbeddedRobotFile& file : embeddedRobotFiles()) {
+    if (kindOfFile(file.name) == kind) return file.urdf;
+    known += (known.empty() ? "" : ", ") + kindOfFile(file.name);
+  }
+  throw InputError("unknown shipped robot '" + kind + "' (known: " + known + ")");
+}
+
+UrdfRobot importShippedUrdfRobot(const std::string& kind, bool gravity) {
+  UrdfImportOptions options;
+  options.gravityOn = gravity;
+  options.name = kind;
+  return importUrdf(shippedUrdfRobot(kind), options, "resources/robots/" + kind);
+}
+
+std::vector<std::string> dynamicRobotNames() {
+  std::vector<std::string> names = kDhRobotNames;
+  for (const std::string& name : shippedUrdfRobotNames()) names.push_back(name);
+  return names;
+}
 
 std::unique_ptr<DynamicsModel> makeDynamicRobot(const std::string& name, bool gravity) {
   if (name == "planar_2link_chain")
@@ -134,6 +172,8 @@ std::unique_ptr<DynamicsModel> makeDynamicRobot(const std::string& name, bool gr
         makePlanarTwoLinkChain(TwoLinkPhysicalParameters::thesisEquivalent(), gravity));
   if (name == "scara") return std::make_unique<SerialChainDynamics>(makeScaraDynamics(gravity));
   if (name == "puma560") return std::make_unique<SerialChainDynamics>(makePuma560Dynamics(gravity));
+  for (const std::string& shipped : shippedUrdfRobotNames())
+    if (name == shipped) return std::make_unique<SerialChainDynamics>(importShippedUrdfRobot(name, gravity).dynamics);
   std::string known;
   for (const std::string& candidate : dynamicRobotNames()) known += (known.empty() ? "" : ", ") + candidate;
   throw InputError("unknown dynamic robot '" + name + "' (known: " + known + ")");

@@ -7,6 +7,7 @@
 
 #include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/model/two_link_arm.hpp"
+#include "armlab/model/urdf_import.hpp"
 
 namespace armlab {
 
@@ -28,7 +29,21 @@ SerialChainDynamics makeScaraDynamics(bool gravity = true);
 /// rigid links only, no friction.
 SerialChainDynamics makePuma560Dynamics(bool gravity = true, bool includeDrives = true);
 
-/// Names for menus and scenarios: "planar_2link_chain", "scara", "puma560".
+/// One file of resources/robots/ embedded at build time (core/embed_robots.cmake).
+struct EmbeddedRobotFile {
+  const char* name;  ///< file name without .urdf
+  const char* urdf;
+};
+const std::vector<EmbeddedRobotFile>& embeddedRobotFiles();
+/// The robot kinds shipped as URDF (resources/robots/): the file name, with "_urdf" appended where it would
+/// clash with a DH-coded robot ("puma560_urdf", "scara_urdf", "ur5e", "panda_like"). Sources: each file's comment.
+std::vector<std::string> shippedUrdfRobotNames();
+/// The URDF text of a shipped robot kind; throws InputError listing the names if unknown.
+std::string shippedUrdfRobot(const std::string& kind);
+/// A shipped robot imported (gravity −9.81 m/s² along the root's z, tip: the file's single chain).
+UrdfRobot importShippedUrdfRobot(const std::string& kind, bool gravity = true);
+
+/// Names for menus and scenarios: "planar_2link_chain", "scara", "puma560", then shippedUrdfRobotNames().
 std::vector<std::string> dynamicRobotNames();
 /// The robot of that name, with gravity on or off (C13). Throws InputError listing the names if unknown.
 std::unique_ptr<DynamicsModel> makeDynamicRobot(const std::string& name, bool gravity = true);

@@ -1,0 +1,3 @@
+<!-- expect: joint 'free' is floating -->
+<robot name="floating"><link name="world"/><link name="body"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="free" type="floating"><parent link="world"/><child link="body"/></joint></robot>

@@ -1,0 +1,4 @@
+<!-- expect: link 'l1': <inertia> is not positive semi-definite -->
+<robot name="indefinite"><link name="base"/>
+<link name="l1"><inertial><mass value="2"/><inertia ixx="0.01" ixy="0.05" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint></robot>

@@ -1,0 +1,3 @@
+<!-- expect: Joint [j1] is of type REVOLUTE but it does not specify limits -->
+<robot name="nolimit"><link name="base"/><link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/></joint></robot>

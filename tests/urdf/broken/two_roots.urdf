@@ -1,0 +1,3 @@
+<!-- expect: Two root links found: [a] and [b] -->
+<robot name="two_roots"><link name="a"/><link name="b"/><link name="l1"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<joint name="j1" type="revolute"><parent link="a"/><child link="l1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="10" velocity="1"/></joint></robot>
