@@ -238,3 +238,46 @@ TEST(UrdfImport, ImportedChainCanBeShared) {
 
 }  // namespace
 }  // namespace armlab
+
+namespace armlab {
+namespace {
+
+TEST(ShippedRobots, Puma560FileReproducesTheDhModelLessItsArmature) {
+  // The file is written by scripts/make_robot_urdfs.py from the same published table as makePuma560Dynamics:
+  // an independent path (Python, URDF, import) to the same rigid links and friction.
+  const SerialChainDynamics dh = makePuma560Dynamics();
+  SerialChainInertialParameters withoutArmature = dh.parameters();
+  withoutArmature.armature = Vector::Zero(6);
+  const SerialChainDynamics expected("puma560", dh.chain(), withoutArmature, true);
+  const UrdfRobot shipped = importShippedUrdfRobot("puma560_urdf");
+  expectSameDynamics(expected, shipped.dynamics, 1e-9);
+  // Link 3's published inertia violates the triangle inequality: reported, not refused.
+  ASSERT_FALSE(shipped.warnings.empty());
+  EXPECT_NE(shipped.warnings[0].find("link3"), std::string::npos);
+}
+
+TEST(ShippedRobots, ScaraFileReproducesTheDhModel) {
+  const SerialChainDynamics dh = makeScaraDynamics();
+  UrdfImportOptions options;
+  options.gravity = dh.parameters().gravity;
+  const UrdfRobot shipped = importUrdf(shippedUrdfRobot("scara_urdf"), options, "scara.urdf");
+  expectSameDynamics(dh, shipped.dynamics, 1e-9);
+}
+
+TEST(ShippedRobots, EveryShippedRobotImportsAsANamedDynamicRobot) {
+  const std::vector<std::string> names = shippedUrdfRobotNames();
+  EXPECT_EQ(names, (std::vector<std::string>{"panda_like", "puma560_urdf", "scara_urdf", "ur5e"}));
+  for (const std::string& name : names) {
+    const auto robot = makeDynamicRobot(name);
+    EXPECT_EQ(robot->name(), name);
+    const UrdfRobot imported = importShippedUrdfRobot(name);
+    EXPECT_FALSE(imported.visuals.empty()) << name;
+  }
+  EXPECT_EQ(makeDynamicRobot("ur5e")->dof(), 6);
+  EXPECT_EQ(makeDynamicRobot("panda_like")->dof(), 7);
+  const UrdfRobot ur5e = importShippedUrdfRobot("ur5e");
+  EXPECT_EQ(ur5e.tipLink, "flange");
+}
+
+}  // namespace
+}  // namespace armlab

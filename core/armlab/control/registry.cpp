@@ -44,6 +44,11 @@ const std::vector<RobotInfo>& robotKinds() {
       {"planar_2link_chain", "2-link arm as a general serial chain", "(2.30) rebuilt by RNEA/CRBA"},
       {"scara", "4-DOF SCARA (dynamics)", "Table 3.2 geometry; docs/serial_chains.md inertias"},
       {"puma560", "PUMA 560 (6-DOF)", "Corke & Armstrong-Helouvry 1994"},
+      // Shipped URDFs (resources/robots/, model/robot_library.hpp); each file's comment cites its numbers.
+      {"puma560_urdf", "PUMA 560 from URDF (6-DOF)", "resources/robots/puma560.urdf"},
+      {"scara_urdf", "SCARA from URDF (4-DOF)", "resources/robots/scara.urdf"},
+      {"ur5e", "UR5e-like (6-DOF, URDF)", "Universal Robots' published DH and dynamics"},
+      {"panda_like", "Panda-like (7-DOF, URDF)", "Gaz et al. 2019 identified parameters"},
   };
   return kinds;
 }

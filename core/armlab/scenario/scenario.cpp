@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "armlab/control/registry.hpp"
 #include "armlab/model/robot_library.hpp"
 #include "armlab/model/two_link_arm.hpp"
+#include "armlab/model/urdf_import.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 
@@ -113,12 +115,20 @@ const std::vector<std::string> kLumpedKeys = {"alpha", "beta", "epsilon", "e1", 
 const std::vector<std::string> kPhysicalKeys = {"m1", "m2", "l1", "l2", "lc1", "lc2", "I1",
                                                 "I2", "v1", "v2", "p1", "p2",  "g"};
 
-RobotSpec parseRobot(const Json& json) {
+RobotSpec parseRobot(const Json& json, const std::string& baseDirectory) {
   ObjectReader reader(json, "robot");
   RobotSpec robot;
-  std::set<std::string> kinds;
+  std::set<std::string> kinds = {"urdf"};  // a URDF file of the user's (docs/serial_chains.md)
   for (const auto& info : robotKinds()) kinds.insert(info.kind);
   robot.kind = reader.text("kind", robot.kind, kinds);
+  if (robot.kind == "urdf") {
+    require(reader.has("file"), "scenario: robot.file is required for robot.kind = \"urdf\"");
+    const std::filesystem::path file = reader.text("file", "");
+    robot.file = (file.is_absolute() || baseDirectory.empty() ? file : std::filesystem::path(baseDirectory) / file)
+                     .lexically_normal()
+                     .string();
+    robot.tip = reader.text("tip", "");
+  }
   robot.gravity = reader.boolean("gravity", robot.gravity);
   robot.parameterForm = reader.text("parameter_form", robot.parameterForm, {"lumped", "physical"});
   if (reader.has("parameters")) {
@@ -243,6 +253,14 @@ SimulatorConfig parseSimulation(const Json& json) {
 }
 
 std::unique_ptr<DynamicsModel> makeRobot(const RobotSpec& spec) {
+  if (spec.kind == "urdf") {
+    require(spec.parameters.empty() && spec.parameterForm == "lumped",
+            "scenario: robot.parameters and robot.parameter_form apply to the two_link robot only");
+    UrdfImportOptions options;
+    options.tip = spec.tip;
+    options.gravityOn = spec.gravity;
+    return std::make_unique<SerialChainDynamics>(importUrdfFile(spec.file, options).dynamics);
+  }
   if (spec.kind != "two_link") {
     // General serial chains (core/armlab/model/robot_library.hpp) have their own published or stated parameters.
     require(spec.parameters.empty() && spec.parameterForm == "lumped",
@@ -343,7 +361,7 @@ std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec,
 
 }  // namespace
 
-Scenario parseScenario(const std::string& jsonText) {
+Scenario parseScenario(const std::string& jsonText, const std::string& baseDirectory) {
   Json json;
   try {
     json = Json::parse(jsonText);
@@ -354,7 +372,7 @@ Scenario parseScenario(const std::string& jsonText) {
   Scenario scenario;
   scenario.name = reader.text("name", scenario.name);
   scenario.description = reader.text("description", "");
-  if (reader.has("robot")) scenario.robot = parseRobot(reader.get("robot"));
+  if (reader.has("robot")) scenario.robot = parseRobot(reader.get("robot"), baseDirectory);
   require(!(reader.has("controller") && reader.has("controllers")),
           "scenario: give either \"controller\" or \"controllers\", not both");
   if (reader.has("controller")) {
@@ -399,7 +417,7 @@ Scenario loadScenario(const std::string& path) {
   require(static_cast<bool>(in), "scenario: cannot open " + path);
   std::ostringstream text;
   text << in.rdbuf();
-  return parseScenario(text.str());
+  return parseScenario(text.str(), std::filesystem::path(path).parent_path().string());
 }
 
 std::string serializeScenario(const Scenario& s) {
@@ -411,6 +429,10 @@ std::string serializeScenario(const Scenario& s) {
     OrderedJson parameters = OrderedJson::object();
     for (const auto& [key, value] : s.robot.parameters) parameters[key] = value;
     json["robot"]["parameters"] = parameters;
+  }
+  if (s.robot.kind == "urdf") {
+    json["robot"]["file"] = s.robot.file;
+    if (!s.robot.tip.empty()) json["robot"]["tip"] = s.robot.tip;
   }
   OrderedJson controllers = OrderedJson::array();
   for (const auto& c : s.controllers) {

@@ -17,6 +17,8 @@ struct RobotSpec {
   bool gravity = true;                      ///< false: horizontal plane (C13)
   std::string parameterForm = "lumped";     ///< "lumped" (Table 2.2) or "physical" (Table 2.1)
   std::map<std::string, double> parameters; ///< overrides by name, e.g. "alpha", "v1", "m2"
+  std::string file;                         ///< kind "urdf": the URDF (resolved against the scenario's folder)
+  std::string tip;                          ///< kind "urdf": the chain's tip link; empty: the file's single chain
 };
 
 struct ControllerSpec {
@@ -68,7 +70,8 @@ struct Scenario {
 };
 
 /// Parses JSON text; throws InputError("scenario: <key path>: <problem>") on malformed JSON or bad values.
-Scenario parseScenario(const std::string& jsonText);
+/// `baseDirectory` resolves relative paths in the scenario (robot.file); empty: the working directory.
+Scenario parseScenario(const std::string& jsonText, const std::string& baseDirectory = "");
 Scenario loadScenario(const std::string& path);
 std::string serializeScenario(const Scenario& scenario);
 /// Written atomically.
