@@ -460,3 +460,88 @@ void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainDat
 }
 
 }  // namespace armlab
+
+namespace armlab {
+
+namespace {
+
+// Φ(u) with Y(π) u = Φ(u) π for a body inertia in its own frame, u = [ω; v] at the frame origin:
+// Y u = [I_O ω + h × v; m v − h × ω] with h = m c (Featherstone's spatial inertia about the origin).
+Eigen::Matrix<double, 6, kLinkParameterCount> parameterMap(const SpatialVector& u) {
+  const Eigen::Vector3d w = u.head<3>(), v = u.tail<3>();
+  Eigen::Matrix<double, 6, kLinkParameterCount> map = Eigen::Matrix<double, 6, kLinkParameterCount>::Zero();
+  map.block<3, 1>(3, 0) = v;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d e = Eigen::Vector3d::Unit(k);
+    map.block<3, 1>(0, 1 + k) = e.cross(v);
+    map.block<3, 1>(3, 1 + k) = w.cross(e);
+  }
+  map(0, 4) = w.x();                    // I_xx
+  map(0, 5) = w.y(), map(1, 5) = w.x(); // I_xy
+  map(0, 6) = w.z(), map(2, 6) = w.x(); // I_xz
+  map(1, 7) = w.y();                    // I_yy
+  map(1, 8) = w.z(), map(2, 8) = w.y(); // I_yz
+  map(2, 9) = w.z();                    // I_zz
+  return map;
+}
+
+}  // namespace
+
+Vector linkParameterVector(const SerialChainDynamics& model) {
+  const int n = model.dof();
+  Vector parameters(kLinkParameterCount * n);
+  for (int i = 0; i < n; ++i) {
+    const LinkInertia& link = model.parameters().links[static_cast<std::size_t>(i)];
+    const Eigen::Vector3d& c = link.centreOfMass;
+    // Parallel axis: the inertia about the frame origin.
+    const Eigen::Matrix3d about = link.inertia + link.mass * (c.squaredNorm() * Eigen::Matrix3d::Identity() - c * c.transpose());
+    parameters.segment<kLinkParameterCount>(kLinkParameterCount * i) << link.mass, link.mass * c.x(), link.mass * c.y(),
+        link.mass * c.z(), about(0, 0), about(0, 1), about(0, 2), about(1, 1), about(1, 2), about(2, 2);
+  }
+  return parameters;
+}
+
+void computeRegressor(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q, ConstVectorRef qd,
+                      ConstVectorRef qdr, ConstVectorRef qddr, MatrixRef regressor) {
+  const int n = model.dof();
+  computeChainMotion(model, data, q, qd, true);  // S_j, v_j, Ṡ_j = v_j × S_j (actual velocity)
+  SpatialVector referenceVelocity = SpatialVector::Zero();
+  SpatialVector referenceAcceleration = SpatialVector::Zero();
+  referenceAcceleration.tail<3>() = -model.activeGravity();  // G = −Σ J_iᵀ Y_i [0; g]
+  regressor.setZero();
+  for (int i = 0; i < n; ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    referenceVelocity += data.axes[index] * qdr[i];
+    referenceAcceleration += data.axes[index] * qddr[i] + data.axisRates[index] * qdr[i];
+    // Into body i's frame (DH frame i): ω_b = Rᵀ ω, v_b = Rᵀ (v_O + ω × p) for a motion vector about the base origin.
+    const Eigen::Matrix3d& r = data.frames.rotations[index + 1];
+    const Eigen::Vector3d& p = data.frames.origins[index + 1];
+    auto toBody = [&](const SpatialVector& u) {
+      SpatialVector body;
+      body.head<3>() = r.transpose() * u.head<3>();
+      body.tail<3>() = r.transpose() * (u.tail<3>() + u.head<3>().cross(p));
+      return body;
+    };
+    const SpatialVector v = toBody(data.velocities[index]);
+    const SpatialVector w = toBody(referenceVelocity);
+    const SpatialVector a = toBody(referenceAcceleration);
+    // f_i = Y_i a_i + B_i w_i, B_i w = ½ (v ×* Y w − Y (v × w) + w ×* Y v) (Echeandia & Wensing 2021), per unit π.
+    Eigen::Matrix<double, 6, kLinkParameterCount> force = parameterMap(a);
+    const Eigen::Matrix<double, 6, kLinkParameterCount> mapW = parameterMap(w), mapV = parameterMap(v);
+    const SpatialVector vCrossW = motionCrossProduct(v, w);
+    Eigen::Matrix<double, 6, kLinkParameterCount> coriolis = parameterMap(vCrossW);
+    coriolis *= -1.0;
+    for (int k = 0; k < kLinkParameterCount; ++k)
+      coriolis.col(k) += forceCrossProduct(v, mapW.col(k)) + forceCrossProduct(w, mapV.col(k));
+    force += 0.5 * coriolis;
+    // Back to the base frame (force about the base origin), then onto the joints that move body i.
+    for (int k = 0; k < kLinkParameterCount; ++k) {
+      SpatialVector base;
+      base.tail<3>() = r * force.col(k).tail<3>();
+      base.head<3>() = r * force.col(k).head<3>() + p.cross(base.tail<3>());
+      for (int j = 0; j <= i; ++j) regressor(j, kLinkParameterCount * i + k) = data.axes[static_cast<std::size_t>(j)].dot(base);
+    }
+  }
+}
+
+}  // namespace armlab

@@ -128,6 +128,17 @@ void computeMassMatrix(const SerialChainDynamics& model, SerialChainData& data, 
 /// M, N (Christoffel form), G in one pass into `mass`, `coriolis`, `gravity`.
 void computeMassCoriolisGravity(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, MatrixRef mass, MatrixRef coriolis, VectorRef gravity);
+/// Inertial parameters per link in the regressor, about the origin of DH frame i in frame-i axes:
+/// π_i = [m, m c_x, m c_y, m c_z, I_xx, I_xy, I_xz, I_yy, I_yz, I_zz] (I about the frame origin, not the centre).
+constexpr int kLinkParameterCount = 10;
+/// π = [π_1; …; π_n] (10 n) of the model's links; the armature and friction are not in it.
+Vector linkParameterVector(const SerialChainDynamics& model);
+/// The linear-in-parameters form of the rigid links (Slotine–Li): Y(q, q̇, q̇_r, q̈_r) π = M q̈_r + N(q, q̇) q̇_r + G
+/// with N the Christoffel matrix of computeMassCoriolisGravity, into `regressor` (n × 10 n). Built like the RNEA
+/// (one outward pass for the reference motion, then each link's force per unit parameter projected on the joints
+/// that move it) from the same N = Σ J_iᵀ (Y_i J̇_i + B_i J_i), which is linear in each link's spatial inertia Y_i.
+void computeRegressor(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q, ConstVectorRef qd,
+                      ConstVectorRef qdr, ConstVectorRef qddr, MatrixRef regressor);
 /// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm.
 void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque);
