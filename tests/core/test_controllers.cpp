@@ -216,7 +216,10 @@ TEST(Controllers, ParametersRejectNaNNegativeAndUnknown) {
     EXPECT_NO_THROW(controller->parameters().set(first.name, first.defaultValue));
   }
   EXPECT_THROW(makeController("no_such_controller", 2), InputError);
-  EXPECT_THROW(makeController("adaptive_pdsmc", 3), InputError);
+  // The adaptive law needs a regressor: the 2-link arm's (2.30) or a general chain's; a 3-joint controller bound to
+  // the 2-link arm has neither.
+  auto adaptive = makeController("adaptive_pdsmc", 3);
+  EXPECT_THROW(adaptive->reset(TwoLinkArm(TwoLinkLumpedParameters{})), InputError);
 }
 
 TEST(Controllers, FailedGroupUpdateLeavesValuesUnchanged) {

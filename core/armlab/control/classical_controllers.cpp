@@ -147,27 +147,52 @@ std::string HybridCtcSmcController::note() const {
 
 // ------------------------------------------------------------------------------- Adaptive PD-SMC (ch. 5, E16)
 AdaptivePdSmcController::AdaptivePdSmcController(int dof) : Controller(dof), surface_(Vector::Zero(dof)) {
-  require(dof == 2, "adaptive_pdsmc: the regressor is that of the 2-link arm (2.30); got " + std::to_string(dof) +
-                        " joints");
   kp_ = parameters_.addPerJoint("kp", dof, "N·m/rad", 300.0, 0.0, kLargeGain, "PD gain, eq. (5.6), §5.5");
   kd_ = parameters_.addPerJoint("kd", dof, "N·m·s/rad", 60.0, 1e-6, kLargeGain,
                                 "PD gain, eq. (5.6), §5.5; Λ = kd⁻¹kp (5.17)");
   learningRate_ = parameters_.addScalar("L", "", 100.0, 0.0, 1e6, "adaptation rate, eq. (5.23), §5.5");
   ks_ = parameters_.addPerJoint("ks", dof, "N·m", 0.0, 0.0, kLargeGain, "optional robust term ks·sat(S/φ); E16");
   phi_ = parameters_.addScalar("phi", "rad/s", 0.02, 1e-6, 1e3, "boundary layer φ, §5.5");
+  initialScale_ = parameters_.addScalar("theta0_scale", "", 1.0, 0.0, 10.0,
+                                        "general chains: θ̂(0) = this × the nominal model's parameters");
   estimate_.setZero();
 }
 
 void AdaptivePdSmcController::reset(const DynamicsModel& nominalModel) {
   Controller::reset(nominalModel);
+  chain_ = dynamic_cast<const SerialChainDynamics*>(&nominalModel);
+  if (chain_ != nullptr) {
+    const int n = chain_->dof();
+    chainData_.emplace(chain_->chain());
+    chainRegressor_ = Matrix::Zero(n, (kLinkParameterCount + 2) * n);
+    chainEstimate_ = Vector::Zero((kLinkParameterCount + 2) * n);
+    chainReferenceVelocity_ = Vector::Zero(n);
+    chainReferenceAcceleration_ = Vector::Zero(n);
+    return;
+  }
   const auto* arm = dynamic_cast<const TwoLinkArm*>(&nominalModel);
-  require(arm != nullptr, "adaptive_pdsmc: needs the 2-link arm model (its regressor is exact for (2.30))");
+  require(arm != nullptr && dof_ == 2,
+          "adaptive_pdsmc: needs the 2-link arm (2.30) or a general serial chain (its regressor), got '" +
+              nominalModel.name() + "'");
   // The regressor needs only g, the known physical constant, not any of the adapted parameters.
   gravity_ = arm->gravityOn() ? arm->lumped().g : 0.0;
 }
 
+int AdaptivePdSmcController::stateSize() const {
+  return chain_ != nullptr ? (kLinkParameterCount + 2) * dof_ : kParameterCount;
+}
+
 void AdaptivePdSmcController::initialState(VectorRef state) const {
   state.setZero();
+  if (chain_ != nullptr) {
+    const int n = dof_;
+    const double scale = parameters_.value(initialScale_);
+    const SerialChainInertialParameters& p = chain_->parameters();
+    state.head(kLinkParameterCount * n) = scale * linkParameterVector(*chain_);
+    if (p.viscous.size() > 0) state.segment(kLinkParameterCount * n, n) = scale * p.viscous;
+    if (p.coulomb.size() > 0) state.tail(n) = scale * p.coulomb;
+    return;
+  }
   // thesis E16: the printed ρ̂(0) = [0.01, 0.01, 0.06, 0.02] padded with zeros.
   state[0] = 0.01;
   state[1] = 0.01;
@@ -201,7 +226,40 @@ void AdaptivePdSmcController::regressor(ConstVectorRef q, ConstVectorRef qd, Con
   y(1, 8) = signum(qd[1]);
 }
 
+void AdaptivePdSmcController::computeOnChain(const ControlInput& in, VectorRef torque, VectorRef stateDerivative) {
+  const int n = dof_;
+  for (int j = 0; j < n; ++j) {
+    const double lambda = parameters_.value(kp_ + j) / parameters_.value(kd_ + j);  // (5.17)
+    const double e = in.desired.position[j] - in.position[j];
+    const double de = in.desired.velocity[j] - in.velocity[j];
+    chainReferenceVelocity_[j] = in.desired.velocity[j] + lambda * e;  // (5.2)
+    chainReferenceAcceleration_[j] = in.desired.acceleration[j] + lambda * de;
+    surface_[j] = de + lambda * e;
+  }
+  const int links = kLinkParameterCount * n;
+  computeRegressor(*chain_, *chainData_, in.position, in.velocity, chainReferenceVelocity_,
+                   chainReferenceAcceleration_, chainRegressor_.leftCols(links));
+  for (int j = 0; j < n; ++j) {
+    chainRegressor_(j, links + j) = in.velocity[j];          // v_j q̇_j (C2)
+    chainRegressor_(j, links + n + j) = signum(in.velocity[j]);  // p_j sgn q̇_j (C2)
+  }
+  chainEstimate_ = in.state;
+  torque.noalias() = chainRegressor_ * chainEstimate_;
+  const Vector& armature = chain_->parameters().armature;  // a motor constant, known: not adapted
+  const double phi = parameters_.value(phi_);
+  for (int j = 0; j < n; ++j) {
+    if (armature.size() > 0) torque[j] += armature[j] * chainReferenceAcceleration_[j];
+    torque[j] += parameters_.value(kd_ + j) * surface_[j] + parameters_.value(ks_ + j) * saturate(surface_[j] / phi);
+  }
+  stateDerivative.noalias() = chainRegressor_.transpose() * surface_;
+  stateDerivative *= parameters_.value(learningRate_);
+}
+
 void AdaptivePdSmcController::compute(const ControlInput& in, VectorRef torque, VectorRef stateDerivative) {
+  if (chain_ != nullptr) {
+    computeOnChain(in, torque, stateDerivative);
+    return;
+  }
   Eigen::Vector2d e, de, qdr, qddr;
   for (int j = 0; j < 2; ++j) {
     const double lambda = parameters_.value(kp_ + j) / parameters_.value(kd_ + j);  // (5.17)
@@ -225,6 +283,20 @@ void AdaptivePdSmcController::compute(const ControlInput& in, VectorRef torque, 
 }
 
 std::vector<std::string> AdaptivePdSmcController::internalNames() const {
+  if (chain_ != nullptr) {
+    static const char* names[kLinkParameterCount] = {"m", "mcx", "mcy", "mcz", "Ixx", "Ixy", "Ixz", "Iyy", "Iyz", "Izz"};
+    static const char* units[kLinkParameterCount] = {"kg", "kg·m", "kg·m", "kg·m", "kg·m²", "kg·m²", "kg·m²", "kg·m²",
+                                                      "kg·m²", "kg·m²"};
+    std::vector<std::string> list;
+    for (int i = 0; i < dof_; ++i)
+      for (int k = 0; k < kLinkParameterCount; ++k)
+        list.push_back("theta_hat_" + std::string(names[k]) + std::to_string(i + 1) + " [" + units[k] + "]");
+    for (int j = 0; j < dof_; ++j) list.push_back("theta_hat_v" + std::to_string(j + 1) + " [N·m·s/rad]");
+    for (int j = 0; j < dof_; ++j) list.push_back("theta_hat_p" + std::to_string(j + 1) + " [N·m]");
+    auto surfaces = perJointNames("S", dof_, "rad/s");
+    list.insert(list.end(), surfaces.begin(), surfaces.end());
+    return list;
+  }
   static const char* units[kParameterCount] = {"kg·m²", "kg·m²", "kg·m²", "kg·m", "kg·m",
                                                "N·m·s/rad", "N·m·s/rad", "N·m", "N·m"};
   std::vector<std::string> names;
@@ -236,6 +308,11 @@ std::vector<std::string> AdaptivePdSmcController::internalNames() const {
 }
 
 void AdaptivePdSmcController::internals(VectorRef values) const {
+  if (chain_ != nullptr) {
+    values.head(chainEstimate_.size()) = chainEstimate_;
+    values.tail(dof_) = surface_;
+    return;
+  }
   values.head<kParameterCount>() = estimate_;
   values.tail<2>() = surface_.head<2>();
 }

@@ -2,6 +2,9 @@
 // The joint-space controllers of chapters 2, 4 and 5. Each cites the equations it implements; the error sign of
 // each follows its own section of the thesis (stated per class).
 #include "armlab/control/controller.hpp"
+#include <optional>
+
+#include "armlab/model/serial_chain_dynamics.hpp"
 
 namespace armlab {
 
@@ -103,7 +106,10 @@ class HybridCtcSmcController final : public Controller {
 /// is inconsistent, so θ = [α β ε e1 e2 v1 v2 p1 p2] with the exact regressor Y(q, q̇, q̇_r, q̈_r) of (2.30),
 /// e = q_d − q, Λ = kd⁻¹ kp (5.17), S = ė + Λ e, q̇_r = q̇_d + Λ e, τ = kd S + Y θ̂ (+ ks·sat(S/φ)), θ̂̇ = L Yᵀ S.
 /// θ̂(0) is the printed ρ̂(0) = [0.01, 0.01, 0.06, 0.02] padded with zeros. Gains of §5.5: kp = 300, kd = 60,
-/// L = 100, φ = 0.02; ks = 0 (the optional robust term is off by default). State: θ̂ (9). Two-link arm only.
+/// L = 100, φ = 0.02; ks = 0 (the optional robust term is off by default). State: θ̂ (9).
+/// On a general serial chain (SerialChainDynamics nominal model) the same law runs with the chain's regressor:
+/// θ = [π_1 … π_n (ten inertial parameters per link, computeRegressor); v_1 … v_n; p_1 … p_n] (12 n), Y = [Y_π,
+/// diag(q̇), diag(sgn q̇)], the known rotor inertia added as J_m q̈_r, θ̂(0) = theta0_scale × the nominal model's θ.
 class AdaptivePdSmcController final : public Controller {
  public:
   static constexpr int kParameterCount = 9;
@@ -112,7 +118,7 @@ class AdaptivePdSmcController final : public Controller {
   std::string displayName() const override { return "Adaptive PD-SMC"; }
   std::unique_ptr<Controller> clone() const override { return std::make_unique<AdaptivePdSmcController>(*this); }
   void reset(const DynamicsModel& nominalModel) override;
-  int stateSize() const override { return kParameterCount; }
+  int stateSize() const override;
   void initialState(VectorRef state) const override;
   void compute(const ControlInput& input, VectorRef torque, VectorRef stateDerivative) override;
   std::vector<std::string> internalNames() const override;
@@ -123,9 +129,16 @@ class AdaptivePdSmcController final : public Controller {
   static void regressor(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, double g,
                         Eigen::Ref<Eigen::Matrix<double, 2, kParameterCount>> y);
   static const char* parameterName(int i);
+  /// True once reset() has bound a general serial chain (the 12 n-parameter law).
+  bool onChain() const { return chain_ != nullptr; }
 
  private:
-  int kp_, kd_, learningRate_, ks_, phi_;
+  void computeOnChain(const ControlInput& input, VectorRef torque, VectorRef stateDerivative);
+  int kp_, kd_, learningRate_, ks_, phi_, initialScale_;
+  const SerialChainDynamics* chain_ = nullptr;
+  std::optional<SerialChainData> chainData_;  // scratch for the chain regressor, built at reset
+  Matrix chainRegressor_;
+  Vector chainEstimate_, chainReferenceVelocity_, chainReferenceAcceleration_;
   double gravity_ = 9.8;
   Eigen::Matrix<double, 2, kParameterCount> y_;
   Eigen::Matrix<double, kParameterCount, 1> estimate_;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "armlab/control/bandwidth_gains.hpp"
 #include "armlab/control/registry.hpp"
 #include "armlab/model/robot_library.hpp"
 #include "armlab/model/two_link_arm.hpp"
@@ -152,6 +153,12 @@ ControllerSpec parseController(const Json& json, const std::string& path) {
     require(parameters.is_object(), "scenario: " + path + ".parameters must be an object");
     for (auto it = parameters.begin(); it != parameters.end(); ++it)
       spec.parameters[it.key()] = ObjectReader::numberList(it.value(), path + ".parameters." + it.key());
+  }
+  if (reader.has("tuning")) {
+    ObjectReader tuning(reader.get("tuning"), path + ".tuning");
+    spec.tuningBandwidth = tuning.number("bandwidth", 10.0, 0.0, 1e4, true);
+    spec.tuningDampingRatio = tuning.number("damping_ratio", 1.0, 0.0, 100.0, true);
+    tuning.rejectUnknown();
   }
   reader.rejectUnknown();
   return spec;
@@ -444,6 +451,8 @@ std::string serializeScenario(const Scenario& s) {
         parameters[key] = values.size() == 1 ? OrderedJson(values[0]) : OrderedJson(values);
       controller["parameters"] = parameters;
     }
+    if (c.tuningBandwidth > 0.0)
+      controller["tuning"] = {{"bandwidth", c.tuningBandwidth}, {"damping_ratio", c.tuningDampingRatio}};
     controllers.push_back(controller);
   }
   json["controllers"] = controllers;
@@ -535,6 +544,17 @@ SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex) {
     setup.initialPosition = q0.empty() ? Vector::Zero(n)
                                        : Vector(Eigen::Map<const Vector>(q0.data(), static_cast<Eigen::Index>(n)));
     setup.initialVelocity = Vector::Zero(n);
+  }
+  const ControllerSpec& controllerSpec = scenario.controllers[controllerIndex];
+  if (controllerSpec.tuningBandwidth > 0.0) {
+    // Gains from a bandwidth at q(0), then the explicit parameters on top.
+    try {
+      applyBandwidthTuning(*setup.controller, *setup.nominal, setup.initialPosition,
+                           BandwidthTuning{controllerSpec.tuningBandwidth, controllerSpec.tuningDampingRatio});
+    } catch (const InputError& error) {
+      throw InputError("scenario: " + path + ".tuning: " + error.what());
+    }
+    for (const auto& [name, values] : controllerSpec.parameters) setup.controller->parameters().setGroup(name, values);
   }
   setup.config = scenario.simulation;
   return setup;

@@ -25,6 +25,10 @@ struct ControllerSpec {
   std::string kind = "ctc";                               ///< registry key (controllerKinds())
   std::string label;                                      ///< legend label; empty: the display name
   std::map<std::string, std::vector<double>> parameters;  ///< name or group → one value or one per joint
+  /// "tuning": {"bandwidth": ω, "damping_ratio": ζ}: per-joint gains from the nominal inertia at q(0)
+  /// (control/bandwidth_gains.hpp), applied before `parameters`. bandwidth 0: not used.
+  double tuningBandwidth = 0.0;
+  double tuningDampingRatio = 1.0;
 };
 
 struct TrajectorySpec {
