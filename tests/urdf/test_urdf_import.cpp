@@ -281,3 +281,51 @@ TEST(ShippedRobots, EveryShippedRobotImportsAsANamedDynamicRobot) {
 
 }  // namespace
 }  // namespace armlab
+
+#include "armlab/scenario/scenario.hpp"
+
+namespace armlab {
+namespace {
+
+TEST(UrdfScenario, FileIsResolvedAgainstTheScenarioFolderAndSurvivesASave) {
+  const auto folder = std::filesystem::temp_directory_path() / "armlab_urdf_scenario";
+  std::filesystem::create_directories(folder / "robots");
+  {
+    std::ofstream(folder / "robots" / "ur5e.urdf") << shippedUrdfRobot("ur5e");
+    std::ofstream(folder / "run.json") << R"({"name": "ur5e", "robot": {"kind": "urdf", "file": "robots/ur5e.urdf",
+      "tip": "flange", "gravity": true}, "controllers": [{"kind": "pid", "tuning": {"bandwidth": 8, "damping_ratio": 0.9}}],
+      "trajectory": {"kind": "sines", "amplitude": 0.1}, "initial_condition": {"kind": "trajectory"},
+      "simulation": {"duration": 0.2}})";
+  }
+  const Scenario scenario = loadScenario((folder / "run.json").string());
+  EXPECT_EQ(scenario.robot.file, (folder / "robots" / "ur5e.urdf").string());
+  EXPECT_EQ(scenario.robot.tip, "flange");
+  const SimulationSetup setup = buildSimulation(scenario, 0);
+  EXPECT_EQ(setup.nominal->dof(), 6);
+  // The tuning gave PID kp_j = M_jj ω² at q(0).
+  Matrix mass(6, 6);
+  setup.nominal->massMatrix(setup.initialPosition, mass);
+  EXPECT_NEAR(setup.controller->parameters().value("kp2"), 64.0 * mass(1, 1), 1e-9);
+  const Scenario again = parseScenario(serializeScenario(scenario));
+  EXPECT_EQ(again.robot.file, scenario.robot.file);
+  EXPECT_EQ(again.controllers[0].tuningBandwidth, 8.0);
+  EXPECT_EQ(runScenario(again, 0).status, SimulationStatus::Finished);
+  // Errors name the key or the file.
+  try {
+    parseScenario(R"({"robot": {"kind": "urdf"}})");
+    ADD_FAILURE();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("robot.file is required"), std::string::npos);
+  }
+  try {
+    parseScenario(R"({"robot": {"kind": "urdf", "file": "/nonexistent/arm.urdf"}, "trajectory": {"kind": "sines"}})");
+    ADD_FAILURE();
+  } catch (const InputError& error) {
+    EXPECT_NE(std::string(error.what()).find("cannot open /nonexistent/arm.urdf"), std::string::npos);
+  }
+  EXPECT_THROW(parseScenario(R"({"robot": {"kind": "scara", "file": "x.urdf"}})"), InputError);
+  std::filesystem::remove_all(folder);
+}
+
+}  // namespace
+}  // namespace armlab
