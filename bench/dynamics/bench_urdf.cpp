@@ -44,36 +44,48 @@ const Robot& robot(const std::string& name) {
 // ---------------------------------------------------------------------------------------------------- ArmLab
 void oursInverse(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   armlab::DynamicsData data(r.q.size());
   Vector torque(r.q.size());
   for (auto _ : state) {
-    r.model.dynamics.inverseDynamics(r.q, r.qd, r.qdd, data, torque);
+    flip = !flip;
+    r.model.dynamics.inverseDynamics(flip ? other : r.q, r.qd, r.qdd, data, torque);
     benchmark::DoNotOptimize(torque.data());
   }
 }
 void oursMass(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   armlab::Matrix mass(r.q.size(), r.q.size());
   for (auto _ : state) {
-    r.model.dynamics.massMatrix(r.q, mass);
+    flip = !flip;
+    r.model.dynamics.massMatrix(flip ? other : r.q, mass);
     benchmark::DoNotOptimize(mass.data());
   }
 }
 void oursForward(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   armlab::DynamicsData data(r.q.size());
   for (auto _ : state) {
-    r.model.dynamics.forwardDynamics(r.q, r.qd, r.qdd, data);
+    flip = !flip;
+    r.model.dynamics.forwardDynamics(flip ? other : r.q, r.qd, r.qdd, data);
     benchmark::DoNotOptimize(data.acceleration.data());
   }
 }
 void oursRegressor(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   const int n = static_cast<int>(r.q.size());
   armlab::SerialChainData data(r.model.dynamics.chain());
   armlab::Matrix y(n, armlab::kLinkParameterCount * n);
   for (auto _ : state) {
-    armlab::computeRegressor(r.model.dynamics, data, r.q, r.qd, r.qd, r.qdd, y);
+    flip = !flip;
+    armlab::computeRegressor(r.model.dynamics, data, flip ? other : r.q, r.qd, r.qd, r.qdd, y);
     benchmark::DoNotOptimize(y.data());
   }
 }
@@ -81,7 +93,7 @@ void oursRegressor(benchmark::State& state, const std::string& name) {
 // ------------------------------------------------------------------------------------------------------ KDL
 struct Kdl {
   KDL::Chain chain;
-  KDL::JntArray q, qd, qdd;
+  KDL::JntArray q, qd, qdd, other;
 };
 Kdl kdlFor(const Robot& r) {
   KDL::Tree tree;
@@ -91,34 +103,42 @@ Kdl kdlFor(const Robot& r) {
   const unsigned n = k.chain.getNrOfJoints();
   k.q = KDL::JntArray(n), k.qd = KDL::JntArray(n), k.qdd = KDL::JntArray(n);
   k.q.data = r.q, k.qd.data = r.qd, k.qdd.data = r.qdd;
+  k.other = k.q;
+  k.other.data.array() += 0.01;
   return k;
 }
 void kdlInverse(benchmark::State& state, const std::string& name) {
   Kdl k = kdlFor(robot(name));
+  bool flip = false;
   KDL::ChainIdSolver_RNE rne(k.chain, KDL::Vector(0, 0, -9.81));
   KDL::JntArray torque(k.chain.getNrOfJoints());
   KDL::Wrenches wrenches(k.chain.getNrOfSegments(), KDL::Wrench::Zero());
   for (auto _ : state) {
-    rne.CartToJnt(k.q, k.qd, k.qdd, wrenches, torque);
+    flip = !flip;
+    rne.CartToJnt(flip ? k.other : k.q, k.qd, k.qdd, wrenches, torque);
     benchmark::DoNotOptimize(torque.data.data());
   }
 }
 void kdlMass(benchmark::State& state, const std::string& name) {
   Kdl k = kdlFor(robot(name));
+  bool flip = false;
   KDL::ChainDynParam dynParam(k.chain, KDL::Vector(0, 0, -9.81));
   KDL::JntSpaceInertiaMatrix mass(k.chain.getNrOfJoints());
   for (auto _ : state) {
-    dynParam.JntToMass(k.q, mass);
+    flip = !flip;
+    dynParam.JntToMass(flip ? k.other : k.q, mass);
     benchmark::DoNotOptimize(mass.data.data());
   }
 }
 void kdlForward(benchmark::State& state, const std::string& name) {
   Kdl k = kdlFor(robot(name));
+  bool flip = false;
   KDL::ChainFdSolver_RNE fd(k.chain, KDL::Vector(0, 0, -9.81));
   KDL::JntArray acceleration(k.chain.getNrOfJoints());
   KDL::Wrenches wrenches(k.chain.getNrOfSegments(), KDL::Wrench::Zero());
   for (auto _ : state) {
-    fd.CartToJnt(k.q, k.qd, k.qdd, wrenches, acceleration);
+    flip = !flip;
+    fd.CartToJnt(flip ? k.other : k.q, k.qd, k.qdd, wrenches, acceleration);
     benchmark::DoNotOptimize(acceleration.data.data());
   }
 }
@@ -135,12 +155,15 @@ dart::dynamics::SkeletonPtr dartFor(const Robot& r) {
   skeleton->setAccelerations(r.qdd);
   return skeleton;
 }
-// DART caches by configuration: each iteration sets the state again so that every call recomputes.
+// DART caches its results until the state changes: each iteration alternates between two configurations (as do
+// our and KDL's loops, for the same work) so that every call recomputes.
 void dartInverse(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
   const auto skeleton = dartFor(r);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   for (auto _ : state) {
-    skeleton->setPositions(r.q);
+    skeleton->setPositions((flip = !flip) ? other : r.q);
     skeleton->computeInverseDynamics();
     benchmark::DoNotOptimize(skeleton->getForces().data());
   }
@@ -148,8 +171,10 @@ void dartInverse(benchmark::State& state, const std::string& name) {
 void dartMass(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
   const auto skeleton = dartFor(r);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   for (auto _ : state) {
-    skeleton->setPositions(r.q);
+    skeleton->setPositions((flip = !flip) ? other : r.q);
     benchmark::DoNotOptimize(skeleton->getMassMatrix().data());
   }
 }
@@ -157,8 +182,10 @@ void dartForward(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
   const auto skeleton = dartFor(r);
   skeleton->setForces(r.qdd);
+  const Vector other = r.q.array() + 0.01;
+  bool flip = false;
   for (auto _ : state) {
-    skeleton->setPositions(r.q);
+    skeleton->setPositions((flip = !flip) ? other : r.q);
     skeleton->computeForwardDynamics();
     benchmark::DoNotOptimize(skeleton->getAccelerations().data());
   }
