@@ -7,7 +7,8 @@ pkg_check_modules(OSMESA REQUIRED osmesa)
 add_library(armlab_scenes STATIC
   armlab/scenes/chain_pose.cpp
   armlab/scenes/arm_scene.cpp
-  armlab/scenes/robot_pose.cpp)
+  armlab/scenes/robot_pose.cpp
+  armlab/scenes/urdf_visuals.cpp)
 target_include_directories(armlab_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(armlab_scenes SYSTEM PUBLIC ${OPENSCENEGRAPH_INCLUDE_DIRS})
 target_link_libraries(armlab_scenes PUBLIC armlab_core ${OPENSCENEGRAPH_LIBRARIES})

@@ -4,7 +4,8 @@ if(NOT TARGET armlab_scenes_headless)
   return()
 endif()
 
-armlab_add_test(armlab_scene_tests SOURCES scene_render_test.cpp chain_pose_test.cpp LIBS armlab_scenes_headless)
+armlab_add_test(armlab_scene_tests SOURCES scene_render_test.cpp chain_pose_test.cpp urdf_scene_test.cpp
+                LIBS armlab_scenes_headless)
 
 # armlab-cli render: a preset rendered to a PNG, and bad input refused with a message rather than a crash.
 if(TARGET armlab-cli)

@@ -1,16 +1,21 @@
 #include "armlab/scenes/robot_pose.hpp"
 
+#include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/util/error.hpp"
 
 namespace armlab::scenes {
 
 bool canDraw(const DynamicsModel& model) {
+  if (dynamic_cast<const SerialChainDynamics*>(&model) != nullptr) return true;
   return static_cast<int>(model.linkLengths().size()) == model.dof() && model.dof() > 0;
 }
 
 ChainPose robotPose(const DynamicsModel& model, ConstVectorRef q) {
   require(canDraw(model), "scene: the robot '" + model.name() + "' has no link geometry to draw");
-  return planarChainPose(model.linkLengths(), q);
+  // A planar chain keeps the thesis's drawing (its plane is the scene's x–z); any other chain (the SCARA, the
+  // PUMA, an imported URDF) is drawn from its DH frames, z up.
+  if (static_cast<int>(model.linkLengths().size()) == model.dof()) return planarChainPose(model.linkLengths(), q);
+  return chainPose(dynamic_cast<const SerialChainDynamics&>(model).chain(), q);
 }
 
 ChainPose chainPoseFromFrames(const std::vector<armlab::JointFrame>& frames) {
