@@ -36,8 +36,9 @@ set(ARMLAB_ROBOTS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_robots.cpp)
 add_custom_command(
   OUTPUT ${ARMLAB_ROBOTS_CPP}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ARMLAB_ROBOTS_CPP} -DINPUT_DIR=${PROJECT_SOURCE_DIR}/resources/robots
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_robots.cmake
-  DEPENDS ${ARMLAB_ROBOT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_robots.cmake
+          -DEXTENSION=urdf -DHEADER=armlab/model/robot_library.hpp -DTYPE=EmbeddedRobotFile
+          -DFUNCTION=embeddedRobotFiles -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  DEPENDS ${ARMLAB_ROBOT_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
   COMMENT "Embedding robot URDFs")
 target_sources(armlab_core PRIVATE ${ARMLAB_ROBOTS_CPP})
 

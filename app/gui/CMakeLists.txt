@@ -14,7 +14,8 @@ add_library(armlab_gui STATIC
   benchmark_mode.cpp
   frame_profiler.cpp
   ik_tab.cpp
-  lmi_tab.cpp)
+  lmi_tab.cpp
+  urdf_robot.cpp)
 set_target_properties(armlab_gui PROPERTIES AUTOMOC ON)
 target_include_directories(armlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armlab_gui PUBLIC armlab_widgets armlab_scenes Qt6::OpenGL PkgConfig::MATIO)

@@ -1,4 +1,5 @@
 #include "main_window.hpp"
+#include "urdf_robot.hpp"
 
 #include <QApplication>
 #include <QChart>
@@ -263,6 +264,15 @@ void MainWindow::buildMenus() {
     const QString path = QFileDialog::getSaveFileName(this, tr("Save scenario"), QString::fromStdString(scenario_.name) + ".json",
                                                       tr("Scenario (*.json)"));
     if (!path.isEmpty()) saveScenarioFile(path);
+  });
+  file->addAction(tr("Open &robot (URDF)…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open robot"), QString(), tr("URDF (*.urdf)"));
+    if (path.isEmpty()) return;
+    try {
+      setScenario(gui::scenarioWithUrdfRobot(scenario_, path.toStdString()));
+    } catch (const std::exception& e) {
+      showError(tr("Cannot open %1: %2").arg(QDir::toNativeSeparators(path), QString::fromUtf8(e.what())));
+    }
   });
   recentMenu_ = file->addMenu(tr("Recent scenarios"));
   file->addSeparator();

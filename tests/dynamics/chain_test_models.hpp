@@ -9,6 +9,7 @@
 
 #include "armlab/kinematics/kinematic_chain.hpp"
 #include "armlab/model/robot_library.hpp"
+#include "armlab/trajectory/trajectory.hpp"
 
 namespace armlab::testing {
 
@@ -60,5 +61,19 @@ inline std::string modelLabel(int index) {
   return labels[index];
 }
 constexpr int kTestModelCount = 5;
+
+/// Joint sines inside the limits: the middle of each revolute joint's limits plus `aboveMiddle` (d = 1 m for a
+/// prismatic joint) plus 0.2 sin((1 + 0.3 j) t + 0.5 j).
+inline std::unique_ptr<Trajectory> jointSines(const SerialChainDynamics& robot, double aboveMiddle) {
+  std::vector<double> offsets;
+  std::vector<std::vector<SineTerm>> terms;
+  for (int j = 0; j < robot.dof(); ++j) {
+    const DhJoint& joint = robot.chain().joint(j);
+    offsets.push_back(joint.type == JointType::prismatic ? 1.0
+                                                         : 0.5 * (joint.lowerLimit + joint.upperLimit) + aboveMiddle);
+    terms.push_back({SineTerm{0.2, 1.0 + 0.3 * j, 0.5 * j}});
+  }
+  return makeSineSumTrajectory(offsets, terms, "joint sines");
+}
 
 }  // namespace armlab::testing

@@ -6,28 +6,17 @@
 #include "armlab/control/registry.hpp"
 #include "armlab/model/robot_library.hpp"
 #include "armlab/sim/simulator.hpp"
+#include "chain_test_models.hpp"
 
 namespace armlab {
 namespace {
-
-// A smooth reference inside the joint limits: middle of the limits (d3 = 1 m for the SCARA) plus 0.2 sin(t + j).
-std::unique_ptr<Trajectory> referenceFor(const SerialChainDynamics& robot) {
-  std::vector<double> offsets;
-  std::vector<std::vector<SineTerm>> terms;
-  for (int j = 0; j < robot.dof(); ++j) {
-    const DhJoint& joint = robot.chain().joint(j);
-    offsets.push_back(joint.type == JointType::prismatic ? 1.0 : 0.5 * (joint.lowerLimit + joint.upperLimit) + 0.1);
-    terms.push_back({SineTerm{0.2, 1.0 + 0.3 * j, 0.5 * j}});
-  }
-  return makeSineSumTrajectory(offsets, terms, "test reference");
-}
 
 double maxError(const SerialChainDynamics& nominal, const ModelUncertainty& plantChange) {
   SimulationSetup setup;
   setup.nominal = nominal.clone();
   setup.plant = nominal.perturbed(plantChange);
   setup.controller = makeController("ctc", nominal.dof());
-  setup.trajectory = referenceFor(nominal);
+  setup.trajectory = testing::jointSines(nominal, 0.1);
   TrajectorySample start(nominal.dof());
   setup.trajectory->evaluate(0.0, start);
   setup.initialPosition = start.position;  // C13: start on the trajectory

@@ -15,6 +15,7 @@
 #include "armlab/model/robot_library.hpp"
 #include "armlab/sim/simulator.hpp"
 #include "armlab/util/error.hpp"
+#include "chain_test_models.hpp"
 
 namespace armlab {
 namespace {
@@ -25,19 +26,6 @@ const std::vector<std::string> kControllers = {"pid",    "ctc",            "smc_
 std::vector<SerialChainDynamics> robots() {
   return {makePlanarTwoLinkChain(), makeScaraDynamics(), makePuma560Dynamics(), importShippedUrdfRobot("ur5e").dynamics,
           importShippedUrdfRobot("panda_like").dynamics};
-}
-
-std::unique_ptr<Trajectory> sinesFor(const SerialChainDynamics& robot) {
-  std::vector<double> offsets;
-  std::vector<std::vector<SineTerm>> terms;
-  for (int j = 0; j < robot.dof(); ++j) {
-    const DhJoint& joint = robot.chain().joint(j);
-    // +0.5 rad keeps the Panda's joint 2 off 0, where joints 1 and 3 align and M has a nearly massless mode that
-    // per-joint torque gains cannot see (bandwidth_gains.hpp).
-    offsets.push_back(joint.type == JointType::prismatic ? 1.0 : 0.5 * (joint.lowerLimit + joint.upperLimit) + 0.5);
-    terms.push_back({SineTerm{0.2, 1.0 + 0.3 * j, 0.5 * j}});
-  }
-  return makeSineSumTrajectory(offsets, terms, "joint sines");
 }
 
 const std::set<std::string> kModelBased = {"ctc", "smc_sign", "smc_sat", "hybrid", "adaptive_pdsmc"};
@@ -56,7 +44,9 @@ TrackingRun track(const SerialChainDynamics& robot, const std::string& kind, dou
   ModelUncertainty heavier;
   heavier.massPercent = massPercent;
   setup.plant = robot.perturbed(heavier);
-  setup.trajectory = sinesFor(robot);
+  // +0.5 rad keeps the Panda's joint 2 off 0, where joints 1 and 3 align and M has a nearly massless mode that
+  // per-joint torque gains cannot see (bandwidth_gains.hpp).
+  setup.trajectory = testing::jointSines(robot, 0.5);
   TrajectorySample start(robot.dof());
   setup.trajectory->evaluate(0.0, start);
   setup.initialPosition = start.position;

@@ -29,7 +29,7 @@ SerialChainDynamics makeScaraDynamics(bool gravity = true);
 /// rigid links only, no friction.
 SerialChainDynamics makePuma560Dynamics(bool gravity = true, bool includeDrives = true);
 
-/// One file of resources/robots/ embedded at build time (core/embed_robots.cmake).
+/// One file of resources/robots/ embedded at build time (core/embed_presets.cmake).
 struct EmbeddedRobotFile {
   const char* name;  ///< file name without .urdf
   const char* urdf;
