@@ -41,59 +41,61 @@ const Robot& robot(const std::string& name) {
   return name == "ur5e" ? ur5e : panda;
 }
 
+/// Runs call(q) with q alternating between two configurations, so that no library can serve a cached result
+/// (DART keeps its results until the state changes).
+template <class Configuration, class Call>
+void alternating(benchmark::State& state, const Configuration& a, const Configuration& b, Call call) {
+  bool flip = false;
+  for (auto _ : state) {
+    flip = !flip;
+    call(flip ? b : a);
+  }
+}
+
+Vector shifted(const Vector& q) { return q.array() + 0.01; }
+
 // ---------------------------------------------------------------------------------------------------- ArmLab
 void oursInverse(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
   armlab::DynamicsData data(r.q.size());
   Vector torque(r.q.size());
-  for (auto _ : state) {
-    flip = !flip;
-    r.model.dynamics.inverseDynamics(flip ? other : r.q, r.qd, r.qdd, data, torque);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    r.model.dynamics.inverseDynamics(q, r.qd, r.qdd, data, torque);
     benchmark::DoNotOptimize(torque.data());
-  }
+  });
 }
 void oursMass(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
   armlab::Matrix mass(r.q.size(), r.q.size());
-  for (auto _ : state) {
-    flip = !flip;
-    r.model.dynamics.massMatrix(flip ? other : r.q, mass);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    r.model.dynamics.massMatrix(q, mass);
     benchmark::DoNotOptimize(mass.data());
-  }
+  });
 }
 void oursForward(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
   armlab::DynamicsData data(r.q.size());
-  for (auto _ : state) {
-    flip = !flip;
-    r.model.dynamics.forwardDynamics(flip ? other : r.q, r.qd, r.qdd, data);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    r.model.dynamics.forwardDynamics(q, r.qd, r.qdd, data);
     benchmark::DoNotOptimize(data.acceleration.data());
-  }
+  });
 }
 void oursRegressor(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
   const int n = static_cast<int>(r.q.size());
   armlab::SerialChainData data(r.model.dynamics.chain());
   armlab::Matrix y(n, armlab::kLinkParameterCount * n);
-  for (auto _ : state) {
-    flip = !flip;
-    armlab::computeRegressor(r.model.dynamics, data, flip ? other : r.q, r.qd, r.qd, r.qdd, y);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    armlab::computeRegressor(r.model.dynamics, data, q, r.qd, r.qd, r.qdd, y);
     benchmark::DoNotOptimize(y.data());
-  }
+  });
 }
 
 // ------------------------------------------------------------------------------------------------------ KDL
 struct Kdl {
   KDL::Chain chain;
   KDL::JntArray q, qd, qdd, other;
+  KDL::Wrenches noForce;
 };
 Kdl kdlFor(const Robot& r) {
   KDL::Tree tree;
@@ -101,46 +103,37 @@ Kdl kdlFor(const Robot& r) {
   Kdl k;
   tree.getChain(r.model.rootLink, r.model.tipLink, k.chain);
   const unsigned n = k.chain.getNrOfJoints();
-  k.q = KDL::JntArray(n), k.qd = KDL::JntArray(n), k.qdd = KDL::JntArray(n);
-  k.q.data = r.q, k.qd.data = r.qd, k.qdd.data = r.qdd;
-  k.other = k.q;
-  k.other.data.array() += 0.01;
+  k.q = KDL::JntArray(n), k.qd = KDL::JntArray(n), k.qdd = KDL::JntArray(n), k.other = KDL::JntArray(n);
+  k.q.data = r.q, k.qd.data = r.qd, k.qdd.data = r.qdd, k.other.data = shifted(r.q);
+  k.noForce.assign(k.chain.getNrOfSegments(), KDL::Wrench::Zero());
   return k;
 }
 void kdlInverse(benchmark::State& state, const std::string& name) {
   Kdl k = kdlFor(robot(name));
-  bool flip = false;
   KDL::ChainIdSolver_RNE rne(k.chain, KDL::Vector(0, 0, -9.81));
   KDL::JntArray torque(k.chain.getNrOfJoints());
-  KDL::Wrenches wrenches(k.chain.getNrOfSegments(), KDL::Wrench::Zero());
-  for (auto _ : state) {
-    flip = !flip;
-    rne.CartToJnt(flip ? k.other : k.q, k.qd, k.qdd, wrenches, torque);
+  alternating(state, k.q, k.other, [&](const KDL::JntArray& q) {
+    rne.CartToJnt(q, k.qd, k.qdd, k.noForce, torque);
     benchmark::DoNotOptimize(torque.data.data());
-  }
+  });
 }
 void kdlMass(benchmark::State& state, const std::string& name) {
   Kdl k = kdlFor(robot(name));
-  bool flip = false;
   KDL::ChainDynParam dynParam(k.chain, KDL::Vector(0, 0, -9.81));
   KDL::JntSpaceInertiaMatrix mass(k.chain.getNrOfJoints());
-  for (auto _ : state) {
-    flip = !flip;
-    dynParam.JntToMass(flip ? k.other : k.q, mass);
+  alternating(state, k.q, k.other, [&](const KDL::JntArray& q) {
+    dynParam.JntToMass(q, mass);
     benchmark::DoNotOptimize(mass.data.data());
-  }
+  });
 }
 void kdlForward(benchmark::State& state, const std::string& name) {
   Kdl k = kdlFor(robot(name));
-  bool flip = false;
   KDL::ChainFdSolver_RNE fd(k.chain, KDL::Vector(0, 0, -9.81));
   KDL::JntArray acceleration(k.chain.getNrOfJoints());
-  KDL::Wrenches wrenches(k.chain.getNrOfSegments(), KDL::Wrench::Zero());
-  for (auto _ : state) {
-    flip = !flip;
-    fd.CartToJnt(flip ? k.other : k.q, k.qd, k.qdd, wrenches, acceleration);
+  alternating(state, k.q, k.other, [&](const KDL::JntArray& q) {
+    fd.CartToJnt(q, k.qd, k.qdd, k.noForce, acceleration);
     benchmark::DoNotOptimize(acceleration.data.data());
-  }
+  });
 }
 
 // ----------------------------------------------------------------------------------------------------- DART
@@ -153,42 +146,34 @@ dart::dynamics::SkeletonPtr dartFor(const Robot& r) {
   skeleton->setPositions(r.q);
   skeleton->setVelocities(r.qd);
   skeleton->setAccelerations(r.qdd);
+  skeleton->setForces(r.qdd);
   return skeleton;
 }
-// DART caches its results until the state changes: each iteration alternates between two configurations (as do
-// our and KDL's loops, for the same work) so that every call recomputes.
 void dartInverse(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
   const auto skeleton = dartFor(r);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
-  for (auto _ : state) {
-    skeleton->setPositions((flip = !flip) ? other : r.q);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    skeleton->setPositions(q);
     skeleton->computeInverseDynamics();
     benchmark::DoNotOptimize(skeleton->getForces().data());
-  }
+  });
 }
 void dartMass(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
   const auto skeleton = dartFor(r);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
-  for (auto _ : state) {
-    skeleton->setPositions((flip = !flip) ? other : r.q);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    skeleton->setPositions(q);
     benchmark::DoNotOptimize(skeleton->getMassMatrix().data());
-  }
+  });
 }
 void dartForward(benchmark::State& state, const std::string& name) {
   const Robot& r = robot(name);
   const auto skeleton = dartFor(r);
-  skeleton->setForces(r.qdd);
-  const Vector other = r.q.array() + 0.01;
-  bool flip = false;
-  for (auto _ : state) {
-    skeleton->setPositions((flip = !flip) ? other : r.q);
+  alternating(state, r.q, shifted(r.q), [&](const Vector& q) {
+    skeleton->setPositions(q);
     skeleton->computeForwardDynamics();
     benchmark::DoNotOptimize(skeleton->getAccelerations().data());
-  }
+  });
 }
 
 // A 10 s, 1 kHz computed-torque run of the 7-joint arm (RK4, joint sines from the trajectory).
