@@ -2,6 +2,7 @@
 // through OSMesa (issue 3, item 6). SCENARIO is a scenario file or a preset name.
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <stdexcept>
 
 #include "armlab/scenario/presets.hpp"
@@ -9,11 +10,25 @@
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/headless_renderer.hpp"
 #include "armlab/scenes/robot_pose.hpp"
+#include "armlab/scenes/urdf_visuals.hpp"
+#include "armlab/model/robot_library.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 
 namespace armlab::cli {
 namespace {
+
+/// The URDF behind a scenario's robot (kind "urdf" or a shipped URDF robot), for drawing its own visuals.
+std::optional<UrdfRobot> urdfRobotOf(const RobotSpec& spec) {
+  if (spec.kind == "urdf") {
+    UrdfImportOptions options;
+    options.tip = spec.tip;
+    return importUrdfFile(spec.file, options);
+  }
+  for (const std::string& name : shippedUrdfRobotNames())
+    if (name == spec.kind) return importShippedUrdfRobot(name);
+  return std::nullopt;
+}
 
 double parseNumber(const std::string& option, const std::string& text) {
   try {
@@ -67,6 +82,14 @@ int runRender(const std::vector<std::string>& args) {
   const scenes::ChainPose actual = scenes::robotPose(plant, simulator.position());
   scene.setReach(scenes::chainReach(actual));
   scene.setPose(actual, scenes::robotPose(plant, simulator.desired().position));
+  // A URDF robot is drawn from its own visual elements when it has any (its DH frames otherwise).
+  const std::optional<UrdfRobot> urdf = urdfRobotOf(scenario.robot);
+  std::optional<scenes::UrdfVisuals> visuals;
+  if (urdf && !urdf->visuals.empty()) {
+    visuals.emplace(*urdf);
+    visuals->setPose(simulator.position());
+    scene.setRobotBody(visuals->root());
+  }
   // The trail: the end effector over the last 5 s of the run.
   const Recording& recording = simulator.recording();
   const int dof = recording.dof();

@@ -86,6 +86,8 @@ ArmScene::ArmScene(int trailCapacity)
 
   root_->addChild(floor_);
   root_->addChild(arm_->group);
+  robotBody_ = new osg::Group;
+  root_->addChild(robotBody_);
   ghostSwitch_->addChild(ghost_->group, true);
   root_->addChild(ghostSwitch_);
 
@@ -186,6 +188,12 @@ void ArmScene::rebuildFloor() {
   const float radius = static_cast<float>(0.06 * reach_);
   auto pedestal = addShape(floor_.get(), unitCylinder(), osg::Vec4(0.35f, 0.36f, 0.40f, 1));
   pedestal->setMatrix(osg::Matrixd::scale(radius, radius, -floorZ) * osg::Matrixd::translate(0, 0, floorZ));
+}
+
+void ArmScene::setRobotBody(osg::Node* body) {
+  robotBody_->removeChildren(0, robotBody_->getNumChildren());
+  if (body != nullptr) robotBody_->addChild(body);
+  arm_->group->setNodeMask(body != nullptr ? 0u : ~0u);
 }
 
 void ArmScene::rebuildChain(ChainNodes& nodes, const ChainPose& pose, const float colourOverride[4]) {

@@ -52,6 +52,9 @@ class ArmScene {
   void setTargetMarker(const Eigen::Vector3d& p_WT);
   void setTargetVisible(bool visible);
   bool targetVisible() const;
+  /// Draws `body` (e.g. a URDF robot's own visuals, urdf_visuals.hpp, posed by its owner) instead of the arm's
+  /// cylinders; the ghost, the trail and the target stay. nullptr: back to the cylinders.
+  void setRobotBody(osg::Node* body);
   /// Sizes the grid, axes and drawing radii to a chain of this reach (m).
   void setReach(double reach);
   double reach() const { return reach_; }
@@ -83,6 +86,7 @@ class ArmScene {
   osg::ref_ptr<osg::Vec3Array> trailVertices_;
   ChainNodes* arm_;
   ChainNodes* ghost_;
+  osg::ref_ptr<osg::Group> robotBody_;
   int trailCapacity_;
   int trailHead_ = 0;
   int trailCount_ = 0;
