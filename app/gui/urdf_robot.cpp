@@ -1,5 +1,6 @@
 #include "urdf_robot.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "armlab/model/urdf_import.hpp"
@@ -18,7 +19,12 @@ Scenario scenarioWithUrdfRobot(const Scenario& current, const std::string& path)
   s.trajectory.kind = "sines";
   for (int j = 0; j < robot.dynamics.dof(); ++j) {
     const DhJoint& joint = robot.dynamics.chain().joint(j);
-    s.trajectory.offset.push_back(0.5 * (joint.lowerLimit + joint.upperLimit));
+    const double middle = 0.5 * (joint.lowerLimit + joint.upperLimit);
+    // Revolute joints half a radian off the middle: the middle is often a singular pose (the Panda's q2 = 0 lines
+    // up joints 1 and 3 and leaves M a nearly massless mode that per-joint torque gains drive unstable at 1 kHz).
+    const double low = joint.lowerLimit + 0.25, high = std::max(low, joint.upperLimit - 0.25);
+    const double offset = joint.type == JointType::revolute ? std::clamp(middle + 0.5, low, high) : middle;
+    s.trajectory.offset.push_back(offset);
   }
   s.trajectory.amplitude = {0.2};
   s.initialCondition = InitialConditionSpec{};
