@@ -537,7 +537,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   scenario_ = scenario;
   const DynamicsModel& plant = *simulators.front()->setup().plant;
   dof_ = plant.dof();
-  linkLengths_ = plant.linkLengths();
+  scenePlant_ = scenes::canDraw(plant) ? plant.clone() : nullptr;
   if (scenes::canDraw(plant)) {
     const Vector q0 = simulators.front()->position();
     dynamicsReach_ = scenes::chainReach(scenes::robotPose(plant, q0));
@@ -1021,7 +1021,7 @@ void MainWindow::updateScene() {
   if (middleTabs_ && middleTabs_->currentIndex() == 1) return;  // the IK tab drives the scene itself
   const int c = sceneController_->currentIndex();
   if (c < 0 || c >= static_cast<int>(histories_.size()) || histories_[static_cast<std::size_t>(c)].empty()) return;
-  if (static_cast<int>(linkLengths_.size()) != dof_) return;
+  if (!scenePlant_) return;
   const widgets::SeriesHistory& history = histories_[static_cast<std::size_t>(c)];
   Vector q(dof_), qd(dof_);
   for (int j = 0; j < dof_; ++j) {
@@ -1030,7 +1030,7 @@ void MainWindow::updateScene() {
   }
   const bool extendsTrail = history.lastTime() > lastTrailTime_;
   if (extendsTrail) lastTrailTime_ = history.lastTime();
-  changeScene([actual = scenes::planarChainPose(linkLengths_, q), desired = scenes::planarChainPose(linkLengths_, qd),
+  changeScene([actual = scenes::robotPose(*scenePlant_, q), desired = scenes::robotPose(*scenePlant_, qd),
                extendsTrail](scenes::ArmScene& scene) {
     scene.setPose(actual, desired);
     if (extendsTrail) scene.appendTrailPoint(actual.endEffector.translation());

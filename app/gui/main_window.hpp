@@ -194,7 +194,7 @@ class MainWindow : public QMainWindow {
   std::size_t recordingBytes_ = 0, spilledBytes_ = 0;
   bool playing_ = false;
   int dof_ = 2;
-  std::vector<double> linkLengths_;
+  std::unique_ptr<DynamicsModel> scenePlant_;  // a copy of the plant for drawing any chain (scenes::robotPose)
 
   static constexpr double kFramePeriodMs = 16.0;
   QTimer redrawTimer_;
