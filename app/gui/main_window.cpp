@@ -1,4 +1,5 @@
 #include "main_window.hpp"
+#include "urdf_robot.hpp"
 
 #include <QApplication>
 #include <QChart>
@@ -266,6 +267,15 @@ void MainWindow::buildMenus() {
                                                       tr("Scenario (*.json)"));
     if (!path.isEmpty()) saveScenarioFile(path);
   });
+  file->addAction(tr("Open &robot (URDF)…"), this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open robot"), QString(), tr("URDF (*.urdf)"));
+    if (path.isEmpty()) return;
+    try {
+      setScenario(gui::scenarioWithUrdfRobot(scenario_, path.toStdString()));
+    } catch (const std::exception& e) {
+      showError(tr("Cannot open %1: %2").arg(QDir::toNativeSeparators(path), QString::fromUtf8(e.what())));
+    }
+  });
   recentMenu_ = file->addMenu(tr("Recent scenarios"));
   file->addSeparator();
   QMenu* exportMenu = file->addMenu(tr("&Export chart"));
@@ -529,7 +539,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   scenario_ = scenario;
   const DynamicsModel& plant = *simulators.front()->setup().plant;
   dof_ = plant.dof();
-  linkLengths_ = plant.linkLengths();
+  scenePlant_ = scenes::canDraw(plant) ? plant.clone() : nullptr;
   if (scenes::canDraw(plant)) {
     const Vector q0 = simulators.front()->position();
     dynamicsReach_ = scenes::chainReach(scenes::robotPose(plant, q0));
@@ -1026,7 +1036,7 @@ void MainWindow::updateScene() {
   if (middleTabs_ && middleTabs_->currentIndex() == 1) return;  // the IK tab drives the scene itself
   const int c = sceneController_->currentIndex();
   if (c < 0 || c >= static_cast<int>(histories_.size()) || histories_[static_cast<std::size_t>(c)].empty()) return;
-  if (static_cast<int>(linkLengths_.size()) != dof_) return;
+  if (!scenePlant_) return;
   const widgets::SeriesHistory& history = histories_[static_cast<std::size_t>(c)];
   Vector q(dof_), qd(dof_);
   for (int j = 0; j < dof_; ++j) {
@@ -1035,7 +1045,7 @@ void MainWindow::updateScene() {
   }
   const bool extendsTrail = history.lastTime() > lastTrailTime_;
   if (extendsTrail) lastTrailTime_ = history.lastTime();
-  changeScene([actual = scenes::planarChainPose(linkLengths_, q), desired = scenes::planarChainPose(linkLengths_, qd),
+  changeScene([actual = scenes::robotPose(*scenePlant_, q), desired = scenes::robotPose(*scenePlant_, qd),
                extendsTrail](scenes::ArmScene& scene) {
     scene.setPose(actual, desired);
     if (extendsTrail) scene.appendTrailPoint(actual.endEffector.translation());

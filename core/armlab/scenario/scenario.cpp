@@ -2,15 +2,18 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "armlab/control/bandwidth_gains.hpp"
 #include "armlab/control/registry.hpp"
 #include "armlab/model/robot_library.hpp"
 #include "armlab/model/two_link_arm.hpp"
+#include "armlab/model/urdf_import.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 
@@ -113,12 +116,20 @@ const std::vector<std::string> kLumpedKeys = {"alpha", "beta", "epsilon", "e1", 
 const std::vector<std::string> kPhysicalKeys = {"m1", "m2", "l1", "l2", "lc1", "lc2", "I1",
                                                 "I2", "v1", "v2", "p1", "p2",  "g"};
 
-RobotSpec parseRobot(const Json& json) {
+RobotSpec parseRobot(const Json& json, const std::string& baseDirectory) {
   ObjectReader reader(json, "robot");
   RobotSpec robot;
-  std::set<std::string> kinds;
+  std::set<std::string> kinds = {"urdf"};  // a URDF file of the user's (docs/serial_chains.md)
   for (const auto& info : robotKinds()) kinds.insert(info.kind);
   robot.kind = reader.text("kind", robot.kind, kinds);
+  if (robot.kind == "urdf") {
+    require(reader.has("file"), "scenario: robot.file is required for robot.kind = \"urdf\"");
+    const std::filesystem::path file = reader.text("file", "");
+    robot.file = (file.is_absolute() || baseDirectory.empty() ? file : std::filesystem::path(baseDirectory) / file)
+                     .lexically_normal()
+                     .string();
+    robot.tip = reader.text("tip", "");
+  }
   robot.gravity = reader.boolean("gravity", robot.gravity);
   robot.parameterForm = reader.text("parameter_form", robot.parameterForm, {"lumped", "physical"});
   if (reader.has("parameters")) {
@@ -142,6 +153,12 @@ ControllerSpec parseController(const Json& json, const std::string& path) {
     require(parameters.is_object(), "scenario: " + path + ".parameters must be an object");
     for (auto it = parameters.begin(); it != parameters.end(); ++it)
       spec.parameters[it.key()] = ObjectReader::numberList(it.value(), path + ".parameters." + it.key());
+  }
+  if (reader.has("tuning")) {
+    ObjectReader tuning(reader.get("tuning"), path + ".tuning");
+    spec.tuningBandwidth = tuning.number("bandwidth", 10.0, 0.0, 1e4, true);
+    spec.tuningDampingRatio = tuning.number("damping_ratio", 1.0, 0.0, 100.0, true);
+    tuning.rejectUnknown();
   }
   reader.rejectUnknown();
   return spec;
@@ -243,6 +260,14 @@ SimulatorConfig parseSimulation(const Json& json) {
 }
 
 std::unique_ptr<DynamicsModel> makeRobot(const RobotSpec& spec) {
+  if (spec.kind == "urdf") {
+    require(spec.parameters.empty() && spec.parameterForm == "lumped",
+            "scenario: robot.parameters and robot.parameter_form apply to the two_link robot only");
+    UrdfImportOptions options;
+    options.tip = spec.tip;
+    options.gravityOn = spec.gravity;
+    return std::make_unique<SerialChainDynamics>(importUrdfFile(spec.file, options).dynamics);
+  }
   if (spec.kind != "two_link") {
     // General serial chains (core/armlab/model/robot_library.hpp) have their own published or stated parameters.
     require(spec.parameters.empty() && spec.parameterForm == "lumped",
@@ -343,7 +368,7 @@ std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec,
 
 }  // namespace
 
-Scenario parseScenario(const std::string& jsonText) {
+Scenario parseScenario(const std::string& jsonText, const std::string& baseDirectory) {
   Json json;
   try {
     json = Json::parse(jsonText);
@@ -354,7 +379,7 @@ Scenario parseScenario(const std::string& jsonText) {
   Scenario scenario;
   scenario.name = reader.text("name", scenario.name);
   scenario.description = reader.text("description", "");
-  if (reader.has("robot")) scenario.robot = parseRobot(reader.get("robot"));
+  if (reader.has("robot")) scenario.robot = parseRobot(reader.get("robot"), baseDirectory);
   require(!(reader.has("controller") && reader.has("controllers")),
           "scenario: give either \"controller\" or \"controllers\", not both");
   if (reader.has("controller")) {
@@ -399,7 +424,7 @@ Scenario loadScenario(const std::string& path) {
   require(static_cast<bool>(in), "scenario: cannot open " + path);
   std::ostringstream text;
   text << in.rdbuf();
-  return parseScenario(text.str());
+  return parseScenario(text.str(), std::filesystem::path(path).parent_path().string());
 }
 
 std::string serializeScenario(const Scenario& s) {
@@ -412,6 +437,10 @@ std::string serializeScenario(const Scenario& s) {
     for (const auto& [key, value] : s.robot.parameters) parameters[key] = value;
     json["robot"]["parameters"] = parameters;
   }
+  if (s.robot.kind == "urdf") {
+    json["robot"]["file"] = s.robot.file;
+    if (!s.robot.tip.empty()) json["robot"]["tip"] = s.robot.tip;
+  }
   OrderedJson controllers = OrderedJson::array();
   for (const auto& c : s.controllers) {
     OrderedJson controller = {{"kind", c.kind}};
@@ -422,6 +451,8 @@ std::string serializeScenario(const Scenario& s) {
         parameters[key] = values.size() == 1 ? OrderedJson(values[0]) : OrderedJson(values);
       controller["parameters"] = parameters;
     }
+    if (c.tuningBandwidth > 0.0)
+      controller["tuning"] = {{"bandwidth", c.tuningBandwidth}, {"damping_ratio", c.tuningDampingRatio}};
     controllers.push_back(controller);
   }
   json["controllers"] = controllers;
@@ -513,6 +544,17 @@ SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex) {
     setup.initialPosition = q0.empty() ? Vector::Zero(n)
                                        : Vector(Eigen::Map<const Vector>(q0.data(), static_cast<Eigen::Index>(n)));
     setup.initialVelocity = Vector::Zero(n);
+  }
+  const ControllerSpec& controllerSpec = scenario.controllers[controllerIndex];
+  if (controllerSpec.tuningBandwidth > 0.0) {
+    // Gains from a bandwidth at q(0), then the explicit parameters on top.
+    try {
+      applyBandwidthTuning(*setup.controller, *setup.nominal, setup.initialPosition,
+                           BandwidthTuning{controllerSpec.tuningBandwidth, controllerSpec.tuningDampingRatio});
+    } catch (const InputError& error) {
+      throw InputError("scenario: " + path + ".tuning: " + error.what());
+    }
+    for (const auto& [name, values] : controllerSpec.parameters) setup.controller->parameters().setGroup(name, values);
   }
   setup.config = scenario.simulation;
   return setup;

@@ -17,12 +17,18 @@ struct RobotSpec {
   bool gravity = true;                      ///< false: horizontal plane (C13)
   std::string parameterForm = "lumped";     ///< "lumped" (Table 2.2) or "physical" (Table 2.1)
   std::map<std::string, double> parameters; ///< overrides by name, e.g. "alpha", "v1", "m2"
+  std::string file;                         ///< kind "urdf": the URDF (resolved against the scenario's folder)
+  std::string tip;                          ///< kind "urdf": the chain's tip link; empty: the file's single chain
 };
 
 struct ControllerSpec {
   std::string kind = "ctc";                               ///< registry key (controllerKinds())
   std::string label;                                      ///< legend label; empty: the display name
   std::map<std::string, std::vector<double>> parameters;  ///< name or group → one value or one per joint
+  /// "tuning": {"bandwidth": ω, "damping_ratio": ζ}: per-joint gains from the nominal inertia at q(0)
+  /// (control/bandwidth_gains.hpp), applied before `parameters`. bandwidth 0: not used.
+  double tuningBandwidth = 0.0;
+  double tuningDampingRatio = 1.0;
 };
 
 struct TrajectorySpec {
@@ -68,7 +74,8 @@ struct Scenario {
 };
 
 /// Parses JSON text; throws InputError("scenario: <key path>: <problem>") on malformed JSON or bad values.
-Scenario parseScenario(const std::string& jsonText);
+/// `baseDirectory` resolves relative paths in the scenario (robot.file); empty: the working directory.
+Scenario parseScenario(const std::string& jsonText, const std::string& baseDirectory = "");
 Scenario loadScenario(const std::string& path);
 std::string serializeScenario(const Scenario& scenario);
 /// Written atomically.
