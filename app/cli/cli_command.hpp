@@ -16,6 +16,11 @@ struct CliCommand {
 
 std::vector<CliCommand>& commands();
 
+/// Printed under every command's usage: the same codes in every command (README, "Exit codes").
+inline constexpr const char* kExitCodesHelp =
+    "exit codes: 0 ok, 2 bad input (the message names the key or option), 3 a run diverged, failed or did not\n"
+    "converge, 4 an output could not be written (nothing was published), 1 an unexpected internal error\n";
+
 struct CommandRegistrar {
   explicit CommandRegistrar(CliCommand command) { commands().push_back(std::move(command)); }
 };

@@ -14,6 +14,7 @@
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
+#include "cli_options.hpp"
 
 namespace armlab::cli {
 namespace {
@@ -44,34 +45,6 @@ struct IkArguments {
   std::uint64_t seed = 1;
 };
 
-double parseNumber(const std::string& text, const std::string& option) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    throw InputError("option " + option + ": '" + text + "' is not a number");
-  }
-  require(used == text.size() && std::isfinite(value), "option " + option + ": '" + text + "' is not a finite number");
-  return value;
-}
-
-double parseCount(const std::string& text, const std::string& option) {
-  const double value = parseNumber(text, option);
-  require(value >= 0 && value <= 1e9 && value == std::floor(value),
-          "option " + option + ": '" + text + "' is not a whole number in [0, 1e9]");
-  return value;
-}
-
-std::vector<double> parseList(const std::string& text, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, ',')) values.push_back(parseNumber(part, option));
-  require(!values.empty(), "option " + option + " needs comma-separated numbers");
-  return values;
-}
-
 IkArguments parseIkArguments(const std::vector<std::string>& args) {
   IkArguments parsed;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -87,24 +60,25 @@ IkArguments parseIkArguments(const std::vector<std::string>& args) {
     else if (a == "--preset") parsed.preset = value();
     else if (a == "--model") parsed.model = value();
     else if (a == "--solver") parsed.solver = value();
-    else if (a == "--target") parsed.target = parseList(value(), a);
-    else if (a == "--q0") parsed.q0 = parseList(value(), a);
-    else if (a == "--point") parsed.point = parseList(value(), a);
+    else if (a == "--target") parsed.target = parseNumberList(value(), a);
+    else if (a == "--q0") parsed.q0 = parseNumberList(value(), a);
+    else if (a == "--point") parsed.point = parseNumberList(value(), a);
     else if (a == "--position-only") parsed.positionOnly = true;
-    else if (a == "--tolerance") parsed.tolerance = parseNumber(value(), a);
-    else if (a == "--max-iterations") parsed.maxIterations = static_cast<int>(parseCount(value(), a));
-    else if (a == "--time-budget") parsed.timeBudget = parseNumber(value(), a);
-    else if (a == "--seed") parsed.seed = static_cast<std::uint64_t>(parseCount(value(), a));
+    else if (a == "--tolerance") parsed.tolerance = parseNumber(value(), a, 1e-15, 1.0);
+    else if (a == "--max-iterations") parsed.maxIterations = static_cast<int>(parseInteger(value(), a, 1, 1'000'000));
+    else if (a == "--time-budget") parsed.timeBudget = parseNumber(value(), a, 1e-6, 3600.0);
+    else if (a == "--seed") parsed.seed = static_cast<std::uint64_t>(parseInteger(value(), a, 0, 1LL << 53));
     else if (a == "--trajectory") parsed.trajectory = value();
     else if (a == "--method") parsed.method = value();
     else if (a == "--integrator") parsed.integrator = value();
-    else if (a == "--duration") parsed.duration = parseNumber(value(), a);
-    else if (a == "--start") parsed.start = parseNumber(value(), a);
-    else if (a == "--step") parsed.step = parseNumber(value(), a);
-    else if (a == "--gain") parsed.gain = parseNumber(value(), a);
-    else if (a == "--csv") parsed.csvPath = value();
+    else if (a == "--duration") parsed.duration = parseNumber(value(), a, 1e-6, 1e4);
+    else if (a == "--start") parsed.start = parseNumber(value(), a, 0.0, 1e4);
+    else if (a == "--step") parsed.step = parseNumber(value(), a, 1e-9, 1.0);
+    // A negative or zero gain turns the closed loop's correction around: the error grows instead of converging.
+    else if (a == "--gain") parsed.gain = parseNumber(value(), a, 1e-9, 1e6);
+    else if (a == "--csv") parsed.csvPath = parsePath(value(), a);
     else if (a == "--json") parsed.json = true;
-    else throw InputError("unknown option '" + a + "' (see 'armlab-cli help ik')");
+    else throw InputError("unknown option " + quoteInput(a) + " (see 'armlab-cli help ik')");
   }
   return parsed;
 }
@@ -290,6 +264,7 @@ int runIkCommand(const std::vector<std::string>& args) {
     }
     return 0;
   }
+  if (!parsed.csvPath.empty()) checkOutputTarget(parsed.csvPath);
   if (!parsed.preset.empty()) return runPreset(parsed);
   require(!parsed.model.empty(), "give --preset NAME, --model NAME with --target or --trajectory, or a --list option");
   const KinematicChain chain = makeKinematicModel(parsed.model);
@@ -301,4 +276,7 @@ const CommandRegistrar kIkRegistrar({"ik", "point and trajectory inverse kinemat
                                      runIkCommand});
 
 }  // namespace
+
+void checkIkArguments(const std::vector<std::string>& args) { (void)parseIkArguments(args); }
+
 }  // namespace armlab::cli

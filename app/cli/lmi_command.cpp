@@ -12,6 +12,7 @@
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
+#include "cli_options.hpp"
 
 namespace armlab::cli {
 namespace {
@@ -42,53 +43,43 @@ struct Options {
   int controller = -1;
 };
 
-std::vector<double> parseList(const std::string& text, const std::string& option) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, ',')) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    require(used == part.size() && !part.empty() && std::isfinite(v), option + ": \"" + part + "\" is not a number");
-    values.push_back(v);
-  }
-  require(!values.empty(), option + " needs at least one number");
-  return values;
-}
-
 Options parse(const std::vector<std::string>& args) {
-  require(!args.empty(), kUsage);
+  require(!args.empty(), "give a mode: analyze, synthesize, curve or printed (see 'armlab-cli lmi --help')");
   Options options;
   options.mode = args[0];
   require(options.mode == "analyze" || options.mode == "synthesize" || options.mode == "curve" ||
               options.mode == "printed",
-          "lmi: unknown mode \"" + options.mode + "\"\n" + kUsage);
+          "unknown mode " + quoteInput(options.mode) +
+              " (known: analyze, synthesize, curve, printed; see 'armlab-cli lmi --help')");
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
       require(i + 1 < args.size(), "option " + a + " needs a value");
       return args[++i];
     };
-    auto number = [&]() { return parseList(value(), a).at(0); };
-    if (a == "--kp") options.kp = parseList(value(), a);
-    else if (a == "--kv") options.kv = parseList(value(), a);
-    else if (a == "--bounds") options.bounds = parseList(value(), a);
-    else if (a == "--range") options.range = parseList(value(), a);
-    else if (a == "--dof") options.dof = static_cast<int>(number());
-    else if (a == "--bound") options.bound = number();
-    else if (a == "--q-min") options.qMin = number();
-    else if (a == "--controller") options.controller = static_cast<int>(number());
+    // Gains and bounds are checked here, naming the option: 1e300 would reach the SDP solver as an unnamed
+    // "initial point is not finite".
+    auto gains = [&]() {
+      const std::string text = value();
+      std::vector<double> values = parseNumberList(text, a);
+      for (double v : values)
+        require(v > 0.0 && v <= 1e8, "option " + a + ": " + quoteInput(text) + ": every value must be in (0, 1e8]");
+      return values;
+    };
+    if (a == "--kp") options.kp = gains();
+    else if (a == "--kv") options.kv = gains();
+    else if (a == "--bounds") options.bounds = gains();
+    else if (a == "--range") options.range = parseNumberList(value(), a);
+    else if (a == "--dof") options.dof = static_cast<int>(parseInteger(value(), a, 1, 64));
+    else if (a == "--bound") options.bound = parseNumber(value(), a, 1e-6, 1e8);
+    else if (a == "--q-min") options.qMin = parseNumber(value(), a, 1e-12, 1e6);
+    else if (a == "--controller") options.controller = static_cast<int>(parseInteger(value(), a, 0, 1000));
     else if (a == "--json") options.json = true;
-    else if (a == "--out") options.out = value();
-    else if (a == "--apply") options.apply = value();
-    else if (a == "--save") options.save = value();
+    else if (a == "--out") options.out = parsePath(value(), a);
+    else if (a == "--apply") options.apply = parsePath(value(), a);
+    else if (a == "--save") options.save = parsePath(value(), a);
     else if (options.mode == "printed" && options.printed.empty() && !a.empty() && a[0] != '-') options.printed = a;
-    else throw InputError("lmi: unknown option " + a + "\n" + kUsage);
+    else throw InputError("unknown option " + quoteInput(a) + " (see 'armlab-cli lmi --help')");
   }
   return options;
 }
@@ -194,6 +185,10 @@ int curve(const Options& options) {
   if (bounds.empty()) {
     const std::vector<double> range = options.range.empty() ? std::vector<double>{0.1, 1000.0, 13} : options.range;
     require(range.size() == 3, "lmi curve --range needs LOW,HIGH,COUNT");
+    require(range[0] > 0.0 && range[1] > range[0] && range[1] <= 1e8,
+            "option --range: needs 0 < LOW < HIGH <= 1e8");
+    require(range[2] >= 2 && range[2] <= 1000 && range[2] == std::floor(range[2]),
+            "option --range: COUNT must be a whole number in [2, 1000]");
     bounds = lmi::logSpacedBounds(range[0], range[1], static_cast<int>(range[2]));
   }
   const std::vector<lmi::TradeOffPoint> points = lmi::gammaVersusBound(synthesisOptions(options), bounds);
@@ -246,4 +241,7 @@ const CommandRegistrar registrar({"lmi", "LMI gain analysis / synthesis on DSDP,
                                   }});
 
 }  // namespace
+
+void checkLmiArguments(const std::vector<std::string>& args) { (void)parse(args); }
+
 }  // namespace armlab::cli

@@ -1,18 +1,16 @@
 // armlab-cli: run any ArmLab scenario headless. Subcommands register themselves (cli_command.hpp).
 #include <algorithm>
+#include <csignal>
+#include <cstdio>
 #include <exception>
 #include <iostream>
 
+#include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "armlab/util/process_memory.hpp"
 #include "cli_command.hpp"
 
 namespace armlab::cli {
-
-std::vector<CliCommand>& commands() {
-  static std::vector<CliCommand> list;
-  return list;
-}
 
 namespace {
 void printHelp() {
@@ -20,7 +18,16 @@ void printHelp() {
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   std::cout << "usage: armlab-cli COMMAND [ARGS...]\n\ncommands:\n";
   for (const auto& command : sorted) std::cout << "  " << command.name << "  " << command.summary << '\n';
-  std::cout << "\n'armlab-cli help COMMAND' shows a command's usage.\n";
+  std::cout << "\n'armlab-cli help COMMAND' (or COMMAND --help) shows a command's usage.\n" << kExitCodesHelp;
+}
+
+bool asksForHelp(const std::vector<std::string>& args) {
+  return std::any_of(args.begin(), args.end(), [](const std::string& a) { return a == "--help" || a == "-h"; });
+}
+
+int reportError(const std::string& command, const char* what, int code) {
+  std::cerr << "armlab-cli " << command << ": error: " << armlab::boundedMessage(what) << '\n';
+  return code;
 }
 }  // namespace
 
@@ -28,31 +35,46 @@ void printHelp() {
 
 int main(int argc, char** argv) {
   armlab::keepFreedMemoryForReuse();  // compare and sweeps run many simulations in one process
+  // A file size limit (ulimit -f) must fail the write that crosses it, not kill the process half-way through a
+  // temporary: with SIGXFSZ ignored, write() returns EFBIG and the output discipline removes the temporary.
+  std::signal(SIGXFSZ, SIG_IGN);
   using namespace armlab::cli;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "help" || args[0] == "--help" || args[0] == "-h") {
     if (args.size() > 1) {
       for (const auto& command : commands())
         if (command.name == args[1]) {
-          std::cout << command.usage << '\n';
+          std::cout << command.usage << '\n' << kExitCodesHelp;
           return 0;
         }
+      std::cerr << "armlab-cli: unknown command " << armlab::quoteInput(args[1]) << " (try 'armlab-cli help')\n";
+      return armlab::kExitBadInput;
     }
     printHelp();
-    return args.empty() ? 2 : 0;
+    return args.empty() ? armlab::kExitBadInput : armlab::kExitOk;
   }
   for (const auto& command : commands()) {
     if (command.name != args[0]) continue;
+    const std::vector<std::string> rest(args.begin() + 1, args.end());
+    int code = armlab::kExitOk;
     try {
-      return command.run(std::vector<std::string>(args.begin() + 1, args.end()));
+      if (asksForHelp(rest)) {
+        std::cout << command.usage << '\n' << kExitCodesHelp;
+      } else {
+        code = command.run(rest);
+      }
+      armlab::writeStandardOutput({});  // a cut standard output is an error, never exit 0
     } catch (const armlab::InputError& error) {
-      std::cerr << "armlab-cli " << command.name << ": error: " << error.what() << '\n';
-      return 2;
+      return reportError(command.name, error.what(), armlab::kExitBadInput);
+    } catch (const armlab::OutputError& error) {
+      return reportError(command.name, error.what(), armlab::kExitOutput);
+    } catch (const std::bad_alloc&) {
+      return reportError(command.name, "out of memory", 1);
     } catch (const std::exception& error) {
-      std::cerr << "armlab-cli " << command.name << ": error: " << error.what() << '\n';
-      return 1;
+      return reportError(command.name, error.what(), 1);
     }
+    return code;
   }
-  std::cerr << "armlab-cli: unknown command \"" << args[0] << "\" (try 'armlab-cli help')\n";
-  return 2;
+  std::cerr << "armlab-cli: unknown command " << armlab::quoteInput(args[0]) << " (try 'armlab-cli help')\n";
+  return armlab::kExitBadInput;
 }

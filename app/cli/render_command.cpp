@@ -9,21 +9,13 @@
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/headless_renderer.hpp"
 #include "armlab/scenes/robot_pose.hpp"
+#include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
+#include "cli_options.hpp"
 
 namespace armlab::cli {
 namespace {
-
-double parseNumber(const std::string& option, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double value = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(value)) return value;
-  } catch (const std::exception&) {
-  }
-  throw InputError("render: " + option + " expects a number, got '" + text + "'");
-}
 
 int runRender(const std::vector<std::string>& args) {
   std::string scenarioName, pngPath, viewName = "home";
@@ -35,21 +27,21 @@ int runRender(const std::vector<std::string>& args) {
       require(i + 1 < args.size(), "render: " + a + " needs a value");
       return args[++i];
     };
-    if (a == "--at") at = parseNumber(a, value());
-    else if (a == "--png") pngPath = value();
-    else if (a == "--width") width = static_cast<int>(parseNumber(a, value()));
-    else if (a == "--height") height = static_cast<int>(parseNumber(a, value()));
-    else if (a == "--controller") controllerIndex = static_cast<int>(parseNumber(a, value()));
+    if (a == "--at") at = parseNumber(value(), a, 0.0, 1e6);
+    else if (a == "--png") pngPath = parsePath(value(), a);
+    else if (a == "--width") width = static_cast<int>(parseInteger(value(), a, 16, 8192));
+    else if (a == "--height") height = static_cast<int>(parseInteger(value(), a, 16, 8192));
+    else if (a == "--controller") controllerIndex = static_cast<int>(parseInteger(value(), a, 0, 1000));
     else if (a == "--view") viewName = value();
-    else if (!a.empty() && a[0] == '-') throw InputError("render: unknown option '" + a + "'");
+    else if (!a.empty() && a[0] == '-') throw InputError("render: unknown option " + quoteInput(a));
     else if (scenarioName.empty()) scenarioName = a;
-    else throw InputError("render: unexpected argument '" + a + "'");
+    else throw InputError("render: unexpected argument " + quoteInput(a));
   }
   require(!scenarioName.empty(), "render: missing SCENARIO (a scenario file or a preset name)");
   require(!pngPath.empty(), "render: missing --png FILE");
   require(at >= 0.0, "render: missing --at T (seconds, ≥ 0)");
-  require(viewName == "home" || viewName == "front", "render: --view must be 'home' or 'front', got '" + viewName + "'");
-  require(width >= 16 && width <= 8192 && height >= 16 && height <= 8192, "render: --width/--height must be 16…8192");
+  require(viewName == "home" || viewName == "front", "render: --view must be 'home' or 'front', got " + quoteInput(viewName));
+  checkOutputTarget(pngPath);
 
   const Scenario scenario =
       std::filesystem::exists(scenarioName) ? loadScenario(scenarioName) : loadPreset(scenarioName);

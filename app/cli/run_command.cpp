@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -10,8 +11,10 @@
 #include "armlab/control/registry.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/scenario.hpp"
+#include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
+#include "cli_options.hpp"
 
 namespace armlab::cli {
 namespace {
@@ -26,15 +29,6 @@ struct RunOptions {
   std::string saveScenarioPath;
 };
 
-std::vector<std::string> splitComma(const std::string& text) {
-  std::vector<std::string> parts;
-  std::stringstream stream(text);
-  std::string part;
-  while (std::getline(stream, part, ','))
-    if (!part.empty()) parts.push_back(part);
-  return parts;
-}
-
 RunOptions parseRunOptions(const std::vector<std::string>& args, bool allowControllers) {
   RunOptions options;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -43,15 +37,15 @@ RunOptions parseRunOptions(const std::vector<std::string>& args, bool allowContr
       require(i + 1 < args.size(), "option " + a + " needs a value");
       return args[++i];
     };
-    if (a == "--csv") options.csvPath = value();
+    if (a == "--csv") options.csvPath = parsePath(value(), a);
     else if (a == "--json") options.json = true;
     else if (a == "--timing") options.timing = true;
     else if (a == "--preset") options.preset = value();
-    else if (a == "--save-scenario") options.saveScenarioPath = value();
-    else if (allowControllers && a == "--controllers") options.controllers = splitComma(value());
-    else if (!a.empty() && a[0] == '-') throw InputError("unknown option " + a);
+    else if (a == "--save-scenario") options.saveScenarioPath = parsePath(value(), a);
+    else if (allowControllers && a == "--controllers") options.controllers = parseNameList(value(), a);
+    else if (!a.empty() && a[0] == '-') throw InputError("unknown option " + quoteInput(a));
     else {
-      require(options.scenarioPath.empty(), "only one scenario file may be given (got " + a + ")");
+      require(options.scenarioPath.empty(), "only one scenario file may be given (got " + quoteInput(a) + ")");
       options.scenarioPath = a;
     }
   }
@@ -70,14 +64,24 @@ std::string slug(const std::string& text) {
   return out.empty() ? "run" : out;
 }
 
-std::string csvPathFor(const std::string& base, const std::string& label, std::size_t count) {
-  if (count == 1) return base;
+/// One CSV path per run: the path itself for one run, else FILE-<label>.csv; labels that give the same name (two
+/// CTC runs) are numbered, FILE-ctc.csv and FILE-ctc-2.csv, so that no run's file overwrites another's.
+std::vector<std::string> csvPathsFor(const std::string& base, const std::vector<RunResult>& runs) {
+  if (runs.size() == 1) return {base};
   const auto dot = base.rfind('.');
   const auto slash = base.rfind('/');
   const bool hasExtension = dot != std::string::npos && (slash == std::string::npos || dot > slash);
   const std::string stem = hasExtension ? base.substr(0, dot) : base;
   const std::string extension = hasExtension ? base.substr(dot) : ".csv";
-  return stem + "-" + slug(label) + extension;
+  std::vector<std::string> paths;
+  std::set<std::string> taken;
+  for (const RunResult& run : runs) {
+    const std::string name = slug(run.label);
+    std::string path = stem + "-" + name + extension;
+    for (int copy = 2; !taken.insert(path).second; ++copy) path = stem + "-" + name + "-" + std::to_string(copy) + extension;
+    paths.push_back(path);
+  }
+  return paths;
 }
 
 nlohmann::ordered_json metricsJson(const RunResult& run) {
@@ -134,19 +138,32 @@ int executeRuns(Scenario scenario, const RunOptions& options) {
     }
     scenario = parseScenario(serializeScenario(scenario));  // validates the new list
   }
-  if (!options.saveScenarioPath.empty()) saveScenario(scenario, options.saveScenarioPath);
+  // Every check before any work: output folders, and whether each run's recording fits in memory.
+  if (!options.csvPath.empty()) checkOutputTarget(options.csvPath);
+  if (!options.saveScenarioPath.empty()) checkOutputTarget(options.saveScenarioPath);
+  for (std::size_t i = 0; i < scenario.controllers.size(); ++i)
+    requireRecordingFits(scenario, static_cast<int>(i), defaultRecordingLimitBytes());
   std::vector<RunResult> runs;
-  int exitCode = 0;
+  int exitCode = kExitOk;
   for (std::size_t i = 0; i < scenario.controllers.size(); ++i) {
     runs.push_back(runScenario(scenario, static_cast<int>(i)));
     const RunResult& run = runs.back();
     if (run.status != SimulationStatus::Finished) {
       std::cerr << "armlab-cli: " << run.label << ": " << run.message << '\n';
-      exitCode = 3;
+      exitCode = kExitRunFailed;
     }
   }
-  if (exitCode == 0 && !options.csvPath.empty())
-    for (const auto& run : runs) writeCsvAtomically(run.recording, csvPathFor(options.csvPath, run.label, runs.size()));
+  // All files or none: each is staged complete beside its target, then all are renamed.
+  StagedFiles outputs;
+  if (!options.saveScenarioPath.empty()) {
+    const std::string text = serializeScenario(scenario);
+    outputs.stage(options.saveScenarioPath, [&](std::ostream& out) { out << text; });
+  }
+  if (exitCode == kExitOk && !options.csvPath.empty()) {
+    const std::vector<std::string> paths = csvPathsFor(options.csvPath, runs);
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      outputs.stage(paths[i], [&](std::ostream& out) { writeCsv(runs[i].recording, out); });
+  }
   if (options.json) {
     nlohmann::ordered_json out;
     out["scenario"] = scenario.name;
@@ -162,10 +179,11 @@ int executeRuns(Scenario scenario, const RunOptions& options) {
       entry["joints"] = metricsJson(run);
       out["runs"].push_back(entry);
     }
-    std::cout << out.dump(2) << '\n';
-  } else if (exitCode == 0) {
+    writeStandardOutput(out.dump(2) + "\n");
+  } else if (exitCode == kExitOk) {
     printTable(scenario, runs);
   }
+  outputs.commit();
   if (options.timing)
     for (const auto& run : runs)
       std::cerr << "timing: " << run.label << ": " << run.metrics.duration << " s simulated in "
@@ -185,7 +203,9 @@ const CommandRegistrar runCommand({
     "  --csv FILE     per-step recording as CSV (one file per controller: FILE-<label>.csv when several)\n"
     "  --json         metrics as JSON on stdout instead of the table\n"
     "  --timing       report simulated seconds per wall second on stderr\n"
-    "exit codes: 0 ok, 2 bad input, 3 a run diverged or failed (no CSV is written then)",
+    "  --save-scenario FILE  the scenario as run, as JSON\n"
+    "Outputs are all-or-nothing: every file is written complete beside its target and then renamed; when a run\n"
+    "diverges no CSV is written.",
     [](const std::vector<std::string>& args) {
       const RunOptions options = parseRunOptions(args, false);
       return executeRuns(scenarioFrom(options), options);
@@ -208,7 +228,7 @@ const CommandRegistrar presetsCommand({
     "usage: armlab-cli presets [--show NAME]",
     [](const std::vector<std::string>& args) {
       if (args.size() == 2 && args[0] == "--show") {
-        std::cout << serializeScenario(loadPreset(args[1]));
+        writeStandardOutput(serializeScenario(loadPreset(args[1])));
         return 0;
       }
       require(args.empty(), "usage: armlab-cli presets [--show NAME]");

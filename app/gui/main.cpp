@@ -5,9 +5,13 @@
 #include <QCommandLineParser>
 #include <QSlider>
 #include <QTimer>
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 
+#include "armlab/ik/ik_presets.hpp"
 #include "armlab/scenario/presets.hpp"
+#include "armlab/util/error.hpp"
 #include "armlab/util/process_memory.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "benchmark_mode.hpp"
@@ -49,6 +53,37 @@ int main(int argc, char** argv) {
   parser.addOptions({ikPreset, ikDrag, lmi, preset, controllers, disturbance, duration, run, no3d, speed, bench, benchReport,
                      benchRepaint});
   parser.process(app);
+  // Every option is checked before the window opens: a bad value is one line on stderr and exit 2 (a negative
+  // --bench once became a negative timer interval that never fired).
+  const auto fail = [](const std::string& message) {
+    std::cerr << "armlab: error: " << message << "\n";
+    std::exit(armlab::kExitBadInput);
+  };
+  const auto number = [&](const QCommandLineOption& option, double minimum, double maximum) {
+    bool parsed = false;
+    const double value = parser.value(option).toDouble(&parsed);
+    const std::string name = "--" + option.names().first().toStdString();
+    if (!parsed || !std::isfinite(value) || value < minimum || value > maximum)
+      fail("option " + name + ": " + armlab::quoteInput(parser.value(option).toStdString()) + " is not a number in [" +
+           QString::number(minimum).toStdString() + ", " + QString::number(maximum).toStdString() + "]");
+    return value;
+  };
+  if (parser.isSet(bench)) number(bench, 0.1, 86400.0);
+  if (parser.isSet(speed)) number(speed, 0.0, 1e6);
+  if (parser.isSet(duration)) number(duration, 1e-6, 1e6);
+  if (parser.isSet(benchRepaint) && parser.value(benchRepaint) != "natural" && parser.value(benchRepaint) != "full")
+    fail("option --bench-repaint: " + armlab::quoteInput(parser.value(benchRepaint).toStdString()) +
+         " is not 'natural' or 'full'");
+  if (parser.isSet(ikPreset)) {
+    const std::string name = parser.value(ikPreset).toStdString();
+    std::string known;
+    bool found = false;
+    for (const armlab::IkPresetInfo& info : armlab::ikPresets()) {
+      found = found || info.name == name;
+      known += (known.empty() ? "" : ", ") + info.name;
+    }
+    if (!found) fail("option --ik: unknown experiment " + armlab::quoteInput(name) + " (known: " + known + ")");
+  }
 
   armlab::gui::MainWindow::Options options;
   options.with3dView = QGuiApplication::platformName() != "offscreen" && !parser.isSet(no3d);

@@ -7,3 +7,14 @@ armlab_add_test(armlab_core_control_tests SOURCES test_controllers.cpp test_pres
 armlab_add_test(armlab_core_scenario_tests SOURCES test_scenario.cpp test_cli.cpp)
 target_compile_definitions(armlab_core_scenario_tests PRIVATE ARMLAB_CLI_PATH="$<TARGET_FILE:armlab-cli>")
 add_dependencies(armlab_core_scenario_tests armlab-cli)
+
+# The bad-input corpus runs the CLI and, when it is built, the workbench (its options are checked before a window).
+armlab_add_test(armlab_bad_input_tests SOURCES test_bad_input.cpp)
+target_compile_definitions(armlab_bad_input_tests PRIVATE ARMLAB_CLI_PATH="$<TARGET_FILE:armlab-cli>")
+add_dependencies(armlab_bad_input_tests armlab-cli)
+if(TARGET armlab)
+  target_compile_definitions(armlab_bad_input_tests PRIVATE ARMLAB_GUI_PATH="$<TARGET_FILE:armlab>")
+  add_dependencies(armlab_bad_input_tests armlab)
+else()
+  target_compile_definitions(armlab_bad_input_tests PRIVATE ARMLAB_GUI_PATH="")
+endif()

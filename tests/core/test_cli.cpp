@@ -110,7 +110,7 @@ TEST_F(Cli, DivergingGainsExitThreeWithoutCsv) {
 
 TEST_F(Cli, UnwritableCsvPathIsAnErrorNotACrash) {
   const CliResult result = runCli("run --preset default --csv " + path("no/such/folder/out.csv"));
-  EXPECT_EQ(result.exitCode, 1) << result.output;
+  EXPECT_EQ(result.exitCode, 4) << result.output;  // an output that cannot be written: exit 4 (README)
   EXPECT_NE(result.output.find("cannot write"), std::string::npos) << result.output;
 }
 

@@ -32,7 +32,7 @@ int ParameterSet::find(const std::string& name) const {
 
 double ParameterSet::value(const std::string& name) const {
   const int index = find(name);
-  require(index >= 0, "unknown parameter \"" + name + "\"");
+  require(index >= 0, "unknown parameter " + quoteInput(name));
   return values_[index];
 }
 
@@ -50,7 +50,7 @@ void ParameterSet::set(int index, double value) {
 
 void ParameterSet::set(const std::string& name, double value) {
   const int index = find(name);
-  require(index >= 0, "unknown parameter \"" + name + "\"");
+  require(index >= 0, "unknown parameter " + quoteInput(name));
   set(index, value);
 }
 
@@ -70,7 +70,7 @@ void ParameterSet::setGroup(const std::string& group, const std::vector<double>&
     std::string known;
     for (const auto& spec : specs_)
       if (known.find(spec.group) == std::string::npos) known += (known.empty() ? "" : ", ") + spec.group;
-    throw InputError("unknown parameter \"" + group + "\" (known: " + known + ")");
+    throw InputError("unknown parameter " + quoteInput(group) + " (known: " + known + ")");
   }
   require(values.size() == 1 || values.size() == members.size(),
           "parameter " + group + " needs 1 or " + std::to_string(members.size()) + " values, got " +

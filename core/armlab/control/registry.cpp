@@ -35,7 +35,7 @@ std::unique_ptr<Controller> makeController(const std::string& kind, int dof) {
     if (info.kind == kind) return info.create(dof);
     known += (known.empty() ? "" : ", ") + info.kind;
   }
-  throw InputError("unknown controller \"" + kind + "\" (known: " + known + ")");
+  throw InputError("unknown controller " + quoteInput(kind) + " (known: " + known + ")");
 }
 
 const std::vector<RobotInfo>& robotKinds() {

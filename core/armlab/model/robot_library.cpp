@@ -136,7 +136,7 @@ std::unique_ptr<DynamicsModel> makeDynamicRobot(const std::string& name, bool gr
   if (name == "puma560") return std::make_unique<SerialChainDynamics>(makePuma560Dynamics(gravity));
   std::string known;
   for (const std::string& candidate : dynamicRobotNames()) known += (known.empty() ? "" : ", ") + candidate;
-  throw InputError("unknown dynamic robot '" + name + "' (known: " + known + ")");
+  throw InputError("unknown dynamic robot " + quoteInput(name) + " (known: " + known + ")");
 }
 
 }  // namespace armlab

@@ -24,7 +24,7 @@ Scenario loadPreset(const std::string& name) {
   }
   std::string known;
   for (const auto& n : presetNames()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("unknown preset \"" + name + "\" (known: " + known + ")");
+  throw InputError("unknown preset " + quoteInput(name) + " (known: " + known + ")");
 }
 
 }  // namespace armlab

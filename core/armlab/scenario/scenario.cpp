@@ -1,10 +1,16 @@
 #include "armlab/scenario/scenario.hpp"
 
 #include <chrono>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -53,7 +59,7 @@ class ObjectReader {
     if (!allowed.empty() && !allowed.count(s)) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError("scenario: " + keyPath(key) + " = \"" + s + "\" is not one of: " + list);
+      throw InputError("scenario: " + keyPath(key) + " = " + quoteInput(s) + " is not one of: " + list);
     }
     return s;
   }
@@ -96,7 +102,7 @@ class ObjectReader {
   /// Throws naming the first key that was never read.
   void rejectUnknown() const {
     for (auto it = object_.begin(); it != object_.end(); ++it)
-      if (!used_.count(it.key())) throw InputError("scenario: unknown key \"" + keyPath(it.key()) + "\"");
+      if (!used_.count(it.key())) throw InputError("scenario: unknown key " + quoteInput(keyPath(it.key())));
   }
 
  private:
@@ -104,6 +110,12 @@ class ObjectReader {
   std::string path_;
   std::set<std::string> used_;
 };
+
+std::string formatted(double value) {
+  std::ostringstream out;
+  out << value;
+  return out.str();
+}
 
 const std::set<std::string> kTrajectoryKinds = {"thesis_4_57", "thesis_4_103", "thesis_5_25", "setpoint", "sines",
                                                 "expression"};
@@ -227,8 +239,12 @@ SimulatorConfig parseSimulation(const Json& json) {
   SimulatorConfig config;
   const std::string integrator = reader.text("integrator", "rk4", {"rk4", "dopri45"});
   config.scheme = integrator == "rk4" ? IntegratorScheme::RungeKutta4 : IntegratorScheme::DormandPrince45;
-  config.step = reader.number("step", config.step, 0.0, 1.0, true);
+  // 1 ns at the least: a denormal step would pass "> 0" and fail later, far from its key.
+  config.step = reader.number("step", config.step, 1e-9, 1.0);
   config.duration = reader.number("duration", config.duration, 0.0, 1e6, true);
+  require(config.step <= config.duration, "scenario: simulation.step = " + formatted(config.step) +
+                                              " s is longer than simulation.duration = " +
+                                              formatted(config.duration) + " s");
   const std::string mode = reader.text("controller_mode", "continuous", {"continuous", "sampled"});
   config.controllerMode = mode == "continuous" ? ControllerMode::Continuous : ControllerMode::Sampled;
   config.controlPeriod = reader.number("control_period", config.step, 0.0, 10.0, true);
@@ -236,7 +252,9 @@ SimulatorConfig parseSimulation(const Json& json) {
   config.absoluteTolerance = reader.number("absolute_tolerance", config.absoluteTolerance, 0.0, 1.0, true);
   config.minimumStep = reader.number("minimum_step", config.minimumStep, 0.0, 1.0, true);
   config.stateBound = reader.number("state_bound", config.stateBound, 0.0, 1e300, true);
-  config.recordEvery = static_cast<int>(reader.number("record_every", 1, 1, 1e6));
+  const double recordEvery = reader.number("record_every", 1, 1, 1e6);
+  require(recordEvery == std::floor(recordEvery), "scenario: simulation.record_every must be a whole number");
+  config.recordEvery = static_cast<int>(recordEvery);
   require(config.duration / config.step <= 1e9, "scenario: simulation.duration / simulation.step exceeds 1e9 steps");
   reader.rejectUnknown();
   return config;
@@ -309,7 +327,7 @@ std::unique_ptr<Trajectory> makeTrajectory(const TrajectorySpec& spec, int dof) 
     for (int j = 0; j < dof; ++j) terms.push_back({{amplitude[j], frequency[j], phase[j]}});
     trajectory = makeSineSumTrajectory(offset, terms, "joint sines");
   }
-  else throw InputError("scenario: unknown trajectory \"" + spec.kind + "\"");
+  else throw InputError("scenario: unknown trajectory " + quoteInput(spec.kind));
   require(trajectory->dof() == dof, "scenario: trajectory has " + std::to_string(trajectory->dof()) +
                                         " joints but the robot has " + std::to_string(dof));
   return trajectory;
@@ -326,7 +344,7 @@ std::unique_ptr<Disturbance> makeDisturbance(const DisturbanceSpec& spec, int do
                 std::to_string(dof) + ")");
     return makeExpressionDisturbance(spec.expressions);
   }
-  throw InputError("scenario: unknown disturbance \"" + spec.kind + "\"");
+  throw InputError("scenario: unknown disturbance " + quoteInput(spec.kind));
 }
 
 std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec, int dof, const std::string& path) {
@@ -343,13 +361,86 @@ std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec,
 
 }  // namespace
 
-Scenario parseScenario(const std::string& jsonText) {
-  Json json;
-  try {
-    json = Json::parse(jsonText);
-  } catch (const Json::parse_error& error) {
-    throw InputError(std::string("scenario: malformed JSON: ") + error.what());
+namespace {
+
+/// Where the parser is in the document ("controllers[1].parameters.kp"), kept from the parser's callback events so
+/// that an error raised while reading a value (a number overflow, a duplicate key) names the key it belongs to.
+class JsonPathTracker {
+ public:
+  bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
+    using Event = Json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        startElement();
+        frames_.push_back(Frame{event == Event::array_start, -1, {}, {}});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        frames_.pop_back();
+        break;
+      case Event::key: {
+        Frame& frame = frames_.back();
+        frame.key = parsed.get<std::string>();
+        // JSON leaves duplicate names undefined and nlohmann keeps the last: refuse them, naming the key.
+        require(frame.keys.insert(frame.key).second, "scenario: duplicate key " + quoteInput(path()));
+        break;
+      }
+      case Event::value:
+        startElement();
+        break;
+    }
+    return true;
   }
+  std::string path() const {
+    std::string text;
+    for (const Frame& frame : frames_) {
+      if (frame.array && frame.index >= 0) text += "[" + std::to_string(frame.index) + "]";
+      if (!frame.array && !frame.key.empty()) text += (text.empty() ? "" : ".") + frame.key;
+    }
+    return text;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    int index;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void startElement() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::vector<Frame> frames_;
+};
+
+/// nlohmann's message without its "[json.exception.parse_error.101] " prefix.
+std::string jsonProblem(const Json::exception& error) {
+  std::string text = error.what();
+  if (!text.empty() && text.front() == '[') {
+    const auto close = text.find("] ");
+    if (close != std::string::npos) text = text.substr(close + 2);
+  }
+  return boundedMessage(text, 200);
+}
+
+Json parseJsonNamingTheKey(const std::string& jsonText) {
+  JsonPathTracker tracker;
+  try {
+    return Json::parse(jsonText, std::ref(tracker));
+  } catch (const Json::exception& error) {
+    // parse_error (syntax), out_of_range (a number like 1e999 overflows a double), and any other JSON error.
+    const std::string where = tracker.path();
+    const bool overflow = dynamic_cast<const Json::out_of_range*>(&error) != nullptr;
+    throw InputError("scenario: " + std::string(overflow ? "" : "malformed JSON: ") +
+                     (where.empty() ? "" : where + ": ") + jsonProblem(error));
+  }
+}
+
+}  // namespace
+
+Scenario parseScenario(const std::string& jsonText) {
+  const Json json = parseJsonNamingTheKey(jsonText);
   ObjectReader reader(json, "");
   Scenario scenario;
   scenario.name = reader.text("name", scenario.name);
@@ -395,11 +486,26 @@ Scenario parseScenario(const std::string& jsonText) {
 }
 
 Scenario loadScenario(const std::string& path) {
+  return parseScenario(readScenarioText(path));
+}
+
+std::string readScenarioText(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  require(fs::exists(status), "scenario: cannot open " + quoteInput(path) + ": no such file");
+  require(!fs::is_directory(status), "scenario: " + quoteInput(path) + " is a folder, not a scenario file");
   std::ifstream in(path, std::ios::binary);
-  require(static_cast<bool>(in), "scenario: cannot open " + path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseScenario(text.str());
+  require(static_cast<bool>(in), "scenario: cannot open " + quoteInput(path) + ": " + std::strerror(errno));
+  // Read at most one byte past the cap, so that /dev/zero or a huge file is refused without reading it all.
+  std::string text(kScenarioFileSizeLimit + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  require(!in.bad(), "scenario: cannot read " + quoteInput(path) + ": " + std::strerror(errno));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  require(text.size() <= kScenarioFileSizeLimit, "scenario: " + quoteInput(path) + " is larger than " +
+                                                      std::to_string(kScenarioFileSizeLimit >> 20) +
+                                                      " MiB: not a scenario file");
+  return text;
 }
 
 std::string serializeScenario(const Scenario& s) {
@@ -518,8 +624,37 @@ SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex) {
   return setup;
 }
 
+std::uint64_t estimatedRecordingBytes(const Scenario& scenario, int controllerIndex) {
+  const SimulationSetup setup = buildSimulation(scenario, controllerIndex);
+  const SimulatorConfig& config = scenario.simulation;
+  const double rows = std::floor(config.duration / config.step / config.recordEvery) + 2.0;
+  const double columns = 1.0 + Recording::kPerJoint * setup.nominal->dof() +
+                         static_cast<double>(setup.controller->internalNames().size());
+  return static_cast<std::uint64_t>(std::min(rows * columns * sizeof(double), 1.8e19));
+}
+
+void requireRecordingFits(const Scenario& scenario, int controllerIndex, std::uint64_t limitBytes) {
+  const std::uint64_t bytes = estimatedRecordingBytes(scenario, controllerIndex);
+  if (bytes <= limitBytes) return;
+  const SimulatorConfig& config = scenario.simulation;
+  const auto gib = [](double b) { return formatted(std::round(b / double(1 << 30) * 10.0) / 10.0) + " GiB"; };
+  const double every = std::ceil(static_cast<double>(bytes) / static_cast<double>(limitBytes) * config.recordEvery);
+  throw InputError("scenario: simulation.duration = " + formatted(config.duration) + " s at simulation.step = " +
+                   formatted(config.step) + " s would record " + gib(static_cast<double>(bytes)) +
+                   ", more than the " + gib(static_cast<double>(limitBytes)) +
+                   " allowed (half of this machine's memory); set simulation.record_every to at least " +
+                   formatted(every) + " or shorten the run");
+}
+
+std::uint64_t defaultRecordingLimitBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || pageSize <= 0) return std::uint64_t{4} << 30;
+  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(pageSize) / 2;
+}
+
 RunResult runScenario(const Scenario& scenario, int controllerIndex) {
   RunResult result;
+  requireRecordingFits(scenario, controllerIndex, defaultRecordingLimitBytes());
   SimulationSetup setup = buildSimulation(scenario, controllerIndex);
   const ControllerSpec& spec = scenario.controllers[controllerIndex];
   result.label = spec.label.empty() ? setup.controller->displayName() : spec.label;

@@ -69,7 +69,12 @@ struct Scenario {
 
 /// Parses JSON text; throws InputError("scenario: <key path>: <problem>") on malformed JSON or bad values.
 Scenario parseScenario(const std::string& jsonText);
+/// Reads and parses a scenario file: a folder, a missing file, a read error or a file over
+/// kScenarioFileSizeLimit is an InputError naming the path.
 Scenario loadScenario(const std::string& path);
+inline constexpr std::size_t kScenarioFileSizeLimit = std::size_t{16} << 20;
+/// The text of a scenario file, with loadScenario's checks (also used for sweep specifications).
+std::string readScenarioText(const std::string& path);
 std::string serializeScenario(const Scenario& scenario);
 /// Written atomically.
 void saveScenario(const Scenario& scenario, const std::string& path);
@@ -86,6 +91,17 @@ struct RunResult {
   RunMetrics metrics;
   double wallSeconds = 0;
 };
+/// Runs controllers[index]; first refuses (InputError naming simulation.record_every) a run whose recording would
+/// not fit in memory (requireRecordingFits with defaultRecordingLimitBytes()).
 RunResult runScenario(const Scenario& scenario, int controllerIndex = 0);
+
+/// Memory the run's recording will take: rows (duration / step / record_every) × columns (t, 8 per joint and the
+/// controller's internals) × 8 bytes.
+std::uint64_t estimatedRecordingBytes(const Scenario& scenario, int controllerIndex = 0);
+/// Throws InputError naming simulation.record_every (with the smallest value that fits) when the estimate exceeds
+/// `limitBytes`. The workbench spills long recordings to disk and does not need it; the CLI and sweeps hold them.
+void requireRecordingFits(const Scenario& scenario, int controllerIndex, std::uint64_t limitBytes);
+/// Half of the machine's physical memory.
+std::uint64_t defaultRecordingLimitBytes();
 
 }  // namespace armlab

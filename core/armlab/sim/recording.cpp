@@ -83,28 +83,30 @@ void Recording::eraseFirstRows(std::size_t count) {
     column.values.erase(column.values.begin(), column.values.begin() + static_cast<std::ptrdiff_t>(count));
 }
 
-void writeCsvAtomically(const Recording& recording, const std::string& path, double fromTime, double toTime) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    const int columns = recording.columnCount();
+void writeCsv(const Recording& recording, std::ostream& out, double fromTime, double toTime) {
+  const int columns = recording.columnCount();
+  for (int c = 0; c < columns; ++c) {
+    const auto& column = recording.column(c);
+    out << (c ? "," : "") << column.name;
+    if (!column.unit.empty()) out << " [" << column.unit << "]";
+  }
+  out << '\n';
+  char buffer[32];
+  const auto& time = recording.column(Recording::kTime).values;
+  for (std::size_t r = 0; r < recording.rowCount(); ++r) {
+    if (time[r] < fromTime || time[r] > toTime) continue;
     for (int c = 0; c < columns; ++c) {
-      const auto& column = recording.column(c);
-      out << (c ? "," : "") << column.name;
-      if (!column.unit.empty()) out << " [" << column.unit << "]";
+      // Shortest representation that round-trips: the CSV holds the recorded doubles exactly.
+      const auto result = std::to_chars(buffer, buffer + sizeof buffer, recording.column(c).values[r]);
+      if (c) out << ',';
+      out.write(buffer, result.ptr - buffer);
     }
     out << '\n';
-    char buffer[32];
-    const auto& time = recording.column(Recording::kTime).values;
-    for (std::size_t r = 0; r < recording.rowCount(); ++r) {
-      if (time[r] < fromTime || time[r] > toTime) continue;
-      for (int c = 0; c < columns; ++c) {
-        // Shortest representation that round-trips: the CSV holds the recorded doubles exactly.
-        const auto result = std::to_chars(buffer, buffer + sizeof buffer, recording.column(c).values[r]);
-        if (c) out << ',';
-        out.write(buffer, result.ptr - buffer);
-      }
-      out << '\n';
-    }
-  });
+  }
+}
+
+void writeCsvAtomically(const Recording& recording, const std::string& path, double fromTime, double toTime) {
+  writeFileAtomically(path, [&](std::ostream& out) { writeCsv(recording, out, fromTime, toTime); });
 }
 
 }  // namespace armlab

@@ -1,6 +1,7 @@
 #pragma once
 // Columnar, append-only time-series of a run (Drake vector_log_sink: the log never feeds back into the run).
 // Charts, the CSV exporter and the metrics all read it.
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ class Recording {
   int dof_ = 0;
   std::vector<RecordingColumn> columns_;
 };
+
+/// Writes the recording (rows with t in [fromTime, toTime]) as CSV to `out` (the format of writeCsvAtomically).
+void writeCsv(const Recording& recording, std::ostream& out, double fromTime = -1e300, double toTime = 1e300);
 
 /// Writes the recording (rows with t in [fromTime, toTime]) as CSV: a header "name [unit]" per column, full
 /// precision. Written to a temporary file in the same folder and renamed, so a failure never leaves a partial file.

@@ -3,11 +3,14 @@
 #include <GL/osmesa.h>
 
 #include <cstring>
-#include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include <osg/Image>
-#include <osgDB/WriteFile>
+#include <osgDB/ReaderWriter>
+#include <osgDB/Registry>
+
+#include "armlab/util/atomic_file.hpp"
 #include <osgViewer/Viewer>
 
 namespace armlab::scenes {
@@ -70,16 +73,16 @@ void writePng(const RgbaImage& image, const std::string& path) {
   for (int y = 0; y < image.height; ++y)  // osg::Image is bottom-up
     std::memcpy(osgImage->data(0, static_cast<unsigned>(image.height - 1 - y)),
                 &image.pixels[static_cast<std::size_t>(y) * stride], stride);
-  // Write beside the target and rename, so a failed write never leaves a partial PNG.
-  const std::string temporary = path + ".tmp.png";
-  if (!osgDB::writeImageFile(*osgImage, temporary)) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error("render: could not write " + path + " (no png plugin, or the folder is not writable)");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) throw std::runtime_error("render: could not write " + path + ": " + error.message());
+  // Encoded in memory first: osgDB::writeImageFile(image, path) reports success when the disk fills (libpng's
+  // writes are unchecked), so the bytes go through the checked, atomic writer instead.
+  osgDB::ReaderWriter* png = osgDB::Registry::instance()->getReaderWriterForExtension("png");
+  if (!png) throw std::runtime_error("render: OpenSceneGraph's PNG plugin (osgdb_png) is not installed");
+  std::ostringstream encoded(std::ios::binary);
+  const osgDB::ReaderWriter::WriteResult result = png->writeImage(*osgImage, encoded);
+  if (!result.success() || encoded.str().empty())
+    throw std::runtime_error("render: the PNG encoder failed" + (result.message().empty() ? std::string() : ": " + result.message()));
+  const std::string bytes = encoded.str();
+  writeFileAtomically(path, [&](std::ostream& out) { out.write(bytes.data(), static_cast<std::streamsize>(bytes.size())); });
 }
 
 }  // namespace armlab::scenes

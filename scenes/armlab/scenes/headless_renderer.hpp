@@ -40,7 +40,8 @@ class HeadlessRenderer {
   int height_;
 };
 
-/// Writes `image` as PNG through OSG's png plugin; throws std::runtime_error naming the path on failure.
+/// Writes `image` as PNG through OSG's png plugin, atomically; throws OutputError naming the path when the file
+/// cannot be written (the old file stays), std::runtime_error when the encoder is missing or fails.
 void writePng(const RgbaImage& image, const std::string& path);
 
 }  // namespace armlab::scenes

@@ -1,0 +1,165 @@
+// The bad-input corpus (issue 17): every class of hostile input to armlab-cli (and the workbench's options), each
+// case asserting the exit code, that the message names the key or option, that the message stays short, and that
+// no file in the working folder was created or changed.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exitCode;
+  std::string output;  // stdout and stderr
+};
+
+Outcome runShell(const std::string& command) {
+  FILE* pipe = popen(("cd " + command + " 2>&1").c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), output};
+}
+
+/// Every regular file below `folder` with its content: compared before and after a command.
+std::map<std::string, std::string> snapshot(const fs::path& folder) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    const std::string name = fs::relative(entry.path(), folder).string();
+    if (entry.is_directory()) {
+      files[name + "/"] = "";
+      continue;
+    }
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    files[name] = text.str();
+  }
+  return files;
+}
+
+struct BadInputCase {
+  const char* name;
+  std::map<std::string, std::string> files;  // created in the case's folder before the command
+  std::string command;                       // run in that folder; "CLI" is replaced by the armlab-cli path
+  int exitCode;
+  std::vector<std::string> messageNames;     // each must appear in the output
+};
+
+std::string replaceAll(std::string text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+class BadInput : public ::testing::TestWithParam<BadInputCase> {};
+
+TEST_P(BadInput, FailsWithItsExitCodeAShortMessageNamingTheCauseAndNoOutputChanged) {
+  const BadInputCase& c = GetParam();
+  if (c.command.find("GUI") != std::string::npos && std::string(ARMLAB_GUI_PATH).empty())
+    GTEST_SKIP() << "the workbench is not built (ARMLAB_BUILD_GUI=OFF)";
+  const fs::path folder = fs::temp_directory_path() / ("armlab_bad_input_" + std::to_string(::getpid()) + "_" + c.name);
+  fs::remove_all(folder);
+  fs::create_directories(folder / "a_folder");
+  // An output that exists before: a failed command must leave it exactly as it was.
+  std::ofstream(folder / "existing.csv") << "old content\n";
+  std::ofstream(folder / "existing.png") << "old image\n";
+  for (const auto& [name, text] : c.files) {
+    fs::create_directories((folder / name).parent_path());
+    std::ofstream(folder / name) << text;
+  }
+  const auto before = snapshot(folder);
+
+  std::string command = replaceAll(c.command, "CLI", ARMLAB_CLI_PATH);
+  command = replaceAll(command, "GUI", ARMLAB_GUI_PATH);
+  const Outcome outcome = runShell(folder.string() + " && " + command);
+
+  EXPECT_EQ(outcome.exitCode, c.exitCode) << c.command << "\n" << outcome.output;
+  for (const std::string& name : c.messageNames)
+    EXPECT_NE(outcome.output.find(name), std::string::npos) << "message does not name " << name << ":\n" << outcome.output;
+  EXPECT_LT(outcome.output.size(), 1200u) << "message too long: " << outcome.output.substr(0, 300);
+  EXPECT_EQ(snapshot(folder), before) << "a file was created or changed by: " << c.command;
+  fs::remove_all(folder);
+}
+
+const std::string kBigName(5'000'000, 'x');
+
+INSTANTIATE_TEST_SUITE_P(
+    Corpus, BadInput,
+    ::testing::Values(
+        // JSON errors mapped to their key: overflow, duplicate keys, syntax.
+        BadInputCase{"number_overflow", {{"s.json", R"({"simulation": {"duration": 1e999}})"}},
+                     "CLI run s.json --csv out.csv", 2, {"simulation.duration", "overflow"}},
+        BadInputCase{"duplicate_key", {{"s.json", R"({"seed": 1, "robot": {"gravity": true, "gravity": false}})"}},
+                     "CLI run s.json --csv out.csv", 2, {"duplicate key", "robot.gravity"}},
+        BadInputCase{"syntax_in_array", {{"s.json", R"({"controllers": [{"kind": "ctc"}, {"kind": ]})"}},
+                     "CLI run s.json", 2, {"malformed JSON", "controllers[1].kind"}},
+        // Steps and durations that pass "> 0" but cannot run.
+        BadInputCase{"denormal_step", {{"s.json", R"({"simulation": {"step": 5e-324}})"}}, "CLI run s.json", 2,
+                     {"simulation.step"}},
+        BadInputCase{"step_longer_than_duration", {{"s.json", R"({"simulation": {"step": 0.5, "duration": 0.1}})"}},
+                     "CLI run s.json", 2, {"simulation.step", "simulation.duration"}},
+        BadInputCase{"record_every_fraction", {{"s.json", R"({"simulation": {"record_every": 2.5}})"}},
+                     "CLI run s.json", 2, {"simulation.record_every"}},
+        // Inputs without bounds.
+        BadInputCase{"recording_too_large", {{"s.json", R"({"simulation": {"duration": 1000000}})"}},
+                     "CLI run s.json --csv out.csv", 2, {"simulation.record_every"}},
+        BadInputCase{"scenario_is_a_folder", {}, "CLI run a_folder", 2, {"a_folder", "is a folder"}},
+        BadInputCase{"scenario_is_dev_zero", {}, "CLI run /dev/zero", 2, {"/dev/zero", "MiB"}},
+        BadInputCase{"huge_controller_name", {}, "CLI compare --preset default --controllers " + kBigName.substr(0, 100000), 2,
+                     {"unknown controller", "bytes"}},
+        BadInputCase{"huge_key_in_scenario", {{"s.json", "{\"" + kBigName + "\": 1}"}}, "CLI run s.json", 2,
+                     {"unknown key", "bytes"}},
+        // Options checked for type, range and finiteness before any work.
+        BadInputCase{"empty_csv_path", {}, "CLI run --preset default --csv ''", 2, {"--csv"}},
+        BadInputCase{"controllers_only_commas", {}, "CLI compare --preset default --controllers , --csv out.csv", 2,
+                     {"--controllers"}},
+        BadInputCase{"controllers_empty_entry", {}, "CLI compare --preset default --controllers ctc,,pid", 2,
+                     {"--controllers"}},
+        BadInputCase{"ik_negative_gain", {}, "CLI ik --model planar_2link --trajectory point --point 1,1 --method dls --gain -5 --csv out.csv",
+                     2, {"--gain"}},
+        BadInputCase{"ik_iterations_nan", {}, "CLI ik --model planar_2link --target 1,1,0 --max-iterations nan", 2,
+                     {"--max-iterations"}},
+        BadInputCase{"lmi_huge_gains", {}, "CLI lmi analyze --kp 1e300 --kv 1e300", 2, {"--kp"}},
+        BadInputCase{"lmi_dof_huge", {}, "CLI lmi synthesize --dof 1e10", 2, {"--dof"}},
+        BadInputCase{"lmi_unknown_mode_one_line", {}, "CLI lmi nosuch", 2, {"nosuch", "--help"}},
+        BadInputCase{"render_width_huge", {}, "CLI render default --at 1 --png existing.png --width 1e10", 2,
+                     {"--width"}},
+        BadInputCase{"render_width_nan", {}, "CLI render default --at 1 --png existing.png --width nan", 2,
+                     {"--width"}},
+        // muparser 2.3.3 folds constant && / || through an int cast: refused, naming the expression.
+        BadInputCase{"expression_logical_and",
+                     {{"s.json", R"({"trajectory": {"kind": "expression", "expressions": ["0.5&&1", "0"]}})"}},
+                     "CLI run s.json", 2, {"&&", "0.5&&1"}},
+        BadInputCase{"expression_logical_or_ub",
+                     {{"s.json", R"({"perturbations": {"disturbance": {"kind": "expression", "expressions": ["1||acos(2)", "0"]}}})"}},
+                     "CLI run s.json", 2, {"||"}},
+        // Outputs that cannot be written: exit 4, the old file untouched, no temporary left behind.
+        BadInputCase{"render_png_is_a_folder", {}, "CLI render default --at 0.1 --png a_folder", 4, {"a_folder", "folder"}},
+        BadInputCase{"json_to_full_device", {}, "CLI run --preset default --json > /dev/full", 4, {"standard output"}},
+        BadInputCase{"table_to_full_device", {}, "CLI presets > /dev/full", 4, {"standard output"}},
+        BadInputCase{"csv_over_file_size_limit", {}, "ulimit -f 8 && CLI run --preset default --csv existing.csv", 4,
+                     {"existing.csv"}},
+        BadInputCase{"render_over_file_size_limit", {}, "ulimit -f 1 && CLI render default --at 0.1 --png existing.png",
+                     4, {"existing.png"}},
+        BadInputCase{"second_csv_unwritable_writes_none", {{"out-pid.csv/keep", "x"}},
+                     "CLI compare --preset default --controllers ctc,pid --csv out.csv", 4, {"out-pid.csv"}},
+        BadInputCase{"output_folder_missing", {}, "CLI run --preset default --save-scenario no/such/s.json", 4,
+                     {"no/such"}},
+        // The workbench's options, checked before a window opens.
+        BadInputCase{"gui_bench_negative", {}, "QT_QPA_PLATFORM=offscreen timeout 20 GUI --bench -1", 2, {"--bench"}},
+        BadInputCase{"gui_bench_nan", {}, "QT_QPA_PLATFORM=offscreen timeout 20 GUI --bench nan", 2, {"--bench"}},
+        BadInputCase{"gui_unknown_ik_experiment", {}, "QT_QPA_PLATFORM=offscreen timeout 20 GUI --ik nosuch", 2,
+                     {"--ik", "nosuch"}}),
+    [](const ::testing::TestParamInfo<BadInputCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
