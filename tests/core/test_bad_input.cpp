@@ -22,7 +22,8 @@ struct Outcome {
 };
 
 Outcome runShell(const std::string& command) {
-  FILE* pipe = popen(("cd " + command + " 2>&1").c_str(), "r");
+  // The group takes stderr to the pipe while a case may send its own stdout elsewhere (> /dev/full).
+  FILE* pipe = popen(("(cd " + command + ") 2>&1").c_str(), "r");
   std::string output;
   char buffer[4096];
   while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
@@ -141,7 +142,7 @@ INSTANTIATE_TEST_SUITE_P(
                      {{"s.json", R"({"trajectory": {"kind": "expression", "expressions": ["0.5&&1", "0"]}})"}},
                      "CLI run s.json", 2, {"&&", "0.5&&1"}},
         BadInputCase{"expression_logical_or_ub",
-                     {{"s.json", R"({"perturbations": {"disturbance": {"kind": "expression", "expressions": ["1||acos(2)", "0"]}}})"}},
+                     {{"s.json", R"j({"perturbations": {"disturbance": {"kind": "expression", "expressions": ["1||acos(2)", "0"]}}})j"}},
                      "CLI run s.json", 2, {"||"}},
         // Outputs that cannot be written: exit 4, the old file untouched, no temporary left behind.
         BadInputCase{"render_png_is_a_folder", {}, "CLI render default --at 0.1 --png a_folder", 4, {"a_folder", "folder"}},
