@@ -34,6 +34,7 @@
 #include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 #include "frame_profiler.hpp"
+#include "gui_test_support.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "main_window.hpp"
@@ -42,55 +43,11 @@
 using armlab::gui::ChartQuantity;
 using armlab::gui::MainWindow;
 
-namespace {
-
-QApplication& application() {
-  // Widget tests run headless (style.md §7) unless the caller chose a platform.
-  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
-  static int argc = 1;
-  static char name[] = "armlab_window_tests";
-  static char* argv[] = {name, nullptr};
-  // Never destroyed: a static QApplication torn down after Qt's own statics crashes at exit.
-  static QApplication* app = new QApplication(argc, argv);
-  return *app;
-}
-
-// Processes events until `done` holds (QTRY_VERIFY style, no fixed sleeps); false on timeout.
-bool waitUntil(const std::function<bool()>& done, int timeoutMs = 10000) {
-  QElapsedTimer clock;
-  clock.start();
-  while (!done()) {
-    if (clock.elapsed() > timeoutMs) return false;
-    QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-  }
-  return true;
-}
-
-// with3dView: the view without OpenGL under offscreen (no render thread), enough for picking, which needs the
-// camera only. Off by default: the offscreen platform has no OpenGL (stack-notes).
-std::unique_ptr<MainWindow> makeWindow(bool with3dView = false) {
-  application();
-  MainWindow::Options options;
-  options.with3dView = with3dView;
-  options.quietErrors = true;
-  auto window = std::make_unique<MainWindow>(options);
-  window->resize(1400, 900);
-  window->show();
-  return window;
-}
-
-armlab::Scenario defaultScenario(double duration) {
-  armlab::Scenario s;
-  s.simulation.duration = duration;
-  return s;
-}
-
-QByteArray readAll(const QString& path) {
-  QFile file(path);
-  return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
-}
-
-}  // namespace
+using armlab::test::application;
+using armlab::test::defaultScenario;
+using armlab::test::makeWindow;
+using armlab::test::readAll;
+using armlab::test::waitUntil;
 
 // Qt labels fixed ticks at min + i·(max − min)/(ticks − 1); with decimal steps the zero tick used to come out at
 // −3e−17, labelled "-0.00" (seen on an error chart). Every fitted axis that spans zero must put that tick at ≥ 0.
@@ -643,32 +600,37 @@ TEST(MetricsPanelTest, LiveIaeTableKeepsItsColumnWidthsAndCanWait) {
 }
 
 // While streaming, a frame does at most one of the periodic extras (a chart rebuild, the IAE table's numbers, the
-// status texts): frames with two of them went over 16 ms several times as often.
+// status texts): frames with two of them went over 16 ms several times as often. The rule is checked over however
+// many frames the machine draws until each extra has happened several times (issue 18: asserting a frame count in
+// a window of wall time measured the machine, and failed under the sanitizers at 34 frames).
 TEST(WorkbenchWindow, StreamingFramesDoAtMostOnePeriodicExtra) {
   auto window = makeWindow();
-  armlab::Scenario s = defaultScenario(30.0);
+  armlab::Scenario s = defaultScenario(600.0);  // long enough never to end before the extras have been seen
   s.controllers.resize(2);
   s.controllers[1].kind = "smc_sat";
   ASSERT_TRUE(window->setScenario(s));
   window->setTimingMode(armlab::gui::TimingMode::NaturalFlush);
   window->play();
-  ASSERT_TRUE(waitUntil([&] { return window->latestTime() > 3.5; }, 20000));
-  window->pause();
-  const auto& frames = window->timings().detail;
-  ASSERT_GT(frames.size(), 60u);
+  constexpr std::size_t kSkipped = 10;  // the first frames fill the charts' first settled parts
   int rebuilds = 0, tables = 0, statuses = 0;
-  for (std::size_t i = 10; i < frames.size(); ++i) {
-    const armlab::gui::FrameDetail& f = frames[i];
-    const bool rebuilt = !f.settledCharts.isEmpty() || !f.valueAxisFits.isEmpty();
-    rebuilds += rebuilt, tables += f.iaeTableChanged, statuses += f.statusTextChanged;
-    EXPECT_LE(int(rebuilt) + int(f.iaeTableChanged) + int(f.statusTextChanged), 1)
-        << "frame " << i << ": settled [" << f.settledCharts.toStdString() << "] fits [" << f.valueAxisFits.toStdString()
-        << "] table " << f.iaeTableChanged << " status " << f.statusTextChanged;
-  }
-  // Each still happens (the charts step their time axis every second, the table at 4 Hz, the status at 10 Hz).
-  EXPECT_GT(rebuilds, 6);
-  EXPECT_GT(tables, 6);
-  EXPECT_GT(statuses, 15);
+  std::size_t checked = kSkipped;
+  const auto& frames = window->timings().detail;
+  const auto check = [&] {
+    for (; checked < frames.size(); ++checked) {
+      const armlab::gui::FrameDetail& f = frames[checked];
+      const bool rebuilt = !f.settledCharts.isEmpty() || !f.valueAxisFits.isEmpty();
+      rebuilds += rebuilt, tables += f.iaeTableChanged, statuses += f.statusTextChanged;
+      EXPECT_LE(int(rebuilt) + int(f.iaeTableChanged) + int(f.statusTextChanged), 1)
+          << "frame " << checked << ": settled [" << f.settledCharts.toStdString() << "] fits ["
+          << f.valueAxisFits.toStdString() << "] table " << f.iaeTableChanged << " status " << f.statusTextChanged;
+    }
+    // Each still happens (the charts step their time axis every simulated second, the table at 4 Hz, the status
+    // at 10 Hz): it yields to the others, but is never starved.
+    return rebuilds > 6 && tables > 6 && statuses > 15;
+  };
+  EXPECT_TRUE(waitUntil(check, 300000)) << frames.size() << " frames: " << rebuilds << " rebuilds, " << tables
+                                        << " table updates, " << statuses << " status updates";
+  window->pause();
 }
 
 // The IAE bars' log axis keeps a label at both end decades: Qt Charts labels whole powers from ceil(log10(min)) on,
@@ -750,24 +712,34 @@ TEST(FrameProfilerTest, ChargesEachEventItsOwnTimeToItsPart) {
   };
   QEvent updateRequest(QEvent::UpdateRequest);
   QPaintEvent paint(QRect(0, 0, 10, 10));
+  // The test's own clocks around the same work: the profiler's parts are compared with them, not with fixed
+  // limits (a loaded machine may stretch any section; issue 18).
+  QElapsedTimer outerClock, innerClock;
+  double outerMs = 0, innerMs = 0;
   profiler.beginFrame();
+  outerClock.start();
   profiler.timed(&window, &updateRequest, [&] {
     busy(4);
+    innerClock.start();
     profiler.timed(viewport, &paint, [&] {
       busy(20);
       return true;
     });
+    innerMs = innerClock.nsecsElapsed() * 1e-6;
     return true;
   });
+  outerMs = outerClock.nsecsElapsed() * 1e-6;
   const std::vector<double> parts = profiler.endFrame();
   const QStringList names = profiler.partNames();
   ASSERT_EQ(static_cast<int>(parts.size()), names.size());
   const double chartMs = parts[static_cast<std::size_t>(names.indexOf("chart"))];
   const double flushMs = parts[static_cast<std::size_t>(names.indexOf("backing_store_flush"))];
   EXPECT_GE(chartMs, 20.0);
-  EXPECT_LT(chartMs, 200.0);
+  EXPECT_LE(chartMs, innerMs + 0.5) << "more than the paint's own time";
   EXPECT_GE(flushMs, 4.0);
-  EXPECT_LT(flushMs, 19.0) << "the paint inside the update request was charged twice";
+  // Charged once: the two parts together are the update request's time, not more (the paint counted twice
+  // would add its 20 ms again).
+  EXPECT_LE(chartMs + flushMs, outerMs + 0.5) << "the paint inside the update request was charged twice";
   // Outside a frame nothing is charged.
   profiler.timed(viewport, &paint, [&] { return true; });
   profiler.beginFrame();

@@ -27,10 +27,11 @@ void setDecadeRange(QLogValueAxis* axis, double low, double high) {
 }
 }  // namespace
 
-MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTableWidget), barView_(new QChartView) {
+MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTableWidget), barView_(new QChartView(new QChart)) {
+  // The view is built with its chart (QChartView() alone makes a default chart that setChart() would leak).
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  auto* chart = new QChart;
+  QChart* chart = barView_->chart();
   chart->setTitle(tr("IAE = ∫|e| dt, eq. (4.102)"));
   QFont titleFont = chart->titleFont();
   titleFont.setPointSize(9);
@@ -40,7 +41,6 @@ MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTable
   chart->legend()->setAlignment(Qt::AlignBottom);
   chart->legend()->setFont(QFont(font().family(), 8));
   chart->setAnimationOptions(QChart::NoAnimation);
-  barView_->setChart(chart);
   // No antialiasing: the bars and grid lines are axis-aligned rectangles, and antialiased repaints of the chart
   // (each time a bar grows by a pixel, a quarter of the frames) cost 0.8 ms median, up to 5 ms (docs/gui.md).
   barView_->setRenderHint(QPainter::Antialiasing, false);

@@ -12,8 +12,10 @@
 namespace armlab::widgets {
 
 TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisTitle, QWidget* parent)
-    : QChartView(parent), timeAxis_(new QValueAxis), valueAxis_(new QValueAxis) {
-  auto* chart = new QChart;
+    // The view is built with its chart: QChartView(parent) makes a default QChart of its own, and setChart()
+    // releases that one without deleting it (Qt's documentation), which leaked a whole chart per view (issue 18).
+    : QChartView(new QChart, parent), timeAxis_(new QValueAxis), valueAxis_(new QValueAxis) {
+  QChart* chart = this->chart();
   chart->setTitle(title);
   chart->setMargins(QMargins(4, 2, 4, 2));
   chart->legend()->setAlignment(Qt::AlignBottom);
@@ -33,7 +35,6 @@ TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisT
   timeAxis_->setRange(0, followWindow_);
   chart->addAxis(timeAxis_, Qt::AlignBottom);
   chart->addAxis(valueAxis_, Qt::AlignLeft);
-  setChart(chart);
   // Live drawing without antialiasing: it costs several times the paint time at ~2 points per pixel column
   // (docs/gui.md); exports switch it on with the print look (chart_export.cpp).
   setRenderHint(QPainter::Antialiasing, false);
