@@ -9,6 +9,7 @@ PACKAGES=(
   libdsdp-dev liblapack-dev libblas-dev
   libmuparser-dev nlohmann-json3-dev liborocos-kdl-dev libmatio-dev
   xvfb xauth imagemagick x11-utils
+  octave python3-scipy poppler-utils librsvg2-bin
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -2,22 +2,21 @@
 # widget tests drive the same code. Links Qt GUI and OpenGL, so never the OSMesa renderer (stack-notes).
 find_package(Qt6 REQUIRED COMPONENTS Widgets Charts Svg OpenGL)
 find_package(OpenSceneGraph 3.6 REQUIRED COMPONENTS osgViewer osgGA osgDB osgUtil)
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 qt_standard_project_setup()
 
 add_library(armlab_gui STATIC
   simulation_runner.cpp
   main_window.cpp
   osg_view_widget.cpp
-  recording_export.cpp
   recording_spill.cpp
   benchmark_mode.cpp
   frame_profiler.cpp
   ik_tab.cpp
-  lmi_tab.cpp)
+  lmi_tab.cpp
+  window_exports.cpp)
 set_target_properties(armlab_gui PROPERTIES AUTOMOC ON)
 target_include_directories(armlab_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(armlab_gui PUBLIC armlab_widgets armlab_scenes Qt6::OpenGL PkgConfig::MATIO)
+target_link_libraries(armlab_gui PUBLIC armlab_widgets armlab_scenes Qt6::OpenGL armlab_recording_export)
 target_compile_options(armlab_gui PRIVATE -Wall -Wextra)
 
 qt_add_executable(armlab main.cpp)

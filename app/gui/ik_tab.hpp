@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "armlab/ik/ik_presets.hpp"
 #include "armlab/ik/ik_solver.hpp"
@@ -49,6 +50,8 @@ class IkTab : public QWidget {
   const std::optional<IkResult>& dragResult() const { return dragResult_; }
   const std::optional<KinematicChain>& dragChain() const { return dragChain_; }
   QString dragStatusText() const;
+  /// The joint-solution and task-error charts (for export).
+  std::vector<widgets::TimeSeriesChart*> charts() const { return {jointChart_, errorChart_}; }
 
  signals:
   /// The chain to draw at the replay time, and the reach for framing.

@@ -25,6 +25,8 @@ class LmiTab : public QWidget {
   explicit LmiTab(QWidget* parent = nullptr);
   ~LmiTab() override;
   void setDof(int dof) { dof_ = dof; }
+  /// The γ-vs-bound chart (for export).
+  QChartView* chartView() const { return chartView_; }
   /// Computes the trade-off curve over 1…1000 and the synthesis at the current bound, in the background.
   void compute();
   bool busy() const { return worker_.joinable() && !done_; }

@@ -20,7 +20,6 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QPushButton>
-#include <QSaveFile>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
@@ -41,7 +40,6 @@
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/util/error.hpp"
-#include "armlab/widgets/chart_export.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
@@ -49,7 +47,7 @@
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "osg_view_widget.hpp"
-#include "recording_export.hpp"
+#include "window_exports.hpp"
 
 namespace armlab::gui {
 
@@ -127,6 +125,19 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   redrawTimer_.setTimerType(Qt::PreciseTimer);
   connect(&redrawTimer_, &QTimer::timeout, this, &MainWindow::redraw);
   sinceRedrawStart_.start();
+
+  WindowExports::Source source;
+  source.scenario = [this]() -> const Scenario& { return scenario_; };
+  source.labels = [this] { return labels(); };
+  source.charts = [this] { return exportableCharts(); };
+  source.visitRecordings = [this](const WindowExports::RecordingVisitor& visit) { runner_->visitRecordings(visit); };
+  source.simulatedTime = [this] { return simulatedTime_; };
+  source.visibleTimeRange = [this](double& t0, double& t1) {
+    if (const widgets::TimeSeriesChart* c = chart(ChartQuantity::Position, 0)) t0 = c->timeAxis()->min(), t1 = c->timeAxis()->max();
+  };
+  exports_ = new WindowExports(this, std::move(source));
+  connect(exports_, &WindowExports::failed, this, &MainWindow::showError);
+  connect(exports_, &WindowExports::done, this, [this](const QString& message) { statusBar()->showMessage(message, 6000); });
 
   buildMenus();
 
@@ -266,31 +277,7 @@ void MainWindow::buildMenus() {
   });
   recentMenu_ = file->addMenu(tr("Recent scenarios"));
   file->addSeparator();
-  QMenu* exportMenu = file->addMenu(tr("&Export chart"));
-  for (int q = 0; q < 3; ++q)
-    for (int j = 0; j < 2; ++j) {
-      exportMenu->addAction(tr("%1, joint %2…").arg(quantityName(q)).arg(j + 1), this, [this, q, j] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export chart"), QStringLiteral("%1_q%2.png").arg(quantityName(q)).arg(j + 1),
-                                                          tr("Images (*.png *.svg *.pdf)"));
-        if (!path.isEmpty()) exportChart(static_cast<ChartQuantity>(q), j, path);
-      });
-    }
-  file->addAction(tr("Export recording to &CSV…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), "recording.csv", tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportCsv(path, false);
-  });
-  file->addAction(tr("Export &zoomed range to CSV…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), "recording_range.csv", tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportCsv(path, true);
-  });
-  file->addAction(tr("Export recording to &MAT-file…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export MAT-file"), "recording.mat", tr("MATLAB (*.mat)"));
-    if (!path.isEmpty()) exportMat(path);
-  });
-  file->addAction(tr("Write comparison &report…"), this, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Report folder"));
-    if (!folder.isEmpty()) writeReport(folder);
-  });
+  exports_->addMenuActions(file);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -1074,115 +1061,27 @@ void MainWindow::computeFinalMetrics() {
   }
 }
 
-bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& path) {
+bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& path, const widgets::ExportOptions& options) {
   widgets::TimeSeriesChart* view = chart(quantity, joint);
   if (!view) {
     showError(tr("Export: there is no %1 chart for joint %2").arg(quantityName(static_cast<int>(quantity))).arg(joint + 1));
     return false;
   }
-  return guarded(QStringLiteral("%1"), tr("Wrote %1").arg(path), [&] { widgets::exportWidget(view, path); });
+  return exports_->exportChart(view, path, options);
 }
 
-bool MainWindow::exportCsv(const QString& path, bool zoomedRangeOnly) {
-  double from = -1e300, to = 1e300;
-  if (zoomedRangeOnly && chart(ChartQuantity::Position, 0)) {
-    from = chart(ChartQuantity::Position, 0)->timeAxis()->min();
-    to = chart(ChartQuantity::Position, 0)->timeAxis()->max();
-  }
-  return guarded(tr("CSV export failed: %1"), tr("Wrote %1").arg(path), [&] {
-    const QStringList names = labels();
-    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
-      // One file per compared controller: name.csv for one run, name_<label>.csv for several.
-      QString target = path;
-      if (names.size() > 1) {
-        const QFileInfo info(path);
-        target = info.dir().filePath(info.completeBaseName() + "_" +
-                                     QString::fromStdString(matlabName(names.value(static_cast<int>(c)).toStdString())) + ".csv");
-      }
-      writeCsvAtomically(recording, target.toStdString(), from, to);
-    });
-  });
-}
-
-bool MainWindow::exportMat(const QString& path) {
-  return guarded(tr("MAT export failed: %1"), tr("Wrote %1").arg(path), [&] {
-    const QStringList names = labels();
-    MatFileWriter writer(path.toStdString());
-    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
-      writer.add(names.value(static_cast<int>(c)).toStdString(), recording);
-    });
-    writer.commit();
-  });
-}
-
-bool MainWindow::guarded(const QString& failure, const QString& done, const std::function<void()>& work) {
-  try {
-    work();
-  } catch (const std::exception& e) {
-    showError(failure.arg(QString::fromUtf8(e.what())));
-    return false;
-  }
-  statusBar()->showMessage(done, 4000);
-  return true;
-}
-
-bool MainWindow::writeReport(const QString& folder) {
-  try {
-    QDir dir(folder);
-    if (!dir.exists() && !QDir().mkpath(folder)) throw std::runtime_error("cannot create the folder " + folder.toStdString());
-    const QStringList names = labels();
-    QString markdown = tr("# %1\n\n%2\n\n").arg(QString::fromStdString(scenario_.name), QString::fromStdString(scenario_.description));
-    for (std::size_t q = 0; q < charts_.size(); ++q)
-      for (std::size_t j = 0; j < charts_[q].size(); ++j) {
-        const QString stem = QStringLiteral("%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1);
-        widgets::exportWidget(charts_[q][j], dir.filePath(stem + ".png"));
-        widgets::exportWidget(charts_[q][j], dir.filePath(stem + ".svg"));
-        markdown += QStringLiteral("![%1](%1.png)\n").arg(stem);
-      }
-    const auto& descriptors = metricDescriptors();
-    QString csv = "controller,joint";
-    QString table = "\n| controller | joint |";
-    QString rule = "|---|---|";
-    for (const MetricDescriptor& d : descriptors) {
-      csv += QStringLiteral(",%1 [%2]").arg(d.key, d.unit);
-      table += QStringLiteral(" %1 [%2] |").arg(d.label, d.unit);
-      rule += "---|";
-    }
-    csv += "\n";
-    table += "\n" + rule + "\n";
-    const MetricsOptions options = scenario_.metrics;
-    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
-      if (recording.rowCount() < 2) return;
-      const RunMetrics metrics = computeMetrics(recording, options);
-      const QString label = names.value(static_cast<int>(c));
-      for (std::size_t j = 0; j < metrics.joints.size(); ++j) {
-        csv += QStringLiteral("\"%1\",%2").arg(label).arg(j + 1);
-        table += QStringLiteral("| %1 | %2 |").arg(label).arg(j + 1);
-        for (const MetricDescriptor& d : descriptors) {
-          const double v = metrics.joints[j].*(d.member);
-          csv += QStringLiteral(",%1").arg(v, 0, 'g', 10);
-          table += QStringLiteral(" %1 |").arg(v, 0, 'g', 4);
-        }
-        csv += "\n";
-        table += "\n";
-      }
-      writeCsvAtomically(recording, dir.filePath(QString::fromStdString("run_" + matlabName(label.toStdString()) + ".csv")).toStdString());
-    });
-    markdown += table;
-    markdown += tr("\nRun to t = %1 s of %2 s. Full-rate data in run_*.csv; scenario in scenario.json.\n")
-                    .arg(simulatedTime_).arg(scenario_.simulation.duration);
-    for (const auto& [name, text] : {std::pair{QStringLiteral("metrics.csv"), csv}, std::pair{QStringLiteral("report.md"), markdown}}) {
-      QSaveFile file(dir.filePath(name));
-      if (!file.open(QIODevice::WriteOnly) || file.write(text.toUtf8()) < 0 || !file.commit())
-        throw std::runtime_error("cannot write " + dir.filePath(name).toStdString());
-    }
-    saveScenario(scenario_, dir.filePath("scenario.json").toStdString());
-  } catch (const std::exception& e) {
-    showError(tr("Report failed: %1").arg(QString::fromUtf8(e.what())));
-    return false;
-  }
-  statusBar()->showMessage(tr("Report written to %1").arg(folder), 6000);
-  return true;
+std::vector<ExportableChart> MainWindow::exportableCharts() const {
+  std::vector<ExportableChart> out;
+  for (std::size_t q = 0; q < charts_.size(); ++q)
+    for (std::size_t j = 0; j < charts_[q].size(); ++j)
+      out.push_back({charts_[q][j], charts_[q][j]->chart()->title(),
+                     QStringLiteral("%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1), QStringLiteral("dynamics")});
+  if (ikTab_)
+    for (widgets::TimeSeriesChart* chart : ikTab_->charts())
+      out.push_back({chart, tr("IK: %1").arg(chart->chart()->title()), "ik_" + widgets::fileStem(chart->chart()->title()).replace('-', '_'),
+                     QStringLiteral("inverse kinematics")});
+  if (lmiTab_) out.push_back({lmiTab_->chartView(), tr("LMI: %1").arg(lmiTab_->chartView()->chart()->title()), QStringLiteral("lmi_gamma_vs_bound"), QStringLiteral("LMI")});
+  return out;
 }
 
 void MainWindow::showError(const QString& message) {

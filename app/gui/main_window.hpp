@@ -14,6 +14,7 @@
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/series_history.hpp"
 #include "simulation_runner.hpp"
+#include "window_exports.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -107,11 +108,15 @@ class MainWindow : public QMainWindow {
   void reset();
   void setSpeed(double factor);
 
-  /// Export of one chart (PNG/SVG/PDF by suffix), the recording (CSV / MAT), and the comparison report.
-  bool exportChart(ChartQuantity quantity, int joint, const QString& path);
-  bool exportCsv(const QString& path, bool zoomedRangeOnly);
-  bool exportMat(const QString& path);
-  bool writeReport(const QString& folder);
+  /// Export of one chart (PNG/SVG/PDF by suffix), the recording (CSV / MAT), and the comparison report: the window's
+  /// WindowExports (window_exports.hpp) does them; these are its shortcuts.
+  bool exportChart(ChartQuantity quantity, int joint, const QString& path, const widgets::ExportOptions& options = {});
+  bool exportCsv(const QString& path, bool zoomedRangeOnly) { return exports_->exportCsv(path, zoomedRangeOnly); }
+  bool exportMat(const QString& path) { return exports_->exportMat(path); }
+  bool writeReport(const QString& folder) { return exports_->writeReport(folder); }
+  WindowExports& exports() { return *exports_; }
+  /// Every chart the window can export: the dynamics charts, the IK tab's, the LMI curve.
+  std::vector<ExportableChart> exportableCharts() const;
 
   QString lastError() const { return lastError_; }
   widgets::GainPanel* gainPanel() const { return gains_; }
@@ -173,8 +178,6 @@ class MainWindow : public QMainWindow {
   /// The 3D view's mode from the middle tab and the IK tab's drag mode: the label above it, the controller picker,
   /// the IK target marker and plane dragging; clears the trail.
   void showSceneMode();
-  /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
-  bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
   void showError(const QString& message);
   void clearError();
   void addRecentFile(const QString& path);
@@ -265,6 +268,7 @@ class MainWindow : public QMainWindow {
   QTabWidget* middleTabs_ = nullptr;
   IkTab* ikTab_ = nullptr;
   LmiTab* lmiTab_ = nullptr;
+  WindowExports* exports_ = nullptr;
   double dynamicsReach_ = 2.6;
   QStringList controllerLabels_;  ///< the loaded runs' legend labels, in run order
   /// The reach the 3D scene is sized to, as last set here (the scene itself lives on the view's render thread).

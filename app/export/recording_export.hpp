@@ -1,6 +1,7 @@
 #pragma once
 // Recording export for MATLAB users: a MAT-file (v5, through libmatio) with one double column vector per recorded
-// column and run, named <run>_<column> (e.g. CTC_q1, CTC_tau2), plus <run>_columns listing the units.
+// column and run, named <run>_<column> (e.g. CTC_q1, CTC_tau2), plus <run>_columns, a cell array of "name [unit]"
+// strings (UTF-16 text: it loads in scipy.io.loadmat, GNU Octave and MATLAB alike).
 #include <set>
 #include <string>
 #include <vector>
