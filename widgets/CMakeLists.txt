@@ -8,6 +8,7 @@ add_library(armlab_widgets STATIC
   armlab/widgets/series_history.cpp
   armlab/widgets/time_series_chart.cpp
   armlab/widgets/chart_export.cpp
+  armlab/widgets/chart_style.cpp
   armlab/widgets/gain_panel.cpp
   armlab/widgets/metrics_panel.cpp)
 set_target_properties(armlab_widgets PROPERTIES AUTOMOC ON)

@@ -1,6 +1,11 @@
 // armlab-cli run / compare / presets: dynamic-control experiments (chapters 2, 4, 5).
+#include <spawn.h>
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -12,6 +17,9 @@
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
+#include "recording_export.hpp"
+
+extern char** environ;
 
 namespace armlab::cli {
 namespace {
@@ -20,6 +28,9 @@ struct RunOptions {
   std::string scenarioPath;
   std::string preset;
   std::string csvPath;
+  std::string matPath;
+  std::string figuresDir;
+  std::string figureFormats = "svg,pdf,png";
   bool json = false;
   bool timing = false;
   std::vector<std::string> controllers;  // compare: kinds to run instead of the scenario's list
@@ -44,6 +55,9 @@ RunOptions parseRunOptions(const std::vector<std::string>& args, bool allowContr
       return args[++i];
     };
     if (a == "--csv") options.csvPath = value();
+    else if (a == "--mat") options.matPath = value();
+    else if (a == "--figures") options.figuresDir = value();
+    else if (a == "--figure-format") options.figureFormats = value();
     else if (a == "--json") options.json = true;
     else if (a == "--timing") options.timing = true;
     else if (a == "--preset") options.preset = value();
@@ -55,6 +69,9 @@ RunOptions parseRunOptions(const std::vector<std::string>& args, bool allowContr
       options.scenarioPath = a;
     }
   }
+  for (const std::string& format : splitComma(options.figureFormats))
+    require(format == "svg" || format == "pdf" || format == "png",
+            "--figure-format: unknown format '" + format + "' (svg, pdf, png)");
   require(options.scenarioPath.empty() != options.preset.empty(),
           "give exactly one of SCENARIO.json or --preset NAME (see 'armlab-cli presets')");
   return options;
@@ -124,6 +141,38 @@ void printTable(const Scenario& scenario, const std::vector<RunResult>& runs) {
   }
 }
 
+// The charts are drawn by armlab-figures (app/figures), the workbench's chart code on Qt's offscreen platform, so
+// that armlab-cli links no Qt. It runs the scenario again, saved beside the figures (the same seed gives the same
+// numbers bit for bit), which also leaves every figure reproducible from that file.
+std::string figuresProgram() {
+  if (const char* path = std::getenv("ARMLAB_FIGURES")) return path;
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (!error) {
+    const std::filesystem::path beside = self.parent_path() / "armlab-figures";
+    if (std::filesystem::exists(beside)) return beside.string();
+  }
+  return "armlab-figures";  // from PATH
+}
+
+int drawFigures(const Scenario& scenario, const RunOptions& options) {
+  std::filesystem::create_directories(options.figuresDir);
+  const std::string scenarioPath = (std::filesystem::path(options.figuresDir) / "scenario.json").string();
+  saveScenario(scenario, scenarioPath);
+  const std::string program = figuresProgram();
+  std::vector<std::string> args{program, scenarioPath, "--out", options.figuresDir, "--format", options.figureFormats};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  pid_t child = 0;
+  if (posix_spawnp(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
+    throw std::runtime_error("cannot start " + program + " (build the armlab-figures target, or set ARMLAB_FIGURES)");
+  int status = 0;
+  if (waitpid(child, &status, 0) < 0 || !WIFEXITED(status)) throw std::runtime_error(program + " did not finish");
+  return WEXITSTATUS(status);
+}
+
 int executeRuns(Scenario scenario, const RunOptions& options) {
   if (!options.controllers.empty()) {
     scenario.controllers.clear();
@@ -147,6 +196,13 @@ int executeRuns(Scenario scenario, const RunOptions& options) {
   }
   if (exitCode == 0 && !options.csvPath.empty())
     for (const auto& run : runs) writeCsvAtomically(run.recording, csvPathFor(options.csvPath, run.label, runs.size()));
+  if (exitCode == 0 && !options.matPath.empty()) {
+    std::vector<std::string> labels;
+    std::vector<Recording> recordings;
+    for (const auto& run : runs) labels.push_back(run.label), recordings.push_back(run.recording);
+    gui::writeMatFile(labels, recordings, options.matPath);
+  }
+  if (exitCode == 0 && !options.figuresDir.empty()) exitCode = drawFigures(scenario, options);
   if (options.json) {
     nlohmann::ordered_json out;
     out["scenario"] = scenario.name;
@@ -181,11 +237,16 @@ Scenario scenarioFrom(const RunOptions& options) {
 const CommandRegistrar runCommand({
     "run",
     "run a scenario (every controller in it) and print the metrics table",
-    "usage: armlab-cli run (SCENARIO.json | --preset NAME) [--csv FILE] [--json] [--timing] [--save-scenario FILE]\n"
+    "usage: armlab-cli run (SCENARIO.json | --preset NAME) [--csv FILE] [--mat FILE] [--figures DIR]\n"
+    "                      [--figure-format svg,pdf,png] [--json] [--timing] [--save-scenario FILE]\n"
     "  --csv FILE     per-step recording as CSV (one file per controller: FILE-<label>.csv when several)\n"
+    "  --mat FILE     every run's recording as one MAT-file (<run>_<column> vectors, <run>_columns names and units)\n"
+    "  --figures DIR  the workbench's charts (position, error, torque per joint) as files in DIR, with charts.pdf\n"
+    "                 (one chart per page) and the scenario.json they came from; drawn by armlab-figures\n"
+    "  --figure-format LIST  any of svg, pdf, png (default all three)\n"
     "  --json         metrics as JSON on stdout instead of the table\n"
     "  --timing       report simulated seconds per wall second on stderr\n"
-    "exit codes: 0 ok, 2 bad input, 3 a run diverged or failed (no CSV is written then)",
+    "exit codes: 0 ok, 2 bad input, 3 a run diverged or failed (no CSV, MAT or figures are written then)",
     [](const std::vector<std::string>& args) {
       const RunOptions options = parseRunOptions(args, false);
       return executeRuns(scenarioFrom(options), options);
@@ -194,7 +255,8 @@ const CommandRegistrar runCommand({
 const CommandRegistrar compareCommand({
     "compare",
     "run several controllers on one scenario and print their metrics side by side",
-    "usage: armlab-cli compare (SCENARIO.json | --preset NAME) [--controllers KIND,KIND,...] [--csv FILE] [--json]\n"
+    "usage: armlab-cli compare (SCENARIO.json | --preset NAME) [--controllers KIND,KIND,...] [--csv FILE] [--mat FILE]\n"
+    "                          [--figures DIR] [--json]   (the files as for 'run')\n"
     "  --controllers  replaces the scenario's controllers by these kinds with their default gains\n"
     "                 (kinds: see 'armlab-cli controllers')",
     [](const std::vector<std::string>& args) {

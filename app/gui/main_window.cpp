@@ -40,6 +40,7 @@
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
@@ -53,13 +54,6 @@ namespace armlab::gui {
 
 namespace {
 
-const std::vector<QColor>& palette() {
-  static const std::vector<QColor> colours{QColor("#1f77b4"), QColor("#d62728"), QColor("#2ca02c"),
-                                           QColor("#ff7f0e"), QColor("#9467bd"), QColor("#8c564b"),
-                                           QColor("#e377c2"), QColor("#17becf")};
-  return colours;
-}
-QColor colourOf(int index) { return palette()[static_cast<std::size_t>(index) % palette().size()]; }
 
 struct Choice {
   const char* key;
@@ -438,9 +432,9 @@ void MainWindow::rebuildCharts() {
       auto* chart = new widgets::TimeSeriesChart(title, axis);
       chart->setObjectName(QStringLiteral("chart:%1:%2").arg(quantityName(q)).arg(j + 1));
       std::vector<widgets::SeriesStyle> styles;
-      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], colourOf(c), false, true});
+      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], runColour(c), false, true});
       // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
-      if (q == 0) styles.push_back({tr("desired"), QColor(20, 20, 20), true, true});
+      if (q == 0) styles.push_back({tr("desired"), widgets::desiredColour(), true, true});
       chart->setSeries(styles);
       connect(chart, &widgets::TimeSeriesChart::userTimeRangeChanged, this, [this](double t0, double t1) {
         setFollowing(false);
@@ -452,6 +446,12 @@ void MainWindow::rebuildCharts() {
       });
       // A new plot width (resize, wider axis labels) changes the decimation's column count: decimate again.
       connect(chart->chart(), &QChart::plotAreaChanged, this, &MainWindow::scheduleRedraw);
+      // A curve hidden or shown from the legend, or the autoscale mode changed: settle and fit that chart again.
+      const std::size_t index = static_cast<std::size_t>(q * dof_ + j);
+      connect(chart, &widgets::TimeSeriesChart::displayChanged, this, [this, index] {
+        if (index < chartStates_.size()) chartStates_[index].valid = false;
+        scheduleRedraw();
+      });
       charts_[static_cast<std::size_t>(q)].push_back(chart);
       chartGrid_->addWidget(chart, q, j);
     }
@@ -483,6 +483,15 @@ widgets::TimeSeriesChart* MainWindow::chart(ChartQuantity quantity, int joint) c
 }
 
 QStringList MainWindow::labels() const { return controllerLabels_; }
+
+QColor MainWindow::runColour(int run) const {
+  // By the controller's kind (chart_style.hpp), not its place in the list; a second run of a kind is darker.
+  if (run < 0 || run >= static_cast<int>(scenario_.controllers.size())) return Qt::gray;
+  const std::string& kind = scenario_.controllers[static_cast<std::size_t>(run)].kind;
+  int occurrence = 0;
+  for (int c = 0; c < run; ++c) occurrence += scenario_.controllers[static_cast<std::size_t>(c)].kind == kind;
+  return widgets::controllerColour(kind, occurrence);
+}
 
 bool MainWindow::setScenario(const Scenario& scenario) {
   std::vector<std::unique_ptr<Simulator>> simulators;
@@ -544,7 +553,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   std::vector<QColor> colours;
   for (std::size_t c = 0; c < labels.size(); ++c) {
     names << QString::fromStdString(labels[c]);
-    colours.push_back(colourOf(static_cast<int>(c)));
+    colours.push_back(runColour(static_cast<int>(c)));
   }
   metrics_->setControllers(names, colours, dof_);
   {
@@ -913,31 +922,35 @@ int MainWindow::updateCharts(bool streaming) {
           state.flatTolerance = 0.5 * chart->valuePerPixel();
           state.splitColumn = std::clamp(static_cast<int>(std::floor((latest - c0) / settledWidth)), 0, columns);
           state.splitTime = c0 + state.splitColumn * settledWidth;
-          state.settledLow = std::numeric_limits<double>::infinity();
-          state.settledHigh = -state.settledLow;
+          state.settledValues.clear();
           for (std::size_t s = 0; s < curves.size(); ++s) {
             const QList<QPointF> points =
                 state.splitColumn > 0 ? widgets::decimateMinMax(curves[s], c0, state.splitTime, state.splitColumn, state.flatTolerance)
                                       : QList<QPointF>();
-            for (const QPointF& p : points)
-              if (p.x() >= c0 && p.x() <= c1) state.settledLow = std::min(state.settledLow, p.y()), state.settledHigh = std::max(state.settledHigh, p.y());
+            // The values the value axis fits (robustly: a brief spike is left off), of the curves shown.
+            if (chart->curveVisible(static_cast<int>(s)))
+              for (const QPointF& p : points)
+                if (p.x() >= c0 && p.x() <= c1) state.settledValues.push_back(p.y());
             chart->setSettledPoints(static_cast<int>(s), points);
           }
           state.liveUntil = -1;
         }
         // The live part: from the split to the right edge, replaced only when new samples arrived.
         if (settle || latest != state.liveUntil) {
-          double low = state.settledLow, high = state.settledHigh;
+          std::vector<double> values = state.settledValues;
           const double liveStart = state.splitTime, liveEnd = state.t1;
           const int liveColumnCount = state.columns - state.splitColumn;
           for (std::size_t s = 0; s < curves.size(); ++s) {
             const QList<QPointF> points =
                 liveColumnCount > 0 ? widgets::decimateMinMax(curves[s], liveStart, liveEnd, liveColumnCount, state.flatTolerance)
                                     : QList<QPointF>();
-            for (const QPointF& p : points)
-              if (p.x() >= state.t0 && p.x() <= state.t1) low = std::min(low, p.y()), high = std::max(high, p.y());
+            if (chart->curveVisible(static_cast<int>(s)))
+              for (const QPointF& p : points)
+                if (p.x() >= state.t0 && p.x() <= state.t1) values.push_back(p.y());
             chart->setLivePoints(static_cast<int>(s), points);
           }
+          double low = std::numeric_limits<double>::infinity(), high = -low;
+          chart->robustRange(std::move(values), low, high);
           state.liveUntil = latest;
           // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
           // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled

@@ -2,6 +2,7 @@
 // The workbench window (issue 3): scenario pickers and gain sliders on the left, live charts in the middle, the 3D
 // arm and the IAE bars on the right. The simulation runs in SimulationRunner's thread; this window only draws what
 // the hand-off brings, in redraws coalesced by a single-shot timer.
+#include <QColor>
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QTimer>
@@ -185,6 +186,8 @@ class MainWindow : public QMainWindow {
   void updateRunButtons();
   void computeFinalMetrics();
   QStringList labels() const;
+  /// Run `run`'s colour in the charts and the IAE bars.
+  QColor runColour(int run) const;
 
   Options options_;
   Scenario scenario_;
@@ -213,7 +216,7 @@ class MainWindow : public QMainWindow {
     int columns = 0;
     int splitColumn = 0;   ///< pixel columns [0, splitColumn) are settled, the rest live
     double splitTime = 0;
-    double settledLow = 0, settledHigh = 0;
+    std::vector<double> settledValues;  ///< the settled part's visible values (for the value axis' fit)
     double liveUntil = -1; ///< the latest sample time the live part holds
   };
   std::vector<ChartState> chartStates_;  ///< row-major over charts_

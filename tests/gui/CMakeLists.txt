@@ -19,7 +19,7 @@ endif()
 if(TARGET armlab_gui)
   armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
   find_package(Qt6 REQUIRED COMPONENTS Test)
-  armlab_add_test(armlab_window_tests SOURCES window_test.cpp chart_ownership_test.cpp export_test.cpp LIBS armlab_gui Qt6::Test)
+  armlab_add_test(armlab_window_tests SOURCES window_test.cpp chart_ownership_test.cpp export_test.cpp chart_scope_test.cpp LIBS armlab_gui Qt6::Test)
   # The 3D view's render thread needs OpenGL, which the offscreen platform lacks: these run on the xcb platform
   # under their own Xvfb (xvfb-run -a picks a free display, so they can run beside the others).
   find_program(XVFB_RUN xvfb-run)

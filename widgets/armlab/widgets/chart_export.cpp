@@ -44,6 +44,8 @@ class PrintSession {
     if (graphicsView_) graphicsView_->setRenderHint(QPainter::Antialiasing, true);
     if (timeSeries_) timeSeries_->setPrintLook(true);
     if (!logical.isEmpty() && logical != size_) resizeTo(logical);
+    // Changes waiting for the next layout (an axis' new tick interval) are laid out before the file is drawn.
+    QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
   }
   ~PrintSession() {
     if (view_->size() != size_) resizeTo(size_);

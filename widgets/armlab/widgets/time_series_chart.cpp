@@ -1,7 +1,12 @@
 #include "armlab/widgets/time_series_chart.hpp"
 
 #include <QChart>
+#include <QGraphicsLineItem>
+#include <QGraphicsRectItem>
+#include <QGraphicsSimpleTextItem>
+#include <QKeyEvent>
 #include <QLegendMarker>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QPen>
 #include <QWheelEvent>
@@ -40,6 +45,241 @@ TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisT
   setRenderHint(QPainter::Antialiasing, false);
   setRubberBand(QChartView::RectangleRubberBand);
   setMinimumSize(220, 150);
+  // A right click shows the chart's menu on release (the right drag pans; Qt's context menu comes on the press).
+  setContextMenuPolicy(Qt::PreventContextMenu);
+  setMouseTracking(true);  // the hover readout
+  setFocusPolicy(Qt::ClickFocus);  // Y and Escape
+  // 1-2-5 ticks whatever the range (a rubber-band zoom gave ticks like 0.08, 0.66, 1.24).
+  applyNiceTicks(timeAxis_, kTimeTicks);
+  applyNiceTicks(valueAxis_, kValueTicks);
+  connect(timeAxis_, &QValueAxis::rangeChanged, this, [this] { applyNiceTicks(timeAxis_, kTimeTicks); });
+  connect(valueAxis_, &QValueAxis::rangeChanged, this, [this] { applyNiceTicks(valueAxis_, kValueTicks); });
+  QPen hoverPen(QColor(90, 90, 90, 160));
+  hoverPen.setCosmetic(true);
+  hoverPen.setStyle(Qt::DotLine);
+  hoverLine_ = new QGraphicsLineItem(chart);
+  hoverLine_->setPen(hoverPen);
+  hoverLine_->setZValue(20);
+  hoverLine_->hide();
+  QPen cursorPen(QColor(200, 0, 120));
+  cursorPen.setCosmetic(true);
+  cursorLine_ = new QGraphicsLineItem(chart);
+  cursorLine_->setPen(cursorPen);
+  cursorLine_->setZValue(20);
+  cursorLine_->hide();
+  readoutBox_ = new QGraphicsRectItem(chart);
+  readoutBox_->setBrush(QColor(255, 255, 255, 225));
+  readoutBox_->setPen(QPen(QColor(160, 160, 160)));
+  readoutBox_->setZValue(21);
+  readoutBox_->hide();
+  readout_ = new QGraphicsSimpleTextItem(readoutBox_);
+  readout_->setFont(QFont(font().family(), 8));
+  spikeNote_ = new QGraphicsSimpleTextItem(chart);
+  spikeNote_->setFont(QFont(font().family(), 7));
+  spikeNote_->setBrush(QColor(150, 90, 0));
+  spikeNote_->setZValue(19);
+  spikeNote_->hide();
+  connect(chart, &QChart::plotAreaChanged, this, [this] {
+    spikeNote_->setPos(this->chart()->plotArea().topRight() - QPointF(spikeNote_->boundingRect().width() + 2, 0));
+    showReadout();
+  });
+}
+
+double TimeSeriesChart::niceTickStep(double span, int ticks) {
+  if (!(span > 0) || !std::isfinite(span)) return 1.0;
+  const double raw = span / std::max(1, ticks);
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  const double q = raw / decade;
+  return (q < 1.5 ? 1.0 : q < 3.5 ? 2.0 : q < 7.5 ? 5.0 : 10.0) * decade;
+}
+
+QString TimeSeriesChart::tickLabelFormat(double step, double magnitude) {
+  // Plain decimals, as many as the step needs, while a label stays short; else scientific notation with the
+  // mantissa digits the step needs ("4.0e-07", "1.2e+07"; never "0.000000100" or "10000000.0").
+  const int decimals = std::max(0, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  const int integerDigits = magnitude >= 1.0 ? static_cast<int>(std::floor(std::log10(magnitude))) + 1 : 1;
+  if (decimals + integerDigits <= 7) return QStringLiteral("%.%1f").arg(decimals);
+  const int digits = std::clamp(static_cast<int>(std::ceil(std::log10(std::max(magnitude, step) / step) - 1e-9)), 1, 6);
+  return QStringLiteral("%.%1e").arg(digits);
+}
+
+void TimeSeriesChart::applyNiceTicks(QValueAxis* axis, int ticks) { prepareTicks(axis, axis->min(), axis->max(), ticks); }
+
+void TimeSeriesChart::setAxisRange(QValueAxis* axis, double min, double max, int ticks) {
+  // The ticks first: a range change lays the axis out at once with the interval it has, and a later interval change
+  // only at the next layout request (an export drawn before it had 2000 grid lines of the old 0.2 step).
+  prepareTicks(axis, min, max, ticks);
+  axis->setRange(min, max);
+}
+
+void TimeSeriesChart::prepareTicks(QValueAxis* axis, double min, double max, int ticks) {
+  const double step = niceTickStep(max - min, ticks);
+  const QString format = tickLabelFormat(step, std::max(std::abs(min), std::abs(max)));
+  if (axis->tickType() != QValueAxis::TicksDynamic) axis->setTickType(QValueAxis::TicksDynamic);
+  if (axis->tickAnchor() != 0.0) axis->setTickAnchor(0.0);
+  if (axis->tickInterval() != step) axis->setTickInterval(step);
+  if (axis->labelFormat() != format) axis->setLabelFormat(format);
+}
+
+bool TimeSeriesChart::curveVisible(int index) const {
+  return index >= 0 && index < seriesCount() && settled_[static_cast<std::size_t>(index)]->isVisible();
+}
+
+void TimeSeriesChart::setCurveVisible(int index, bool visible) {
+  if (index < 0 || index >= seriesCount() || curveVisible(index) == visible) return;
+  settled_[static_cast<std::size_t>(index)]->setVisible(visible);
+  live_[static_cast<std::size_t>(index)]->setVisible(visible);
+  // Hiding a series hides its legend entry too: keep the entry (to click again), dimmed.
+  for (QLegendMarker* marker : chart()->legend()->markers(settled_[static_cast<std::size_t>(index)])) {
+    marker->setVisible(styles_[static_cast<std::size_t>(index)].inLegend);
+    QColor label = palette().color(QPalette::Text);
+    QBrush brush = marker->brush();
+    QColor fill = styles_[static_cast<std::size_t>(index)].colour;
+    if (!visible) label.setAlpha(90), fill.setAlpha(50);
+    marker->setLabelBrush(label);
+    brush.setColor(fill);
+    marker->setBrush(brush);
+  }
+  for (QLegendMarker* marker : chart()->legend()->markers(live_[static_cast<std::size_t>(index)])) marker->setVisible(false);
+  showReadout();
+  emit displayChanged();
+}
+
+void TimeSeriesChart::setRobustAutoscale(bool on) {
+  if (robust_ == on) return;
+  robust_ = on;
+  emit displayChanged();
+}
+
+bool TimeSeriesChart::robustRange(std::vector<double> values, double& low, double& high) const {
+  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }), values.end());
+  spikeClipped_ = false;
+  if (values.empty()) return false;
+  const auto [lowest, highest] = std::minmax_element(values.begin(), values.end());
+  low = *lowest, high = *highest;
+  if (!robust_ || values.size() < 50) return false;
+  // The curves hold ~2 points per pixel column (min and max): a spike a few columns wide is a few points, well
+  // outside the 2 %…98 % quantiles; a sine's peaks fill many columns and lie just past them (kept whole).
+  const auto quantile = [&](double p) {
+    const auto at = values.begin() + static_cast<std::ptrdiff_t>(p * static_cast<double>(values.size() - 1));
+    std::nth_element(values.begin(), at, values.end());
+    return *at;
+  };
+  const double q02 = quantile(0.02), q98 = quantile(0.98);
+  const double span = std::max(q98 - q02, 1e-12 * std::max(std::abs(q02), std::abs(q98)));
+  bool cut = false;
+  if (high - q98 > 0.5 * span + 1e-300) high = q98 + 0.25 * span, cut = true;
+  if (q02 - low > 0.5 * span + 1e-300) low = q02 - 0.25 * span, cut = true;
+  spikeClipped_ = cut;
+  return cut;
+}
+
+void TimeSeriesChart::fitValueAxisToVisible() {
+  double low = 0, high = 0;
+  std::vector<double> values;
+  const double t0 = timeAxis_->min(), t1 = timeAxis_->max();
+  for (std::size_t i = 0; i < settled_.size(); ++i) {
+    if (!settled_[i]->isVisible()) continue;
+    for (QLineSeries* s : {settled_[i], live_[i]})
+      for (const QPointF& p : s->points())
+        if (p.x() >= t0 && p.x() <= t1) values.push_back(p.y());
+  }
+  robustRange(std::move(values), low, high);
+  if (!(high >= low)) return;
+  // A tight fit (5 % margins): the ticks are 1-2-5 steps whatever the range, so its ends need not be round.
+  double span = high - low;
+  if (span < 1e-12 * std::max(1.0, std::abs(high))) span = std::max(1e-9, std::abs(high) * 0.1);
+  setAxisRange(valueAxis_, low - 0.05 * span, high + 0.05 * span, kValueTicks);
+  showSpikeNote();
+}
+
+void TimeSeriesChart::showSpikeNote() {
+  if (spikeNote_->isVisible() == spikeClipped_) return;
+  spikeNote_->setText(tr("a spike is beyond the axis (right-click: show all)"));
+  spikeNote_->setPos(chart()->plotArea().topRight() - QPointF(spikeNote_->boundingRect().width() + 2, 0));
+  spikeNote_->setVisible(spikeClipped_);
+}
+
+std::vector<std::optional<double>> TimeSeriesChart::valuesAt(double t) const {
+  std::vector<std::optional<double>> values(settled_.size());
+  for (std::size_t i = 0; i < settled_.size(); ++i) {
+    if (!settled_[i]->isVisible()) continue;
+    // The curve's two parts in time order: settled up to the split, live after it.
+    for (QLineSeries* s : {settled_[i], live_[i]}) {
+      const QList<QPointF> points = s->points();
+      const auto after = std::lower_bound(points.begin(), points.end(), t, [](const QPointF& p, double x) { return p.x() < x; });
+      if (after == points.end()) continue;
+      if (after->x() == t || after == points.begin()) {
+        if (after->x() == t) values[i] = after->y();
+        continue;
+      }
+      const QPointF& b = *after;
+      const QPointF& a = *(after - 1);
+      values[i] = a.y() + (b.y() - a.y()) * (t - a.x()) / (b.x() - a.x());
+    }
+  }
+  return values;
+}
+
+QString TimeSeriesChart::readoutText(double t) const {
+  const std::vector<std::optional<double>> values = valuesAt(t);
+  const double step = niceTickStep(valueAxis_->max() - valueAxis_->min(), kValueTicks) / 100.0;
+  const QString format = tickLabelFormat(step, std::max(std::abs(valueAxis_->min()), std::abs(valueAxis_->max())));
+  QStringList lines{QStringLiteral("t = %1 s").arg(t, 0, 'f', 3)};
+  for (std::size_t i = 0; i < values.size(); ++i)
+    if (values[i]) lines << QStringLiteral("%1: %2").arg(styles_[i].name, QString::asprintf(format.toLatin1().constData(), *values[i]));
+  return lines.join('\n');
+}
+
+void TimeSeriesChart::setCursorTime(std::optional<double> t) {
+  cursorTime_ = t;
+  showReadout();
+}
+
+double TimeSeriesChart::timeAtPosition(QPointF viewPosition) const {
+  const QRectF plot = chart()->plotArea();
+  const double fraction = (mapToScene(viewPosition.toPoint()).x() - chart()->pos().x() - plot.left()) / std::max(1.0, plot.width());
+  return timeAxis_->min() + std::clamp(fraction, 0.0, 1.0) * (timeAxis_->max() - timeAxis_->min());
+}
+
+void TimeSeriesChart::showReadout() {
+  if (!readout_) return;
+  const QRectF plot = chart()->plotArea();
+  const auto lineAt = [&](QGraphicsLineItem* line, std::optional<double> t) {
+    const bool inside = t && *t >= timeAxis_->min() && *t <= timeAxis_->max();
+    line->setVisible(inside);
+    if (!inside) return;
+    const double x = plot.left() + (*t - timeAxis_->min()) / (timeAxis_->max() - timeAxis_->min()) * plot.width();
+    line->setLine(x, plot.top(), x, plot.bottom());
+  };
+  lineAt(hoverLine_, hoverTime_);
+  lineAt(cursorLine_, cursorTime_);
+  const std::optional<double> shown = hoverTime_ ? hoverTime_ : cursorTime_;
+  readoutBox_->setVisible(shown.has_value());
+  if (!shown) return;
+  readout_->setText(readoutText(*shown));
+  readout_->setPos(4, 2);
+  const QRectF text = readout_->boundingRect();
+  readoutBox_->setRect(0, 0, text.width() + 8, text.height() + 4);
+  // In the plot's top corner away from the time read, so the box never covers it.
+  const bool leftHalf = (*shown - timeAxis_->min()) < 0.5 * (timeAxis_->max() - timeAxis_->min());
+  const double x = leftHalf ? plot.right() - text.width() - 12 : plot.left() + 4;
+  readoutBox_->setPos(x, plot.top() + 4);
+}
+
+void TimeSeriesChart::showMenu(QPoint at) {
+  QMenu menu(this);
+  menu.addAction(tr("Fit y to the visible range (Y)"), this, &TimeSeriesChart::fitValueAxisToVisible);
+  QAction* all = menu.addAction(tr("Show all: the autoscale includes brief spikes"));
+  all->setCheckable(true);
+  all->setChecked(!robust_);
+  connect(all, &QAction::toggled, this, [this](bool on) {
+    setRobustAutoscale(!on);
+    fitValueAxisToVisible();
+  });
+  if (cursorTime_) menu.addAction(tr("Remove the data cursor (Esc)"), this, [this] { setCursorTime(std::nullopt); });
+  menu.addAction(tr("Follow the run (double-click)"), this, [this] { setFollowing(true); });
+  menu.exec(mapToGlobal(at));
 }
 
 void TimeSeriesChart::setSeries(const std::vector<SeriesStyle>& styles) {
@@ -65,7 +305,11 @@ void TimeSeriesChart::setSeries(const std::vector<SeriesStyle>& styles) {
       if (!style.inLegend || parts == &live_)
         for (QLegendMarker* marker : chart()->legend()->markers(s)) marker->setVisible(false);
     }
+    const int index = static_cast<int>(settled_.size()) - 1;
+    for (QLegendMarker* marker : chart()->legend()->markers(settled_.back()))
+      connect(marker, &QLegendMarker::clicked, this, [this, index] { setCurveVisible(index, !curveVisible(index)); });
   }
+  showReadout();
 }
 
 QPen TimeSeriesChart::linePen(const SeriesStyle& style, bool printLook) {
@@ -128,23 +372,22 @@ void TimeSeriesChart::visibleTimeRange(double latestTime, double& t0, double& t1
 }
 
 void TimeSeriesChart::setTimeRange(double t0, double t1) {
-  if (t1 > t0) timeAxis_->setRange(t0, t1);
+  if (t1 > t0) setAxisRange(timeAxis_, t0, t1, kTimeTicks);
 }
 
 void TimeSeriesChart::fitValueAxis() {
-  double low = std::numeric_limits<double>::infinity(), high = -low;
+  double low = 0, high = 0;
+  std::vector<double> values;
   const double t0 = timeAxis_->min(), t1 = timeAxis_->max();
   std::vector<QLineSeries*> all = settled_;
   all.insert(all.end(), live_.begin(), live_.end());
   for (QLineSeries* s : all) {
     if (!s->isVisible()) continue;
-    for (const QPointF& p : s->points()) {
-      if (p.x() < t0 || p.x() > t1 || !std::isfinite(p.y())) continue;
-      low = std::min(low, p.y());
-      high = std::max(high, p.y());
-    }
+    for (const QPointF& p : s->points())
+      if (p.x() >= t0 && p.x() <= t1) values.push_back(p.y());
   }
-  fitValueAxis(low, high);
+  robustRange(std::move(values), low, high);
+  if (high >= low) fitValueAxis(low, high);
 }
 
 namespace {
@@ -210,9 +453,10 @@ bool TimeSeriesChart::valueAxisNeedsFit(double low, double high) const {
 void TimeSeriesChart::fitValueAxis(double low, double high) {
   double min = 0, max = 0;
   int ticks = 0;
+  showSpikeNote();
   if (!fittedValueRange(low, high, min, max, ticks)) return;
   valueAxis_->setTickCount(ticks);
-  valueAxis_->setRange(min, max);
+  setAxisRange(valueAxis_, min, max, kValueTicks);
 }
 
 int TimeSeriesChart::plotColumns() const {
@@ -235,7 +479,7 @@ void TimeSeriesChart::wheelEvent(QWheelEvent* event) {
   const double t0 = timeAxis_->min(), t1 = timeAxis_->max();
   const double pivot = t0 + fraction * (t1 - t0);
   const double factor = event->angleDelta().y() > 0 ? 0.8 : 1.25;
-  timeAxis_->setRange(pivot - (pivot - t0) * factor, pivot + (t1 - pivot) * factor);
+  setAxisRange(timeAxis_, pivot - (pivot - t0) * factor, pivot + (t1 - pivot) * factor, kTimeTicks);
   leaveFollowing();
   event->accept();
 }
@@ -243,6 +487,7 @@ void TimeSeriesChart::wheelEvent(QWheelEvent* event) {
 void TimeSeriesChart::mousePressEvent(QMouseEvent* event) {
   if (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton) {
     panning_ = true;
+    panMoved_ = false;
     lastPanPosition_ = event->pos();
     event->accept();
     return;
@@ -254,19 +499,45 @@ void TimeSeriesChart::mousePressEvent(QMouseEvent* event) {
 void TimeSeriesChart::mouseMoveEvent(QMouseEvent* event) {
   if (panning_) {
     const QPoint delta = event->pos() - lastPanPosition_;
+    if (delta.isNull()) return;
+    panMoved_ = true;
     lastPanPosition_ = event->pos();
     chart()->scroll(-delta.x(), delta.y());
     leaveFollowing();
     event->accept();
     return;
   }
+  const bool overPlot = chart()->plotArea().contains(mapToScene(event->pos()) - chart()->pos());
+  hoverTime_ = overPlot ? std::optional<double>(timeAtPosition(event->position())) : std::nullopt;
+  showReadout();
   QChartView::mouseMoveEvent(event);
+}
+
+void TimeSeriesChart::leaveEvent(QEvent* event) {
+  hoverTime_.reset();
+  showReadout();
+  QChartView::leaveEvent(event);
+}
+
+void TimeSeriesChart::keyPressEvent(QKeyEvent* event) {
+  if (event->key() == Qt::Key_Y) {
+    fitValueAxisToVisible();
+    event->accept();
+    return;
+  }
+  if (event->key() == Qt::Key_Escape && cursorTime_) {
+    setCursorTime(std::nullopt);
+    event->accept();
+    return;
+  }
+  QChartView::keyPressEvent(event);
 }
 
 void TimeSeriesChart::mouseReleaseEvent(QMouseEvent* event) {
   if (panning_ && (event->button() == Qt::RightButton || event->button() == Qt::MiddleButton)) {
     panning_ = false;
     event->accept();
+    if (event->button() == Qt::RightButton && !panMoved_) showMenu(event->pos());
     return;
   }
   // A click without a drag is not a zoom: it must not stop following the run.
@@ -274,9 +545,13 @@ void TimeSeriesChart::mouseReleaseEvent(QMouseEvent* event) {
                       (event->pos() - pressPosition_).manhattanLength() > 6;
   QChartView::mouseReleaseEvent(event);
   if (zoomed) leaveFollowing();
+  // A click in the plot without a drag pins the data cursor there.
+  if (event->button() == Qt::LeftButton && !zoomed && chart()->plotArea().contains(mapToScene(event->pos()) - chart()->pos()))
+    setCursorTime(timeAtPosition(event->position()));
 }
 
 void TimeSeriesChart::mouseDoubleClickEvent(QMouseEvent* event) {
+  setCursorTime(std::nullopt);
   setFollowing(true);
   event->accept();
 }

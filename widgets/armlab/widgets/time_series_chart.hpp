@@ -5,6 +5,13 @@
 // series' points in one call: never append point by point to a series in a chart (quadratic in Qt 6.4,
 // stack-notes).
 //
+// Scope tools (issue 11, item 4): hovering shows a readout of every visible curve's value at the time under the mouse
+// (a thin vertical line and a box with the values); a click without a drag pins a data cursor there (Escape or a
+// double-click removes it). A click on a legend entry hides or shows that curve. Y fits the value axis to what is
+// visible (the zoomed time range); the autoscale is robust (brief spikes, such as the torque at t = 0, are left
+// off the axis, with a note), and "show all" turns that off. Both axes tick at 1-2-5 steps anchored at 0, labelled
+// in plain decimals or, for very large or small values, scientific notation.
+//
 // Each curve is two QLineSeries of the same pen: a settled part, replaced only when the axes change, and a live
 // part after it that takes the new samples. Qt Charts rebuilds a series' whole path and its stroked outline on
 // every replace (LineChartItem::updateGeometry), the largest cost of a frame; with the split a streaming frame
@@ -17,7 +24,12 @@
 #include <QPointF>
 #include <QString>
 #include <QValueAxis>
+#include <optional>
 #include <vector>
+
+class QGraphicsLineItem;
+class QGraphicsSimpleTextItem;
+class QGraphicsRectItem;
 
 namespace armlab::widgets {
 
@@ -70,6 +82,39 @@ class TimeSeriesChart : public QChartView {
   bool valueAxisNeedsFit(double low, double high) const;
   /// Tick count the value axis aims at (nice numbers may give one or two more).
   static constexpr int kValueTicks = 5;
+  /// Intervals the time axis aims at (10 s: a tick every 2 s).
+  static constexpr int kTimeTicks = 6;
+  /// Robust autoscale (on by default): the fitted range leaves out brief spikes; off: every point fits.
+  bool robustAutoscale() const { return robust_; }
+  void setRobustAutoscale(bool on);
+  /// The range to fit given the visible values: their min and max, except that a side reaching beyond the 2 % …
+  /// 98 % quantiles by more than half their span (a spike a few columns wide) is cut at that quantile. Returns
+  /// true when a side was cut. With robust autoscale off, plain min and max.
+  bool robustRange(std::vector<double> values, double& low, double& high) const;
+  /// Fits the value axis to the visible points now (time range as shown), growing or shrinking: the Y key.
+  void fitValueAxisToVisible();
+  /// Whether the last fit left a spike off the axis (a note says so on the chart).
+  bool spikeClipped() const { return spikeClipped_; }
+
+  /// Curve `index` shown (both parts); a click on its legend entry toggles it.
+  bool curveVisible(int index) const;
+  void setCurveVisible(int index, bool visible);
+
+  /// The value of every curve at time t, interpolated between its drawn points; nullopt where a curve has no
+  /// point on both sides of t or is hidden.
+  std::vector<std::optional<double>> valuesAt(double t) const;
+  /// The readout's text for time t ("t = 1.234 s", then "name: value" per visible curve).
+  QString readoutText(double t) const;
+  /// The hover readout's time (nullopt when the mouse is not over the plot).
+  std::optional<double> hoverTime() const { return hoverTime_; }
+  /// The pinned data cursor's time (nullopt: none).
+  std::optional<double> cursorTime() const { return cursorTime_; }
+  void setCursorTime(std::optional<double> t);
+  /// A 1-2-5 step (1, 2 or 5 × 10^k) giving about `ticks` intervals over `span`.
+  static double niceTickStep(double span, int ticks);
+  /// A printf label format for ticks `step` apart on values up to `magnitude`: decimals enough for the step, or
+  /// scientific notation beyond 1e5 or below 1e-3.
+  static QString tickLabelFormat(double step, double magnitude);
   /// Width of the plot area in pixels: the decimation's column count.
   int plotColumns() const;
   /// Value units per pixel on the value axis (for the decimation's flat tolerance).
@@ -81,6 +126,8 @@ class TimeSeriesChart : public QChartView {
   /// The user zoomed or panned: the new time range (and following() is now false).
   void userTimeRangeChanged(double t0, double t1);
   void followingChanged(bool following);
+  /// A curve was hidden or shown from the legend, or the autoscale mode changed: the owner fits the axis again.
+  void displayChanged();
 
  protected:
   void wheelEvent(QWheelEvent* event) override;
@@ -88,9 +135,20 @@ class TimeSeriesChart : public QChartView {
   void mouseMoveEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseDoubleClickEvent(QMouseEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+  void leaveEvent(QEvent* event) override;
 
  private:
   void leaveFollowing();
+  /// 1-2-5 ticks anchored at 0 for the axis' current range (labels formatted to match).
+  static void applyNiceTicks(QValueAxis* axis, int ticks);
+  static void prepareTicks(QValueAxis* axis, double min, double max, int ticks);
+  /// Sets the range with its 1-2-5 ticks already in place (one layout, not two).
+  static void setAxisRange(QValueAxis* axis, double min, double max, int ticks);
+  double timeAtPosition(QPointF viewPosition) const;
+  void showReadout();
+  void showMenu(QPoint at);
+  void showSpikeNote();
   /// The range (and tick count) fitValueAxis(low, high) would set; false if it would keep the axis as it is.
   bool fittedValueRange(double low, double high, double& min, double& max, int& ticks) const;
   static QPen linePen(const SeriesStyle& style, bool printLook);
@@ -105,6 +163,15 @@ class TimeSeriesChart : public QChartView {
   QPoint lastPanPosition_;
   QPoint pressPosition_;
   double userT0_ = 0.0, userT1_ = 10.0;
+  bool robust_ = true;
+  mutable bool spikeClipped_ = false;  ///< the last robustRange cut a spike (shown with the next fit)
+  bool panMoved_ = false;
+  std::optional<double> hoverTime_, cursorTime_;
+  QGraphicsLineItem* hoverLine_ = nullptr;
+  QGraphicsLineItem* cursorLine_ = nullptr;
+  QGraphicsRectItem* readoutBox_ = nullptr;
+  QGraphicsSimpleTextItem* readout_ = nullptr;
+  QGraphicsSimpleTextItem* spikeNote_ = nullptr;
 };
 
 }  // namespace armlab::widgets
