@@ -10,7 +10,8 @@ PACKAGES=(
   libmuparser-dev nlohmann-json3-dev liborocos-kdl-dev libmatio-dev
   liburdfdom-dev libkdl-parser-dev libdart-dev libdart-utils-urdf-dev
   xvfb xauth imagemagick x11-utils
-  libtbb-dev libopenmpi-dev openmpi-bin python3-scipy
+  libtbb-dev libopenmpi-dev openmpi-bin
+  octave python3-scipy poppler-utils librsvg2-bin
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

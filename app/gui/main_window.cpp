@@ -21,7 +21,6 @@
 #include <QMessageBox>
 #include <QMimeData>
 #include <QPushButton>
-#include <QSaveFile>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
@@ -42,7 +41,7 @@
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/util/error.hpp"
-#include "armlab/widgets/chart_export.hpp"
+#include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
@@ -51,19 +50,12 @@
 #include "robustness_tab.hpp"
 #include "lmi_tab.hpp"
 #include "osg_view_widget.hpp"
-#include "recording_export.hpp"
+#include "window_exports.hpp"
 
 namespace armlab::gui {
 
 namespace {
 
-const std::vector<QColor>& palette() {
-  static const std::vector<QColor> colours{QColor("#1f77b4"), QColor("#d62728"), QColor("#2ca02c"),
-                                           QColor("#ff7f0e"), QColor("#9467bd"), QColor("#8c564b"),
-                                           QColor("#e377c2"), QColor("#17becf")};
-  return colours;
-}
-QColor colourOf(int index) { return palette()[static_cast<std::size_t>(index) % palette().size()]; }
 
 struct Choice {
   const char* key;
@@ -129,6 +121,19 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   redrawTimer_.setTimerType(Qt::PreciseTimer);
   connect(&redrawTimer_, &QTimer::timeout, this, &MainWindow::redraw);
   sinceRedrawStart_.start();
+
+  WindowExports::Source source;
+  source.scenario = [this]() -> const Scenario& { return scenario_; };
+  source.labels = [this] { return labels(); };
+  source.charts = [this] { return exportableCharts(); };
+  source.visitRecordings = [this](const WindowExports::RecordingVisitor& visit) { runner_->visitRecordings(visit); };
+  source.simulatedTime = [this] { return simulatedTime_; };
+  source.visibleTimeRange = [this](double& t0, double& t1) {
+    if (const widgets::TimeSeriesChart* c = chart(ChartQuantity::Position, 0)) t0 = c->timeAxis()->min(), t1 = c->timeAxis()->max();
+  };
+  exports_ = new WindowExports(this, std::move(source));
+  connect(exports_, &WindowExports::failed, this, &MainWindow::showError);
+  connect(exports_, &WindowExports::done, this, [this](const QString& message) { statusBar()->showMessage(message, 6000); });
 
   buildMenus();
 
@@ -278,31 +283,7 @@ void MainWindow::buildMenus() {
   });
   recentMenu_ = file->addMenu(tr("Recent scenarios"));
   file->addSeparator();
-  QMenu* exportMenu = file->addMenu(tr("&Export chart"));
-  for (int q = 0; q < 3; ++q)
-    for (int j = 0; j < 2; ++j) {
-      exportMenu->addAction(tr("%1, joint %2…").arg(quantityName(q)).arg(j + 1), this, [this, q, j] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export chart"), QStringLiteral("%1_q%2.png").arg(quantityName(q)).arg(j + 1),
-                                                          tr("Images (*.png *.svg *.pdf)"));
-        if (!path.isEmpty()) exportChart(static_cast<ChartQuantity>(q), j, path);
-      });
-    }
-  file->addAction(tr("Export recording to &CSV…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), "recording.csv", tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportCsv(path, false);
-  });
-  file->addAction(tr("Export &zoomed range to CSV…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export CSV"), "recording_range.csv", tr("CSV (*.csv)"));
-    if (!path.isEmpty()) exportCsv(path, true);
-  });
-  file->addAction(tr("Export recording to &MAT-file…"), this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Export MAT-file"), "recording.mat", tr("MATLAB (*.mat)"));
-    if (!path.isEmpty()) exportMat(path);
-  });
-  file->addAction(tr("Write comparison &report…"), this, [this] {
-    const QString folder = QFileDialog::getExistingDirectory(this, tr("Report folder"));
-    if (!folder.isEmpty()) writeReport(folder);
-  });
+  exports_->addMenuActions(file);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
@@ -463,9 +444,9 @@ void MainWindow::rebuildCharts() {
       auto* chart = new widgets::TimeSeriesChart(title, axis);
       chart->setObjectName(QStringLiteral("chart:%1:%2").arg(quantityName(q)).arg(j + 1));
       std::vector<widgets::SeriesStyle> styles;
-      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], colourOf(c), false, true});
+      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], runColour(c), false, true});
       // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
-      if (q == 0) styles.push_back({tr("desired"), QColor(20, 20, 20), true, true});
+      if (q == 0) styles.push_back({tr("desired"), widgets::desiredColour(), true, true});
       chart->setSeries(styles);
       connect(chart, &widgets::TimeSeriesChart::userTimeRangeChanged, this, [this](double t0, double t1) {
         setFollowing(false);
@@ -477,6 +458,12 @@ void MainWindow::rebuildCharts() {
       });
       // A new plot width (resize, wider axis labels) changes the decimation's column count: decimate again.
       connect(chart->chart(), &QChart::plotAreaChanged, this, &MainWindow::scheduleRedraw);
+      // A curve hidden or shown from the legend, or the autoscale mode changed: settle and fit that chart again.
+      const std::size_t index = static_cast<std::size_t>(q * dof_ + j);
+      connect(chart, &widgets::TimeSeriesChart::displayChanged, this, [this, index] {
+        if (index < chartStates_.size()) chartStates_[index].valid = false;
+        scheduleRedraw();
+      });
       charts_[static_cast<std::size_t>(q)].push_back(chart);
       chartGrid_->addWidget(chart, q, j);
     }
@@ -508,6 +495,15 @@ widgets::TimeSeriesChart* MainWindow::chart(ChartQuantity quantity, int joint) c
 }
 
 QStringList MainWindow::labels() const { return controllerLabels_; }
+
+QColor MainWindow::runColour(int run) const {
+  // By the controller's kind (chart_style.hpp), not its place in the list; a second run of a kind is darker.
+  if (run < 0 || run >= static_cast<int>(scenario_.controllers.size())) return Qt::gray;
+  const std::string& kind = scenario_.controllers[static_cast<std::size_t>(run)].kind;
+  int occurrence = 0;
+  for (int c = 0; c < run; ++c) occurrence += scenario_.controllers[static_cast<std::size_t>(c)].kind == kind;
+  return widgets::controllerColour(kind, occurrence);
+}
 
 bool MainWindow::setScenario(const Scenario& scenario) {
   std::vector<std::unique_ptr<Simulator>> simulators;
@@ -569,7 +565,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   std::vector<QColor> colours;
   for (std::size_t c = 0; c < labels.size(); ++c) {
     names << QString::fromStdString(labels[c]);
-    colours.push_back(colourOf(static_cast<int>(c)));
+    colours.push_back(runColour(static_cast<int>(c)));
   }
   metrics_->setControllers(names, colours, dof_);
   {
@@ -938,31 +934,35 @@ int MainWindow::updateCharts(bool streaming) {
           state.flatTolerance = 0.5 * chart->valuePerPixel();
           state.splitColumn = std::clamp(static_cast<int>(std::floor((latest - c0) / settledWidth)), 0, columns);
           state.splitTime = c0 + state.splitColumn * settledWidth;
-          state.settledLow = std::numeric_limits<double>::infinity();
-          state.settledHigh = -state.settledLow;
+          state.settledValues.clear();
           for (std::size_t s = 0; s < curves.size(); ++s) {
             const QList<QPointF> points =
                 state.splitColumn > 0 ? widgets::decimateMinMax(curves[s], c0, state.splitTime, state.splitColumn, state.flatTolerance)
                                       : QList<QPointF>();
-            for (const QPointF& p : points)
-              if (p.x() >= c0 && p.x() <= c1) state.settledLow = std::min(state.settledLow, p.y()), state.settledHigh = std::max(state.settledHigh, p.y());
+            // The values the value axis fits (robustly: a brief spike is left off), of the curves shown.
+            if (chart->curveVisible(static_cast<int>(s)))
+              for (const QPointF& p : points)
+                if (p.x() >= c0 && p.x() <= c1) state.settledValues.push_back(p.y());
             chart->setSettledPoints(static_cast<int>(s), points);
           }
           state.liveUntil = -1;
         }
         // The live part: from the split to the right edge, replaced only when new samples arrived.
         if (settle || latest != state.liveUntil) {
-          double low = state.settledLow, high = state.settledHigh;
+          std::vector<double> values = state.settledValues;
           const double liveStart = state.splitTime, liveEnd = state.t1;
           const int liveColumnCount = state.columns - state.splitColumn;
           for (std::size_t s = 0; s < curves.size(); ++s) {
             const QList<QPointF> points =
                 liveColumnCount > 0 ? widgets::decimateMinMax(curves[s], liveStart, liveEnd, liveColumnCount, state.flatTolerance)
                                     : QList<QPointF>();
-            for (const QPointF& p : points)
-              if (p.x() >= state.t0 && p.x() <= state.t1) low = std::min(low, p.y()), high = std::max(high, p.y());
+            if (chart->curveVisible(static_cast<int>(s)))
+              for (const QPointF& p : points)
+                if (p.x() >= state.t0 && p.x() <= state.t1) values.push_back(p.y());
             chart->setLivePoints(static_cast<int>(s), points);
           }
+          double low = std::numeric_limits<double>::infinity(), high = -low;
+          chart->robustRange(std::move(values), low, high);
           state.liveUntil = latest;
           // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
           // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled
@@ -1099,115 +1099,27 @@ void MainWindow::computeFinalMetrics() {
   }
 }
 
-bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& path) {
+bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& path, const widgets::ExportOptions& options) {
   widgets::TimeSeriesChart* view = chart(quantity, joint);
   if (!view) {
     showError(tr("Export: there is no %1 chart for joint %2").arg(quantityName(static_cast<int>(quantity))).arg(joint + 1));
     return false;
   }
-  return guarded(QStringLiteral("%1"), tr("Wrote %1").arg(path), [&] { widgets::exportWidget(view, path); });
+  return exports_->exportChart(view, path, options);
 }
 
-bool MainWindow::exportCsv(const QString& path, bool zoomedRangeOnly) {
-  double from = -1e300, to = 1e300;
-  if (zoomedRangeOnly && chart(ChartQuantity::Position, 0)) {
-    from = chart(ChartQuantity::Position, 0)->timeAxis()->min();
-    to = chart(ChartQuantity::Position, 0)->timeAxis()->max();
-  }
-  return guarded(tr("CSV export failed: %1"), tr("Wrote %1").arg(path), [&] {
-    const QStringList names = labels();
-    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
-      // One file per compared controller: name.csv for one run, name_<label>.csv for several.
-      QString target = path;
-      if (names.size() > 1) {
-        const QFileInfo info(path);
-        target = info.dir().filePath(info.completeBaseName() + "_" +
-                                     QString::fromStdString(matlabName(names.value(static_cast<int>(c)).toStdString())) + ".csv");
-      }
-      writeCsvAtomically(recording, target.toStdString(), from, to);
-    });
-  });
-}
-
-bool MainWindow::exportMat(const QString& path) {
-  return guarded(tr("MAT export failed: %1"), tr("Wrote %1").arg(path), [&] {
-    const QStringList names = labels();
-    MatFileWriter writer(path.toStdString());
-    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
-      writer.add(names.value(static_cast<int>(c)).toStdString(), recording);
-    });
-    writer.commit();
-  });
-}
-
-bool MainWindow::guarded(const QString& failure, const QString& done, const std::function<void()>& work) {
-  try {
-    work();
-  } catch (const std::exception& e) {
-    showError(failure.arg(QString::fromUtf8(e.what())));
-    return false;
-  }
-  statusBar()->showMessage(done, 4000);
-  return true;
-}
-
-bool MainWindow::writeReport(const QString& folder) {
-  try {
-    QDir dir(folder);
-    if (!dir.exists() && !QDir().mkpath(folder)) throw std::runtime_error("cannot create the folder " + folder.toStdString());
-    const QStringList names = labels();
-    QString markdown = tr("# %1\n\n%2\n\n").arg(QString::fromStdString(scenario_.name), QString::fromStdString(scenario_.description));
-    for (std::size_t q = 0; q < charts_.size(); ++q)
-      for (std::size_t j = 0; j < charts_[q].size(); ++j) {
-        const QString stem = QStringLiteral("%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1);
-        widgets::exportWidget(charts_[q][j], dir.filePath(stem + ".png"));
-        widgets::exportWidget(charts_[q][j], dir.filePath(stem + ".svg"));
-        markdown += QStringLiteral("![%1](%1.png)\n").arg(stem);
-      }
-    const auto& descriptors = metricDescriptors();
-    QString csv = "controller,joint";
-    QString table = "\n| controller | joint |";
-    QString rule = "|---|---|";
-    for (const MetricDescriptor& d : descriptors) {
-      csv += QStringLiteral(",%1 [%2]").arg(d.key, d.unit);
-      table += QStringLiteral(" %1 [%2] |").arg(d.label, d.unit);
-      rule += "---|";
-    }
-    csv += "\n";
-    table += "\n" + rule + "\n";
-    const MetricsOptions options = scenario_.metrics;
-    runner_->visitRecordings([&](std::size_t c, const Recording& recording) {
-      if (recording.rowCount() < 2) return;
-      const RunMetrics metrics = computeMetrics(recording, options);
-      const QString label = names.value(static_cast<int>(c));
-      for (std::size_t j = 0; j < metrics.joints.size(); ++j) {
-        csv += QStringLiteral("\"%1\",%2").arg(label).arg(j + 1);
-        table += QStringLiteral("| %1 | %2 |").arg(label).arg(j + 1);
-        for (const MetricDescriptor& d : descriptors) {
-          const double v = metrics.joints[j].*(d.member);
-          csv += QStringLiteral(",%1").arg(v, 0, 'g', 10);
-          table += QStringLiteral(" %1 |").arg(v, 0, 'g', 4);
-        }
-        csv += "\n";
-        table += "\n";
-      }
-      writeCsvAtomically(recording, dir.filePath(QString::fromStdString("run_" + matlabName(label.toStdString()) + ".csv")).toStdString());
-    });
-    markdown += table;
-    markdown += tr("\nRun to t = %1 s of %2 s. Full-rate data in run_*.csv; scenario in scenario.json.\n")
-                    .arg(simulatedTime_).arg(scenario_.simulation.duration);
-    for (const auto& [name, text] : {std::pair{QStringLiteral("metrics.csv"), csv}, std::pair{QStringLiteral("report.md"), markdown}}) {
-      QSaveFile file(dir.filePath(name));
-      if (!file.open(QIODevice::WriteOnly) || file.write(text.toUtf8()) < 0 || !file.commit())
-        throw std::runtime_error("cannot write " + dir.filePath(name).toStdString());
-    }
-    saveScenario(scenario_, dir.filePath("scenario.json").toStdString());
-  } catch (const std::exception& e) {
-    showError(tr("Report failed: %1").arg(QString::fromUtf8(e.what())));
-    return false;
-  }
-  statusBar()->showMessage(tr("Report written to %1").arg(folder), 6000);
-  return true;
+std::vector<ExportableChart> MainWindow::exportableCharts() const {
+  std::vector<ExportableChart> out;
+  for (std::size_t q = 0; q < charts_.size(); ++q)
+    for (std::size_t j = 0; j < charts_[q].size(); ++j)
+      out.push_back({charts_[q][j], charts_[q][j]->chart()->title(),
+                     QStringLiteral("%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1), QStringLiteral("dynamics")});
+  if (ikTab_)
+    for (widgets::TimeSeriesChart* chart : ikTab_->charts())
+      out.push_back({chart, tr("IK: %1").arg(chart->chart()->title()), "ik_" + widgets::fileStem(chart->chart()->title()).replace('-', '_'),
+                     QStringLiteral("inverse kinematics")});
+  if (lmiTab_) out.push_back({lmiTab_->chartView(), tr("LMI: %1").arg(lmiTab_->chartView()->chart()->title()), QStringLiteral("lmi_gamma_vs_bound"), QStringLiteral("LMI")});
+  return out;
 }
 
 void MainWindow::showError(const QString& message) {
