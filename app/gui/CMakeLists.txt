@@ -8,6 +8,9 @@ qt_standard_project_setup()
 add_library(armlab_gui STATIC
   simulation_runner.cpp
   main_window.cpp
+  chart_area.cpp
+  run_controls.cpp
+  scenario_editor.cpp
   osg_view_widget.cpp
   recording_export.cpp
   recording_spill.cpp

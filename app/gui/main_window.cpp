@@ -45,52 +45,18 @@
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "chart_area.hpp"
 #include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
 #include "osg_view_widget.hpp"
 #include "recording_export.hpp"
+#include "run_controls.hpp"
+#include "scenario_editor.hpp"
 
 namespace armlab::gui {
 
 namespace {
-
-const std::vector<QColor>& palette() {
-  static const std::vector<QColor> colours{QColor("#1f77b4"), QColor("#d62728"), QColor("#2ca02c"),
-                                           QColor("#ff7f0e"), QColor("#9467bd"), QColor("#8c564b"),
-                                           QColor("#e377c2"), QColor("#17becf")};
-  return colours;
-}
-QColor colourOf(int index) { return palette()[static_cast<std::size_t>(index) % palette().size()]; }
-
-struct Choice {
-  const char* key;
-  const char* text;
-};
-const std::vector<Choice> kTrajectories{{"thesis_4_103", "(4.103)–(4.104), §4.14"},
-                                        {"thesis_4_57", "0.3 + 0.1 sin t, (4.57), §4.6"},
-                                        {"thesis_5_25", "cos 2πt, sin 2πt, (5.25), §5.5"}};
-const std::vector<Choice> kDisturbances{{"none", "none"},
-                                        {"thesis_4_59", "5 sin 3t, (4.59)"},
-                                        {"staged_c11", "staged 3 sin t / 5 sin 3t / 4 sin 5t (C11)"}};
-
-void selectKey(QComboBox* combo, const std::string& key, const QString& fallbackText) {
-  int index = combo->findData(QString::fromStdString(key));
-  if (index < 0) {
-    combo->addItem(fallbackText, QString::fromStdString(key));
-    index = combo->count() - 1;
-  }
-  combo->setCurrentIndex(index);
-}
-
-QDoubleSpinBox* makeSpin(double minimum, double maximum, int decimals, const QString& suffix, const QString& tip) {
-  auto* spin = new QDoubleSpinBox;
-  spin->setRange(minimum, maximum);
-  spin->setDecimals(decimals);
-  spin->setSuffix(suffix);
-  spin->setToolTip(tip);
-  return spin;
-}
 
 /// CPU time and context switches of the calling thread (benchmark mode: did a slow frame run, or wait?).
 struct ThreadUsage {
@@ -109,14 +75,10 @@ ThreadUsage threadUsage() {
 osg::Vec3d toOsg(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
 Eigen::Vector3d toEigen(const osg::Vec3d& p) { return {p.x(), p.y(), p.z()}; }
 
-const char* quantityName(int quantity) {
-  static const char* names[] = {"position", "error", "torque"};
-  return names[quantity];
-}
-
 }  // namespace
 
-MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), options_(options) {
+MainWindow::MainWindow(Options options, QWidget* parent)
+    : QMainWindow(parent), options_(options), chartArea_(new ChartArea), charts_(chartArea_->charts()) {
   setWindowTitle(tr("ArmLab — robotic arm control workbench"));
   setAcceptDrops(true);
   runner_ = std::make_unique<SimulationRunner>([this] {
@@ -144,7 +106,10 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   errorBanner_->hide();
   middleLayout->addWidget(errorBanner_);
   middleTabs_ = new QTabWidget;
-  middleTabs_->addTab(buildChartGrid(), tr("Dynamics: run, tune, compare"));
+  connect(chartArea_, &ChartArea::userZoomed, this, [this] { setFollowing(false); });
+  connect(chartArea_, &ChartArea::followRequested, this, [this] { setFollowing(true); });
+  connect(chartArea_, &ChartArea::redrawNeeded, this, &MainWindow::scheduleRedraw);
+  middleTabs_->addTab(chartArea_, tr("Dynamics: run, tune, compare"));
   ikTab_ = new IkTab;
   middleTabs_->addTab(ikTab_, tr("Inverse kinematics (ch. 3)"));
   connect(ikTab_, &IkTab::poseChanged, this, [this](const scenes::ChainPose& pose, double reach) {
@@ -222,23 +187,7 @@ MainWindow::MainWindow(Options options, QWidget* parent) : QMainWindow(parent), 
   splitter->setSizes({370, 800, 430});
   setCentralWidget(splitter);
 
-  timeLabel_ = new QLabel;
-  rateLabel_ = new QLabel;
-  latencyLabel_ = new QLabel;
-  // Each fixed to its widest text: a label whose size can change asks its layout to run again at every new text
-  // (the time and rate at 10 Hz, the latency at each gain change), re-laying out and repainting the status bar.
-  const auto fixToWidest = [](QLabel* label, const QString& widest) {
-    label->setAlignment(Qt::AlignRight | Qt::AlignVCenter);
-    label->setText(widest);
-    label->setFixedSize(label->sizeHint());
-    label->clear();
-  };
-  fixToWidest(timeLabel_, tr("t = 88888.888 s / 88888.8 s"));
-  fixToWidest(rateLabel_, tr("real-time factor 888.88×"));
-  fixToWidest(latencyLabel_, tr("gain → chart 88888 ms"));
-  statusBar()->addPermanentWidget(latencyLabel_);
-  statusBar()->addPermanentWidget(rateLabel_);
-  statusBar()->addPermanentWidget(timeLabel_);
+  runControls_->addStatusLabels(statusBar());
 
   // Opens ready to run: the thesis's 2-link arm, CTC, trajectory (4.103), no perturbation.
   Scenario start;
@@ -294,112 +243,35 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, this, &QWidget::close);
 
-  QToolBar* bar = addToolBar(tr("Run"));
-  bar->setMovable(false);
-  playAction_ = bar->addAction(tr("▶ Run"), this, &MainWindow::play);
-  playAction_->setShortcut(Qt::Key_Space);
-  pauseAction_ = bar->addAction(tr("⏸ Pause"), this, &MainWindow::pause);
-  stepAction_ = bar->addAction(tr("Step"), this, &MainWindow::stepOnce);
-  bar->addAction(tr("⟲ Reset"), this, &MainWindow::reset);
-  bar->addSeparator();
-  bar->addWidget(new QLabel(tr(" Speed ")));
-  speedCombo_ = new QComboBox;
-  speedCombo_->setObjectName("speed");
-  for (double s : {0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0}) speedCombo_->addItem(QStringLiteral("%1×").arg(s), s);
-  speedCombo_->addItem(tr("as fast as possible"), 0.0);
-  speedCombo_->setCurrentIndex(4);
-  connect(speedCombo_, &QComboBox::currentIndexChanged, this,
-          [this] { runner_->setSpeed(speedCombo_->currentData().toDouble()); });
-  bar->addWidget(speedCombo_);
-  bar->addSeparator();
-  followAction_ = bar->addAction(tr("Follow run"));
-  followAction_->setCheckable(true);
-  followAction_->setChecked(true);
-  followAction_->setToolTip(tr("Charts follow the last 10 s; drag a rectangle or use the wheel to zoom, the right button to pan, double-click to follow again"));
-  connect(followAction_, &QAction::toggled, this, &MainWindow::setFollowing);
-  QAction* ghost = bar->addAction(tr("Ghost"));
-  ghost->setCheckable(true);
-  ghost->setChecked(true);
-  ghost->setToolTip(tr("Show the desired pose as a translucent ghost"));
-  connect(ghost, &QAction::toggled, this, [this](bool on) { changeScene([on](scenes::ArmScene& scene) { scene.setGhostVisible(on); }); });
-  QAction* trail = bar->addAction(tr("Trail"));
-  trail->setCheckable(true);
-  trail->setChecked(true);
-  connect(trail, &QAction::toggled, this, [this](bool on) { changeScene([on](scenes::ArmScene& scene) { scene.setTrailVisible(on); }); });
-  bar->addAction(tr("Home view"), this, [this] { if (view3d_) view3d_->goHome(); });
+  runControls_ = new RunControls;
+  addToolBar(runControls_);
+  connect(runControls_, &RunControls::playRequested, this, &MainWindow::play);
+  connect(runControls_, &RunControls::pauseRequested, this, &MainWindow::pause);
+  connect(runControls_, &RunControls::stepRequested, this, &MainWindow::stepOnce);
+  connect(runControls_, &RunControls::resetRequested, this, &MainWindow::reset);
+  connect(runControls_, &RunControls::speedChanged, this, [this](double factor) { runner_->setSpeed(factor); });
+  connect(runControls_, &RunControls::followToggled, this, &MainWindow::setFollowing);
+  connect(runControls_, &RunControls::ghostToggled, this,
+          [this](bool on) { changeScene([on](scenes::ArmScene& scene) { scene.setGhostVisible(on); }); });
+  connect(runControls_, &RunControls::trailToggled, this,
+          [this](bool on) { changeScene([on](scenes::ArmScene& scene) { scene.setTrailVisible(on); }); });
+  connect(runControls_, &RunControls::homeViewRequested, this, [this] { if (view3d_) view3d_->goHome(); });
 }
 
 QWidget* MainWindow::buildScenarioPanel() {
   auto* panel = new QWidget;
   auto* layout = new QVBoxLayout(panel);
   layout->setContentsMargins(4, 4, 4, 4);
-
-  auto* scenarioBox = new QGroupBox(tr("Scenario"));
-  auto* form = new QFormLayout(scenarioBox);
-  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-  presetCombo_ = new QComboBox;
-  presetCombo_->addItem(tr("(choose a preset)"), QString());
-  try {
-    for (const std::string& name : presetNames()) presetCombo_->addItem(QString::fromStdString(name), QString::fromStdString(name));
-  } catch (const std::exception& e) {
-    presetCombo_->setToolTip(QString::fromUtf8(e.what()));
-  }
-  connect(presetCombo_, &QComboBox::activated, this, [this](int index) {
-    const QString name = presetCombo_->itemData(index).toString();
-    if (name.isEmpty()) return;
+  scenarioEditor_ = new ScenarioEditor;
+  connect(scenarioEditor_, &ScenarioEditor::presetChosen, this, [this](const QString& name) {
     try {
       setScenario(loadPreset(name.toStdString()));
     } catch (const std::exception& e) {
       showError(QString::fromUtf8(e.what()));
     }
   });
-  form->addRow(tr("Preset"), presetCombo_);
-  robotCombo_ = new QComboBox;
-  for (const RobotInfo& robot : robotKinds()) {
-    robotCombo_->addItem(QString::fromStdString(robot.displayName), QString::fromStdString(robot.kind));
-    robotCombo_->setItemData(robotCombo_->count() - 1, QString::fromStdString(robot.reference), Qt::ToolTipRole);
-  }
-  form->addRow(tr("Robot"), robotCombo_);
-  controllerList_ = new QListWidget;
-  controllerList_->setObjectName("controllers");
-  for (const ControllerInfo& info : controllerKinds()) {
-    auto* item = new QListWidgetItem(QString::fromStdString(info.displayName));
-    item->setToolTip(QString::fromStdString(info.displayName + ": thesis " + info.reference));
-    item->setData(Qt::UserRole, QString::fromStdString(info.kind));
-    item->setFlags(item->flags() | Qt::ItemIsUserCheckable);
-    item->setCheckState(Qt::Unchecked);
-    controllerList_->addItem(item);
-  }
-  controllerList_->setMaximumHeight(150);
-  controllerList_->setToolTip(tr("Tick one controller, or several to compare them on the same run"));
-  form->addRow(tr("Controllers"), controllerList_);
-  trajectoryCombo_ = new QComboBox;
-  for (const Choice& c : kTrajectories) trajectoryCombo_->addItem(QString::fromUtf8(c.text), QString::fromUtf8(c.key));
-  form->addRow(tr("Trajectory"), trajectoryCombo_);
-  disturbanceCombo_ = new QComboBox;
-  for (const Choice& c : kDisturbances) disturbanceCombo_->addItem(QString::fromUtf8(c.text), QString::fromUtf8(c.key));
-  form->addRow(tr("Disturbance τ_d"), disturbanceCombo_);
-  massPercent_ = makeSpin(-90, 500, 1, " %", tr("All link masses changed by this much in the plant (C1)"));
-  form->addRow(tr("Mass change"), massPercent_);
-  viscousPercent_ = makeSpin(-100, 1000, 1, " %", tr("Viscous friction change in the plant (C2)"));
-  form->addRow(tr("Viscous friction"), viscousPercent_);
-  coulombPercent_ = makeSpin(-100, 1000, 1, " %", tr("Coulomb friction change in the plant (C2)"));
-  form->addRow(tr("Coulomb friction"), coulombPercent_);
-  payloadMass_ = makeSpin(0, 100, 2, " kg", tr("Point mass at the tip"));
-  form->addRow(tr("Payload"), payloadMass_);
-  payloadTime_ = makeSpin(0, 1e4, 2, " s", tr("The payload is attached from this time on"));
-  form->addRow(tr("Payload from"), payloadTime_);
-  positionNoise_ = makeSpin(0, 1, 4, " rad", tr("Uniform noise amplitude on the measured q (C12: 0.015)"));
-  form->addRow(tr("Position noise"), positionNoise_);
-  gravity_ = new QCheckBox(tr("gravity (off: horizontal plane, C13)"));
-  form->addRow(QString(), gravity_);
-  duration_ = makeSpin(0.01, 1e5, 2, " s", tr("End time of the run"));
-  form->addRow(tr("Duration"), duration_);
-  auto* apply = new QPushButton(tr("Apply and reset"));
-  apply->setObjectName("applyScenario");
-  connect(apply, &QPushButton::clicked, this, [this] { setScenario(scenarioFromControls()); });
-  form->addRow(apply);
-  layout->addWidget(scenarioBox);
+  connect(scenarioEditor_, &ScenarioEditor::applyRequested, this, [this] { setScenario(scenarioEditor_->edited(scenario_)); });
+  layout->addWidget(scenarioEditor_);
 
   auto* gainBox = new QGroupBox(tr("Gains (act on the running simulation)"));
   auto* gainLayout = new QVBoxLayout(gainBox);
@@ -418,81 +290,17 @@ QWidget* MainWindow::buildScenarioPanel() {
   scroll->setWidgetResizable(true);
   scroll->setMinimumWidth(370);
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-  // Long entries (the C11 disturbance) must not widen the panel past the window's left column.
-  for (QComboBox* combo : {presetCombo_, robotCombo_, trajectoryCombo_, disturbanceCombo_}) {
-    combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-    combo->setMinimumContentsLength(16);
-  }
   return scroll;
 }
 
-QWidget* MainWindow::buildChartGrid() {
-  chartArea_ = new QWidget;
-  chartGrid_ = new QGridLayout(chartArea_);
-  chartGrid_->setContentsMargins(0, 0, 0, 0);
-  chartGrid_->setSpacing(2);
-  return chartArea_;
-}
-
-void MainWindow::rebuildCharts() {
-  for (auto& row : charts_)
-    for (widgets::TimeSeriesChart* chart : row) {
-      chartGrid_->removeWidget(chart);
-      delete chart;
-    }
-  charts_.assign(3, {});
-  const QStringList names = labels();
-  for (int q = 0; q < 3; ++q)
-    for (int j = 0; j < dof_; ++j) {
-      QString title, axis;
-      if (q == 0) title = tr("Joint %1 position: desired (dashed) and actual").arg(j + 1), axis = tr("q%1 [rad]").arg(j + 1);
-      if (q == 1) title = tr("Joint %1 tracking error e = q_d − q").arg(j + 1), axis = tr("e%1 [rad]").arg(j + 1);
-      if (q == 2) title = tr("Joint %1 torque").arg(j + 1), axis = tr("τ%1 [N·m]").arg(j + 1);
-      auto* chart = new widgets::TimeSeriesChart(title, axis);
-      chart->setObjectName(QStringLiteral("chart:%1:%2").arg(quantityName(q)).arg(j + 1));
-      std::vector<widgets::SeriesStyle> styles;
-      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], colourOf(c), false, true});
-      // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
-      if (q == 0) styles.push_back({tr("desired"), QColor(20, 20, 20), true, true});
-      chart->setSeries(styles);
-      connect(chart, &widgets::TimeSeriesChart::userTimeRangeChanged, this, [this](double t0, double t1) {
-        setFollowing(false);
-        userT0_ = t0;
-        userT1_ = t1;
-      });
-      connect(chart, &widgets::TimeSeriesChart::followingChanged, this, [this](bool on) {
-        if (on) setFollowing(true);
-      });
-      // A new plot width (resize, wider axis labels) changes the decimation's column count: decimate again.
-      connect(chart->chart(), &QChart::plotAreaChanged, this, &MainWindow::scheduleRedraw);
-      charts_[static_cast<std::size_t>(q)].push_back(chart);
-      chartGrid_->addWidget(chart, q, j);
-    }
-}
-
 void MainWindow::setFollowing(bool following) {
-  if (following_ && !following && !charts_.empty() && !charts_[0].empty()) {
-    // Leaving follow mode keeps the range on screen until the user zooms or pans.
-    userT0_ = charts_[0][0]->timeAxis()->min();
-    userT1_ = charts_[0][0]->timeAxis()->max();
-  }
-  following_ = following;
-  {
-    const QSignalBlocker block(followAction_);
-    followAction_->setChecked(following);
-  }
-  for (auto& row : charts_)
-    for (widgets::TimeSeriesChart* chart : row) {
-      const QSignalBlocker block(chart);
-      chart->setFollowing(following);
-    }
+  chartArea_->setFollowing(following);
+  runControls_->setFollowChecked(following);
   scheduleRedraw();
 }
 
 widgets::TimeSeriesChart* MainWindow::chart(ChartQuantity quantity, int joint) const {
-  const auto q = static_cast<std::size_t>(quantity);
-  if (q >= charts_.size() || joint < 0 || joint >= static_cast<int>(charts_[q].size())) return nullptr;
-  return charts_[q][static_cast<std::size_t>(joint)];
+  return chartArea_->chart(quantity, joint);
 }
 
 QStringList MainWindow::labels() const { return controllerLabels_; }
@@ -544,20 +352,18 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   finalMetricsDone_ = false;
   awaitingChart_.clear();
   applied_.clear();
-  torqueChartShownTime_.clear();
-  chartStates_.clear();
   simulatedTime_ = 0;
   changeScene([](scenes::ArmScene& scene) { scene.clearTrail(); });
   lastTrailTime_ = -1;
   playing_ = false;
 
-  rebuildCharts();
+  chartArea_->rebuild(controllerLabels_, dof_);
   gains_->setControllers(parameters);
   QStringList names;
   std::vector<QColor> colours;
   for (std::size_t c = 0; c < labels.size(); ++c) {
     names << QString::fromStdString(labels[c]);
-    colours.push_back(colourOf(static_cast<int>(c)));
+    colours.push_back(controllerColour(static_cast<int>(c)));
   }
   metrics_->setControllers(names, colours, dof_);
   {
@@ -565,62 +371,11 @@ bool MainWindow::setScenario(const Scenario& scenario) {
     sceneController_->clear();
     sceneController_->addItems(names);
   }
-  showScenarioInControls();
+  scenarioEditor_->showScenario(scenario_);
   setWindowTitle(tr("ArmLab — %1").arg(QString::fromStdString(scenario_.name)));
   setFollowing(true);
   updateRunButtons();
   return true;
-}
-
-void MainWindow::showScenarioInControls() {
-  const Scenario& s = scenario_;
-  selectKey(robotCombo_, s.robot.kind, QString::fromStdString(s.robot.kind));
-  for (int i = 0; i < controllerList_->count(); ++i) {
-    QListWidgetItem* item = controllerList_->item(i);
-    const std::string kind = item->data(Qt::UserRole).toString().toStdString();
-    const bool used = std::any_of(s.controllers.begin(), s.controllers.end(), [&](const ControllerSpec& c) { return c.kind == kind; });
-    item->setCheckState(used ? Qt::Checked : Qt::Unchecked);
-  }
-  selectKey(trajectoryCombo_, s.trajectory.kind, tr("%1 (from the scenario file)").arg(QString::fromStdString(s.trajectory.kind)));
-  selectKey(disturbanceCombo_, s.perturbations.disturbance.kind,
-            tr("%1 (from the scenario file)").arg(QString::fromStdString(s.perturbations.disturbance.kind)));
-  massPercent_->setValue(s.perturbations.uncertainty.massPercent);
-  viscousPercent_->setValue(s.perturbations.uncertainty.viscousPercent);
-  coulombPercent_->setValue(s.perturbations.uncertainty.coulombPercent);
-  payloadMass_->setValue(s.perturbations.payloadMass);
-  payloadTime_->setValue(s.perturbations.payloadTime);
-  positionNoise_->setValue(s.perturbations.positionNoise);
-  gravity_->setChecked(s.robot.gravity);
-  duration_->setValue(s.simulation.duration);
-}
-
-Scenario MainWindow::scenarioFromControls() const {
-  Scenario s = scenario_;
-  s.robot.kind = robotCombo_->currentData().toString().toStdString();
-  std::vector<ControllerSpec> controllers;
-  for (int i = 0; i < controllerList_->count(); ++i) {
-    const QListWidgetItem* item = controllerList_->item(i);
-    if (item->checkState() != Qt::Checked) continue;
-    const std::string kind = item->data(Qt::UserRole).toString().toStdString();
-    // Keep tuned gains of a controller that stays selected.
-    auto existing = std::find_if(scenario_.controllers.begin(), scenario_.controllers.end(),
-                                 [&](const ControllerSpec& c) { return c.kind == kind; });
-    ControllerSpec spec = existing != scenario_.controllers.end() ? *existing : ControllerSpec{};
-    spec.kind = kind;
-    controllers.push_back(spec);
-  }
-  s.controllers = controllers;
-  s.trajectory.kind = trajectoryCombo_->currentData().toString().toStdString();
-  s.perturbations.disturbance.kind = disturbanceCombo_->currentData().toString().toStdString();
-  s.perturbations.uncertainty.massPercent = massPercent_->value();
-  s.perturbations.uncertainty.viscousPercent = viscousPercent_->value();
-  s.perturbations.uncertainty.coulombPercent = coulombPercent_->value();
-  s.perturbations.payloadMass = payloadMass_->value();
-  s.perturbations.payloadTime = payloadTime_->value();
-  s.perturbations.positionNoise = positionNoise_->value();
-  s.robot.gravity = gravity_->isChecked();
-  s.simulation.duration = duration_->value();
-  return s;
 }
 
 bool MainWindow::loadScenarioFile(const QString& path) {
@@ -668,7 +423,7 @@ void MainWindow::rebuildRecentMenu() {
 }
 
 void MainWindow::play() {
-  runner_->setSpeed(speedCombo_->currentData().toDouble());
+  runner_->setSpeed(runControls_->speed());
   runner_->play();
   playing_ = true;
   updateRunButtons();
@@ -688,19 +443,10 @@ void MainWindow::stepOnce() {
 
 void MainWindow::reset() { setScenario(scenario_); }
 
-void MainWindow::setSpeed(double factor) {
-  int index = speedCombo_->findData(factor);
-  if (index < 0) {
-    speedCombo_->addItem(factor > 0 ? QStringLiteral("%1×").arg(factor) : tr("as fast as possible"), factor);
-    index = speedCombo_->count() - 1;
-  }
-  speedCombo_->setCurrentIndex(index);
-  runner_->setSpeed(factor);
-}
+void MainWindow::setSpeed(double factor) { runControls_->setSpeed(factor); }
 
 void MainWindow::updateRunButtons() {
-  playAction_->setEnabled(!playing_);
-  pauseAction_->setEnabled(playing_);
+  runControls_->setPlaying(playing_);
 }
 
 void MainWindow::scheduleRedraw() {
@@ -767,7 +513,7 @@ void MainWindow::redraw() {
     awaitingChart_.push_back(std::move(applied));
   }
   const qint64 chartsStart = clock.nsecsElapsed();
-  const int chartRebuilds = updateCharts(playing_);
+  const int chartRebuilds = chartArea_->drawFrom(histories_, playing_, timed ? &frameDetail_ : nullptr);
   const qint64 sceneStart = clock.nsecsElapsed();
   updateScene();
   if (timed) {
@@ -797,7 +543,7 @@ void MainWindow::redraw() {
   std::vector<std::chrono::steady_clock::time_point> shownGainChanges;
   for (auto it = awaitingChart_.begin(); it != awaitingChart_.end();) {
     const auto c = static_cast<std::size_t>(it->controller);
-    if (c < torqueChartShownTime_.size() && torqueChartShownTime_[c] > it->simulatedTime) {
+    if (chartArea_->torqueShownTime(c) > it->simulatedTime) {
       shownGainChanges.push_back(it->requested);
       it = awaitingChart_.erase(it);
     } else {
@@ -808,8 +554,8 @@ void MainWindow::redraw() {
   if (!playing_ || !sinceStatusText_.isValid() || (sinceStatusText_.elapsed() >= 100 && !frameBusy)) {
     sinceStatusText_.start();
     frameDetail_.statusTextChanged = true;
-    timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulatedTime_, 0, 'f', 3).arg(scenario_.simulation.duration, 0, 'f', 1));
-    rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : tr("paused"));
+    runControls_->showTime(simulatedTime_, scenario_.simulation.duration);
+    runControls_->showRate(playing_, realTimeFactor_);
   }
 
   const bool allStopped = !statuses_.empty() && std::none_of(statuses_.begin(), statuses_.end(), [](SimulationStatus s) {
@@ -854,125 +600,9 @@ void MainWindow::redraw() {
   for (const auto& requested : shownGainChanges) {
     const double ms = std::chrono::duration<double, std::milli>(frameEnd - requested).count();
     timings_.sliderToChart.push_back(ms);
-    latencyLabel_->setText(tr("gain → chart %1 ms").arg(ms, 0, 'f', 0));
+    runControls_->showLatency(ms);
   }
   emit redrawn();
-}
-
-int MainWindow::updateCharts(bool streaming) {
-  const double latest = latestTime();
-  double t0 = userT0_, t1 = userT1_;
-  if (following_ && !charts_.empty() && !charts_[0].empty()) charts_[0][0]->visibleTimeRange(latest, t0, t1);
-  std::size_t chartCount = 0;
-  for (const auto& row : charts_) chartCount += row.size();
-  chartStates_.resize(chartCount);
-  torqueChartShownTime_.resize(histories_.size(), -1.0);
-  // While streaming, at most this many charts change an axis or re-settle (a full rebuild of their curves) in one
-  // frame; the others keep their previous range a few frames longer. Otherwise the follow window's step, which all
-  // charts take at the same moment, would put six rebuilds into one frame.
-  int rebuildsLeft = streaming ? kChartRebuildsPerFrame : std::numeric_limits<int>::max();
-  int rebuilds = 0;
-  // The chart whose value axis was just fitted: it settles again at once on the new axis (once).
-  std::size_t refitted = std::numeric_limits<std::size_t>::max();
-
-  std::size_t index = 0;
-  for (std::size_t q = 0; q < charts_.size(); ++q)
-    for (std::size_t j = 0; j < charts_[q].size(); ++j, ++index) {
-      // A chart whose value axis was just fitted goes through once more (refitted), to settle on the new axis.
-      for (bool again = true; again;) {
-        again = false;
-        widgets::TimeSeriesChart* chart = charts_[q][j];
-        ChartState& state = chartStates_[index];
-        const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
-        const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
-        // The curves in legend order: one per controller, then (positions) the desired trajectory.
-        std::vector<widgets::SampleView> curves;
-        for (const widgets::SeriesHistory& history : histories_) curves.push_back(history.view(channel(k)));
-        if (q == 0 && !histories_.empty()) curves.push_back(histories_[0].view(channel(kDesiredPosition)));
-        curves.resize(std::min<std::size_t>(curves.size(), static_cast<std::size_t>(chart->seriesCount())));
-
-        const bool rangeDiffers = chart->timeAxis()->min() != t0 || chart->timeAxis()->max() != t1;
-        const int columns = chart->plotColumns();
-        // A new value axis only changes the flat tolerance of the decimation; worth a re-settle when it is off by 2×.
-        const double toleranceRatio = 0.5 * chart->valuePerPixel() / std::max(1e-300, state.flatTolerance);
-        const bool stale = state.t0 != chart->timeAxis()->min() || state.t1 != chart->timeAxis()->max() ||
-                           state.columns != columns || !(toleranceRatio > 0.5 && toleranceRatio < 2.0);
-        const double columnWidth = (chart->timeAxis()->max() - chart->timeAxis()->min()) / columns;
-        const bool liveGrown = std::floor((latest - state.t0) / columnWidth) - state.splitColumn > columns / 8 + 2;
-        // Settle (re-decimate the settled part, and take the new time range) when the axes moved or the live data
-        // have grown past an eighth of the plot (a zoomed, non-following view of a running run); while streaming
-        // only within the frame's budget, otherwise always (one consistent full picture).
-        bool settle = !streaming || !state.valid || index == refitted;
-        if (!settle && (rangeDiffers || stale || liveGrown) && rebuildsLeft > 0) {
-          settle = true;
-          --rebuildsLeft;
-        }
-        if (settle) ++rebuilds;
-        if (settle && timingMode_ != TimingMode::Off)
-          frameDetail_.settledCharts += QString::number(index) +
-                                        (!state.valid ? 'i' : index == refitted ? 'v' : rangeDiffers ? 'r' : stale ? 's' : liveGrown ? 'g' : '-');
-        const double c0 = settle ? t0 : chart->timeAxis()->min();
-        const double c1 = settle ? t1 : chart->timeAxis()->max();
-        if (settle) {
-          if (rangeDiffers) {
-            chart->clearPoints();  // so the range change does not re-map points about to be replaced
-            chart->setTimeRange(c0, c1);
-          }
-          const double settledWidth = (c1 - c0) / columns;
-          state.valid = true;
-          state.t0 = chart->timeAxis()->min();
-          state.t1 = chart->timeAxis()->max();
-          state.columns = columns;
-          state.flatTolerance = 0.5 * chart->valuePerPixel();
-          state.splitColumn = std::clamp(static_cast<int>(std::floor((latest - c0) / settledWidth)), 0, columns);
-          state.splitTime = c0 + state.splitColumn * settledWidth;
-          state.settledLow = std::numeric_limits<double>::infinity();
-          state.settledHigh = -state.settledLow;
-          for (std::size_t s = 0; s < curves.size(); ++s) {
-            const QList<QPointF> points =
-                state.splitColumn > 0 ? widgets::decimateMinMax(curves[s], c0, state.splitTime, state.splitColumn, state.flatTolerance)
-                                      : QList<QPointF>();
-            for (const QPointF& p : points)
-              if (p.x() >= c0 && p.x() <= c1) state.settledLow = std::min(state.settledLow, p.y()), state.settledHigh = std::max(state.settledHigh, p.y());
-            chart->setSettledPoints(static_cast<int>(s), points);
-          }
-          state.liveUntil = -1;
-        }
-        // The live part: from the split to the right edge, replaced only when new samples arrived.
-        if (settle || latest != state.liveUntil) {
-          double low = state.settledLow, high = state.settledHigh;
-          const double liveStart = state.splitTime, liveEnd = state.t1;
-          const int liveColumnCount = state.columns - state.splitColumn;
-          for (std::size_t s = 0; s < curves.size(); ++s) {
-            const QList<QPointF> points =
-                liveColumnCount > 0 ? widgets::decimateMinMax(curves[s], liveStart, liveEnd, liveColumnCount, state.flatTolerance)
-                                    : QList<QPointF>();
-            for (const QPointF& p : points)
-              if (p.x() >= state.t0 && p.x() <= state.t1) low = std::min(low, p.y()), high = std::max(high, p.y());
-            chart->setLivePoints(static_cast<int>(s), points);
-          }
-          state.liveUntil = latest;
-          // A value axis change re-maps every curve of the chart: within the frame's budget too (the curve is
-          // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled
-          // again at once for the new scale (its decimation tolerance changes with it): one rebuild, where the
-          // re-map followed by the re-settle it made due later were two (a fit frame went over 16 ms 9 % of the
-          // time, docs/gui.md).
-          if (following_ && index != refitted && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
-            if (streaming) --rebuildsLeft;
-            chart->clearPoints();
-            chart->fitValueAxis(low, high);
-            if (timingMode_ != TimingMode::Off) frameDetail_.valueAxisFits += QString::number(index);
-            refitted = index;
-            again = true;  // this chart once more, settling on the new axis
-            continue;
-          }
-        }
-        if (q == static_cast<std::size_t>(ChartQuantity::Torque))
-          for (std::size_t c = 0; c < histories_.size(); ++c)
-            if (!histories_[c].empty()) torqueChartShownTime_[c] = histories_[c].lastTime();
-      }
-    }
-  return rebuilds;
 }
 
 int MainWindow::applyLmiGains(const std::vector<double>& kp, const std::vector<double>& kv) {

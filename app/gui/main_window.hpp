@@ -1,7 +1,10 @@
 #pragma once
-// The workbench window (issue 3): scenario pickers and gain sliders on the left, live charts in the middle, the 3D
+// The workbench window (issue 3): scenario editor and gain sliders on the left, live charts in the middle, the 3D
 // arm and the IAE bars on the right. The simulation runs in SimulationRunner's thread; this window only draws what
-// the hand-off brings, in redraws coalesced by a single-shot timer.
+// the hand-off brings, in redraws coalesced by a single-shot timer. Its parts have classes of their own
+// (issue 11, item 6): ScenarioEditor (scenario_editor.hpp), RunControls (the toolbar and the status bar's run
+// figures, run_controls.hpp), ChartArea (the charts and their per-frame drawing, chart_area.hpp), IkTab, LmiTab,
+// OsgViewWidget; the window wires them to the runner and to each other.
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <QTimer>
@@ -13,6 +16,7 @@
 
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/series_history.hpp"
+#include "chart_area.hpp"
 #include "simulation_runner.hpp"
 
 class QCheckBox;
@@ -40,8 +44,8 @@ class OsgViewWidget;
 class FrameProfiler;
 class IkTab;
 class LmiTab;
-
-enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
+class RunControls;
+class ScenarioEditor;
 
 /// How the benchmark mode times a frame.
 enum class TimingMode {
@@ -155,16 +159,8 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   QWidget* buildScenarioPanel();
-  QWidget* buildChartGrid();
-  void rebuildCharts();
-  void showScenarioInControls();
-  Scenario scenarioFromControls() const;
   void scheduleRedraw();
   void redraw();
-  /// Redraws the charts from the histories. Streaming (the runs play): only the live parts past each chart's
-  /// split are replaced, and at most kChartRebuildsPerFrame charts re-settle; otherwise everything is redrawn.
-  /// Returns how many charts were rebuilt (re-settled, or a new value axis).
-  int updateCharts(bool streaming);
   void updateScene();
   /// Applies `change` to the 3D scene before the view's next frame; nothing without a 3D view.
   void changeScene(std::function<void(scenes::ArmScene&)> change);
@@ -201,22 +197,6 @@ class MainWindow : public QMainWindow {
   QElapsedTimer sinceRedrawStart_;
   QElapsedTimer sinceStatusText_;
   std::uint64_t frameCount_ = 0;
-  /// Per controller: the latest sample time a torque chart showed at its last refresh (slider → chart latency).
-  std::vector<double> torqueChartShownTime_;
-  /// What a chart's settled part was decimated for (TimeSeriesChart: settled and live parts).
-  struct ChartState {
-    bool valid = false;
-    double t0 = 0, t1 = 0, flatTolerance = 0;
-    int columns = 0;
-    int splitColumn = 0;   ///< pixel columns [0, splitColumn) are settled, the rest live
-    double splitTime = 0;
-    double settledLow = 0, settledHigh = 0;
-    double liveUntil = -1; ///< the latest sample time the live part holds
-  };
-  std::vector<ChartState> chartStates_;  ///< row-major over charts_
-  static constexpr int kChartRebuildsPerFrame = 1;
-  bool following_ = true;
-  double userT0_ = 0, userT1_ = 10;
 
   // Gain changes waiting for the chart: id → (controller, simulated time it acts from, request time).
   std::vector<AppliedParameter> awaitingChart_;
@@ -230,37 +210,17 @@ class MainWindow : public QMainWindow {
 
   QString lastError_;
   QLabel* errorBanner_ = nullptr;
-  QLabel* timeLabel_ = nullptr;
-  QLabel* rateLabel_ = nullptr;
-  QLabel* latencyLabel_ = nullptr;
-  QAction* playAction_ = nullptr;
-  QAction* pauseAction_ = nullptr;
-  QAction* stepAction_ = nullptr;
-  QAction* followAction_ = nullptr;
-  QComboBox* speedCombo_ = nullptr;
+  RunControls* runControls_ = nullptr;
   QMenu* recentMenu_ = nullptr;
-
-  QComboBox* presetCombo_ = nullptr;
-  QComboBox* robotCombo_ = nullptr;
-  QListWidget* controllerList_ = nullptr;
-  QComboBox* trajectoryCombo_ = nullptr;
-  QComboBox* disturbanceCombo_ = nullptr;
-  QDoubleSpinBox* massPercent_ = nullptr;
-  QDoubleSpinBox* viscousPercent_ = nullptr;
-  QDoubleSpinBox* coulombPercent_ = nullptr;
-  QDoubleSpinBox* payloadMass_ = nullptr;
-  QDoubleSpinBox* payloadTime_ = nullptr;
-  QDoubleSpinBox* positionNoise_ = nullptr;
-  QCheckBox* gravity_ = nullptr;
-  QDoubleSpinBox* duration_ = nullptr;
+  ScenarioEditor* scenarioEditor_ = nullptr;
   QComboBox* sceneController_ = nullptr;
   QLabel* sceneControllerLabel_ = nullptr;
 
   widgets::GainPanel* gains_ = nullptr;
   widgets::MetricsPanel* metrics_ = nullptr;
-  QGridLayout* chartGrid_ = nullptr;
-  QWidget* chartArea_ = nullptr;
-  std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
+  ChartArea* chartArea_ = nullptr;
+  /// chartArea_'s charts, [quantity][joint] (the export and report code reads them).
+  const std::vector<std::vector<widgets::TimeSeriesChart*>>& charts_;
   OsgViewWidget* view3d_ = nullptr;
   QTabWidget* middleTabs_ = nullptr;
   IkTab* ikTab_ = nullptr;

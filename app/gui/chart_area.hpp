@@ -1,0 +1,86 @@
+#pragma once
+// The window's chart area (issue 11, item 6): per joint a position, an error and a torque chart, one curve per
+// compared controller, all on one time range; drawn from the display histories in settled and live parts within a
+// per-frame rebuild budget (docs/gui-engineering.md).
+#include <QString>
+#include <QStringList>
+#include <QWidget>
+#include <limits>
+#include <vector>
+
+#include "armlab/widgets/series_history.hpp"
+
+class QColor;
+class QGridLayout;
+
+namespace armlab::widgets {
+class TimeSeriesChart;
+}
+
+namespace armlab::gui {
+
+struct FrameDetail;
+
+enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
+
+/// "position", "error", "torque": chart object names and export file stems.
+const char* quantityName(int quantity);
+/// The legend colour of compared controller `index` (charts, IAE bars).
+QColor controllerColour(int index);
+
+class ChartArea : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ChartArea(QWidget* parent = nullptr);
+
+  /// New charts for these runs (legend labels in run order) and `dof` joints; forgets what was drawn.
+  void rebuild(const QStringList& labels, int dof);
+  /// Every chart, [quantity][joint].
+  const std::vector<std::vector<widgets::TimeSeriesChart*>>& charts() const { return charts_; }
+  widgets::TimeSeriesChart* chart(ChartQuantity quantity, int joint) const;
+
+  /// Following: the charts show the last 10 s of the run; otherwise the user's range (kept from the screen).
+  void setFollowing(bool following);
+  bool following() const { return following_; }
+
+  /// Redraws the charts from `histories` (one per run). Streaming (the runs play): only the live parts past each
+  /// chart's split are replaced, and at most kChartRebuildsPerFrame charts re-settle; otherwise everything is
+  /// redrawn. Returns how many charts were rebuilt (re-settled, or a new value axis). `detail` (benchmark mode, may
+  /// be null) receives which charts re-settled and which changed their value axis.
+  int drawFrom(const std::vector<widgets::SeriesHistory>& histories, bool streaming, FrameDetail* detail);
+  /// The latest sample time of run `controller` a torque chart showed at its last refresh (−1: none yet).
+  double torqueShownTime(std::size_t controller) const {
+    return controller < torqueChartShownTime_.size() ? torqueChartShownTime_[controller] : -1.0;
+  }
+
+  static constexpr int kChartRebuildsPerFrame = 1;
+
+ signals:
+  /// The user zoomed or panned a chart (following is off now).
+  void userZoomed();
+  /// The user asked a chart to follow the run again (double-click).
+  void followRequested();
+  /// A chart's plot area changed size: its decimation needs a redraw.
+  void redrawNeeded();
+
+ private:
+  /// What a chart's settled part was decimated for (TimeSeriesChart: settled and live parts).
+  struct ChartState {
+    bool valid = false;
+    double t0 = 0, t1 = 0, flatTolerance = 0;
+    int columns = 0;
+    int splitColumn = 0;   ///< pixel columns [0, splitColumn) are settled, the rest live
+    double splitTime = 0;
+    double settledLow = 0, settledHigh = 0;
+    double liveUntil = -1; ///< the latest sample time the live part holds
+  };
+
+  QGridLayout* grid_ = nullptr;
+  std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
+  std::vector<ChartState> chartStates_;  ///< row-major over charts_
+  std::vector<double> torqueChartShownTime_;
+  bool following_ = true;
+  double userT0_ = 0, userT1_ = 10;
+};
+
+}  // namespace armlab::gui
