@@ -3,6 +3,11 @@
 #include <QChart>
 #include <QColor>
 #include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QScrollArea>
+#include <QToolButton>
+#include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
 
@@ -26,12 +31,28 @@ QColor controllerColour(int index) {
 }
 
 ChartArea::ChartArea(QWidget* parent) : QWidget(parent) {
-  grid_ = new QGridLayout(this);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->setSpacing(2);
+  selector_ = new QHBoxLayout;
+  selector_->setContentsMargins(4, 2, 4, 0);
+  layout->addLayout(selector_);
+  // The grid scrolls rather than widen the window: its charts' minimum sizes must not push the 3D view off screen.
+  auto* gridHolder = new QWidget;
+  grid_ = new QGridLayout(gridHolder);
   grid_->setContentsMargins(0, 0, 0, 0);
   grid_->setSpacing(2);
+  auto* scroll = new QScrollArea;
+  scroll->setObjectName("chartScroll");
+  scroll->setWidget(gridHolder);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  layout->addWidget(scroll, 1);
 }
 
-void ChartArea::rebuild(const QStringList& names, int dof) {
+void ChartArea::rebuild(const QStringList& names, const std::vector<Joint>& joints) {
+  for (QToolButton* button : jointButtons_) delete button;
+  jointButtons_.clear();
   for (auto& row : charts_)
     for (widgets::TimeSeriesChart* chart : row) {
       grid_->removeWidget(chart);
@@ -40,13 +61,26 @@ void ChartArea::rebuild(const QStringList& names, int dof) {
   charts_.assign(3, {});
   chartStates_.clear();
   torqueChartShownTime_.clear();
+  while (QLayoutItem* item = selector_->takeAt(0)) {
+    delete item->widget();
+    delete item;
+  }
+  const int dof = static_cast<int>(joints.size());
   for (int q = 0; q < 3; ++q)
     for (int j = 0; j < dof; ++j) {
+      const Joint& joint = joints[static_cast<std::size_t>(j)];
+      const QString unit = joint.prismatic ? QStringLiteral("m") : QStringLiteral("rad");
+      const bool named = !joint.name.isEmpty() && joint.name != QStringLiteral("q%1").arg(j + 1);  // the PUMA's are q1…q6
+      const QString which = named ? QStringLiteral("%1 (%2)").arg(j + 1).arg(joint.name) : QString::number(j + 1);
       QString title, axis;
-      if (q == 0) title = tr("Joint %1 position: desired (dashed) and actual").arg(j + 1), axis = tr("q%1 [rad]").arg(j + 1);
-      if (q == 1) title = tr("Joint %1 tracking error e = q_d − q").arg(j + 1), axis = tr("e%1 [rad]").arg(j + 1);
-      if (q == 2) title = tr("Joint %1 torque").arg(j + 1), axis = tr("τ%1 [N·m]").arg(j + 1);
+      if (q == 0) title = tr("Joint %1 position: desired (dashed) and actual").arg(which), axis = tr("q%1 [%2]").arg(j + 1).arg(unit);
+      if (q == 1) title = tr("Joint %1 tracking error e = q_d − q").arg(which), axis = tr("e%1 [%2]").arg(j + 1).arg(unit);
+      if (q == 2)
+        title = joint.prismatic ? tr("Joint %1 force").arg(which) : tr("Joint %1 torque").arg(which),
+        axis = tr("τ%1 [%2]").arg(j + 1).arg(joint.prismatic ? QStringLiteral("N") : QStringLiteral("N·m"));
       auto* chart = new widgets::TimeSeriesChart(title, axis);
+      // Columns share the width equally whatever their titles' lengths (the size hint would widen the first).
+      chart->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Expanding);
       chart->setObjectName(QStringLiteral("chart:%1:%2").arg(quantityName(q)).arg(j + 1));
       std::vector<widgets::SeriesStyle> styles;
       for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], controllerColour(c), false, true});
@@ -64,8 +98,95 @@ void ChartArea::rebuild(const QStringList& names, int dof) {
       // A new plot width (resize, wider axis labels) changes the decimation's column count: decimate again.
       connect(chart->chart(), &QChart::plotAreaChanged, this, &ChartArea::redrawNeeded);
       charts_[static_cast<std::size_t>(q)].push_back(chart);
-      grid_->addWidget(chart, q, j);
+      chart->setParent(grid_->parentWidget());  // hidden until relayout() places it
+      chart->hide();
     }
+  // The joint selector: one toggle per joint; until the user toggles one, the first joints that fit are shown.
+  selector_->addWidget(new QLabel(tr("Joints shown:")));
+  for (int j = 0; j < dof; ++j) {
+    const Joint& joint = joints[static_cast<std::size_t>(j)];
+    auto* button = new QToolButton;
+    button->setObjectName(QStringLiteral("joint-button:%1").arg(j));
+    const bool named = !joint.name.isEmpty() && joint.name != QStringLiteral("q%1").arg(j + 1);
+    button->setText(named ? QStringLiteral("%1: %2").arg(j + 1).arg(joint.name) : QStringLiteral("q%1").arg(j + 1));
+    button->setToolTip(tr("Show or hide joint %1's charts (%2 joint)").arg(j + 1).arg(joint.prismatic ? tr("prismatic") : tr("revolute")));
+    button->setCheckable(true);
+    button->setChecked(true);
+    connect(button, &QToolButton::clicked, this, [this, j](bool on) {
+      userChoseJoints_ = true;
+      setJointVisible(j, on);
+    });
+    selector_->addWidget(button);
+    jointButtons_.push_back(button);
+  }
+  selector_->addStretch(1);
+  userChoseJoints_ = false;
+  fitJointsToWidth();
+}
+
+void ChartArea::fitJointsToWidth() {
+  if (userChoseJoints_ || charts_.empty() || charts_[0].size() != jointButtons_.size()) return;
+  const int fitting = std::clamp(width() / kMinimumColumnWidth, 1, kMaxAutoJoints);
+  bool changed = false;
+  for (std::size_t j = 0; j < jointButtons_.size(); ++j) {
+    const bool visible = static_cast<int>(j) < fitting;
+    if (jointButtons_[j]->isChecked() == visible && charts_[0][j]->isHidden() != visible) continue;
+    const QSignalBlocker block(jointButtons_[j]);
+    jointButtons_[j]->setChecked(visible);
+    changed = true;
+  }
+  if (changed) relayout();
+}
+
+void ChartArea::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  fitJointsToWidth();
+}
+
+int ChartArea::visibleJointCount() const {
+  int count = 0;
+  for (std::size_t j = 0; j < jointButtons_.size(); ++j) count += jointVisible(static_cast<int>(j));
+  return count;
+}
+
+void ChartArea::setJointVisible(int joint, bool visible) {
+  if (joint < 0 || joint >= static_cast<int>(jointButtons_.size())) return;
+  {
+    const QSignalBlocker block(jointButtons_[static_cast<std::size_t>(joint)]);
+    jointButtons_[static_cast<std::size_t>(joint)]->setChecked(visible);
+  }
+  relayout();
+}
+
+void ChartArea::relayout() {
+  if (charts_.empty() || charts_[0].size() != jointButtons_.size()) return;
+  // The shown joints' charts in consecutive columns of equal stretch; the grid is laid out afresh (hiding columns
+  // in place left a shown one at its minimum width after a resize, and the grid wider than the view).
+  for (auto& row : charts_)
+    for (widgets::TimeSeriesChart* chart : row) grid_->removeWidget(chart);
+  for (int c = 0; c < grid_->columnCount(); ++c) grid_->setColumnStretch(c, 0);
+  const std::size_t dof = jointButtons_.size();
+  int column = 0;
+  for (std::size_t j = 0; j < dof; ++j) {
+    const bool visible = jointButtons_[j]->isChecked();
+    for (std::size_t q = 0; q < charts_.size(); ++q) {
+      widgets::TimeSeriesChart* chart = charts_[q][j];
+      // Drawn afresh when shown again: its settled part was not kept up while hidden.
+      if (visible && chart->isHidden() && q * dof + j < chartStates_.size()) chartStates_[q * dof + j].valid = false;
+      chart->setVisible(visible);
+      if (visible) grid_->addWidget(chart, static_cast<int>(q), column);
+    }
+    if (visible) grid_->setColumnStretch(column++, 1);
+  }
+  emit redrawNeeded();
+}
+
+bool ChartArea::jointVisible(int joint) const {
+  return joint >= 0 && joint < static_cast<int>(jointButtons_.size()) && jointButtons_[static_cast<std::size_t>(joint)]->isChecked();
+}
+
+QToolButton* ChartArea::jointButton(int joint) const {
+  return joint >= 0 && joint < static_cast<int>(jointButtons_.size()) ? jointButtons_[static_cast<std::size_t>(joint)] : nullptr;
 }
 
 void ChartArea::setFollowing(bool following) {
@@ -114,6 +235,7 @@ int ChartArea::drawFrom(const std::vector<widgets::SeriesHistory>& histories, bo
         again = false;
         widgets::TimeSeriesChart* chart = charts_[q][j];
         ChartState& state = chartStates_[index];
+        if (chart->isHidden()) break;  // a hidden joint's column costs nothing; it settles afresh when shown
         const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
         const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
         // The curves in legend order: one per controller, then (positions) the desired trajectory.

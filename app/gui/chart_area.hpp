@@ -1,7 +1,9 @@
 #pragma once
 // The window's chart area (issue 11, item 6): per joint a position, an error and a torque chart, one curve per
 // compared controller, all on one time range; drawn from the display histories in settled and live parts within a
-// per-frame rebuild budget (docs/gui-engineering.md).
+// per-frame rebuild budget (docs/gui-engineering.md). A joint selector above the charts picks which joints' columns
+// are shown, so a 6-joint robot fits the screen (issue 11, item 1): until the user picks, the first joints that fit
+// the width at kMinimumColumnWidth each (at most kMaxAutoJoints); the grid scrolls if the user shows more. Units follow each joint's type (rad, rad/s, N·m or m, m/s, N).
 #include <QString>
 #include <QStringList>
 #include <QWidget>
@@ -12,6 +14,8 @@
 
 class QColor;
 class QGridLayout;
+class QHBoxLayout;
+class QToolButton;
 
 namespace armlab::widgets {
 class TimeSeriesChart;
@@ -33,8 +37,22 @@ class ChartArea : public QWidget {
  public:
   explicit ChartArea(QWidget* parent = nullptr);
 
-  /// New charts for these runs (legend labels in run order) and `dof` joints; forgets what was drawn.
-  void rebuild(const QStringList& labels, int dof);
+  /// One joint as the charts label it.
+  struct Joint {
+    QString name;            ///< e.g. "θ1", "d3" (empty: "q<i>")
+    bool prismatic = false;  ///< m, m/s, N instead of rad, rad/s, N·m
+  };
+  /// New charts for these runs (legend labels in run order) and joints; forgets what was drawn.
+  void rebuild(const QStringList& labels, const std::vector<Joint>& joints);
+  /// Shows or hides joint `joint`'s column of charts.
+  void setJointVisible(int joint, bool visible);
+  bool jointVisible(int joint) const;
+  /// The joint selector's button of joint `joint` (objectName "joint-button:<i>").
+  QToolButton* jointButton(int joint) const;
+  static constexpr int kMaxAutoJoints = 3;
+  static constexpr int kMinimumColumnWidth = 250;
+  /// Joints shown now.
+  int visibleJointCount() const;
   /// Every chart, [quantity][joint].
   const std::vector<std::vector<widgets::TimeSeriesChart*>>& charts() const { return charts_; }
   widgets::TimeSeriesChart* chart(ChartQuantity quantity, int joint) const;
@@ -63,7 +81,15 @@ class ChartArea : public QWidget {
   /// A chart's plot area changed size: its decimation needs a redraw.
   void redrawNeeded();
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
  private:
+  /// Until the user picks joints: shows the first joints that fit the width.
+  void fitJointsToWidth();
+  /// Puts the shown joints' charts into the grid.
+  void relayout();
+  bool userChoseJoints_ = false;
   /// What a chart's settled part was decimated for (TimeSeriesChart: settled and live parts).
   struct ChartState {
     bool valid = false;
@@ -76,6 +102,8 @@ class ChartArea : public QWidget {
   };
 
   QGridLayout* grid_ = nullptr;
+  QHBoxLayout* selector_ = nullptr;
+  std::vector<QToolButton*> jointButtons_;
   std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
   std::vector<ChartState> chartStates_;  ///< row-major over charts_
   std::vector<double> torqueChartShownTime_;

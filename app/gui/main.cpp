@@ -6,8 +6,10 @@
 #include <QSlider>
 #include <QTimer>
 #include <iostream>
+#include <string>
 
 #include "armlab/scenario/presets.hpp"
+#include "armlab/scenario/robot_defaults.hpp"
 #include "armlab/util/process_memory.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "benchmark_mode.hpp"
@@ -16,7 +18,58 @@
 #include "lmi_tab.hpp"
 #include "main_window.hpp"
 
+namespace {
+
+/// The command line's options: one list for the help printed without a display and for the window's run.
+struct CommandLine {
+  QCommandLineOption preset{"preset", "open the named preset", "name"};
+  QCommandLineOption robot{"robot", "move the scenario to this robot (two_link, planar_2link_chain, scara, puma560) with "
+                                    "defaults that run on it, as picking it in the window does", "kind"};
+  QCommandLineOption controllers{"controllers", "compare these controller kinds (comma separated)", "kinds"};
+  QCommandLineOption disturbance{"disturbance", "disturbance kind (none, thesis_4_59, staged_c11)", "kind"};
+  QCommandLineOption duration{"duration", "run duration (s)", "seconds"};
+  QCommandLineOption run{"run", "start running at once"};
+  QCommandLineOption ikPreset{"ik", "open the inverse-kinematics tab and run this chapter-3 experiment", "name"};
+  QCommandLineOption ikDrag{"ik-drag", "open the inverse-kinematics tab with a target to drag in the 3D view"};
+  QCommandLineOption lmi{"lmi", "open the LMI tab and synthesize gains"};
+  QCommandLineOption no3d{"no-3d", "no embedded 3D view (machines without OpenGL)"};
+  QCommandLineOption speed{"speed", "real-time factor (0: as fast as possible)", "factor"};
+  QCommandLineOption bench{"bench", "timing mode: run this many seconds of wall time, then report and quit", "seconds"};
+  QCommandLineOption benchReport{"bench-report", "write the timing report (JSON) here", "file"};
+  QCommandLineOption benchRepaint{"bench-repaint",
+                                  "timing mode: 'natural' (the paint each frame causes, default) or 'full' "
+                                  "(every chart and view repainted in full each frame)", "how", "natural"};
+  void addTo(QCommandLineParser& parser) const {
+    parser.setApplicationDescription("ArmLab: robotic arm control workbench");
+    parser.addHelpOption();
+    parser.addPositionalArgument("scenario", "scenario JSON file to open");
+    parser.addOptions({ikPreset, ikDrag, lmi, preset, robot, controllers, disturbance, duration, run, no3d, speed, bench,
+                       benchReport, benchRepaint});
+  }
+};
+
+/// -h / --help / --help-all: printed from a QCoreApplication, so they need no display (a QApplication aborts in
+/// the xcb plugin without one, issue 11).
+bool asksForHelp(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "-h" || arg == "--help" || arg == "-help" || arg == "--help-all" || arg == "-?") return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  const CommandLine options;
+  if (asksForHelp(argc, argv)) {
+    QCoreApplication helpOnly(argc, argv);
+    QCoreApplication::setApplicationName("armlab");
+    QCommandLineParser parser;
+    options.addTo(parser);
+    parser.process(helpOnly);  // prints the help and exits
+    return 0;
+  }
   // Mesa's software renderer (llvmpipe, e.g. under Xvfb) rasterizes on worker threads by default; the 3D view's
   // read-back waits for them every frame, and on a busy 2-core machine each wait can become a scheduling delay of
   // several ms (OSG frame max 95 ms vs 11 ms in 30 s benchmark runs, docs/gui.md). The view is small enough to
@@ -28,31 +81,14 @@ int main(int argc, char** argv) {
   QApplication::setApplicationName("armlab");
   QApplication::setOrganizationName("ArmLab");
   QCommandLineParser parser;
-  parser.setApplicationDescription("ArmLab: robotic arm control workbench");
-  parser.addHelpOption();
-  parser.addPositionalArgument("scenario", "scenario JSON file to open");
-  const QCommandLineOption preset("preset", "open the named preset", "name");
-  const QCommandLineOption controllers("controllers", "compare these controller kinds (comma separated)", "kinds");
-  const QCommandLineOption disturbance("disturbance", "disturbance kind (none, thesis_4_59, staged_c11)", "kind");
-  const QCommandLineOption duration("duration", "run duration (s)", "seconds");
-  const QCommandLineOption run("run", "start running at once");
-  const QCommandLineOption ikPreset("ik", "open the inverse-kinematics tab and run this chapter-3 experiment", "name");
-  const QCommandLineOption ikDrag("ik-drag", "open the inverse-kinematics tab with a target to drag in the 3D view");
-  const QCommandLineOption lmi("lmi", "open the LMI tab and synthesize gains");
-  const QCommandLineOption no3d("no-3d", "no embedded 3D view (machines without OpenGL)");
-  const QCommandLineOption speed("speed", "real-time factor (0: as fast as possible)", "factor");
-  const QCommandLineOption bench("bench", "timing mode: run this many seconds of wall time, then report and quit", "seconds");
-  const QCommandLineOption benchReport("bench-report", "write the timing report (JSON) here", "file");
-  const QCommandLineOption benchRepaint("bench-repaint",
-                                        "timing mode: 'natural' (the paint each frame causes, default) or 'full' "
-                                        "(every chart and view repainted in full each frame)", "how", "natural");
-  parser.addOptions({ikPreset, ikDrag, lmi, preset, controllers, disturbance, duration, run, no3d, speed, bench, benchReport,
-                     benchRepaint});
+  options.addTo(parser);
   parser.process(app);
+  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, no3d, speed, bench,
+               benchReport, benchRepaint] = options;
 
-  armlab::gui::MainWindow::Options options;
-  options.with3dView = QGuiApplication::platformName() != "offscreen" && !parser.isSet(no3d);
-  armlab::gui::MainWindow window(options);
+  armlab::gui::MainWindow::Options windowOptions;
+  windowOptions.with3dView = QGuiApplication::platformName() != "offscreen" && !parser.isSet(no3d);
+  armlab::gui::MainWindow window(windowOptions);
 
   bool ok = true;
   if (!parser.positionalArguments().isEmpty()) ok = window.loadScenarioFile(parser.positionalArguments().first());
@@ -61,7 +97,9 @@ int main(int argc, char** argv) {
   try {
     if (parser.isSet(preset)) scenario = armlab::loadPreset(parser.value(preset).toStdString()), changed = true;
   } catch (const std::exception& e) {
+    // In the window's banner too, not only on stderr (issue 11: --preset nosuch reached stderr only).
     std::cerr << "armlab: " << e.what() << "\n";
+    window.showError(QString::fromUtf8(e.what()));
     ok = false;
   }
   if (parser.isSet(controllers)) {
@@ -75,6 +113,14 @@ int main(int argc, char** argv) {
   }
   if (parser.isSet(disturbance)) scenario.perturbations.disturbance.kind = parser.value(disturbance).toStdString(), changed = true;
   if (parser.isSet(duration)) scenario.simulation.duration = parser.value(duration).toDouble(), changed = true;
+  try {
+    // Last, so that the controllers asked for get the robot's gains.
+    if (parser.isSet(robot)) scenario = armlab::scenarioForRobot(scenario, parser.value(robot).toStdString()), changed = true;
+  } catch (const std::exception& e) {
+    std::cerr << "armlab: " << e.what() << "\n";
+    window.showError(QString::fromUtf8(e.what()));
+    ok = false;
+  }
   if (changed) ok = window.setScenario(scenario) && ok;
   if (parser.isSet(speed)) window.setSpeed(parser.value(speed).toDouble());
   // Shown once the scenario is in place (setting it after show laid out and painted the window twice), and drawn

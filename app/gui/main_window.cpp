@@ -21,6 +21,7 @@
 #include <QMimeData>
 #include <QPushButton>
 #include <QSaveFile>
+#include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
 #include <QSplitter>
@@ -38,6 +39,7 @@
 
 #include "armlab/control/registry.hpp"
 #include "armlab/scenario/presets.hpp"
+#include "armlab/scenario/robot_defaults.hpp"
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/util/error.hpp"
@@ -70,6 +72,16 @@ ThreadUsage threadUsage() {
   rusage self{};
   if (getrusage(RUSAGE_THREAD, &self) == 0) usage.voluntarySwitches = self.ru_nvcsw, usage.involuntarySwitches = self.ru_nivcsw;
   return usage;
+}
+
+/// `page` in a scroll area: a tab's minimum size must not set the window's (the LMI tab's 822 px with the IK tab's
+/// 649 px made the window wider than a 1280×720 screen, issue 11).
+QScrollArea* scrollable(QWidget* page) {
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(page);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  return scroll;
 }
 
 osg::Vec3d toOsg(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
@@ -111,7 +123,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
   connect(chartArea_, &ChartArea::redrawNeeded, this, &MainWindow::scheduleRedraw);
   middleTabs_->addTab(chartArea_, tr("Dynamics: run, tune, compare"));
   ikTab_ = new IkTab;
-  middleTabs_->addTab(ikTab_, tr("Inverse kinematics (ch. 3)"));
+  middleTabs_->addTab(scrollable(ikTab_), tr("Inverse kinematics (ch. 3)"));
   connect(ikTab_, &IkTab::poseChanged, this, [this](const scenes::ChainPose& pose, double reach) {
     if (middleTabs_->currentIndex() != 1) return;
     if (reach != sceneReach_) {
@@ -137,7 +149,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     if (index == 0) updateScene();
   });
   lmiTab_ = new LmiTab;
-  middleTabs_->addTab(lmiTab_, tr("LMI gains (ch. 4)"));
+  middleTabs_->addTab(scrollable(lmiTab_), tr("LMI gains (ch. 4)"));
   connect(lmiTab_, &LmiTab::failed, this, [this](const QString& message) { showError(tr("LMI: %1").arg(message)); });
   connect(lmiTab_, &LmiTab::applyGains, this, [this](const std::vector<double>& kp, const std::vector<double>& kv) {
     if (applyLmiGains(kp, kv) > 0) {
@@ -172,7 +184,9 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     sceneLayout->addWidget(view3d_, 1);
   } else {
     auto* placeholder = new QLabel(tr("3D view off (no OpenGL display)"));
+    placeholder->setObjectName("view3d");
     placeholder->setAlignment(Qt::AlignCenter);
+    placeholder->setMinimumSize(260, 220);  // as the view's, so that the layout is the same without OpenGL
     sceneLayout->addWidget(placeholder, 1);
   }
   right->addWidget(sceneBox);
@@ -194,8 +208,12 @@ MainWindow::MainWindow(Options options, QWidget* parent)
   start.name = "2-link arm, CTC, trajectory (4.103)";
   setScenario(start);
   rebuildRecentMenu();
-  resize(1600, 960);
+  // 1600×960, but never larger than the screen (it opened at 1600×960 on a 1280×720 screen, issue 11).
+  const QSize available = screen() ? screen()->availableGeometry().size() : QSize(1600, 960);
+  resize(initialSize(available));
 }
+
+QSize MainWindow::initialSize(const QSize& available) { return QSize(1600, 960).boundedTo(available); }
 
 MainWindow::~MainWindow() {
   redrawTimer_.stop();
@@ -270,6 +288,13 @@ QWidget* MainWindow::buildScenarioPanel() {
       showError(QString::fromUtf8(e.what()));
     }
   });
+  connect(scenarioEditor_, &ScenarioEditor::robotChosen, this, [this](const QString& kind) {
+    try {
+      setScenario(scenarioForRobot(scenarioEditor_->edited(scenario_), kind.toStdString()));
+    } catch (const std::exception& e) {
+      showError(QString::fromUtf8(e.what()));
+    }
+  });
   connect(scenarioEditor_, &ScenarioEditor::applyRequested, this, [this] { setScenario(scenarioEditor_->edited(scenario_)); });
   layout->addWidget(scenarioEditor_);
 
@@ -323,6 +348,11 @@ bool MainWindow::setScenario(const Scenario& scenario) {
       p.label = QString::fromStdString(label);
       p.note = QString::fromStdString(controller.note());
       p.specs = controller.parameters().specs();
+      // A per-joint gain's unit as it reads on its joint (N/m, not N·m/rad, on the SCARA's d3).
+      const std::vector<JointType> types = jointTypes(*simulator->setup().plant);
+      for (ParameterSpec& spec : p.specs)
+        if (spec.joint >= 0 && spec.joint < static_cast<int>(types.size()))
+          spec.unit = unitForJoint(spec.unit, types[static_cast<std::size_t>(spec.joint)]);
       for (int i = 0; i < controller.parameters().size(); ++i) p.values.push_back(controller.parameters().value(i));
       parameters.push_back(std::move(p));
       simulators.push_back(std::move(simulator));
@@ -335,12 +365,25 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   scenario_ = scenario;
   const DynamicsModel& plant = *simulators.front()->setup().plant;
   dof_ = plant.dof();
-  linkLengths_ = plant.linkLengths();
-  if (scenes::canDraw(plant)) {
+  drawnModel_ = scenes::canDraw(plant) ? plant.clone() : nullptr;
+  if (drawnModel_) {
+    // The arm at its start (and the ghost at q_d(0)) before Run, not only the pedestal.
     const Vector q0 = simulators.front()->position();
+    TrajectorySample desired(dof_);
+    simulators.front()->setup().trajectory->evaluate(0.0, desired);
     dynamicsReach_ = scenes::chainReach(scenes::robotPose(plant, q0));
     frameScene(dynamicsReach_);
+    if (middleTabs_->currentIndex() == 0)
+      changeScene([actual = scenes::robotPose(plant, q0), ghost = scenes::robotPose(plant, desired.position)](scenes::ArmScene& scene) {
+        scene.setPose(actual, ghost);
+      });
   }
+  const std::vector<JointType> types = jointTypes(plant);
+  const std::vector<std::string> jointNameList = jointNames(plant);
+  std::vector<ChartArea::Joint> joints;
+  for (int j = 0; j < dof_; ++j)
+    joints.push_back({j < static_cast<int>(jointNameList.size()) ? QString::fromStdString(jointNameList[static_cast<std::size_t>(j)]) : QString(),
+                      types[static_cast<std::size_t>(j)] == JointType::prismatic});
   // The window keeps the labels itself. (The runner used to keep them, set on its thread when it took the runs:
   // read back right after load(), they could still be the previous run's, and the charts got too few curves.)
   controllerLabels_.clear();
@@ -357,7 +400,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   lastTrailTime_ = -1;
   playing_ = false;
 
-  chartArea_->rebuild(controllerLabels_, dof_);
+  chartArea_->rebuild(controllerLabels_, joints);
   gains_->setControllers(parameters);
   QStringList names;
   std::vector<QColor> colours;
@@ -365,6 +408,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
     names << QString::fromStdString(labels[c]);
     colours.push_back(controllerColour(static_cast<int>(c)));
   }
+  metrics_->setJointTypes(types);
   metrics_->setControllers(names, colours, dof_);
   {
     const QSignalBlocker block(sceneController_);
@@ -641,7 +685,7 @@ void MainWindow::updateScene() {
   if (middleTabs_ && middleTabs_->currentIndex() == 1) return;  // the IK tab drives the scene itself
   const int c = sceneController_->currentIndex();
   if (c < 0 || c >= static_cast<int>(histories_.size()) || histories_[static_cast<std::size_t>(c)].empty()) return;
-  if (static_cast<int>(linkLengths_.size()) != dof_) return;
+  if (!drawnModel_ || drawnModel_->dof() != dof_) return;
   const widgets::SeriesHistory& history = histories_[static_cast<std::size_t>(c)];
   Vector q(dof_), qd(dof_);
   for (int j = 0; j < dof_; ++j) {
@@ -650,7 +694,7 @@ void MainWindow::updateScene() {
   }
   const bool extendsTrail = history.lastTime() > lastTrailTime_;
   if (extendsTrail) lastTrailTime_ = history.lastTime();
-  changeScene([actual = scenes::planarChainPose(linkLengths_, q), desired = scenes::planarChainPose(linkLengths_, qd),
+  changeScene([actual = scenes::robotPose(*drawnModel_, q), desired = scenes::robotPose(*drawnModel_, qd),
                extendsTrail](scenes::ArmScene& scene) {
     scene.setPose(actual, desired);
     if (extendsTrail) scene.appendTrailPoint(actual.endEffector.translation());

@@ -98,6 +98,9 @@ class MainWindow : public QMainWindow {
   };
   explicit MainWindow(Options options, QWidget* parent = nullptr);
   ~MainWindow() override;
+  /// The size the window opens at on a screen of `available` size: 1600×960 or the screen, whichever is smaller.
+  static QSize initialSize(const QSize& available);
+  ChartArea* chartArea() const { return chartArea_; }
 
   /// Replaces the scenario and resets the runs; on a bad scenario shows the error and keeps the current one.
   bool setScenario(const Scenario& scenario);
@@ -118,6 +121,8 @@ class MainWindow : public QMainWindow {
   bool writeReport(const QString& folder);
 
   QString lastError() const { return lastError_; }
+  /// Shows `message` in the error banner (and a message box unless quietErrors).
+  void showError(const QString& message);
   widgets::GainPanel* gainPanel() const { return gains_; }
   widgets::MetricsPanel* metricsPanel() const { return metrics_; }
   IkTab* ikTab() const { return ikTab_; }
@@ -171,7 +176,6 @@ class MainWindow : public QMainWindow {
   void showSceneMode();
   /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
   bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
-  void showError(const QString& message);
   void clearError();
   void addRecentFile(const QString& path);
   void rebuildRecentMenu();
@@ -190,7 +194,7 @@ class MainWindow : public QMainWindow {
   std::size_t recordingBytes_ = 0, spilledBytes_ = 0;
   bool playing_ = false;
   int dof_ = 2;
-  std::vector<double> linkLengths_;
+  std::unique_ptr<DynamicsModel> drawnModel_;  ///< the plant the 3D view draws (null: no geometry to draw)
 
   static constexpr double kFramePeriodMs = 16.0;
   QTimer redrawTimer_;

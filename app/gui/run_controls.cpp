@@ -4,17 +4,25 @@
 #include <QComboBox>
 #include <QLabel>
 #include <QStatusBar>
+#include <QStyle>
 
 namespace armlab::gui {
 
 RunControls::RunControls(QWidget* parent) : QToolBar(tr("Run"), parent) {
   setObjectName("runControls");
   setMovable(false);
-  playAction_ = addAction(tr("▶ Run"), this, &RunControls::playRequested);
+  // The style's media icons beside the words: "⏸" (U+23F8) is missing from the usual fonts and showed as a box.
+  setToolButtonStyle(Qt::ToolButtonTextBesideIcon);
+  playAction_ = addAction(style()->standardIcon(QStyle::SP_MediaPlay), tr("Run"), this, &RunControls::playRequested);
   playAction_->setShortcut(Qt::Key_Space);
-  pauseAction_ = addAction(tr("⏸ Pause"), this, &RunControls::pauseRequested);
-  stepAction_ = addAction(tr("Step"), this, &RunControls::stepRequested);
-  addAction(tr("⟲ Reset"), this, &RunControls::resetRequested);
+  playAction_->setToolTip(tr("Run (Space)"));
+  pauseAction_ = addAction(style()->standardIcon(QStyle::SP_MediaPause), tr("Pause"), this, &RunControls::pauseRequested);
+  stepAction_ = addAction(style()->standardIcon(QStyle::SP_MediaSkipForward), tr("Step"), this, &RunControls::stepRequested);
+  stepAction_->setToolTip(tr("One output step of every run"));
+  QAction* reset = addAction(style()->standardIcon(QStyle::SP_BrowserReload), tr("Reset"), this, &RunControls::resetRequested);
+  reset->setObjectName("reset");
+  reset->setToolTip(tr("Reset: every run back to t = 0 with the gains as they are now (tuned gains are kept; "
+                       "each controller's Restore defaults in the gain panel brings back its defaults)"));
   addSeparator();
   addWidget(new QLabel(tr(" Speed ")));
   speedCombo_ = new QComboBox;

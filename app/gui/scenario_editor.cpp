@@ -62,10 +62,16 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
   });
   form->addRow(tr("Preset"), presetCombo_);
   robotCombo_ = new QComboBox;
+  robotCombo_->setObjectName("robot");
   for (const RobotInfo& robot : robotKinds()) {
     robotCombo_->addItem(QString::fromStdString(robot.displayName), QString::fromStdString(robot.kind));
     robotCombo_->setItemData(robotCombo_->count() - 1, QString::fromStdString(robot.reference), Qt::ToolTipRole);
   }
+  robotCombo_->setToolTip(tr("Picking a robot resets the runs with defaults that run on it: its own trajectory (joint "
+                              "sines for the SCARA and the PUMA) and every gain at its default, those in torque units "
+                              "scaled to the robot's joint inertias"));
+  connect(robotCombo_, &QComboBox::activated, this,
+          [this](int index) { emit robotChosen(robotCombo_->itemData(index).toString()); });
   form->addRow(tr("Robot"), robotCombo_);
   controllerList_ = new QListWidget;
   controllerList_->setObjectName("controllers");

@@ -26,6 +26,8 @@ class ScenarioEditor : public QGroupBox {
  signals:
   /// The user picked the preset of this name.
   void presetChosen(const QString& name);
+  /// The user picked robot `kind` (the window moves the edited scenario to it, scenarioForRobot).
+  void robotChosen(const QString& kind);
   /// The user pressed Apply and reset.
   void applyRequested();
 

@@ -20,6 +20,12 @@ if(TARGET armlab_gui)
   armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
   find_package(Qt6 REQUIRED COMPONENTS Test)
   armlab_add_test(armlab_window_tests SOURCES window_test.cpp LIBS armlab_gui Qt6::Test)
+  # armlab --help and -h print the options without a display (a QApplication aborted in the xcb plugin, issue 11).
+  foreach(flag --help -h)
+    add_test(NAME armlab_help${flag} COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+             --unset=QT_QPA_PLATFORM $<TARGET_FILE:armlab> ${flag})
+    set_tests_properties(armlab_help${flag} PROPERTIES PASS_REGULAR_EXPRESSION "--robot <kind>")
+  endforeach()
   # The 3D view's render thread needs OpenGL, which the offscreen platform lacks: these run on the xcb platform
   # under their own Xvfb (xvfb-run -a picks a free display, so they can run beside the others).
   find_program(XVFB_RUN xvfb-run)

@@ -24,11 +24,14 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextStream>
+#include <QScrollArea>
+#include <QToolButton>
 #include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
+#include "armlab/scenario/robot_defaults.hpp"
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
@@ -36,8 +39,10 @@
 #include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
+#include "chart_area.hpp"
 #include "main_window.hpp"
 #include "osg_view_widget.hpp"
+#include "run_controls.hpp"
 
 using armlab::gui::ChartQuantity;
 using armlab::gui::MainWindow;
@@ -154,6 +159,109 @@ TEST(WorkbenchWindow, ComparisonChartsHaveACurvePerControllerAsSoonAsTheScenario
     }
     EXPECT_EQ(window->chart(ChartQuantity::Torque, 1)->series(2)->name(), "Hybrid CTC-SMC");
   }
+}
+
+// Issue 11, item 1: the SCARA and the PUMA from the window. Picking the PUMA with the default (2-link) trajectory gave
+// "trajectory has 2 joints but the robot has 6"; now the robot's defaults (robot_defaults.hpp) run and track.
+TEST(WorkbenchWindow, PickingThePumaAndPressingRunTracksWithoutAnError) {
+  auto window = makeWindow();
+  auto* robot = window->findChild<QComboBox*>("robot");
+  ASSERT_NE(robot, nullptr);
+  const int puma = robot->findData("puma560");
+  ASSERT_GE(puma, 0);
+  robot->setCurrentIndex(puma);
+  emit robot->activated(puma);  // as a user's pick
+  ASSERT_EQ(window->scenario().robot.kind, "puma560") << window->lastError().toStdString();
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  ASSERT_NE(window->chart(ChartQuantity::Torque, 5), nullptr);
+  window->setSpeed(0.0);
+  window->findChild<armlab::gui::RunControls*>("runControls")->playAction()->trigger();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() >= window->scenario().simulation.duration - 1e-9; }, 60000));
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  const armlab::Recording recording = window->runner().copyRecordings().front();
+  for (int j = 0; j < 6; ++j) {
+    const auto& e = recording.column(recording.find("e" + std::to_string(j + 1))).values;
+    double worst = 0;
+    for (std::size_t i = e.size() / 10; i < e.size(); ++i) worst = std::max(worst, std::abs(e[i]));
+    EXPECT_LT(worst, 1e-3) << "joint " << j + 1;  // CTC on the exact model
+  }
+}
+
+// Issue 11, item 1: with 6 joints the window grew to ~1970 px and the 3D view left the screen. At 1600×1000 and at
+// 1280×720 the window keeps the size asked for, the 3D view and the metrics are inside it, and every shown chart
+// keeps a plot area (its axes are not cut).
+TEST(WorkbenchWindow, SixJointLayoutFitsTheScreenWithThe3dViewOnScreen) {
+  EXPECT_EQ(MainWindow::initialSize(QSize(1280, 720)), QSize(1280, 720));
+  EXPECT_EQ(MainWindow::initialSize(QSize(2560, 1440)), QSize(1600, 960));
+  auto window = makeWindow();
+  armlab::Scenario puma;
+  puma.robot.kind = "puma560";
+  puma.trajectory.kind = "sines";
+  for (const QSize size : {QSize(1600, 1000), QSize(1280, 720)}) {
+    window->resize(size);
+    QCoreApplication::processEvents();
+    ASSERT_TRUE(window->setScenario(puma)) << window->lastError().toStdString();
+    QCoreApplication::processEvents();
+    QCoreApplication::processEvents();
+    EXPECT_EQ(window->size(), size) << "minimum " << window->minimumSizeHint().width() << "x"
+                                    << window->minimumSizeHint().height();
+    const QRect inside = window->rect();
+    auto* view = window->findChild<QWidget*>("view3d");
+    ASSERT_NE(view, nullptr);
+    const QRect r(view->mapTo(window.get(), QPoint(0, 0)), view->size());
+    EXPECT_TRUE(inside.contains(r)) << "3D view at " << r.x() << "," << r.y() << " " << r.width() << "x" << r.height()
+                                    << " in " << size.width() << "x" << size.height();
+    EXPECT_GE(r.width(), 240);
+    EXPECT_GE(r.height(), 200);
+    const QRect metrics(window->metricsPanel()->mapTo(window.get(), QPoint(0, 0)), window->metricsPanel()->size());
+    EXPECT_TRUE(inside.contains(metrics));
+    // The charts shown fit the chart area's width (no sideways scrolling until the user asks for more joints).
+    const int shown = window->chartArea()->visibleJointCount();
+    EXPECT_GE(shown, 2) << size.width();
+    EXPECT_LE(shown, armlab::gui::ChartArea::kMaxAutoJoints);
+    EXPECT_FALSE(window->findChild<QScrollArea*>("chartScroll")->horizontalScrollBar()->isVisible()) << size.width();
+    for (int q = 0; q < 3; ++q)
+      for (int j = 0; j < 6; ++j) {
+        armlab::widgets::TimeSeriesChart* chart = window->chart(static_cast<ChartQuantity>(q), j);
+        EXPECT_EQ(chart->isHidden(), j >= shown);
+        if (!chart->isHidden()) {
+          EXPECT_GT(chart->plotColumns(), 100) << "chart " << q << "," << j;
+        }
+      }
+  }
+  // Narrow, then wide again: the shown columns share the width (one stayed at its minimum width before).
+  window->resize(900, 720);
+  QCoreApplication::processEvents();
+  window->resize(1600, 1000);
+  QCoreApplication::processEvents();
+  QCoreApplication::processEvents();
+  const int shown = window->chartArea()->visibleJointCount();
+  for (int j = 1; j < shown; ++j)
+    EXPECT_NEAR(window->chart(ChartQuantity::Position, j)->width(), window->chart(ChartQuantity::Position, 0)->width(), 2);
+  // The joint selector shows the others.
+  window->chartArea()->jointButton(5)->click();
+  EXPECT_FALSE(window->chart(ChartQuantity::Torque, 5)->isHidden());
+}
+
+// Issue 11, item 1: the SCARA's prismatic d3 is in metres and newtons, on the charts, the gains and the metrics.
+TEST(WorkbenchWindow, PrismaticJointIsInMetresAndNewtons) {
+  auto window = makeWindow();
+  armlab::Scenario scara;
+  scara.robot.kind = "scara";
+  scara.trajectory.kind = "sines";
+  scara.controllers[0].kind = "pid";
+  ASSERT_TRUE(window->setScenario(armlab::scenarioForRobot(scara, "scara"))) << window->lastError().toStdString();
+  EXPECT_TRUE(window->chart(ChartQuantity::Position, 2)->valueAxis()->titleText().contains("[m]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Error, 2)->valueAxis()->titleText().contains("[m]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Torque, 2)->valueAxis()->titleText().contains("[N]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Torque, 1)->valueAxis()->titleText().contains("[N·m]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Position, 1)->valueAxis()->titleText().contains("[rad]"));
+  QStringList labels;
+  for (QLabel* label : window->gainPanel()->findChildren<QLabel*>()) labels << label->text();
+  EXPECT_TRUE(labels.contains("kp3 [N/m]")) << labels.join(", ").toStdString();
+  EXPECT_TRUE(labels.contains("kp2 [N·m/rad]"));
+  EXPECT_TRUE(window->metricsPanel()->table()->horizontalHeaderItem(4)->text().contains("m·s"));
+  EXPECT_TRUE(window->metricsPanel()->table()->horizontalHeaderItem(3)->text().contains("rad·s"));
 }
 
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {

@@ -1,16 +1,21 @@
 #include "armlab/scenes/robot_pose.hpp"
 
+#include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/util/error.hpp"
 
 namespace armlab::scenes {
 
 bool canDraw(const DynamicsModel& model) {
+  if (dynamic_cast<const SerialChainDynamics*>(&model)) return true;
   return static_cast<int>(model.linkLengths().size()) == model.dof() && model.dof() > 0;
 }
 
 ChainPose robotPose(const DynamicsModel& model, ConstVectorRef q) {
   require(canDraw(model), "scene: the robot '" + model.name() + "' has no link geometry to draw");
-  return planarChainPose(model.linkLengths(), q);
+  // The 2-link arm (2.30) in the scene's x–z plane from its link lengths; a serial chain (SCARA, PUMA) from its DH
+  // frames. (planar_2link_chain has both; its planar pose keeps the 2-link arm's look.)
+  if (static_cast<int>(model.linkLengths().size()) == model.dof()) return planarChainPose(model.linkLengths(), q);
+  return chainPose(static_cast<const SerialChainDynamics&>(model).chain(), q);
 }
 
 ChainPose chainPoseFromFrames(const std::vector<armlab::JointFrame>& frames) {

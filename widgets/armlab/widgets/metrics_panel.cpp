@@ -1,5 +1,7 @@
 #include "armlab/widgets/metrics_panel.hpp"
 
+#include "armlab/scenario/robot_defaults.hpp"
+
 #include <QBarCategoryAxis>
 #include <QBarSeries>
 #include <QBarSet>
@@ -13,9 +15,12 @@
 #include <cmath>
 #include <limits>
 
+#include "armlab/scenario/robot_defaults.hpp"
+
 namespace armlab::widgets {
 
 namespace {
+constexpr double kMaxDecades = 6;         ///< the IAE axis spans at most this many decades
 constexpr double kInitialLogFloor = 1e-3;  ///< rad·s: the IAE axis' floor before any run has data
 
 /// Sets a log axis to [low, high] (whole decades) so that both ends get their label. Qt Charts places the labels
@@ -77,12 +82,14 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
   }
   chart->addSeries(bars_);
   categories_ = new QBarCategoryAxis;
-  for (int j = 0; j < dof; ++j) categories_->append(tr("joint %1").arg(j + 1));
+  // "joint 1" while they fit; "q1" for many joints (six "joint i" labels were elided to "joi…").
+  for (int j = 0; j < dof; ++j) categories_->append(dof <= 3 ? tr("joint %1").arg(j + 1) : tr("q%1").arg(j + 1));
   // Logarithmic: compared controllers' IAE often differ by decades (an SMC at 0.008 beside a P-SMC at 20 rad·s
   // under C11), which a linear axis shows as one bar and flat lines.
   barAxis_ = new QLogValueAxis;
   barAxis_->setBase(10.0);
-  barAxis_->setTitleText(tr("IAE [rad·s], log scale"));
+  const bool anyPrismatic = std::find(jointTypes_.begin(), jointTypes_.end(), JointType::prismatic) != jointTypes_.end();
+  barAxis_->setTitleText(anyPrismatic ? tr("IAE [rad·s; m·s prismatic], log scale") : tr("IAE [rad·s], log scale"));
   barAxis_->setLabelFormat("%g");
   decadeLow_ = kInitialLogFloor, decadeHigh_ = 1.0;
   setDecadeRange(barAxis_, decadeLow_, decadeHigh_);
@@ -101,7 +108,7 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
   table_->setWordWrap(true);
   table_->setColumnCount(2 + dof);
   QStringList header{tr("controller"), tr("status")};
-  for (int j = 0; j < dof; ++j) header << tr("IAE q%1 [rad·s]").arg(j + 1);
+  for (int j = 0; j < dof; ++j) header << tr("IAE q%1 [%2]").arg(j + 1).arg(unitOf("rad·s", static_cast<std::size_t>(j)));
   table_->setHorizontalHeaderLabels(header);
   table_->setRowCount(static_cast<int>(labels.size()));
   for (int c = 0; c < labels.size(); ++c) {
@@ -136,7 +143,10 @@ void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae, bool 
   // Whole decades from below the smallest bar to above the largest: the range (and the chart's layout) changes
   // only when a bar crosses a decade, not every frame as the IAE grows.
   if (barAxis_ && highest > 0) {
-    const double low = std::pow(10.0, std::floor(std::log10(lowest))), high = std::pow(10.0, std::ceil(std::log10(highest * 1.0001)));
+    const double high = std::pow(10.0, std::ceil(std::log10(highest * 1.0001)));
+    // At most kMaxDecades: CTC on an exact model has an IAE of 1e-13, and 14 decade labels in a short panel were
+    // all elided to "…" (a PUMA comparison at 1280×720); bars below the floor are drawn at it (the table has them).
+    const double low = std::max(std::pow(10.0, std::floor(std::log10(lowest))), high * std::pow(10.0, -kMaxDecades));
     if (low != decadeLow_ || std::max(high, 10.0 * low) != decadeHigh_) {
       decadeLow_ = low, decadeHigh_ = std::max(high, 10.0 * low);
       setDecadeRange(barAxis_, decadeLow_, decadeHigh_);
@@ -202,7 +212,7 @@ void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
   int row = 0;
   for (const MetricDescriptor& d : descriptors)
     for (std::size_t j = 0; j < joints; ++j, ++row) {
-      auto* name = new QTableWidgetItem(QStringLiteral("%1 q%2 [%3]").arg(d.label).arg(j + 1).arg(d.unit));
+      auto* name = new QTableWidgetItem(QStringLiteral("%1 q%2 [%3]").arg(d.label).arg(j + 1).arg(unitOf(d.unit, j)));
       name->setToolTip(name->text());
       table_->setItem(row, 0, name);
       for (std::size_t c = 0; c < metrics.size(); ++c)
@@ -222,6 +232,11 @@ void MetricsPanel::setFinalMetrics(const std::vector<RunMetrics>& metrics) {
   columns->setSectionResizeMode(0, QHeaderView::Interactive);
   table_->resizeColumnToContents(0);
   table_->setColumnWidth(0, std::min(table_->columnWidth(0), std::max(80, table_->viewport()->width() / 3)));
+}
+
+QString MetricsPanel::unitOf(const char* unit, std::size_t joint) const {
+  const JointType type = joint < jointTypes_.size() ? jointTypes_[joint] : JointType::revolute;
+  return QString::fromStdString(unitForJoint(unit, type));
 }
 
 }  // namespace armlab::widgets

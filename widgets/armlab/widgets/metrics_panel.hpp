@@ -7,6 +7,7 @@
 #include <QWidget>
 #include <vector>
 
+#include "armlab/kinematics/kinematic_chain.hpp"
 #include "armlab/metrics/metrics.hpp"
 
 class QTableWidget;
@@ -24,6 +25,8 @@ class MetricsPanel : public QWidget {
   explicit MetricsPanel(QWidget* parent = nullptr);
   /// Controllers in legend order with their colours, and the joint count.
   void setControllers(const QStringList& labels, const std::vector<QColor>& colours, int dof);
+  /// The joint types, for the units (rad·s or m·s, N·m or N); revolute where not given. Call before setControllers.
+  void setJointTypes(const std::vector<JointType>& types) { jointTypes_ = types; }
   /// Live IAE (rad·s), iae[controller][joint]. The table's numbers change at most at 4 Hz, and not in this call
   /// if `tableMayChange` is false (the caller's frame is busy); they follow in a later call.
   void setLiveIae(const std::vector<std::vector<double>>& iae, bool tableMayChange = true);
@@ -53,6 +56,9 @@ class MetricsPanel : public QWidget {
   std::vector<QColor> colours_;
   double decadeLow_ = 0, decadeHigh_ = 0;  ///< the whole decades the IAE axis shows
   int dof_ = 0;
+  std::vector<JointType> jointTypes_;
+  /// `unit` (a revolute joint's) as it reads on joint j.
+  QString unitOf(const char* unit, std::size_t joint) const;
   QElapsedTimer sinceTableUpdate_;
   LiveIaeChange lastChange_;
 };
