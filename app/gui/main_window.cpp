@@ -290,7 +290,13 @@ QWidget* MainWindow::buildScenarioPanel() {
   });
   connect(scenarioEditor_, &ScenarioEditor::robotChosen, this, [this](const QString& kind) {
     try {
-      setScenario(scenarioForRobot(scenarioEditor_->edited(scenario_), kind.toStdString()));
+      std::vector<std::string> dropped;
+      const Scenario moved = scenarioForRobot(scenarioEditor_->edited(scenario_), kind.toStdString(), &dropped);
+      if (setScenario(moved) && !dropped.empty()) {
+        QStringList reasons;
+        for (const std::string& reason : dropped) reasons << QString::fromStdString(reason);
+        showError(tr("Not run on this robot: %1").arg(reasons.join("; ")));
+      }
     } catch (const std::exception& e) {
       showError(QString::fromUtf8(e.what()));
     }
@@ -301,6 +307,12 @@ QWidget* MainWindow::buildScenarioPanel() {
   auto* gainBox = new QGroupBox(tr("Gains (act on the running simulation)"));
   auto* gainLayout = new QVBoxLayout(gainBox);
   gainLayout->setContentsMargins(2, 2, 2, 2);
+  auto* semantics = new QLabel(tr("Reset restarts every run from t = 0 with the gains as set here; "
+                                  "Restore defaults brings back a controller's."));
+  semantics->setObjectName("resetSemantics");
+  semantics->setWordWrap(true);
+  semantics->setStyleSheet("color: #555;");
+  gainLayout->addWidget(semantics);
   gains_ = new widgets::GainPanel;
   gainLayout->addWidget(gains_);
   connect(gains_, &widgets::GainPanel::parameterChanged, this, [this](int controller, const QString& name, double value) {
@@ -354,6 +366,15 @@ bool MainWindow::setScenario(const Scenario& scenario) {
         if (spec.joint >= 0 && spec.joint < static_cast<int>(types.size()))
           spec.unit = unitForJoint(spec.unit, types[static_cast<std::size_t>(spec.joint)]);
       for (int i = 0; i < controller.parameters().size(); ++i) p.values.push_back(controller.parameters().value(i));
+      // Restore defaults (and each slider's span) use the robot's defaults: scaled to its joint inertias.
+      TrajectorySample start(simulator->setup().nominal->dof());
+      simulator->setup().trajectory->evaluate(0.0, start);
+      const auto robotDefaults = robotGains(controller.kind(), *simulator->setup().nominal, start.position);
+      for (const ParameterSpec& spec : controller.parameters().specs()) {
+        const auto group = robotDefaults.find(spec.group);
+        p.defaults.push_back(group != robotDefaults.end() && spec.joint >= 0 ? group->second[static_cast<std::size_t>(spec.joint)]
+                                                                            : spec.defaultValue);
+      }
       parameters.push_back(std::move(p));
       simulators.push_back(std::move(simulator));
     }
@@ -485,7 +506,30 @@ void MainWindow::stepOnce() {
   updateRunButtons();
 }
 
-void MainWindow::reset() { setScenario(scenario_); }
+void MainWindow::reset() {
+  // Reset keeps the gains as tuned (a tuning is re-run from t = 0), but not silently after a run diverged or
+  // failed: the banner names the gains that differ from their defaults and how to get the defaults back.
+  QStringList notes;
+  for (std::size_t c = 0; c < statuses_.size(); ++c) {
+    if (statuses_[c] != SimulationStatus::Diverged && statuses_[c] != SimulationStatus::Failed) continue;
+    QStringList changed;
+    const std::unique_ptr<Controller> probe = makeController(scenario_.controllers[c].kind, dof_);
+    for (const ParameterSpec& spec : probe->parameters().specs()) {
+      const QString name = QString::fromStdString(spec.name);
+      const QDoubleSpinBox* spin = gains_->spinBox(static_cast<int>(c), name);
+      const double fallback = gains_->defaultValue(static_cast<int>(c), name);
+      if (spin && std::abs(spin->value() - fallback) > 1e-9 * std::max(1.0, std::abs(fallback)))
+        changed << tr("%1 = %2 (default %3)").arg(name).arg(spin->value(), 0, 'g', 4).arg(fallback, 0, 'g', 4);
+    }
+    if (!changed.isEmpty())
+      notes << tr("%1 %2 with %3").arg(controllerLabels_.value(static_cast<int>(c)),
+                                        QString::fromUtf8(toString(statuses_[c])), changed.join(", "));
+  }
+  const bool ok = setScenario(scenario_);
+  if (ok && !notes.isEmpty())
+    showError(tr("Reset keeps the tuned gains: %1. Restore defaults on a controller's gain page brings back its "
+                 "defaults.").arg(notes.join("; ")));
+}
 
 void MainWindow::setSpeed(double factor) { runControls_->setSpeed(factor); }
 

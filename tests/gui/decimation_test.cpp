@@ -181,21 +181,41 @@ TEST(SeriesHistory, CopiesNeverReallocateBeforeCapacity) {
 // Slider ↔ value mapping of the generated gain sliders.
 #include "armlab/widgets/gain_panel.hpp"
 
-TEST(GainSliderMapping, EndsMapToTheRangeAndRoundTripsWithinOneStep) {
+TEST(GainSliderMapping, EndsMapToTheSpanAndRoundTripsWithinOneStep) {
   using armlab::widgets::GainPanel;
-  armlab::ParameterSpec linear;
-  linear.minimum = -5.0;
-  linear.maximum = 20.0;
-  armlab::ParameterSpec logarithmic;
-  logarithmic.minimum = 0.01;
-  logarithmic.maximum = 1000.0;
-  for (const auto& spec : {linear, logarithmic}) {
-    EXPECT_DOUBLE_EQ(GainPanel::sliderToValue(spec, 0), spec.minimum);
-    EXPECT_NEAR(GainPanel::sliderToValue(spec, GainPanel::kSliderSteps), spec.maximum, 1e-9 * spec.maximum);
-    for (int position : {1, 137, 500, 999}) EXPECT_EQ(GainPanel::valueToSlider(spec, GainPanel::sliderToValue(spec, position)), position);
-    EXPECT_EQ(GainPanel::valueToSlider(spec, spec.maximum * 10), GainPanel::kSliderSteps);  // clamped
+  using armlab::widgets::SliderSpan;
+  const SliderSpan linear{-5.0, 20.0, false}, logarithmic{0.01, 1000.0, true};
+  for (const SliderSpan& span : {linear, logarithmic}) {
+    EXPECT_DOUBLE_EQ(GainPanel::sliderToValue(span, 0), span.low);
+    EXPECT_NEAR(GainPanel::sliderToValue(span, GainPanel::kSliderSteps), span.high, 1e-9 * span.high);
+    for (int position : {1, 137, 500, 999}) EXPECT_EQ(GainPanel::valueToSlider(span, GainPanel::sliderToValue(span, position)), position);
+    EXPECT_EQ(GainPanel::valueToSlider(span, span.high * 10), GainPanel::kSliderSteps);  // clamped
   }
   // Five decades on a log slider: the middle is the geometric mean, not the arithmetic one.
   EXPECT_NEAR(GainPanel::sliderToValue(logarithmic, GainPanel::kSliderSteps / 2), std::sqrt(0.01 * 1000.0), 1e-9);
   EXPECT_NEAR(GainPanel::sliderToValue(linear, GainPanel::kSliderSteps / 2), 7.5, 1e-12);
+}
+
+// Issue 11, item 3: the span is a useful range around the default (it was the whole 0…1e6 with kp = 25 at the far
+// left), inside the accepted range; a zero default gets a linear span.
+TEST(GainSliderMapping, SpanIsCentredOnTheDefaultWithinTheAcceptedRange) {
+  using armlab::widgets::GainPanel;
+  armlab::ParameterSpec kp;
+  kp.defaultValue = 25.0, kp.minimum = 0.0, kp.maximum = 1e6;
+  const auto span = GainPanel::spanAround(kp, kp.defaultValue);
+  EXPECT_TRUE(span.logarithmic);
+  EXPECT_NEAR(GainPanel::sliderToValue(span, GainPanel::kSliderSteps / 2), 25.0, 1e-9);
+  EXPECT_NEAR(span.high / span.low, GainPanel::kSpanFactor * GainPanel::kSpanFactor, 1e-9);
+  armlab::ParameterSpec bounded = kp;
+  bounded.maximum = 30.0;
+  EXPECT_DOUBLE_EQ(GainPanel::spanAround(bounded, 25.0).high, 30.0);
+  armlab::ParameterSpec zero;
+  zero.defaultValue = 0.0, zero.minimum = 0.0, zero.maximum = 1e6;
+  const auto linear = GainPanel::spanAround(zero, 0.0);
+  EXPECT_FALSE(linear.logarithmic);
+  EXPECT_DOUBLE_EQ(linear.low, 0.0);
+  EXPECT_DOUBLE_EQ(linear.high, 1.0);
+  armlab::ParameterSpec law;  // weight_law in [0, 1]
+  law.minimum = 0.0, law.maximum = 1.0;
+  EXPECT_DOUBLE_EQ(GainPanel::spanAround(law, 0.0).high, 1.0);
 }

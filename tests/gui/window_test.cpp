@@ -24,6 +24,8 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextStream>
+#include <QPushButton>
+#include <QMouseEvent>
 #include <QScrollArea>
 #include <QToolButton>
 #include <QValueAxis>
@@ -264,9 +266,81 @@ TEST(WorkbenchWindow, PrismaticJointIsInMetresAndNewtons) {
   EXPECT_TRUE(window->metricsPanel()->table()->horizontalHeaderItem(3)->text().contains("rad·s"));
 }
 
+// Issue 11, item 3: a 150 px drag took kp1 from 25 to 759,000. A 10 px drag from the default now changes the gain by
+// at most a few per cent (Ctrl: ten times as much, Shift: a tenth), and Restore defaults brings the default back.
+TEST(WorkbenchWindow, TenPixelSliderDragChangesTheGainByAFewPerCentAndRestoreDefaultsRestores) {
+  auto window = makeWindow();
+  ASSERT_TRUE(window->setScenario(defaultScenario(5.0)));
+  QCoreApplication::processEvents();
+  armlab::widgets::GainPanel* gains = window->gainPanel();
+  QSlider* slider = gains->slider(0, "kp1");
+  QDoubleSpinBox* spin = gains->spinBox(0, "kp1");
+  ASSERT_NE(slider, nullptr);
+  const double fallback = gains->defaultValue(0, "kp1");
+  EXPECT_EQ(fallback, 25.0);
+  EXPECT_EQ(spin->value(), fallback);
+  const auto drag = [&](int pixels, Qt::KeyboardModifiers modifiers) {
+    const QPoint from = slider->rect().center();
+    QTest::mousePress(slider, Qt::LeftButton, modifiers, from);
+    QTest::mouseMove(slider, from + QPoint(pixels / 2, 0));
+    QMouseEvent move(QEvent::MouseMove, QPointF(from + QPoint(pixels, 0)), slider->mapToGlobal(QPointF(from + QPoint(pixels, 0))),
+                     Qt::NoButton, Qt::LeftButton, modifiers);
+    QCoreApplication::sendEvent(slider, &move);
+    QTest::mouseRelease(slider, Qt::LeftButton, modifiers, from + QPoint(pixels, 0));
+    return spin->value();
+  };
+  const double plain = drag(10, Qt::NoModifier);
+  EXPECT_GT(plain, fallback) << "the drag did not move the gain";
+  EXPECT_LT(std::abs(plain / fallback - 1.0), 0.05) << "slider " << slider->width() << " px wide";
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("kp1").front(), plain);
+  gains->restoreButton(0)->click();
+  EXPECT_EQ(spin->value(), fallback);
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("kp1").front(), fallback);
+  const double fine = drag(10, Qt::ShiftModifier);
+  EXPECT_LT(std::abs(fine / fallback - 1.0), 0.006);
+  EXPECT_GT(fine, fallback);
+  gains->restoreButton(0)->click();
+  const double coarse = drag(10, Qt::ControlModifier);
+  EXPECT_GT(coarse / fallback - 1.0, 4 * (plain / fallback - 1.0));
+  // Keys: → one step, Shift+→ a tenth of it.
+  gains->restoreButton(0)->click();
+  QTest::keyClick(slider, Qt::Key_Right);
+  const double step = spin->value() / fallback - 1.0;
+  gains->restoreButton(0)->click();
+  QTest::keyClick(slider, Qt::Key_Right, Qt::ShiftModifier);
+  EXPECT_NEAR(spin->value() / fallback - 1.0, step / 10, step / 20);
+  EXPECT_LT(step, 0.01);
+  EXPECT_GT(step, 0.0);
+  // A typed value beyond the slider's span is taken, and the span moves to it.
+  spin->setValue(400.0);
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("kp1").front(), 400.0);
+  EXPECT_GT(gains->span(0, "kp1").high, 400.0);
+}
+
+// Issue 11, item 3: a diverging gain survived Reset silently. Reset keeps tuned gains (stated in the window), and
+// after a diverged run it says which gains differ from their defaults.
+TEST(WorkbenchWindow, ResetAfterADivergedRunNamesTheTunedGains) {
+  auto window = makeWindow();
+  armlab::Scenario s = defaultScenario(5.0);
+  s.controllers[0].kind = "pid";
+  ASSERT_TRUE(window->setScenario(s));
+  EXPECT_FALSE(window->findChild<QLabel*>("resetSemantics")->text().isEmpty());
+  window->gainPanel()->spinBox(0, "kd1")->setValue(1e6);
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->lastError().contains("diverged"); })) << window->lastError().toStdString();
+  window->reset();
+  EXPECT_TRUE(window->lastError().contains("Reset keeps the tuned gains")) << window->lastError().toStdString();
+  EXPECT_TRUE(window->lastError().contains("kd1 = 1e+06 (default 60)")) << window->lastError().toStdString();
+  EXPECT_EQ(window->gainPanel()->spinBox(0, "kd1")->value(), 1e6);
+}
+
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
   auto window = makeWindow();
-  const armlab::Scenario scenario = defaultScenario(60.0);
+  // A plant unlike the model, so CTC has an error for its gain to act on (the slider's top is now 1.41 × the
+  // default, not 1e6).
+  armlab::Scenario scenario = defaultScenario(60.0);
+  scenario.perturbations.uncertainty.massPercent = 30.0;
   ASSERT_TRUE(window->setScenario(scenario));
   window->setSpeed(2.0);  // paced, so the run is still going when the slider moves
   window->play();

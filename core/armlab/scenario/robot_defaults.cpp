@@ -104,6 +104,29 @@ std::string unitForJoint(const std::string& revoluteUnit, JointType type) {
   return unit;
 }
 
+std::map<std::string, std::vector<double>> robotGains(const std::string& controllerKind, const DynamicsModel& model,
+                                                     ConstVectorRef q) {
+  std::map<std::string, std::vector<double>> gains;
+  if (dynamic_cast<const TwoLinkArm*>(&model)) return gains;  // the arm the defaults were chosen for
+  const int n = model.dof();
+  // The 2-link arm's inertia: the geometric mean of its M_11 and M_22 at q = 0.
+  Matrix reference(2, 2), mass(n, n);
+  TwoLinkArm().massMatrix(Vector::Zero(2), reference);
+  const double referenceInertia = std::sqrt(reference(0, 0) * reference(1, 1));
+  model.massMatrix(q, mass);
+  const std::unique_ptr<Controller> controller = makeController(controllerKind, n);
+  for (const ParameterSpec& spec : controller->parameters().specs()) {
+    const double power = inertiaPower(controllerKind, spec);
+    if (power == 0.0) continue;
+    std::vector<double>& values = gains[spec.group];
+    values.resize(static_cast<std::size_t>(n));
+    const double ratio = mass(spec.joint, spec.joint) / referenceInertia;
+    values[static_cast<std::size_t>(spec.joint)] =
+        std::clamp(spec.defaultValue * std::pow(ratio, power), spec.minimum, spec.maximum);
+  }
+  return gains;
+}
+
 Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::vector<std::string>* dropped) {
   Scenario s = base;
   s.robot.kind = kind;
@@ -139,28 +162,10 @@ Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::ve
   if (kind == "two_link" && s.robot.parameterForm == "lumped") s.perturbations.uncertainty.linkMassPercent.clear();
   resizeTo(s.perturbations.disturbance.expressions, n, std::string("0"));
 
-  // Gains: defaults, torque-unit ones scaled by the joint's inertia relative to the 2-link arm's (whose own are
-  // the defaults unscaled).
-  Matrix reference(2, 2), mass(n, n);
-  TwoLinkArm().massMatrix(Vector::Zero(2), reference);
-  const double referenceInertia = std::sqrt(reference(0, 0) * reference(1, 1));
-  model->massMatrix(start.position, mass);
   std::vector<ControllerSpec> kept;
   for (ControllerSpec controller : s.controllers) {
-    controller.parameters.clear();
     try {
-      if (kind != "two_link") {
-        const std::unique_ptr<Controller> probeController = makeController(controller.kind, n);
-        for (const ParameterSpec& spec : probeController->parameters().specs()) {
-          const double power = inertiaPower(controller.kind, spec);
-          if (power == 0.0) continue;
-          std::vector<double>& values = controller.parameters[spec.group];
-          values.resize(static_cast<std::size_t>(n));
-          const double ratio = mass(spec.joint, spec.joint) / referenceInertia;
-          values[static_cast<std::size_t>(spec.joint)] =
-              std::clamp(spec.defaultValue * std::pow(ratio, power), spec.minimum, spec.maximum);
-        }
-      }
+      controller.parameters = robotGains(controller.kind, *model, start.position);
       // A controller that cannot run on this robot (the adaptive PD-SMC's regressor is the 2-link arm's) is dropped.
       Scenario single = s;
       single.controllers = {controller};

@@ -2,6 +2,7 @@
 // What a scenario needs to run on a robot other than the one it was written for (issue 11, item 2): picking the
 // SCARA or the PUMA in the workbench must give a trajectory and gains that run on it, and every joint's figures
 // must carry the units of its joint type (rad, rad/s, N·m for a revolute joint; m, m/s, N for a prismatic one).
+#include <map>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,16 @@ JointUnits jointUnits(JointType type);
 /// becomes N and rad becomes m ("N·m/rad" → "N/m", "N·m·s/rad" → "N·s/m", "rad/s" → "m/s"); 1/s² stays.
 std::string unitForJoint(const std::string& revoluteUnit, JointType type);
 
+/// The defaults of controller `controllerKind`'s gains on `model` at configuration `q` that differ from the
+/// parameters' own (those were chosen for the 2-link arm (2.30), which gets none): group → one value per joint.
+/// Those in torque units (N·m per rad, per rad/s, N·m) scaled joint by joint by r = M_jj(q) / M_ref, M_ref the
+/// geometric mean of the 2-link arm's M_11, M_22 at q = 0, so the closed loop keeps the 2-link arm's ω² = kp / M (a
+/// SCARA wrist of 1.65e-3 kg·m² under the 2-link arm's PID gains diverges at a 1 ms step); the HJI law's γ as r^−½
+/// (its feedback gain is 1/(2γ²) + ½). Gains in 1/s², 1/s (CTC-type, which multiply by the model's M), rates and
+/// widths keep their defaults.
+std::map<std::string, std::vector<double>> robotGains(const std::string& controllerKind, const DynamicsModel& model,
+                                                     ConstVectorRef q);
+
 /// `base` moved to robot `kind` with defaults that run on it:
 /// - the trajectory: kept if it has the robot's joint count (the thesis trajectories have two), else joint sines
 ///   q_j = o_j + a_j sin t with o_j = 0 if inside the limits (else their middle) and a_j = min(0.3 rad, a quarter of
@@ -34,12 +45,7 @@ std::string unitForJoint(const std::string& revoluteUnit, JointType type);
 /// - the initial condition: "trajectory" stays; "rest" starts at q_d(0) (no step at t = 0);
 /// - per-joint lists (link mass %, disturbance expressions) resized to the joint count; robot parameters dropped
 ///   (they describe the 2-link arm only);
-/// - every controller's gains back to their defaults, those in torque units (N·m per rad, per rad/s, N·m) scaled
-///   joint by joint by M_jj(q(0)) / M_ref, M_ref the geometric mean of the 2-link arm's M_11, M_22 at q = 0, the
-///   arm the defaults were chosen for: the closed loop keeps the 2-link arm's ω² = kp / M (a SCARA wrist of
-///   1.65e-3 kg·m² under the 2-link arm's PID gains diverges at a 1 ms step); the HJI law's γ as r^−½ (its feedback
-///   gain is 1/(2γ²) + ½). Gains in 1/s², 1/s (CTC-type, which multiply by the model's M), rates and widths keep
-///   their defaults;
+/// - every controller's gains back to their defaults on this robot (robotGains at q_d(0));
 /// - a controller that cannot run on the robot (the adaptive PD-SMC's regressor is the 2-link arm's) is dropped,
 ///   its reason appended to `dropped`; if none is left, CTC.
 /// Throws InputError if `kind` is unknown.
