@@ -301,7 +301,13 @@ QWidget* MainWindow::buildScenarioPanel() {
       showError(QString::fromUtf8(e.what()));
     }
   });
-  connect(scenarioEditor_, &ScenarioEditor::applyRequested, this, [this] { setScenario(scenarioEditor_->edited(scenario_)); });
+  connect(scenarioEditor_, &ScenarioEditor::applyRequested, this, [this] {
+    try {
+      setScenario(scenarioEditor_->edited(scenario_));
+    } catch (const std::exception& e) {
+      showError(QString::fromUtf8(e.what()));
+    }
+  });
   layout->addWidget(scenarioEditor_);
 
   auto* gainBox = new QGroupBox(tr("Gains (act on the running simulation)"));

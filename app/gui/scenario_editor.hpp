@@ -1,15 +1,26 @@
 #pragma once
-// The window's scenario editor (issue 11, item 6): preset, robot, compared controllers, trajectory, disturbance,
-// model uncertainty, payload, noise, gravity and duration. It shows a scenario and builds the edited one; the window
-// applies it (Apply and reset) or loads the chosen preset.
+// The window's scenario editor (issue 11, items 2 and 6): every key of the scenario format (docs/scenario keys in
+// README.md), in four tabs: Run (preset with its description, robot, compared controllers, duration), Trajectory
+// (thesis trajectories, set-point, joint sines, expressions; initial condition), Perturbations (disturbance: thesis,
+// sine terms, expressions; model uncertainty with per-link mass %; payload; position and velocity noise; gravity),
+// Settings (integrator and its tolerances, controller mode and period, state bound, recording, metrics, seed, name,
+// description, the 2-link arm's parameters). Every change is validated at once: a field that does not parse is
+// marked and the problem named under the editor (the scenario's own InputError, naming the key); Apply is enabled
+// only for a scenario that builds. The window applies it (Apply and reset), or loads the chosen preset.
 #include <QGroupBox>
+#include <QString>
 
 #include "armlab/scenario/scenario.hpp"
 
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
 class QListWidget;
+class QPushButton;
+class QSpinBox;
+class QStackedWidget;
 
 namespace armlab::gui {
 
@@ -20,8 +31,11 @@ class ScenarioEditor : public QGroupBox {
 
   /// Shows `scenario` in the fields (no signal).
   void showScenario(const Scenario& scenario);
-  /// `base` with the fields' values; the gains of a controller that stays selected are kept.
+  /// The scenario of the fields; the gains and labels of a controller that stays selected come from `base`.
+  /// Throws InputError naming the field when one does not parse.
   Scenario edited(const Scenario& base) const;
+  /// The problem with the fields as they are (empty: the scenario builds).
+  QString problem() const { return problem_; }
 
  signals:
   /// The user picked the preset of this name.
@@ -32,19 +46,66 @@ class ScenarioEditor : public QGroupBox {
   void applyRequested();
 
  private:
+  QWidget* buildRunTab();
+  QWidget* buildTrajectoryTab();
+  QWidget* buildPerturbationTab();
+  QWidget* buildSettingsTab();
+  /// Checks the fields and the scenario they make; marks what does not parse and names the problem.
+  void validate();
+  void showKindPages();
+
+  Scenario shown_;  ///< the scenario last shown (its controllers' gains for validation)
+  QString problem_;
+  QLabel* problemLabel_ = nullptr;
+  QPushButton* apply_ = nullptr;
+
   QComboBox* presetCombo_ = nullptr;
+  QLabel* presetDescription_ = nullptr;
   QComboBox* robotCombo_ = nullptr;
   QListWidget* controllerList_ = nullptr;
+  QDoubleSpinBox* duration_ = nullptr;
+
   QComboBox* trajectoryCombo_ = nullptr;
+  QStackedWidget* trajectoryPages_ = nullptr;
+  QLineEdit* setpoint_ = nullptr;
+  QLineEdit* sineOffset_ = nullptr;
+  QLineEdit* sineAmplitude_ = nullptr;
+  QLineEdit* sineFrequency_ = nullptr;
+  QLineEdit* sinePhase_ = nullptr;
+  QLineEdit* trajectoryExpressions_ = nullptr;
+  QComboBox* initialKind_ = nullptr;
+  QLineEdit* initialPosition_ = nullptr;
+
   QComboBox* disturbanceCombo_ = nullptr;
+  QStackedWidget* disturbancePages_ = nullptr;
+  QLineEdit* disturbanceTerms_ = nullptr;
+  QLineEdit* disturbanceExpressions_ = nullptr;
   QDoubleSpinBox* massPercent_ = nullptr;
+  QLineEdit* linkMassPercent_ = nullptr;
   QDoubleSpinBox* viscousPercent_ = nullptr;
   QDoubleSpinBox* coulombPercent_ = nullptr;
   QDoubleSpinBox* payloadMass_ = nullptr;
   QDoubleSpinBox* payloadTime_ = nullptr;
   QDoubleSpinBox* positionNoise_ = nullptr;
+  QDoubleSpinBox* velocityNoise_ = nullptr;
   QCheckBox* gravity_ = nullptr;
-  QDoubleSpinBox* duration_ = nullptr;
+
+  QComboBox* integrator_ = nullptr;
+  QLineEdit* step_ = nullptr;
+  QComboBox* controllerMode_ = nullptr;
+  QLineEdit* controlPeriod_ = nullptr;
+  QLineEdit* relativeTolerance_ = nullptr;
+  QLineEdit* absoluteTolerance_ = nullptr;
+  QLineEdit* minimumStep_ = nullptr;
+  QLineEdit* stateBound_ = nullptr;
+  QSpinBox* recordEvery_ = nullptr;
+  QLineEdit* settlingTime_ = nullptr;
+  QLineEdit* errorTolerance_ = nullptr;
+  QLineEdit* seed_ = nullptr;
+  QLineEdit* name_ = nullptr;
+  QLineEdit* description_ = nullptr;
+  QComboBox* parameterForm_ = nullptr;
+  QLineEdit* robotParameters_ = nullptr;
 };
 
 }  // namespace armlab::gui

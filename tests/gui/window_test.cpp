@@ -24,6 +24,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextStream>
+#include <QLineEdit>
 #include <QPushButton>
 #include <QMouseEvent>
 #include <QScrollArea>
@@ -33,6 +34,7 @@
 #include <cmath>
 #include <functional>
 
+#include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/robot_defaults.hpp"
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/gain_panel.hpp"
@@ -45,6 +47,7 @@
 #include "main_window.hpp"
 #include "osg_view_widget.hpp"
 #include "run_controls.hpp"
+#include "scenario_editor.hpp"
 
 using armlab::gui::ChartQuantity;
 using armlab::gui::MainWindow;
@@ -333,6 +336,96 @@ TEST(WorkbenchWindow, ResetAfterADivergedRunNamesTheTunedGains) {
   EXPECT_TRUE(window->lastError().contains("Reset keeps the tuned gains")) << window->lastError().toStdString();
   EXPECT_TRUE(window->lastError().contains("kd1 = 1e+06 (default 60)")) << window->lastError().toStdString();
   EXPECT_EQ(window->gainPanel()->spinBox(0, "kd1")->value(), 1e6);
+}
+
+// Issue 11, item 2: every key of the scenario format is in the editor. A scenario shown and read back from the
+// fields alone (the editor starts from an empty scenario; only the compared controllers' gains come from the base)
+// serializes to the same JSON: every preset, and one with every key away from its default.
+TEST(ScenarioEditorTest, EveryKeyRoundTripsThroughTheFields) {
+  auto window = makeWindow();
+  auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
+  ASSERT_NE(editor, nullptr);
+  std::vector<armlab::Scenario> scenarios;
+  for (const std::string& name : armlab::presetNames()) scenarios.push_back(armlab::loadPreset(name));
+  armlab::Scenario every = armlab::parseScenario(R"({
+    "name": "every key", "description": "all of them",
+    "robot": {"kind": "two_link", "gravity": false, "parameter_form": "physical", "parameters": {"m1": 12.5, "I2": 0.7}},
+    "controllers": [{"kind": "smc_sat", "label": "S", "parameters": {"k": [40, 30]}}, {"kind": "pid"}],
+    "trajectory": {"kind": "sines", "offset": [0.1, -0.2], "amplitude": 0.25, "frequency": [1.5, 2], "phase": [0, 0.3]},
+    "perturbations": {"mass_percent": 12.5, "link_mass_percent": [5, -10], "viscous_percent": 20, "coulomb_percent": -5,
+                      "payload": {"mass": 0.75, "from": 1.5}, "noise": {"position": 0.015, "velocity": 0.02},
+                      "disturbance": {"kind": "sine", "terms": [{"amplitude": 3, "frequency": 1, "phase": 0.5, "start": 0},
+                                                                {"amplitude": 5, "frequency": 3, "phase": 0, "start": 2}]}},
+    "initial_condition": {"kind": "rest", "position": [0.1, 0.2]},
+    "simulation": {"integrator": "dopri45", "step": 0.002, "duration": 3.5, "controller_mode": "sampled",
+                   "control_period": 0.004, "relative_tolerance": 1e-6, "absolute_tolerance": 1e-8,
+                   "minimum_step": 1e-10, "state_bound": 5000, "record_every": 2},
+    "metrics": {"settling_time": 0.5, "error_tolerance": 0.002}, "seed": 42})");
+  scenarios.push_back(every);
+  armlab::Scenario expressions = every;
+  expressions.trajectory = {};
+  expressions.trajectory.kind = "expression";
+  expressions.trajectory.expressions = {"0.3 + 0.1*sin(t)", "min(t, 1)"};
+  expressions.perturbations.disturbance = {};
+  expressions.perturbations.disturbance.kind = "expression";
+  expressions.perturbations.disturbance.expressions = {"2*sin(3*t)", "0"};
+  expressions.robot.parameterForm = "lumped";
+  expressions.robot.parameters = {{"alpha", 22.2}};
+  expressions.perturbations.uncertainty.linkMassPercent.clear();
+  scenarios.push_back(armlab::parseScenario(armlab::serializeScenario(expressions)));
+  for (const armlab::Scenario& scenario : scenarios) {
+    ASSERT_TRUE(window->setScenario(scenario)) << scenario.name << ": " << window->lastError().toStdString();
+    EXPECT_TRUE(editor->problem().isEmpty()) << scenario.name << ": " << editor->problem().toStdString();
+    EXPECT_EQ(armlab::serializeScenario(editor->edited(scenario)), armlab::serializeScenario(scenario)) << scenario.name;
+  }
+  // Saved back to the same JSON through the window.
+  QTemporaryDir dir;
+  ASSERT_TRUE(window->setScenario(every));
+  window->findChild<QPushButton*>("applyScenario")->click();
+  ASSERT_TRUE(window->saveScenarioFile(dir.filePath("every.json")));
+  EXPECT_EQ(armlab::serializeScenario(armlab::loadScenario(dir.filePath("every.json").toStdString())),
+            armlab::serializeScenario(every));
+}
+
+// Issue 11, item 2: validated as typed. An expression that does not parse is marked at once, naming the problem;
+// Apply waits for a scenario that builds; the fixed expression runs.
+TEST(ScenarioEditorTest, ExpressionThatDoesNotParseIsMarkedAtOnce) {
+  auto window = makeWindow();
+  auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
+  auto* kind = editor->findChild<QComboBox*>("trajectory");
+  kind->setCurrentIndex(kind->findData("expression"));
+  auto* field = editor->findChild<QLineEdit*>("trajectoryExpressions");
+  auto* apply = editor->findChild<QPushButton*>("applyScenario");
+  field->setText("0.3 + sin(t");
+  EXPECT_FALSE(editor->problem().isEmpty());
+  EXPECT_TRUE(editor->problem().contains("trajectory expression 1")) << editor->problem().toStdString();
+  EXPECT_TRUE(field->property("problem").toString().contains("parenthes", Qt::CaseInsensitive)) << field->property("problem").toString().toStdString();
+  EXPECT_FALSE(apply->isEnabled());
+  EXPECT_TRUE(editor->findChild<QLabel*>("scenarioProblem")->isVisibleTo(editor));
+  field->setText("0.3 + sin(t)");  // parses, but one expression for two joints
+  EXPECT_TRUE(field->property("problem").toString().isEmpty());
+  EXPECT_TRUE(editor->problem().contains("joints")) << editor->problem().toStdString();
+  EXPECT_FALSE(apply->isEnabled());
+  field->setText("0.3 + sin(t); 0.1*cos(2*t)");
+  EXPECT_TRUE(editor->problem().isEmpty()) << editor->problem().toStdString();
+  ASSERT_TRUE(apply->isEnabled());
+  apply->click();
+  EXPECT_EQ(window->scenario().trajectory.kind, "expression");
+  ASSERT_EQ(window->scenario().trajectory.expressions.size(), 2u);
+  EXPECT_EQ(window->scenario().trajectory.expressions[1], "0.1*cos(2*t)");
+}
+
+// Issue 11, item 2: the presets are listed with their descriptions.
+TEST(ScenarioEditorTest, PresetsAreListedWithTheirDescriptions) {
+  auto window = makeWindow();
+  auto* presets = window->findChild<QComboBox*>("preset");
+  ASSERT_NE(presets, nullptr);
+  EXPECT_EQ(presets->count(), static_cast<int>(armlab::presetNames().size()) + 1);
+  for (int i = 1; i < presets->count(); ++i)
+    EXPECT_EQ(presets->itemData(i, Qt::ToolTipRole).toString().toStdString(),
+              armlab::loadPreset(presets->itemData(i).toString().toStdString()).description);
+  ASSERT_TRUE(window->setScenario(armlab::loadPreset("s4_6_2_noise")));
+  EXPECT_EQ(window->findChild<QLabel*>("presetDescription")->text().toStdString(), armlab::loadPreset("s4_6_2_noise").description);
 }
 
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
