@@ -9,6 +9,7 @@
 #include <QListWidget>
 #include <QPushButton>
 #include <QRegularExpression>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QTabWidget>
@@ -140,12 +141,27 @@ void mark(QLineEdit* line, const QString& problem) {
   line->setToolTip(problem.isEmpty() ? line->property("help").toString() : problem);
 }
 
+/// A page of rows, packed at the top.
 QWidget* formPage(QFormLayout*& form) {
   auto* page = new QWidget;
-  form = new QFormLayout(page);
+  auto* column = new QVBoxLayout(page);
+  column->setContentsMargins(4, 4, 4, 4);
+  form = new QFormLayout;
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
-  form->setContentsMargins(4, 4, 4, 4);
+  form->setContentsMargins(0, 0, 0, 0);
+  column->addLayout(form);
+  column->addStretch(1);
   return page;
+}
+
+/// A tab's page that scrolls: the tallest tab (Settings) must not push the gain sliders off a 720 px screen.
+QWidget* scrolling(QWidget* page) {
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(page);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  return scroll;
 }
 
 }  // namespace
@@ -156,10 +172,12 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
   auto* tabs = new QTabWidget;
   tabs->setObjectName("scenarioTabs");
   tabs->setDocumentMode(true);
-  tabs->addTab(buildRunTab(), tr("Run"));
-  tabs->addTab(buildTrajectoryTab(), tr("Trajectory"));
-  tabs->addTab(buildPerturbationTab(), tr("Perturbations"));
-  tabs->addTab(buildSettingsTab(), tr("Settings"));
+  tabs->addTab(scrolling(buildRunTab()), tr("Run"));
+  tabs->addTab(scrolling(buildTrajectoryTab()), tr("Trajectory"));
+  tabs->addTab(scrolling(buildPerturbationTab()), tr("Perturbations"));
+  tabs->addTab(scrolling(buildSettingsTab()), tr("Settings"));
+  // As tall as the Run tab's rows; the others scroll within it.
+  tabs->setMinimumHeight(330);
   layout->addWidget(tabs);
   problemLabel_ = new QLabel;
   problemLabel_->setObjectName("scenarioProblem");
