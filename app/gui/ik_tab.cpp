@@ -11,6 +11,7 @@
 #include <QSlider>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "armlab/kinematics/models.hpp"
@@ -26,6 +27,56 @@ QList<QPointF> toPoints(const std::vector<double>& time, const std::vector<doubl
   return widgets::decimateMinMax(view, time.empty() ? 0 : time.front(), time.empty() ? 1 : time.back(), columns);
 }
 }  // namespace
+
+QString figureName(const std::string& key, const KinematicChain& chain) {
+  // "<run>.<figure>[_<axis or joint>]" (appendRunFigures) as words with units: x, y, z in m, yaw in rad; a joint's
+  // rate in rad/s or m/s by its type.
+  const std::size_t dot = key.find('.');
+  const QString run = QString::fromStdString(dot == std::string::npos ? std::string() : key.substr(0, dot));
+  const std::string figure = dot == std::string::npos ? key : key.substr(dot + 1);
+  const auto axisUnit = [](const std::string& axis) { return axis == "yaw" ? QStringLiteral("rad") : QStringLiteral("m"); };
+  const auto after = [&](const std::string& prefix) { return figure.substr(prefix.size()); };
+  const auto starts = [&](const std::string& prefix) { return figure.rfind(prefix, 0) == 0; };
+  QString text;
+  if (starts("iae_")) {
+    text = QObject::tr("IAE of %1 [%2·s]").arg(QString::fromStdString(after("iae_")), axisUnit(after("iae_")));
+  } else if (starts("max_abs_error_")) {
+    text = QObject::tr("max |e| of %1 [%2]").arg(QString::fromStdString(after("max_abs_error_")), axisUnit(after("max_abs_error_")));
+  } else if (starts("max_abs_rate_")) {
+    const std::string joint = after("max_abs_rate_");
+    QString unit = QStringLiteral("rad/s");
+    for (const DhJoint& j : chain.joints())
+      if (j.name == joint && j.type == JointType::prismatic) unit = QStringLiteral("m/s");
+    text = QObject::tr("max |q̇| of %1 [%2]").arg(QString::fromStdString(joint), unit);
+  } else if (figure == "time_to_converge_s") {
+    text = QObject::tr("time to converge [s]");
+  } else if (figure == "min_task_sigma") {
+    text = QObject::tr("smallest singular value of the task Jacobian, min over the run");
+  } else if (figure == "completed") {
+    text = QObject::tr("completed (1 yes, 0 no)");
+  } else if (figure == "training_rms_joint") {
+    text = QObject::tr("training RMS error of the joints [rad]");
+  } else if (starts("validation_rms_")) {
+    text = QObject::tr("validation RMS of %1 [%2]").arg(QString::fromStdString(after("validation_rms_")), axisUnit(after("validation_rms_")));
+  } else {
+    text = QString::fromStdString(figure);
+  }
+  return run.isEmpty() ? text : QStringLiteral("%1: %2").arg(run, text);
+}
+
+double dragReach(const KinematicChain& chain) {
+  // What the view is framed to while dragging, so that a pixel of mouse travel moves the target by a fraction of the
+  // arm's size: the links (|a|, and |d| of revolute joints) plus each prismatic stroke, but a stroke counted at most
+  // as long as the links. The SCARA's 15 m stroke (reachBound) framed the view so that 36 px moved the target 16 m.
+  double links = 0, strokes = 0;
+  for (const DhJoint& joint : chain.joints()) {
+    links += std::abs(joint.a);
+    if (joint.type == JointType::revolute) links += std::abs(joint.dOffset);
+  }
+  for (const DhJoint& joint : chain.joints())
+    if (joint.type == JointType::prismatic) strokes += std::min(joint.upperLimit - joint.lowerLimit, links);
+  return links + strokes;
+}
 
 IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   auto* layout = new QGridLayout(this);
@@ -190,7 +241,9 @@ void IkTab::showResult() {
   }
   figures_->setRowCount(static_cast<int>(result_->figures.size()));
   for (std::size_t i = 0; i < result_->figures.size(); ++i) {
-    figures_->setItem(static_cast<int>(i), 0, new QTableWidgetItem(QString::fromStdString(result_->figures[i].first)));
+    auto* name = new QTableWidgetItem(figureName(result_->figures[i].first, *chain_));
+    name->setToolTip(QString::fromStdString(result_->figures[i].first));  // the key, as armlab-cli ik --json writes it
+    figures_->setItem(static_cast<int>(i), 0, name);
     figures_->setItem(static_cast<int>(i), 1, new QTableWidgetItem(QString::number(result_->figures[i].second, 'g', 5)));
   }
   QString notes = QString::fromStdString(result_->description) + "\n\n";
@@ -265,7 +318,7 @@ void IkTab::solveDragTarget() {
   dragStatus_->setText(dragStatusText());
   emit dragTargetChanged(dragTarget_);
   try {
-    emit poseChanged(scenes::chainPose(*dragChain_, dragResult_->q), dragChain_->reachBound());
+    emit poseChanged(scenes::chainPose(*dragChain_, dragResult_->q), dragReach(*dragChain_));
   } catch (const std::exception& e) {
     emit failed(QString::fromUtf8(e.what()));
   }

@@ -29,6 +29,12 @@ class TimeSeriesChart;
 
 namespace armlab::gui {
 
+/// A figure's key ("smc_pd.iae_x") as words with its unit ("smc_pd: IAE of x [m·s]").
+QString figureName(const std::string& key, const KinematicChain& chain);
+/// The reach the 3D view is framed to while dragging the target on `chain` (a prismatic stroke counted at most as
+/// long as the links), so the drag speed follows the arm's size.
+double dragReach(const KinematicChain& chain);
+
 class IkTab : public QWidget {
   Q_OBJECT
  public:

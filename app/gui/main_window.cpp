@@ -29,6 +29,7 @@
 #include <QTabWidget>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
@@ -110,13 +111,27 @@ MainWindow::MainWindow(Options options, QWidget* parent)
   auto* middle = new QWidget;
   auto* middleLayout = new QVBoxLayout(middle);
   middleLayout->setContentsMargins(0, 0, 0, 0);
+  // The error banner: the message and a button that dismisses it (it also goes when the middle tab changes, so
+  // a chart error does not stay over the IK or LMI tab; the status bar and lastError() keep the message).
+  errorBox_ = new QFrame;
+  errorBox_->setObjectName("errorBox");
+  errorBox_->setStyleSheet("#errorBox { background: #fde2e1; border: 1px solid #e0a09b; }");
+  auto* errorLayout = new QHBoxLayout(errorBox_);
+  errorLayout->setContentsMargins(6, 4, 4, 4);
   errorBanner_ = new QLabel;
   errorBanner_->setObjectName("errorBanner");
   errorBanner_->setWordWrap(true);
-  errorBanner_->setStyleSheet("background: #fde2e1; color: #8a1c14; padding: 6px; border: 1px solid #e0a09b;");
+  errorBanner_->setStyleSheet("color: #8a1c14;");
   errorBanner_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  errorBanner_->hide();
-  middleLayout->addWidget(errorBanner_);
+  errorLayout->addWidget(errorBanner_, 1);
+  auto* dismiss = new QToolButton;
+  dismiss->setObjectName("dismissError");
+  dismiss->setText(tr("Dismiss"));
+  dismiss->setToolTip(tr("Hide this message (the status bar keeps it for a few seconds)"));
+  connect(dismiss, &QToolButton::clicked, this, &MainWindow::clearError);
+  errorLayout->addWidget(dismiss, 0, Qt::AlignTop);
+  errorBox_->hide();
+  middleLayout->addWidget(errorBox_);
   middleTabs_ = new QTabWidget;
   connect(chartArea_, &ChartArea::userZoomed, this, [this] { setFollowing(false); });
   connect(chartArea_, &ChartArea::followRequested, this, [this] { setFollowing(true); });
@@ -143,6 +158,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     if (view3d_) view3d_->setDragTarget(toOsg(p_WT));
   });
   connect(middleTabs_, &QTabWidget::currentChanged, this, [this](int index) {
+    clearError();
     showSceneMode();
     lastTrailTime_ = -1;
     frameScene(index == 0 ? dynamicsReach_ : sceneReach_);
@@ -912,7 +928,7 @@ bool MainWindow::writeReport(const QString& folder) {
 void MainWindow::showError(const QString& message) {
   lastError_ = message;
   errorBanner_->setText(message);
-  errorBanner_->show();
+  errorBox_->show();
   statusBar()->showMessage(message, 8000);
   if (!options_.quietErrors) {
     auto* box = new QMessageBox(QMessageBox::Warning, tr("ArmLab"), message, QMessageBox::Ok, this);
@@ -921,9 +937,7 @@ void MainWindow::showError(const QString& message) {
   }
 }
 
-void MainWindow::clearError() {
-  errorBanner_->hide();
-}
+void MainWindow::clearError() { errorBox_->hide(); }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
   for (const QUrl& url : event->mimeData()->urls())

@@ -123,6 +123,8 @@ class MainWindow : public QMainWindow {
   QString lastError() const { return lastError_; }
   /// Shows `message` in the error banner (and a message box unless quietErrors).
   void showError(const QString& message);
+  /// Hides the error banner.
+  void clearError();
   widgets::GainPanel* gainPanel() const { return gains_; }
   widgets::MetricsPanel* metricsPanel() const { return metrics_; }
   IkTab* ikTab() const { return ikTab_; }
@@ -176,7 +178,6 @@ class MainWindow : public QMainWindow {
   void showSceneMode();
   /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
   bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
-  void clearError();
   void addRecentFile(const QString& path);
   void rebuildRecentMenu();
   void updateRunButtons();
@@ -213,6 +214,7 @@ class MainWindow : public QMainWindow {
   double lastTrailTime_ = -1;
 
   QString lastError_;
+  QWidget* errorBox_ = nullptr;  ///< the banner: errorBanner_ and its Dismiss button
   QLabel* errorBanner_ = nullptr;
   RunControls* runControls_ = nullptr;
   QMenu* recentMenu_ = nullptr;

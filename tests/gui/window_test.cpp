@@ -34,6 +34,7 @@
 #include <cmath>
 #include <functional>
 
+#include "armlab/kinematics/models.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/robot_defaults.hpp"
 #include "armlab/scenario/scenario.hpp"
@@ -428,6 +429,53 @@ TEST(ScenarioEditorTest, PresetsAreListedWithTheirDescriptions) {
   EXPECT_EQ(window->findChild<QLabel*>("presetDescription")->text().toStdString(), armlab::loadPreset("s4_6_2_noise").description);
 }
 
+// Issue 11, state cues: the error banner can be dismissed, and it does not stay over another tab.
+TEST(WorkbenchWindow, ErrorBannerCanBeDismissedAndLeavesWithItsTab) {
+  auto window = makeWindow();
+  auto* banner = window->findChild<QLabel*>("errorBanner");
+  window->showError("something failed");
+  EXPECT_TRUE(banner->isVisibleTo(window.get()));
+  window->findChild<QToolButton*>("dismissError")->click();
+  EXPECT_FALSE(banner->isVisibleTo(window.get()));
+  window->showError("again");
+  EXPECT_TRUE(banner->isVisibleTo(window.get()));
+  window->showTab(2);
+  EXPECT_FALSE(banner->isVisibleTo(window.get()));
+  EXPECT_EQ(window->lastError(), "again");
+}
+
+// Issue 11, state cues: the IK drag moved the SCARA's target 16 m for 36 px (the view was framed to the 15 m
+// stroke); it follows the arm's size now. And the figures read as named quantities with units.
+TEST(WorkbenchWindow, IkDragSpeedFollowsTheRobotsReachAndFiguresHaveUnits) {
+  auto window = makeWindow(true);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  auto* model = tab->findChild<QComboBox*>("ikDragModel");
+  model->setCurrentIndex(model->findData("scara"));
+  tab->findChild<QCheckBox*>("ikDragTarget")->setChecked(true);
+  ASSERT_TRUE(tab->dragMode());
+  ASSERT_EQ(tab->dragChain()->name(), "scara");
+  QCoreApplication::processEvents();
+  auto* view = window->findChild<armlab::gui::OsgViewWidget*>("view3d");
+  const Eigen::Vector3d start = tab->dragTarget();
+  const QPoint from = view->widgetPosition(osg::Vec3d(start.x(), start.y(), start.z())).toPoint();
+  QTest::mousePress(view, Qt::LeftButton, {}, from);
+  QTest::mouseMove(view, from + QPoint(18, 0));
+  QTest::mouseMove(view, from + QPoint(36, 0));
+  QTest::mouseRelease(view, Qt::LeftButton, {}, from + QPoint(36, 0));
+  const double moved = (tab->dragTarget() - start).norm();
+  const double reach = armlab::gui::dragReach(*tab->dragChain());
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 0.5 * reach) << "36 px moved the target " << moved << " m, reach " << reach << " m";
+  EXPECT_LT(reach, 0.5 * tab->dragChain()->reachBound());  // 6.2 m: links 3.1 m, stroke counted as 3.1 of 15 m
+  const armlab::KinematicChain scara = armlab::makeKinematicModel("scara");
+  EXPECT_EQ(armlab::gui::figureName("smc_pd.iae_x", scara), "smc_pd: IAE of x [m·s]");
+  EXPECT_EQ(armlab::gui::figureName("dls.max_abs_rate_d3", scara), "dls: max |q̇| of d3 [m/s]");
+  EXPECT_EQ(armlab::gui::figureName("dls.max_abs_rate_theta1", scara), "dls: max |q̇| of theta1 [rad/s]");
+  EXPECT_EQ(armlab::gui::figureName("dls.time_to_converge_s", scara), "dls: time to converge [s]");
+}
+
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
   auto window = makeWindow();
   // A plant unlike the model, so CTC has an error for its gain to act on (the slider's top is now 1.41 × the
@@ -791,7 +839,7 @@ TEST(WorkbenchWindow, CtrlDraggingTheIkTargetChangesItsHeight) {
   const armlab::Vector startQ = tab->dragResult()->q;
   const auto screen = [&](const Eigen::Vector3d& p) { return view->widgetPosition(osg::Vec3d(p.x(), p.y(), p.z())).toPoint(); };
 
-  // The height 3 m of stroke away (the SCARA's scene is sized to its 15 m stroke, so a pixel is ~0.3 m here).
+  // The height 3 m of stroke away (the view is framed to the arm with its stroke counted as long as the links).
   armlab::Vector strokeMoved = startQ;
   strokeMoved[2] += 3.0;
   const Eigen::Vector3d raised = armlab::forwardKinematics(*tab->dragChain(), strokeMoved).translation();
@@ -818,12 +866,15 @@ TEST(WorkbenchWindow, CtrlDraggingTheIkTargetChangesItsHeight) {
   EXPECT_NEAR(solved.q[2], strokeMoved[2], metresPerPixel) << "the stroke d3 did not take the height";
 
   // A plain drag now moves on the horizontal plane at the new height.
-  const Eigen::Vector3d acrossFar = moved + Eigen::Vector3d(2.0, -2.0, 0);
+  const Eigen::Vector3d acrossFar = moved + Eigen::Vector3d(0.6, -0.6, 0);  // inside the view framed to the arm
+  ASSERT_TRUE(view->rect().contains(screen(acrossFar)));
   QTest::mousePress(view, Qt::LeftButton, {}, screen(moved));
   QTest::mouseMove(view, screen(acrossFar));
   QTest::mouseRelease(view, Qt::LeftButton, {}, screen(acrossFar));
   EXPECT_NEAR(tab->dragTarget().z(), moved.z(), 1e-9) << "the plane did not follow the new height";
-  EXPECT_LT((tab->dragTarget() - acrossFar).norm(), 2.0 * metresPerPixel);
+  // Under the mouse, within a pixel or two on screen (the plane at the new height is seen at a grazing angle, so a
+  // pixel there spans more than on the vertical line).
+  EXPECT_LE((screen(tab->dragTarget()) - screen(acrossFar)).manhattanLength(), 2);
 }
 
 TEST(WorkbenchWindow, LmiGainsReachTheHybridControllerOfTheNextRun) {
