@@ -1,7 +1,10 @@
 #pragma once
-// The workbench window (issue 3): scenario pickers and gain sliders on the left, live charts in the middle, the 3D
+// The workbench window (issue 3): scenario editor and gain sliders on the left, live charts in the middle, the 3D
 // arm and the IAE bars on the right. The simulation runs in SimulationRunner's thread; this window only draws what
-// the hand-off brings, in redraws coalesced by a single-shot timer.
+// the hand-off brings, in redraws coalesced by a single-shot timer. Its parts have classes of their own
+// (issue 11, item 6): ScenarioEditor (scenario_editor.hpp), RunControls (the toolbar and the status bar's run
+// figures, run_controls.hpp), ChartArea (the charts and their per-frame drawing, chart_area.hpp), IkTab, LmiTab,
+// OsgViewWidget; the window wires them to the runner and to each other.
 #include <QColor>
 #include <QElapsedTimer>
 #include <QMainWindow>
@@ -14,6 +17,7 @@
 
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/series_history.hpp"
+#include "chart_area.hpp"
 #include "simulation_runner.hpp"
 #include "window_exports.hpp"
 
@@ -42,8 +46,8 @@ class OsgViewWidget;
 class FrameProfiler;
 class IkTab;
 class LmiTab;
-
-enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
+class RunControls;
+class ScenarioEditor;
 
 /// How the benchmark mode times a frame.
 enum class TimingMode {
@@ -96,6 +100,9 @@ class MainWindow : public QMainWindow {
   };
   explicit MainWindow(Options options, QWidget* parent = nullptr);
   ~MainWindow() override;
+  /// The size the window opens at on a screen of `available` size: 1600×960 or the screen, whichever is smaller.
+  static QSize initialSize(const QSize& available);
+  ChartArea* chartArea() const { return chartArea_; }
 
   /// Replaces the scenario and resets the runs; on a bad scenario shows the error and keeps the current one.
   bool setScenario(const Scenario& scenario);
@@ -120,6 +127,10 @@ class MainWindow : public QMainWindow {
   std::vector<ExportableChart> exportableCharts() const;
 
   QString lastError() const { return lastError_; }
+  /// Shows `message` in the error banner (and a message box unless quietErrors).
+  void showError(const QString& message);
+  /// Hides the error banner.
+  void clearError();
   widgets::GainPanel* gainPanel() const { return gains_; }
   widgets::MetricsPanel* metricsPanel() const { return metrics_; }
   IkTab* ikTab() const { return ikTab_; }
@@ -161,17 +172,9 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   QWidget* buildScenarioPanel();
-  QWidget* buildChartGrid();
-  void rebuildCharts();
   void addRobustnessTab(QTabWidget* tabs);
-  void showScenarioInControls();
-  Scenario scenarioFromControls() const;
   void scheduleRedraw();
   void redraw();
-  /// Redraws the charts from the histories. Streaming (the runs play): only the live parts past each chart's
-  /// split are replaced, and at most kChartRebuildsPerFrame charts re-settle; otherwise everything is redrawn.
-  /// Returns how many charts were rebuilt (re-settled, or a new value axis).
-  int updateCharts(bool streaming);
   void updateScene();
   /// Applies `change` to the 3D scene before the view's next frame; nothing without a 3D view.
   void changeScene(std::function<void(scenes::ArmScene&)> change);
@@ -180,8 +183,8 @@ class MainWindow : public QMainWindow {
   /// The 3D view's mode from the middle tab and the IK tab's drag mode: the label above it, the controller picker,
   /// the IK target marker and plane dragging; clears the trail.
   void showSceneMode();
-  void showError(const QString& message);
-  void clearError();
+  /// Runs `work`; on an exception shows failure.arg(what) and returns false, else shows `done` in the status bar.
+  bool guarded(const QString& failure, const QString& done, const std::function<void()>& work);
   void addRecentFile(const QString& path);
   void rebuildRecentMenu();
   void updateRunButtons();
@@ -201,29 +204,13 @@ class MainWindow : public QMainWindow {
   std::size_t recordingBytes_ = 0, spilledBytes_ = 0;
   bool playing_ = false;
   int dof_ = 2;
-  std::unique_ptr<DynamicsModel> scenePlant_;  // a copy of the plant for drawing any chain (scenes::robotPose)
+  std::unique_ptr<DynamicsModel> drawnModel_;  ///< the plant the 3D view draws (null: no geometry to draw)
 
   static constexpr double kFramePeriodMs = 16.0;
   QTimer redrawTimer_;
   QElapsedTimer sinceRedrawStart_;
   QElapsedTimer sinceStatusText_;
   std::uint64_t frameCount_ = 0;
-  /// Per controller: the latest sample time a torque chart showed at its last refresh (slider → chart latency).
-  std::vector<double> torqueChartShownTime_;
-  /// What a chart's settled part was decimated for (TimeSeriesChart: settled and live parts).
-  struct ChartState {
-    bool valid = false;
-    double t0 = 0, t1 = 0, flatTolerance = 0;
-    int columns = 0;
-    int splitColumn = 0;   ///< pixel columns [0, splitColumn) are settled, the rest live
-    double splitTime = 0;
-    std::vector<double> settledValues;  ///< the settled part's visible values (for the value axis' fit)
-    double liveUntil = -1; ///< the latest sample time the live part holds
-  };
-  std::vector<ChartState> chartStates_;  ///< row-major over charts_
-  static constexpr int kChartRebuildsPerFrame = 1;
-  bool following_ = true;
-  double userT0_ = 0, userT1_ = 10;
 
   // Gain changes waiting for the chart: id → (controller, simulated time it acts from, request time).
   std::vector<AppliedParameter> awaitingChart_;
@@ -236,38 +223,19 @@ class MainWindow : public QMainWindow {
   double lastTrailTime_ = -1;
 
   QString lastError_;
+  QWidget* errorBox_ = nullptr;  ///< the banner: errorBanner_ and its Dismiss button
   QLabel* errorBanner_ = nullptr;
-  QLabel* timeLabel_ = nullptr;
-  QLabel* rateLabel_ = nullptr;
-  QLabel* latencyLabel_ = nullptr;
-  QAction* playAction_ = nullptr;
-  QAction* pauseAction_ = nullptr;
-  QAction* stepAction_ = nullptr;
-  QAction* followAction_ = nullptr;
-  QComboBox* speedCombo_ = nullptr;
+  RunControls* runControls_ = nullptr;
   QMenu* recentMenu_ = nullptr;
-
-  QComboBox* presetCombo_ = nullptr;
-  QComboBox* robotCombo_ = nullptr;
-  QListWidget* controllerList_ = nullptr;
-  QComboBox* trajectoryCombo_ = nullptr;
-  QComboBox* disturbanceCombo_ = nullptr;
-  QDoubleSpinBox* massPercent_ = nullptr;
-  QDoubleSpinBox* viscousPercent_ = nullptr;
-  QDoubleSpinBox* coulombPercent_ = nullptr;
-  QDoubleSpinBox* payloadMass_ = nullptr;
-  QDoubleSpinBox* payloadTime_ = nullptr;
-  QDoubleSpinBox* positionNoise_ = nullptr;
-  QCheckBox* gravity_ = nullptr;
-  QDoubleSpinBox* duration_ = nullptr;
+  ScenarioEditor* scenarioEditor_ = nullptr;
   QComboBox* sceneController_ = nullptr;
   QLabel* sceneControllerLabel_ = nullptr;
 
   widgets::GainPanel* gains_ = nullptr;
   widgets::MetricsPanel* metrics_ = nullptr;
-  QGridLayout* chartGrid_ = nullptr;
-  QWidget* chartArea_ = nullptr;
-  std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
+  ChartArea* chartArea_ = nullptr;
+  /// chartArea_'s charts, [quantity][joint] (the export and report code reads them).
+  const std::vector<std::vector<widgets::TimeSeriesChart*>>& charts_;
   OsgViewWidget* view3d_ = nullptr;
   QTabWidget* middleTabs_ = nullptr;
   IkTab* ikTab_ = nullptr;

@@ -25,6 +25,12 @@ if(TARGET armlab_gui)
   armlab_add_test(armlab_open_robot_tests SOURCES urdf_robot_test.cpp LIBS armlab_gui)
   target_compile_definitions(armlab_open_robot_tests PRIVATE
                              ARMLAB_URDF_CORPUS_DIR="${PROJECT_SOURCE_DIR}/tests/urdf/broken")
+  # armlab --help and -h print the options without a display (a QApplication aborted in the xcb plugin, issue 11).
+  foreach(flag --help -h)
+    add_test(NAME armlab_help${flag} COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+             --unset=QT_QPA_PLATFORM $<TARGET_FILE:armlab> ${flag})
+    set_tests_properties(armlab_help${flag} PROPERTIES PASS_REGULAR_EXPRESSION "--robot <kind>")
+  endforeach()
   # The 3D view's render thread needs OpenGL, which the offscreen platform lacks: these run on the xcb platform
   # under their own Xvfb (xvfb-run -a picks a free display, so they can run beside the others).
   find_program(XVFB_RUN xvfb-run)

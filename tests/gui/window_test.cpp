@@ -24,11 +24,19 @@
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextStream>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QMouseEvent>
+#include <QScrollArea>
+#include <QToolButton>
 #include <QValueAxis>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
+#include "armlab/kinematics/models.hpp"
+#include "armlab/scenario/presets.hpp"
+#include "armlab/scenario/robot_defaults.hpp"
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "armlab/widgets/metrics_panel.hpp"
@@ -37,8 +45,11 @@
 #include "gui_test_support.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
+#include "chart_area.hpp"
 #include "main_window.hpp"
 #include "osg_view_widget.hpp"
+#include "run_controls.hpp"
+#include "scenario_editor.hpp"
 
 using armlab::gui::ChartQuantity;
 using armlab::gui::MainWindow;
@@ -113,9 +124,321 @@ TEST(WorkbenchWindow, ComparisonChartsHaveACurvePerControllerAsSoonAsTheScenario
   }
 }
 
+// Issue 11, item 1: the SCARA and the PUMA from the window. Picking the PUMA with the default (2-link) trajectory gave
+// "trajectory has 2 joints but the robot has 6"; now the robot's defaults (robot_defaults.hpp) run and track.
+TEST(WorkbenchWindow, PickingThePumaAndPressingRunTracksWithoutAnError) {
+  auto window = makeWindow();
+  auto* robot = window->findChild<QComboBox*>("robot");
+  ASSERT_NE(robot, nullptr);
+  const int puma = robot->findData("puma560");
+  ASSERT_GE(puma, 0);
+  robot->setCurrentIndex(puma);
+  emit robot->activated(puma);  // as a user's pick
+  ASSERT_EQ(window->scenario().robot.kind, "puma560") << window->lastError().toStdString();
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  ASSERT_NE(window->chart(ChartQuantity::Torque, 5), nullptr);
+  window->setSpeed(0.0);
+  window->findChild<armlab::gui::RunControls*>("runControls")->playAction()->trigger();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() >= window->scenario().simulation.duration - 1e-9; }, 60000));
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  const armlab::Recording recording = window->runner().copyRecordings().front();
+  for (int j = 0; j < 6; ++j) {
+    const auto& e = recording.column(recording.find("e" + std::to_string(j + 1))).values;
+    double worst = 0;
+    for (std::size_t i = e.size() / 10; i < e.size(); ++i) worst = std::max(worst, std::abs(e[i]));
+    EXPECT_LT(worst, 1e-3) << "joint " << j + 1;  // CTC on the exact model
+  }
+}
+
+// Issue 11, item 1: with 6 joints the window grew to ~1970 px and the 3D view left the screen. At 1600×1000 and at
+// 1280×720 the window keeps the size asked for, the 3D view and the metrics are inside it, and every shown chart
+// keeps a plot area (its axes are not cut).
+TEST(WorkbenchWindow, SixJointLayoutFitsTheScreenWithThe3dViewOnScreen) {
+  EXPECT_EQ(MainWindow::initialSize(QSize(1280, 720)), QSize(1280, 720));
+  EXPECT_EQ(MainWindow::initialSize(QSize(2560, 1440)), QSize(1600, 960));
+  auto window = makeWindow();
+  armlab::Scenario puma;
+  puma.robot.kind = "puma560";
+  puma.trajectory.kind = "sines";
+  for (const QSize size : {QSize(1600, 1000), QSize(1280, 720)}) {
+    window->resize(size);
+    QCoreApplication::processEvents();
+    ASSERT_TRUE(window->setScenario(puma)) << window->lastError().toStdString();
+    QCoreApplication::processEvents();
+    QCoreApplication::processEvents();
+    EXPECT_EQ(window->size(), size) << "minimum " << window->minimumSizeHint().width() << "x"
+                                    << window->minimumSizeHint().height();
+    const QRect inside = window->rect();
+    auto* view = window->findChild<QWidget*>("view3d");
+    ASSERT_NE(view, nullptr);
+    const QRect r(view->mapTo(window.get(), QPoint(0, 0)), view->size());
+    EXPECT_TRUE(inside.contains(r)) << "3D view at " << r.x() << "," << r.y() << " " << r.width() << "x" << r.height()
+                                    << " in " << size.width() << "x" << size.height();
+    EXPECT_GE(r.width(), 240);
+    EXPECT_GE(r.height(), 200);
+    const QRect metrics(window->metricsPanel()->mapTo(window.get(), QPoint(0, 0)), window->metricsPanel()->size());
+    EXPECT_TRUE(inside.contains(metrics));
+    // The charts shown fit the chart area's width (no sideways scrolling until the user asks for more joints).
+    const int shown = window->chartArea()->visibleJointCount();
+    EXPECT_GE(shown, 2) << size.width();
+    EXPECT_LE(shown, armlab::gui::ChartArea::kMaxAutoJoints);
+    EXPECT_FALSE(window->findChild<QScrollArea*>("chartScroll")->horizontalScrollBar()->isVisible()) << size.width();
+    for (int q = 0; q < 3; ++q)
+      for (int j = 0; j < 6; ++j) {
+        armlab::widgets::TimeSeriesChart* chart = window->chart(static_cast<ChartQuantity>(q), j);
+        EXPECT_EQ(chart->isHidden(), j >= shown);
+        if (!chart->isHidden()) {
+          EXPECT_GT(chart->plotColumns(), 100) << "chart " << q << "," << j;
+        }
+      }
+  }
+  // Narrow, then wide again: the shown columns share the width (one stayed at its minimum width before).
+  window->resize(900, 720);
+  QCoreApplication::processEvents();
+  window->resize(1600, 1000);
+  QCoreApplication::processEvents();
+  QCoreApplication::processEvents();
+  const int shown = window->chartArea()->visibleJointCount();
+  for (int j = 1; j < shown; ++j)
+    EXPECT_NEAR(window->chart(ChartQuantity::Position, j)->width(), window->chart(ChartQuantity::Position, 0)->width(), 2);
+  // The joint selector shows the others.
+  window->chartArea()->jointButton(5)->click();
+  EXPECT_FALSE(window->chart(ChartQuantity::Torque, 5)->isHidden());
+}
+
+// Issue 11, item 1: the SCARA's prismatic d3 is in metres and newtons, on the charts, the gains and the metrics.
+TEST(WorkbenchWindow, PrismaticJointIsInMetresAndNewtons) {
+  auto window = makeWindow();
+  armlab::Scenario scara;
+  scara.robot.kind = "scara";
+  scara.trajectory.kind = "sines";
+  scara.controllers[0].kind = "pid";
+  ASSERT_TRUE(window->setScenario(armlab::scenarioForRobot(scara, "scara"))) << window->lastError().toStdString();
+  EXPECT_TRUE(window->chart(ChartQuantity::Position, 2)->valueAxis()->titleText().contains("[m]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Error, 2)->valueAxis()->titleText().contains("[m]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Torque, 2)->valueAxis()->titleText().contains("[N]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Torque, 1)->valueAxis()->titleText().contains("[N·m]"));
+  EXPECT_TRUE(window->chart(ChartQuantity::Position, 1)->valueAxis()->titleText().contains("[rad]"));
+  QStringList labels;
+  for (QLabel* label : window->gainPanel()->findChildren<QLabel*>()) labels << label->text();
+  EXPECT_TRUE(labels.contains("kp3 [N/m]")) << labels.join(", ").toStdString();
+  EXPECT_TRUE(labels.contains("kp2 [N·m/rad]"));
+  EXPECT_TRUE(window->metricsPanel()->table()->horizontalHeaderItem(4)->text().contains("m·s"));
+  EXPECT_TRUE(window->metricsPanel()->table()->horizontalHeaderItem(3)->text().contains("rad·s"));
+}
+
+// Issue 11, item 3: a 150 px drag took kp1 from 25 to 759,000. A 10 px drag from the default now changes the gain by
+// at most a few per cent (Ctrl: ten times as much, Shift: a tenth), and Restore defaults brings the default back.
+TEST(WorkbenchWindow, TenPixelSliderDragChangesTheGainByAFewPerCentAndRestoreDefaultsRestores) {
+  auto window = makeWindow();
+  ASSERT_TRUE(window->setScenario(defaultScenario(5.0)));
+  QCoreApplication::processEvents();
+  armlab::widgets::GainPanel* gains = window->gainPanel();
+  QSlider* slider = gains->slider(0, "kp1");
+  QDoubleSpinBox* spin = gains->spinBox(0, "kp1");
+  ASSERT_NE(slider, nullptr);
+  const double fallback = gains->defaultValue(0, "kp1");
+  EXPECT_EQ(fallback, 25.0);
+  EXPECT_EQ(spin->value(), fallback);
+  const auto drag = [&](int pixels, Qt::KeyboardModifiers modifiers) {
+    const QPoint from = slider->rect().center();
+    QTest::mousePress(slider, Qt::LeftButton, modifiers, from);
+    QTest::mouseMove(slider, from + QPoint(pixels / 2, 0));
+    QMouseEvent move(QEvent::MouseMove, QPointF(from + QPoint(pixels, 0)), slider->mapToGlobal(QPointF(from + QPoint(pixels, 0))),
+                     Qt::NoButton, Qt::LeftButton, modifiers);
+    QCoreApplication::sendEvent(slider, &move);
+    QTest::mouseRelease(slider, Qt::LeftButton, modifiers, from + QPoint(pixels, 0));
+    return spin->value();
+  };
+  const double plain = drag(10, Qt::NoModifier);
+  EXPECT_GT(plain, fallback) << "the drag did not move the gain";
+  EXPECT_LT(std::abs(plain / fallback - 1.0), 0.05) << "slider " << slider->width() << " px wide";
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("kp1").front(), plain);
+  gains->restoreButton(0)->click();
+  EXPECT_EQ(spin->value(), fallback);
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("kp1").front(), fallback);
+  const double fine = drag(10, Qt::ShiftModifier);
+  EXPECT_LT(std::abs(fine / fallback - 1.0), 0.006);
+  EXPECT_GT(fine, fallback);
+  gains->restoreButton(0)->click();
+  const double coarse = drag(10, Qt::ControlModifier);
+  EXPECT_GT(coarse / fallback - 1.0, 4 * (plain / fallback - 1.0));
+  // Keys: → one step, Shift+→ a tenth of it.
+  gains->restoreButton(0)->click();
+  QTest::keyClick(slider, Qt::Key_Right);
+  const double step = spin->value() / fallback - 1.0;
+  gains->restoreButton(0)->click();
+  QTest::keyClick(slider, Qt::Key_Right, Qt::ShiftModifier);
+  EXPECT_NEAR(spin->value() / fallback - 1.0, step / 10, step / 20);
+  EXPECT_LT(step, 0.01);
+  EXPECT_GT(step, 0.0);
+  // A typed value beyond the slider's span is taken, and the span moves to it.
+  spin->setValue(400.0);
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("kp1").front(), 400.0);
+  EXPECT_GT(gains->span(0, "kp1").high, 400.0);
+}
+
+// Issue 11, item 3: a diverging gain survived Reset silently. Reset keeps tuned gains (stated in the window), and
+// after a diverged run it says which gains differ from their defaults.
+TEST(WorkbenchWindow, ResetAfterADivergedRunNamesTheTunedGains) {
+  auto window = makeWindow();
+  armlab::Scenario s = defaultScenario(5.0);
+  s.controllers[0].kind = "pid";
+  ASSERT_TRUE(window->setScenario(s));
+  EXPECT_FALSE(window->findChild<QLabel*>("resetSemantics")->text().isEmpty());
+  window->gainPanel()->spinBox(0, "kd1")->setValue(1e6);
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->lastError().contains("diverged"); })) << window->lastError().toStdString();
+  window->reset();
+  EXPECT_TRUE(window->lastError().contains("Reset keeps the tuned gains")) << window->lastError().toStdString();
+  EXPECT_TRUE(window->lastError().contains("kd1 = 1e+06 (default 60)")) << window->lastError().toStdString();
+  EXPECT_EQ(window->gainPanel()->spinBox(0, "kd1")->value(), 1e6);
+}
+
+// Issue 11, item 2: every key of the scenario format is in the editor. A scenario shown and read back from the
+// fields alone (the editor starts from an empty scenario; only the compared controllers' gains come from the base)
+// serializes to the same JSON: every preset, and one with every key away from its default.
+TEST(ScenarioEditorTest, EveryKeyRoundTripsThroughTheFields) {
+  auto window = makeWindow();
+  auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
+  ASSERT_NE(editor, nullptr);
+  std::vector<armlab::Scenario> scenarios;
+  for (const std::string& name : armlab::presetNames()) scenarios.push_back(armlab::loadPreset(name));
+  armlab::Scenario every = armlab::parseScenario(R"({
+    "name": "every key", "description": "all of them",
+    "robot": {"kind": "two_link", "gravity": false, "parameter_form": "physical", "parameters": {"m1": 12.5, "I2": 0.7}},
+    "controllers": [{"kind": "smc_sat", "label": "S", "parameters": {"k": [40, 30]}}, {"kind": "pid"}],
+    "trajectory": {"kind": "sines", "offset": [0.1, -0.2], "amplitude": 0.25, "frequency": [1.5, 2], "phase": [0, 0.3]},
+    "perturbations": {"mass_percent": 12.5, "link_mass_percent": [5, -10], "viscous_percent": 20, "coulomb_percent": -5,
+                      "payload": {"mass": 0.75, "from": 1.5}, "noise": {"position": 0.015, "velocity": 0.02},
+                      "disturbance": {"kind": "sine", "terms": [{"amplitude": 3, "frequency": 1, "phase": 0.5, "start": 0},
+                                                                {"amplitude": 5, "frequency": 3, "phase": 0, "start": 2}]}},
+    "initial_condition": {"kind": "rest", "position": [0.1, 0.2]},
+    "simulation": {"integrator": "dopri45", "step": 0.002, "duration": 3.5, "controller_mode": "sampled",
+                   "control_period": 0.004, "relative_tolerance": 1e-6, "absolute_tolerance": 1e-8,
+                   "minimum_step": 1e-10, "state_bound": 5000, "record_every": 2},
+    "metrics": {"settling_time": 0.5, "error_tolerance": 0.002}, "seed": 42})");
+  scenarios.push_back(every);
+  armlab::Scenario expressions = every;
+  expressions.trajectory = {};
+  expressions.trajectory.kind = "expression";
+  expressions.trajectory.expressions = {"0.3 + 0.1*sin(t)", "min(t, 1)"};
+  expressions.perturbations.disturbance = {};
+  expressions.perturbations.disturbance.kind = "expression";
+  expressions.perturbations.disturbance.expressions = {"2*sin(3*t)", "0"};
+  expressions.robot.parameterForm = "lumped";
+  expressions.robot.parameters = {{"alpha", 22.2}};
+  expressions.perturbations.uncertainty.linkMassPercent.clear();
+  scenarios.push_back(armlab::parseScenario(armlab::serializeScenario(expressions)));
+  for (const armlab::Scenario& scenario : scenarios) {
+    ASSERT_TRUE(window->setScenario(scenario)) << scenario.name << ": " << window->lastError().toStdString();
+    EXPECT_TRUE(editor->problem().isEmpty()) << scenario.name << ": " << editor->problem().toStdString();
+    EXPECT_EQ(armlab::serializeScenario(editor->edited(scenario)), armlab::serializeScenario(scenario)) << scenario.name;
+  }
+  // Saved back to the same JSON through the window.
+  QTemporaryDir dir;
+  ASSERT_TRUE(window->setScenario(every));
+  window->findChild<QPushButton*>("applyScenario")->click();
+  ASSERT_TRUE(window->saveScenarioFile(dir.filePath("every.json")));
+  EXPECT_EQ(armlab::serializeScenario(armlab::loadScenario(dir.filePath("every.json").toStdString())),
+            armlab::serializeScenario(every));
+}
+
+// Issue 11, item 2: validated as typed. An expression that does not parse is marked at once, naming the problem;
+// Apply waits for a scenario that builds; the fixed expression runs.
+TEST(ScenarioEditorTest, ExpressionThatDoesNotParseIsMarkedAtOnce) {
+  auto window = makeWindow();
+  auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
+  auto* kind = editor->findChild<QComboBox*>("trajectory");
+  kind->setCurrentIndex(kind->findData("expression"));
+  auto* field = editor->findChild<QLineEdit*>("trajectoryExpressions");
+  auto* apply = editor->findChild<QPushButton*>("applyScenario");
+  field->setText("0.3 + sin(t");
+  EXPECT_FALSE(editor->problem().isEmpty());
+  EXPECT_TRUE(editor->problem().contains("trajectory expression 1")) << editor->problem().toStdString();
+  EXPECT_TRUE(field->property("problem").toString().contains("parenthes", Qt::CaseInsensitive)) << field->property("problem").toString().toStdString();
+  EXPECT_FALSE(apply->isEnabled());
+  EXPECT_TRUE(editor->findChild<QLabel*>("scenarioProblem")->isVisibleTo(editor));
+  field->setText("0.3 + sin(t)");  // parses, but one expression for two joints
+  EXPECT_TRUE(field->property("problem").toString().isEmpty());
+  EXPECT_TRUE(editor->problem().contains("joints")) << editor->problem().toStdString();
+  EXPECT_FALSE(apply->isEnabled());
+  field->setText("0.3 + sin(t); 0.1*cos(2*t)");
+  EXPECT_TRUE(editor->problem().isEmpty()) << editor->problem().toStdString();
+  ASSERT_TRUE(apply->isEnabled());
+  apply->click();
+  EXPECT_EQ(window->scenario().trajectory.kind, "expression");
+  ASSERT_EQ(window->scenario().trajectory.expressions.size(), 2u);
+  EXPECT_EQ(window->scenario().trajectory.expressions[1], "0.1*cos(2*t)");
+}
+
+// Issue 11, item 2: the presets are listed with their descriptions.
+TEST(ScenarioEditorTest, PresetsAreListedWithTheirDescriptions) {
+  auto window = makeWindow();
+  auto* presets = window->findChild<QComboBox*>("preset");
+  ASSERT_NE(presets, nullptr);
+  EXPECT_EQ(presets->count(), static_cast<int>(armlab::presetNames().size()) + 1);
+  for (int i = 1; i < presets->count(); ++i)
+    EXPECT_EQ(presets->itemData(i, Qt::ToolTipRole).toString().toStdString(),
+              armlab::loadPreset(presets->itemData(i).toString().toStdString()).description);
+  ASSERT_TRUE(window->setScenario(armlab::loadPreset("s4_6_2_noise")));
+  EXPECT_EQ(window->findChild<QLabel*>("presetDescription")->text().toStdString(), armlab::loadPreset("s4_6_2_noise").description);
+}
+
+// Issue 11, state cues: the error banner can be dismissed, and it does not stay over another tab.
+TEST(WorkbenchWindow, ErrorBannerCanBeDismissedAndLeavesWithItsTab) {
+  auto window = makeWindow();
+  auto* banner = window->findChild<QLabel*>("errorBanner");
+  window->showError("something failed");
+  EXPECT_TRUE(banner->isVisibleTo(window.get()));
+  window->findChild<QToolButton*>("dismissError")->click();
+  EXPECT_FALSE(banner->isVisibleTo(window.get()));
+  window->showError("again");
+  EXPECT_TRUE(banner->isVisibleTo(window.get()));
+  window->showTab(2);
+  EXPECT_FALSE(banner->isVisibleTo(window.get()));
+  EXPECT_EQ(window->lastError(), "again");
+}
+
+// Issue 11, state cues: the IK drag moved the SCARA's target 16 m for 36 px (the view was framed to the 15 m
+// stroke); it follows the arm's size now. And the figures read as named quantities with units.
+TEST(WorkbenchWindow, IkDragSpeedFollowsTheRobotsReachAndFiguresHaveUnits) {
+  auto window = makeWindow(true);
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(window.get()));
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  auto* model = tab->findChild<QComboBox*>("ikDragModel");
+  model->setCurrentIndex(model->findData("scara"));
+  tab->findChild<QCheckBox*>("ikDragTarget")->setChecked(true);
+  ASSERT_TRUE(tab->dragMode());
+  ASSERT_EQ(tab->dragChain()->name(), "scara");
+  QCoreApplication::processEvents();
+  auto* view = window->findChild<armlab::gui::OsgViewWidget*>("view3d");
+  const Eigen::Vector3d start = tab->dragTarget();
+  const QPoint from = view->widgetPosition(osg::Vec3d(start.x(), start.y(), start.z())).toPoint();
+  QTest::mousePress(view, Qt::LeftButton, {}, from);
+  QTest::mouseMove(view, from + QPoint(18, 0));
+  QTest::mouseMove(view, from + QPoint(36, 0));
+  QTest::mouseRelease(view, Qt::LeftButton, {}, from + QPoint(36, 0));
+  const double moved = (tab->dragTarget() - start).norm();
+  const double reach = armlab::gui::dragReach(*tab->dragChain());
+  EXPECT_GT(moved, 0.0);
+  EXPECT_LT(moved, 0.5 * reach) << "36 px moved the target " << moved << " m, reach " << reach << " m";
+  EXPECT_LT(reach, 0.5 * tab->dragChain()->reachBound());  // 6.2 m: links 3.1 m, stroke counted as 3.1 of 15 m
+  const armlab::KinematicChain scara = armlab::makeKinematicModel("scara");
+  EXPECT_EQ(armlab::gui::figureName("smc_pd.iae_x", scara), "smc_pd: IAE of x [m·s]");
+  EXPECT_EQ(armlab::gui::figureName("dls.max_abs_rate_d3", scara), "dls: max |q̇| of d3 [m/s]");
+  EXPECT_EQ(armlab::gui::figureName("dls.max_abs_rate_theta1", scara), "dls: max |q̇| of theta1 [rad/s]");
+  EXPECT_EQ(armlab::gui::figureName("dls.time_to_converge_s", scara), "dls: time to converge [s]");
+}
+
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
   auto window = makeWindow();
-  const armlab::Scenario scenario = defaultScenario(60.0);
+  // A plant unlike the model, so CTC has an error for its gain to act on (the slider's top is now 1.41 × the
+  // default, not 1e6).
+  armlab::Scenario scenario = defaultScenario(60.0);
+  scenario.perturbations.uncertainty.massPercent = 30.0;
   ASSERT_TRUE(window->setScenario(scenario));
   window->setSpeed(2.0);  // paced, so the run is still going when the slider moves
   window->play();
@@ -473,7 +796,7 @@ TEST(WorkbenchWindow, CtrlDraggingTheIkTargetChangesItsHeight) {
   const armlab::Vector startQ = tab->dragResult()->q;
   const auto screen = [&](const Eigen::Vector3d& p) { return view->widgetPosition(osg::Vec3d(p.x(), p.y(), p.z())).toPoint(); };
 
-  // The height 3 m of stroke away (the SCARA's scene is sized to its 15 m stroke, so a pixel is ~0.3 m here).
+  // The height 3 m of stroke away (the view is framed to the arm with its stroke counted as long as the links).
   armlab::Vector strokeMoved = startQ;
   strokeMoved[2] += 3.0;
   const Eigen::Vector3d raised = armlab::forwardKinematics(*tab->dragChain(), strokeMoved).translation();
@@ -500,12 +823,15 @@ TEST(WorkbenchWindow, CtrlDraggingTheIkTargetChangesItsHeight) {
   EXPECT_NEAR(solved.q[2], strokeMoved[2], metresPerPixel) << "the stroke d3 did not take the height";
 
   // A plain drag now moves on the horizontal plane at the new height.
-  const Eigen::Vector3d acrossFar = moved + Eigen::Vector3d(2.0, -2.0, 0);
+  const Eigen::Vector3d acrossFar = moved + Eigen::Vector3d(0.6, -0.6, 0);  // inside the view framed to the arm
+  ASSERT_TRUE(view->rect().contains(screen(acrossFar)));
   QTest::mousePress(view, Qt::LeftButton, {}, screen(moved));
   QTest::mouseMove(view, screen(acrossFar));
   QTest::mouseRelease(view, Qt::LeftButton, {}, screen(acrossFar));
   EXPECT_NEAR(tab->dragTarget().z(), moved.z(), 1e-9) << "the plane did not follow the new height";
-  EXPECT_LT((tab->dragTarget() - acrossFar).norm(), 2.0 * metresPerPixel);
+  // Under the mouse, within a pixel or two on screen (the plane at the new height is seen at a grazing angle, so a
+  // pixel there spans more than on the vertical line).
+  EXPECT_LE((screen(tab->dragTarget()) - screen(acrossFar)).manhattanLength(), 2);
 }
 
 TEST(WorkbenchWindow, LmiGainsReachTheHybridControllerOfTheNextRun) {

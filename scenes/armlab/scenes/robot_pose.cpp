@@ -6,16 +6,16 @@
 namespace armlab::scenes {
 
 bool canDraw(const DynamicsModel& model) {
-  if (dynamic_cast<const SerialChainDynamics*>(&model) != nullptr) return true;
+  if (dynamic_cast<const SerialChainDynamics*>(&model)) return true;
   return static_cast<int>(model.linkLengths().size()) == model.dof() && model.dof() > 0;
 }
 
 ChainPose robotPose(const DynamicsModel& model, ConstVectorRef q) {
   require(canDraw(model), "scene: the robot '" + model.name() + "' has no link geometry to draw");
-  // A planar chain keeps the thesis's drawing (its plane is the scene's x–z); any other chain (the SCARA, the
-  // PUMA, an imported URDF) is drawn from its DH frames, z up.
+  // The 2-link arm (2.30) in the scene's x–z plane from its link lengths; a serial chain (SCARA, PUMA) from its DH
+  // frames. (planar_2link_chain has both; its planar pose keeps the 2-link arm's look.)
   if (static_cast<int>(model.linkLengths().size()) == model.dof()) return planarChainPose(model.linkLengths(), q);
-  return chainPose(dynamic_cast<const SerialChainDynamics&>(model).chain(), q);
+  return chainPose(static_cast<const SerialChainDynamics&>(model).chain(), q);
 }
 
 ChainPose chainPoseFromFrames(const std::vector<armlab::JointFrame>& frames) {

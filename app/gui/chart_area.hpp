@@ -1,0 +1,113 @@
+#pragma once
+// The window's chart area (issue 11, item 6): per joint a position, an error and a torque chart, one curve per
+// compared controller, all on one time range; drawn from the display histories in settled and live parts within a
+// per-frame rebuild budget (docs/gui-engineering.md). A joint selector above the charts picks which joints' columns
+// are shown, so a 6-joint robot fits the screen (issue 11, item 1): until the user picks, the first joints that fit
+// the width at kMinimumColumnWidth each (at most kMaxAutoJoints); the grid scrolls if the user shows more. Units follow each joint's type (rad, rad/s, N·m or m, m/s, N).
+#include <QString>
+#include <QStringList>
+#include <QWidget>
+#include <limits>
+#include <vector>
+
+#include "armlab/widgets/series_history.hpp"
+
+class QColor;
+class QGridLayout;
+class QHBoxLayout;
+class QToolButton;
+
+namespace armlab::widgets {
+class TimeSeriesChart;
+}
+
+namespace armlab::gui {
+
+struct FrameDetail;
+
+enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
+
+/// "position", "error", "torque": chart object names and export file stems.
+const char* quantityName(int quantity);
+
+class ChartArea : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ChartArea(QWidget* parent = nullptr);
+
+  /// One joint as the charts label it.
+  struct Joint {
+    QString name;            ///< e.g. "θ1", "d3" (empty: "q<i>")
+    bool prismatic = false;  ///< m, m/s, N instead of rad, rad/s, N·m
+  };
+  /// New charts for these runs (legend labels in run order) and joints; forgets what was drawn.
+  /// `colours`: one per label, by the controller's identity (MainWindow::runColour), not its place in the list.
+  void rebuild(const QStringList& labels, const std::vector<QColor>& colours, const std::vector<Joint>& joints);
+  /// Shows or hides joint `joint`'s column of charts.
+  void setJointVisible(int joint, bool visible);
+  bool jointVisible(int joint) const;
+  /// The joint selector's button of joint `joint` (objectName "joint-button:<i>").
+  QToolButton* jointButton(int joint) const;
+  static constexpr int kMaxAutoJoints = 3;
+  static constexpr int kMinimumColumnWidth = 250;
+  /// Joints shown now.
+  int visibleJointCount() const;
+  /// Every chart, [quantity][joint].
+  const std::vector<std::vector<widgets::TimeSeriesChart*>>& charts() const { return charts_; }
+  widgets::TimeSeriesChart* chart(ChartQuantity quantity, int joint) const;
+
+  /// Following: the charts show the last 10 s of the run; otherwise the user's range (kept from the screen).
+  void setFollowing(bool following);
+  bool following() const { return following_; }
+
+  /// Redraws the charts from `histories` (one per run). Streaming (the runs play): only the live parts past each
+  /// chart's split are replaced, and at most kChartRebuildsPerFrame charts re-settle; otherwise everything is
+  /// redrawn. Returns how many charts were rebuilt (re-settled, or a new value axis). `detail` (benchmark mode, may
+  /// be null) receives which charts re-settled and which changed their value axis.
+  int drawFrom(const std::vector<widgets::SeriesHistory>& histories, bool streaming, FrameDetail* detail);
+  /// The latest sample time of run `controller` a torque chart showed at its last refresh (−1: none yet).
+  double torqueShownTime(std::size_t controller) const {
+    return controller < torqueChartShownTime_.size() ? torqueChartShownTime_[controller] : -1.0;
+  }
+
+  static constexpr int kChartRebuildsPerFrame = 1;
+
+ signals:
+  /// The user zoomed or panned a chart (following is off now).
+  void userZoomed();
+  /// The user asked a chart to follow the run again (double-click).
+  void followRequested();
+  /// A chart's plot area changed size: its decimation needs a redraw.
+  void redrawNeeded();
+
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
+ private:
+  /// Until the user picks joints: shows the first joints that fit the width.
+  void fitJointsToWidth();
+  /// Puts the shown joints' charts into the grid.
+  void relayout();
+  bool userChoseJoints_ = false;
+  /// What a chart's settled part was decimated for (TimeSeriesChart: settled and live parts).
+  struct ChartState {
+    bool valid = false;
+    double t0 = 0, t1 = 0, flatTolerance = 0;
+    int columns = 0;
+    int splitColumn = 0;   ///< pixel columns [0, splitColumn) are settled, the rest live
+    double splitTime = 0;
+    std::vector<double> settledValues;  ///< the settled part's visible values (for the value axis' fit)
+    double liveUntil = -1; ///< the latest sample time the live part holds
+  };
+
+  QGridLayout* grid_ = nullptr;
+  QHBoxLayout* selector_ = nullptr;
+  std::vector<QToolButton*> jointButtons_;
+  std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
+  std::vector<ChartState> chartStates_;  ///< row-major over charts_
+  std::vector<double> torqueChartShownTime_;
+  bool following_ = true;
+  double userT0_ = 0, userT1_ = 10;
+};
+
+}  // namespace armlab::gui
