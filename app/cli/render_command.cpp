@@ -11,24 +11,11 @@
 #include "armlab/scenes/headless_renderer.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/scenes/urdf_visuals.hpp"
-#include "armlab/model/robot_library.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 
 namespace armlab::cli {
 namespace {
-
-/// The URDF behind a scenario's robot (kind "urdf" or a shipped URDF robot), for drawing its own visuals.
-std::optional<UrdfRobot> urdfRobotOf(const RobotSpec& spec) {
-  if (spec.kind == "urdf") {
-    UrdfImportOptions options;
-    options.tip = spec.tip;
-    return importUrdfFile(spec.file, options);
-  }
-  for (const std::string& name : shippedUrdfRobotNames())
-    if (name == spec.kind) return importShippedUrdfRobot(name);
-  return std::nullopt;
-}
 
 double parseNumber(const std::string& option, const std::string& text) {
   try {

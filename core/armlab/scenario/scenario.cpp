@@ -263,10 +263,7 @@ std::unique_ptr<DynamicsModel> makeRobot(const RobotSpec& spec) {
   if (spec.kind == "urdf") {
     require(spec.parameters.empty() && spec.parameterForm == "lumped",
             "scenario: robot.parameters and robot.parameter_form apply to the two_link robot only");
-    UrdfImportOptions options;
-    options.tip = spec.tip;
-    options.gravityOn = spec.gravity;
-    return std::make_unique<SerialChainDynamics>(importUrdfFile(spec.file, options).dynamics);
+    return std::make_unique<SerialChainDynamics>(urdfRobotOf(spec)->dynamics);
   }
   if (spec.kind != "two_link") {
     // General serial chains (core/armlab/model/robot_library.hpp) have their own published or stated parameters.
@@ -367,6 +364,18 @@ std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec,
 }
 
 }  // namespace
+
+std::optional<UrdfRobot> urdfRobotOf(const RobotSpec& spec) {
+  if (spec.kind == "urdf") {
+    UrdfImportOptions options;
+    options.tip = spec.tip;
+    options.gravityOn = spec.gravity;
+    return importUrdfFile(spec.file, options);
+  }
+  for (const std::string& name : shippedUrdfRobotNames())
+    if (name == spec.kind) return importShippedUrdfRobot(name, spec.gravity);
+  return std::nullopt;
+}
 
 Scenario parseScenario(const std::string& jsonText, const std::string& baseDirectory) {
   Json json;

@@ -3,11 +3,13 @@
 // written to JSON (docs/scenario.md); unknown keys and bad values are rejected with InputError naming the key.
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "armlab/metrics/metrics.hpp"
 #include "armlab/model/uncertainty.hpp"
+#include "armlab/model/urdf_import.hpp"
 #include "armlab/sim/simulator.hpp"
 
 namespace armlab {
@@ -74,6 +76,9 @@ struct Scenario {
 };
 
 /// Parses JSON text; throws InputError("scenario: <key path>: <problem>") on malformed JSON or bad values.
+/// The URDF behind a robot spec (kind "urdf", or a shipped URDF robot such as "ur5e"), for drawing its visuals;
+/// nullopt for the DH-coded robots. Throws InputError as importUrdfFile.
+std::optional<UrdfRobot> urdfRobotOf(const RobotSpec& spec);
 /// `baseDirectory` resolves relative paths in the scenario (robot.file); empty: the working directory.
 Scenario parseScenario(const std::string& jsonText, const std::string& baseDirectory = "");
 Scenario loadScenario(const std::string& path);
