@@ -11,7 +11,6 @@
 #include "armlab/scenes/headless_renderer.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/scenes/urdf_visuals.hpp"
-#include "armlab/model/robot_library.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
@@ -19,18 +18,6 @@
 
 namespace armlab::cli {
 namespace {
-
-/// The URDF behind a scenario's robot (kind "urdf" or a shipped URDF robot), for drawing its own visuals.
-std::optional<UrdfRobot> urdfRobotOf(const RobotSpec& spec) {
-  if (spec.kind == "urdf") {
-    UrdfImportOptions options;
-    options.tip = spec.tip;
-    return importUrdfFile(spec.file, options);
-  }
-  for (const std::string& name : shippedUrdfRobotNames())
-    if (name == spec.kind) return importShippedUrdfRobot(name);
-  return std::nullopt;
-}
 
 int runRender(const std::vector<std::string>& args) {
   std::string scenarioName, pngPath, viewName = "home";
