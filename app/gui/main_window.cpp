@@ -1011,6 +1011,7 @@ void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }
 void MainWindow::addRobustnessTab(QTabWidget* tabs) {
   // Issue 12: sweeps of the current scenario; a clicked draw becomes the window's scenario and runs.
   auto* robustness = new RobustnessTab;
+  robustness->setControllerColours(gui::palette());  // QWidget::palette() hides the file's own
   tabs->addTab(robustness, tr("Robustness (sweeps)"));
   connect(tabs, &QTabWidget::currentChanged, robustness, [this, robustness] { robustness->setScenario(scenario_); });
   connect(robustness, &RobustnessTab::failed, this, [this](const QString& message) { showError(tr("Robustness: %1").arg(message)); });

@@ -347,9 +347,11 @@ void RobustnessTab::showResults() {
     std::sort(sorted.begin(), sorted.end());
     if (sorted.empty()) continue;
     using sweep::quantileOfSorted;
-    boxes->append(new QBoxSet(quantileOfSorted(sorted, 0.05), quantileOfSorted(sorted, 0.25),
-                              quantileOfSorted(sorted, 0.5), quantileOfSorted(sorted, 0.75),
-                              quantileOfSorted(sorted, 0.95), QString::fromStdString(labels_[c])));
+    auto* set = new QBoxSet(quantileOfSorted(sorted, 0.05), quantileOfSorted(sorted, 0.25),
+                            quantileOfSorted(sorted, 0.5), quantileOfSorted(sorted, 0.75),
+                            quantileOfSorted(sorted, 0.95), QString::fromStdString(labels_[c]));
+    if (!colours_.empty()) set->setBrush(colours_[c % colours_.size()]);
+    boxes->append(set);
     low = std::min(low, sorted.front());
     high = std::max(high, sorted.back());
   }
@@ -367,6 +369,7 @@ void RobustnessTab::showResults() {
     std::vector<double> counts(bins, 0.0);
     for (double v : values[c]) counts[std::min(bins - 1, static_cast<int>((v - low) / (high - low) * bins))] += 1;
     auto* set = new QBarSet(QString::fromStdString(labels_[c]));
+    if (!colours_.empty()) set->setColor(colours_[c % colours_.size()]);
     for (double n : counts) set->append(n);
     bars->append(set);
   }
@@ -399,6 +402,10 @@ void RobustnessTab::showResults() {
     auto* series = new QScatterSeries;
     series->setName(QString::fromStdString(labels_[c]));
     series->setMarkerSize(5);
+    if (!colours_.empty()) {
+      series->setColor(colours_[c % colours_.size()]);
+      series->setBorderColor(Qt::transparent);  // 1,000 bordered markers merge into a band
+    }
     QList<QPointF> points;
     for (const auto& row : rows_)
       if (row.controller == static_cast<int>(c) && row.ok && std::isfinite(row.values[metricColumn])) {

@@ -3,6 +3,7 @@
 // with the core engine (core/armlab/sweep, the same rows as armlab-cli sweep), then per controller a box plot
 // (5/25/50/75/95 %) and a histogram of the chosen metric, a scatter of the metric against a drawn factor, and the
 // paired-difference table. Clicking a point of the scatter opens that draw as an ordinary run (openDraw).
+#include <QColor>
 #include <QWidget>
 #include <atomic>
 #include <cstdint>
@@ -32,6 +33,8 @@ class RobustnessTab : public QWidget {
   ~RobustnessTab() override;
   /// The scenario the "current scenario" sweep starts from (the window's).
   void setScenario(const Scenario& scenario) { scenario_ = scenario; }
+  /// Controller i is drawn in colours[i % size] (the dynamics tab's palette); empty: the chart theme's.
+  void setControllerColours(std::vector<QColor> colours) { colours_ = std::move(colours); }
   /// Chooses the sweep: 0 = the current scenario with the factor table, 1… = the sweep presets in order.
   void selectSweep(int index);
   /// Starts the sweep in the background; false (and failed()) on a bad factor table.
@@ -78,6 +81,7 @@ class RobustnessTab : public QWidget {
   QTimer* pollTimer_;
 
   Scenario scenario_;
+  std::vector<QColor> colours_;
   std::optional<sweep::SweepSpec> spec_;
   std::string folder_;
   std::thread worker_;
