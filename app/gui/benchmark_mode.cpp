@@ -56,7 +56,7 @@ BenchmarkMode::BenchmarkMode(MainWindow& window, double seconds, QString reportP
 
 void BenchmarkMode::start() {
   // The window's first paint on the display is start-up, not streaming: the X server maps the window and takes
-  // its first full image (under Xvfb 35–80 ms, nearly all of it a wait in that first flush, docs/gui.md). It is
+  // its first full image (under Xvfb 35–80 ms, nearly all of it a wait in that first flush, docs/gui-engineering.md). It is
   // done and timed here, once the window is exposed, and reported on its own (`first_paint_on_screen_ms`); the
   // frames are timed from the first streaming frame on.
   {

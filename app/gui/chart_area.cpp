@@ -309,7 +309,7 @@ int ChartArea::drawFrom(const std::vector<widgets::SeriesHistory>& histories, bo
           // clipped at the plot's edge for the frame or two it may wait). The curves are emptied first and settled
           // again at once for the new scale (its decimation tolerance changes with it): one rebuild, where the
           // re-map followed by the re-settle it made due later were two (a fit frame went over 16 ms 9 % of the
-          // time, docs/gui.md).
+          // time, docs/gui-engineering.md).
           if (following_ && index != refitted && chart->valueAxisNeedsFit(low, high) && rebuildsLeft > 0) {
             if (streaming) --rebuildsLeft;
             chart->clearPoints();

@@ -1,6 +1,6 @@
 // armlab: the desktop workbench (issue 3). With no arguments it opens ready to run the thesis's 2-link arm under
 // CTC on trajectory (4.103). Options preset a scenario and start it, and --bench runs the timing mode used for
-// the frame-time, latency and memory figures in docs/gui.md.
+// the frame-time, latency and memory figures in docs/gui-engineering.md.
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QSlider>
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
   }
   // Mesa's software renderer (llvmpipe, e.g. under Xvfb) rasterizes on worker threads by default; the 3D view's
   // read-back waits for them every frame, and on a busy 2-core machine each wait can become a scheduling delay of
-  // several ms (OSG frame max 95 ms vs 11 ms in 30 s benchmark runs, docs/gui.md). The view is small enough to
+  // several ms (OSG frame max 95 ms vs 11 ms in 30 s benchmark runs, docs/gui-engineering.md). The view is small enough to
   // rasterize on its own render thread (osg_view_widget.hpp). Only if the user has not chosen; ignored by hardware
   // drivers.
   if (!qEnvironmentVariableIsSet("LP_NUM_THREADS")) qputenv("LP_NUM_THREADS", "0");

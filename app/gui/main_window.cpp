@@ -633,7 +633,7 @@ void MainWindow::redraw() {
   }
   // While streaming, a frame does at most one of the periodic extras: a chart rebuild (above), the IAE table's
   // numbers, the status texts. Each costs 1–4 ms; frames with two of them went over 16 ms several times as often
-  // (docs/gui.md). What yields waits a frame or two.
+  // (docs/gui-engineering.md). What yields waits a frame or two.
   bool frameBusy = playing_ && chartRebuilds > 0;
   if (!handoff.iae.empty()) {
     const qint64 iaeStart = clock.nsecsElapsed();

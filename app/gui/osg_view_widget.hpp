@@ -2,7 +2,7 @@
 // The OpenSceneGraph view embedded in the window. The scene is rendered on a thread of its own, into a framebuffer
 // object of an off-screen QOpenGLContext; the frame is read back and the GUI thread paints only the last finished
 // image. (A QOpenGLWidget would be the usual choice, but it switches the whole top-level window to OpenGL
-// composition: under Xvfb with llvmpipe every chart repaint then cost ~200 ms instead of ~6 ms, docs/gui.md. And with
+// composition: under Xvfb with llvmpipe every chart repaint then cost ~200 ms instead of ~6 ms, docs/gui-engineering.md. And with
 // the OSG frame on the GUI thread it was 51–59 % of a frame's paint time, its p99 6–7 ms: frames over 16 ms.)
 //
 // Who touches what: the scene graph (the ArmScene) belongs to the render thread once it runs; the GUI thread

@@ -4,6 +4,7 @@ armlab_add_test(armlab_core_model_tests SOURCES test_two_link_arm.cpp test_two_l
 target_include_directories(armlab_core_model_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 armlab_add_test(armlab_core_sim_tests SOURCES test_simulator.cpp test_trajectory.cpp test_noise.cpp test_metrics.cpp)
 armlab_add_test(armlab_core_control_tests SOURCES test_controllers.cpp test_presets.cpp)
-armlab_add_test(armlab_core_scenario_tests SOURCES test_scenario.cpp test_cli.cpp test_robot_defaults.cpp)
-target_compile_definitions(armlab_core_scenario_tests PRIVATE ARMLAB_CLI_PATH="$<TARGET_FILE:armlab-cli>")
+armlab_add_test(armlab_core_scenario_tests SOURCES test_scenario.cpp test_cli.cpp test_robot_defaults.cpp test_readme.cpp)
+target_compile_definitions(armlab_core_scenario_tests PRIVATE ARMLAB_CLI_PATH="$<TARGET_FILE:armlab-cli>"
+                           ARMLAB_README_PATH="${PROJECT_SOURCE_DIR}/README.md")
 add_dependencies(armlab_core_scenario_tests armlab-cli)

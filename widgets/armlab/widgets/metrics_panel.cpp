@@ -47,7 +47,7 @@ MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTable
   chart->setAnimationOptions(QChart::NoAnimation);
   barView_->setChart(chart);
   // No antialiasing: the bars and grid lines are axis-aligned rectangles, and antialiased repaints of the chart
-  // (each time a bar grows by a pixel, a quarter of the frames) cost 0.8 ms median, up to 5 ms (docs/gui.md).
+  // (each time a bar grows by a pixel, a quarter of the frames) cost 0.8 ms median, up to 5 ms (docs/gui-engineering.md).
   barView_->setRenderHint(QPainter::Antialiasing, false);
   barView_->setMinimumHeight(170);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
