@@ -1,6 +1,7 @@
 #include "chart_area.hpp"
 
 #include <QChart>
+#include <QComboBox>
 #include <QColor>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -65,28 +66,21 @@ void ChartArea::rebuild(const QStringList& names, const std::vector<Joint>& join
     delete item->widget();
     delete item;
   }
+  for (auto& row : cells_)
+    for (QWidget* cell : row) delete cell;
+  cells_.assign(3, {});
+  joints_ = joints;
+  labels_ = names;
   const int dof = static_cast<int>(joints.size());
+  signals_.clear();
+  for (int q = 0; q < 3; ++q)
+    for (int j = 0; j < dof; ++j) signals_.push_back(q == 0 ? ChartSignal::Position : q == 1 ? ChartSignal::Error : ChartSignal::Torque);
   for (int q = 0; q < 3; ++q)
     for (int j = 0; j < dof; ++j) {
-      const Joint& joint = joints[static_cast<std::size_t>(j)];
-      const QString unit = joint.prismatic ? QStringLiteral("m") : QStringLiteral("rad");
-      const bool named = !joint.name.isEmpty() && joint.name != QStringLiteral("q%1").arg(j + 1);  // the PUMA's are q1…q6
-      const QString which = named ? QStringLiteral("%1 (%2)").arg(j + 1).arg(joint.name) : QString::number(j + 1);
-      QString title, axis;
-      if (q == 0) title = tr("Joint %1 position: desired (dashed) and actual").arg(which), axis = tr("q%1 [%2]").arg(j + 1).arg(unit);
-      if (q == 1) title = tr("Joint %1 tracking error e = q_d − q").arg(which), axis = tr("e%1 [%2]").arg(j + 1).arg(unit);
-      if (q == 2)
-        title = joint.prismatic ? tr("Joint %1 force").arg(which) : tr("Joint %1 torque").arg(which),
-        axis = tr("τ%1 [%2]").arg(j + 1).arg(joint.prismatic ? QStringLiteral("N") : QStringLiteral("N·m"));
-      auto* chart = new widgets::TimeSeriesChart(title, axis);
+      auto* chart = new widgets::TimeSeriesChart(QString(), QString());
       // Columns share the width equally whatever their titles' lengths (the size hint would widen the first).
       chart->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Expanding);
       chart->setObjectName(QStringLiteral("chart:%1:%2").arg(quantityName(q)).arg(j + 1));
-      std::vector<widgets::SeriesStyle> styles;
-      for (int c = 0; c < names.size(); ++c) styles.push_back({names[c], controllerColour(c), false, true});
-      // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
-      if (q == 0) styles.push_back({tr("desired"), QColor(20, 20, 20), true, true});
-      chart->setSeries(styles);
       connect(chart, &widgets::TimeSeriesChart::userTimeRangeChanged, this, [this](double t0, double t1) {
         emit userZoomed();
         userT0_ = t0;
@@ -97,9 +91,31 @@ void ChartArea::rebuild(const QStringList& names, const std::vector<Joint>& join
       });
       // A new plot width (resize, wider axis labels) changes the decimation's column count: decimate again.
       connect(chart->chart(), &QChart::plotAreaChanged, this, &ChartArea::redrawNeeded);
+      // The cell: a picker of the chart's signal above it.
+      auto* cell = new QWidget(grid_->parentWidget());
+      cell->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Expanding);
+      auto* cellLayout = new QVBoxLayout(cell);
+      cellLayout->setContentsMargins(0, 0, 0, 0);
+      cellLayout->setSpacing(0);
+      auto* picker = new QComboBox;
+      picker->setObjectName(QStringLiteral("signal:%1:%2").arg(quantityName(q)).arg(j + 1));
+      picker->setToolTip(tr("What this chart shows"));
+      const bool prismatic = joints[static_cast<std::size_t>(j)].prismatic;
+      picker->addItem(tr("position q"), static_cast<int>(ChartSignal::Position));
+      picker->addItem(tr("velocity q̇"), static_cast<int>(ChartSignal::Velocity));
+      picker->addItem(tr("error e"), static_cast<int>(ChartSignal::Error));
+      picker->addItem(tr("error rate ė"), static_cast<int>(ChartSignal::ErrorRate));
+      picker->addItem(prismatic ? tr("force τ") : tr("torque τ"), static_cast<int>(ChartSignal::Torque));
+      picker->setCurrentIndex(picker->findData(static_cast<int>(signals_[static_cast<std::size_t>(q * dof + j)])));
+      connect(picker, &QComboBox::activated, this, [this, q, j, picker] {
+        setSignal(static_cast<ChartQuantity>(q), j, static_cast<ChartSignal>(picker->currentData().toInt()));
+      });
+      cellLayout->addWidget(picker);
+      cellLayout->addWidget(chart, 1);
+      cell->hide();  // until relayout() places it
       charts_[static_cast<std::size_t>(q)].push_back(chart);
-      chart->setParent(grid_->parentWidget());  // hidden until relayout() places it
-      chart->hide();
+      cells_[static_cast<std::size_t>(q)].push_back(cell);
+      configure(static_cast<std::size_t>(q), static_cast<std::size_t>(j));
     }
   // The joint selector: one toggle per joint; until the user toggles one, the first joints that fit are shown.
   selector_->addWidget(new QLabel(tr("Joints shown:")));
@@ -159,11 +175,11 @@ void ChartArea::setJointVisible(int joint, bool visible) {
 }
 
 void ChartArea::relayout() {
-  if (charts_.empty() || charts_[0].size() != jointButtons_.size()) return;
+  if (charts_.empty() || charts_[0].size() != jointButtons_.size() || cells_.size() != charts_.size()) return;
   // The shown joints' charts in consecutive columns of equal stretch; the grid is laid out afresh (hiding columns
   // in place left a shown one at its minimum width after a resize, and the grid wider than the view).
-  for (auto& row : charts_)
-    for (widgets::TimeSeriesChart* chart : row) grid_->removeWidget(chart);
+  for (auto& row : cells_)
+    for (QWidget* cell : row) grid_->removeWidget(cell);
   for (int c = 0; c < grid_->columnCount(); ++c) grid_->setColumnStretch(c, 0);
   const std::size_t dof = jointButtons_.size();
   int column = 0;
@@ -174,7 +190,8 @@ void ChartArea::relayout() {
       // Drawn afresh when shown again: its settled part was not kept up while hidden.
       if (visible && chart->isHidden() && q * dof + j < chartStates_.size()) chartStates_[q * dof + j].valid = false;
       chart->setVisible(visible);
-      if (visible) grid_->addWidget(chart, static_cast<int>(q), column);
+      cells_[q][j]->setVisible(visible);
+      if (visible) grid_->addWidget(cells_[q][j], static_cast<int>(q), column);
     }
     if (visible) grid_->setColumnStretch(column++, 1);
   }
@@ -187,6 +204,54 @@ bool ChartArea::jointVisible(int joint) const {
 
 QToolButton* ChartArea::jointButton(int joint) const {
   return joint >= 0 && joint < static_cast<int>(jointButtons_.size()) ? jointButtons_[static_cast<std::size_t>(joint)] : nullptr;
+}
+
+void ChartArea::configure(std::size_t row, std::size_t joint) {
+  const std::size_t dof = joints_.size();
+  const ChartSignal shown = signals_[row * dof + joint];
+  const Joint& info = joints_[joint];
+  const int j = static_cast<int>(joint) + 1;
+  const bool named = !info.name.isEmpty() && info.name != QStringLiteral("q%1").arg(j);  // the PUMA's are q1…q6
+  const QString which = named ? QStringLiteral("%1 (%2)").arg(j).arg(info.name) : QString::number(j);
+  const QString length = info.prismatic ? QStringLiteral("m") : QStringLiteral("rad");
+  QString title, axis;
+  switch (shown) {
+    case ChartSignal::Position: title = tr("Joint %1 position: desired (dashed) and actual").arg(which), axis = tr("q%1 [%2]").arg(j).arg(length); break;
+    case ChartSignal::Velocity: title = tr("Joint %1 velocity: desired (dashed) and actual").arg(which), axis = tr("q̇%1 [%2/s]").arg(j).arg(length); break;
+    case ChartSignal::Error: title = tr("Joint %1 tracking error e = q_d − q").arg(which), axis = tr("e%1 [%2]").arg(j).arg(length); break;
+    case ChartSignal::ErrorRate: title = tr("Joint %1 error rate ė = q̇_d − q̇").arg(which), axis = tr("ė%1 [%2/s]").arg(j).arg(length); break;
+    case ChartSignal::Torque:
+      title = info.prismatic ? tr("Joint %1 force").arg(which) : tr("Joint %1 torque").arg(which);
+      axis = tr("τ%1 [%2]").arg(j).arg(info.prismatic ? QStringLiteral("N") : QStringLiteral("N·m"));
+      break;
+  }
+  widgets::TimeSeriesChart* chart = charts_[row][joint];
+  chart->chart()->setTitle(title);
+  chart->valueAxis()->setTitleText(axis);
+  std::vector<widgets::SeriesStyle> styles;
+  for (int c = 0; c < labels_.size(); ++c) styles.push_back({labels_[c], controllerColour(c), false, true});
+  // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
+  if (shown == ChartSignal::Position || shown == ChartSignal::Velocity) styles.push_back({tr("desired"), QColor(20, 20, 20), true, true});
+  chart->setSeries(styles);
+  if (row * dof + joint < chartStates_.size()) chartStates_[row * dof + joint].valid = false;
+}
+
+void ChartArea::setSignal(ChartQuantity row, int joint, ChartSignal signal) {
+  const auto q = static_cast<std::size_t>(row);
+  const std::size_t dof = joints_.size();
+  if (q >= charts_.size() || joint < 0 || static_cast<std::size_t>(joint) >= dof) return;
+  signals_[q * dof + static_cast<std::size_t>(joint)] = signal;
+  if (auto* picker = cells_[q][static_cast<std::size_t>(joint)]->findChild<QComboBox*>()) {
+    const QSignalBlocker block(picker);
+    picker->setCurrentIndex(picker->findData(static_cast<int>(signal)));
+  }
+  configure(q, static_cast<std::size_t>(joint));
+  emit redrawNeeded();
+}
+
+ChartSignal ChartArea::signal(ChartQuantity row, int joint) const {
+  const std::size_t index = static_cast<std::size_t>(row) * joints_.size() + static_cast<std::size_t>(joint);
+  return index < signals_.size() ? signals_[index] : ChartSignal::Position;
 }
 
 void ChartArea::setFollowing(bool following) {
@@ -236,12 +301,15 @@ int ChartArea::drawFrom(const std::vector<widgets::SeriesHistory>& histories, bo
         widgets::TimeSeriesChart* chart = charts_[q][j];
         ChartState& state = chartStates_[index];
         if (chart->isHidden()) break;  // a hidden joint's column costs nothing; it settles afresh when shown
-        const int k = q == 0 ? kPosition : q == 1 ? kError : kTorque;
+        const ChartSignal shown = signals_[index];
+        const int k = shown == ChartSignal::Position ? kPosition : shown == ChartSignal::Velocity ? kVelocity
+                      : shown == ChartSignal::Error  ? kError    : shown == ChartSignal::ErrorRate ? kErrorRate : kTorque;
         const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
-        // The curves in legend order: one per controller, then (positions) the desired trajectory.
+        // The curves in legend order: one per controller, then (q, q̇) the desired trajectory.
         std::vector<widgets::SampleView> curves;
         for (const widgets::SeriesHistory& history : histories) curves.push_back(history.view(channel(k)));
-        if (q == 0 && !histories.empty()) curves.push_back(histories[0].view(channel(kDesiredPosition)));
+        if (!histories.empty() && (shown == ChartSignal::Position || shown == ChartSignal::Velocity))
+          curves.push_back(histories[0].view(channel(shown == ChartSignal::Position ? kDesiredPosition : kDesiredVelocity)));
         curves.resize(std::min<std::size_t>(curves.size(), static_cast<std::size_t>(chart->seriesCount())));
 
         const bool rangeDiffers = chart->timeAxis()->min() != t0 || chart->timeAxis()->max() != t1;
@@ -320,7 +388,7 @@ int ChartArea::drawFrom(const std::vector<widgets::SeriesHistory>& histories, bo
             continue;
           }
         }
-        if (q == static_cast<std::size_t>(ChartQuantity::Torque))
+        if (shown == ChartSignal::Torque)
           for (std::size_t c = 0; c < histories.size(); ++c)
             if (!histories[c].empty()) torqueChartShownTime_[c] = histories[c].lastTime();
       }

@@ -26,6 +26,8 @@ namespace armlab::gui {
 struct FrameDetail;
 
 enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
+/// What a chart plots (issue 11, item 3): chosen per chart with the picker above it; a row starts with its quantity.
+enum class ChartSignal { Position, Velocity, Error, ErrorRate, Torque };
 
 /// "position", "error", "torque": chart object names and export file stems.
 const char* quantityName(int quantity);
@@ -49,6 +51,9 @@ class ChartArea : public QWidget {
   bool jointVisible(int joint) const;
   /// The joint selector's button of joint `joint` (objectName "joint-button:<i>").
   QToolButton* jointButton(int joint) const;
+  /// Switches chart (quantity row, joint) to `signal`: title, axis and curves follow, and it is drawn afresh.
+  void setSignal(ChartQuantity row, int joint, ChartSignal signal);
+  ChartSignal signal(ChartQuantity row, int joint) const;
   static constexpr int kMaxAutoJoints = 3;
   static constexpr int kMinimumColumnWidth = 250;
   /// Joints shown now.
@@ -106,6 +111,12 @@ class ChartArea : public QWidget {
   std::vector<QToolButton*> jointButtons_;
   std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
   std::vector<ChartState> chartStates_;  ///< row-major over charts_
+  std::vector<ChartSignal> signals_;     ///< row-major over charts_
+  std::vector<std::vector<QWidget*>> cells_;  ///< [row][joint]: the signal picker above the chart
+  std::vector<Joint> joints_;
+  QStringList labels_;
+  /// Title, axis and curves of chart (row, joint) for its signal.
+  void configure(std::size_t row, std::size_t joint);
   std::vector<double> torqueChartShownTime_;
   bool following_ = true;
   double userT0_ = 0, userT1_ = 10;

@@ -235,6 +235,9 @@ void SimulationRunner::handOff(bool force) {
         stream.values.push_back(recording.column(recording.positionColumn(j)).values[row]);
         stream.values.push_back(error);
         stream.values.push_back(recording.column(recording.torqueColumn(j)).values[row]);
+        stream.values.push_back(recording.column(recording.velocityColumn(j)).values[row]);
+        stream.values.push_back(recording.column(recording.desiredVelocityColumn(j)).values[row]);
+        stream.values.push_back(recording.column(recording.errorRateColumn(j)).values[row]);
         // eq. (4.102), trapezoidal like computeMetrics.
         const auto jj = static_cast<std::size_t>(j);
         if (row + run.spilledRows() > 0) run.iae[jj] += 0.5 * (std::abs(error) + run.lastAbsError[jj]) * (time[row] - run.lastTime);

@@ -23,7 +23,11 @@
 namespace armlab::gui {
 
 /// Plotted channels per joint j, in this order at index kChannelsPerJoint·j + k.
-enum Channel { kDesiredPosition = 0, kPosition = 1, kError = 2, kTorque = 3, kChannelsPerJoint = 4 };
+enum Channel {
+  kDesiredPosition = 0, kPosition = 1, kError = 2, kTorque = 3,
+  kVelocity = 4, kDesiredVelocity = 5, kErrorRate = 6,  ///< q̇, q̇_d, ė: signals a chart can be switched to (issue 11)
+  kChannelsPerJoint = 7
+};
 
 /// New samples of one controller's run since the last hand-off: time and, row-major, the plotted channels.
 struct ControllerStream {

@@ -476,6 +476,43 @@ TEST(WorkbenchWindow, IkDragSpeedFollowsTheRobotsReachAndFiguresHaveUnits) {
   EXPECT_EQ(armlab::gui::figureName("dls.time_to_converge_s", scara), "dls: time to converge [s]");
 }
 
+// Issue 11, item 3 of Build: signals beyond q, e, τ, chosen per chart. An error chart switched to ė draws the
+// recording's ė (within its range, not e's), a position chart switched to q̇ has the desired velocity dashed.
+TEST(WorkbenchWindow, AChartCanShowVelocityOrErrorRate) {
+  auto window = makeWindow();
+  armlab::Scenario s = defaultScenario(2.0);
+  s.initialCondition.kind = "rest";  // a start off the trajectory: e and ė differ clearly
+  ASSERT_TRUE(window->setScenario(s));
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(waitUntil([&] { return window->latestTime() >= 2.0 - 1e-9 && !window->runner().playing(); }));
+  armlab::gui::ChartArea* area = window->chartArea();
+  auto* picker = window->findChild<QComboBox*>("signal:error:1");
+  ASSERT_NE(picker, nullptr);
+  picker->setCurrentIndex(picker->findData(static_cast<int>(armlab::gui::ChartSignal::ErrorRate)));
+  emit picker->activated(picker->currentIndex());
+  area->setSignal(ChartQuantity::Position, 1, armlab::gui::ChartSignal::Velocity);
+  window->setFollowing(false);
+  window->setFollowing(true);
+  ASSERT_TRUE(waitUntil([&] { return window->chart(ChartQuantity::Error, 0)->series(0)->count() > 10; }));
+  armlab::widgets::TimeSeriesChart* rate = window->chart(ChartQuantity::Error, 0);
+  EXPECT_TRUE(rate->chart()->title().contains("ė"));
+  EXPECT_TRUE(rate->valueAxis()->titleText().contains("[rad/s]"));
+  const armlab::Recording recording = window->runner().copyRecordings().front();
+  const auto& de = recording.column(recording.errorRateColumn(0)).values;
+  const auto& e = recording.column(recording.errorColumn(0)).values;
+  const auto [deLow, deHigh] = std::minmax_element(de.begin(), de.end());
+  double shownLow = 1e300, shownHigh = -1e300;
+  for (QLineSeries* part : {rate->series(0), rate->liveSeries(0)})  // settled and live parts
+    for (const QPointF& p : part->points()) shownLow = std::min(shownLow, p.y()), shownHigh = std::max(shownHigh, p.y());
+  // Within a pixel: the display decimation draws a column flat within half a pixel as one point.
+  EXPECT_NEAR(shownLow, *deLow, rate->valuePerPixel());
+  EXPECT_NEAR(shownHigh, *deHigh, rate->valuePerPixel());
+  EXPECT_GT(std::abs(*deHigh - *std::max_element(e.begin(), e.end())), 10 * rate->valuePerPixel()) << "e and ė would not be told apart";
+  EXPECT_EQ(window->chart(ChartQuantity::Position, 1)->seriesCount(), 2) << "CTC and the desired velocity";
+  EXPECT_TRUE(window->chart(ChartQuantity::Position, 1)->valueAxis()->titleText().contains("q̇2"));
+}
+
 TEST(WorkbenchWindow, SliderChangesTheGainOfTheRunningControllerAndTheTorqueResponds) {
   auto window = makeWindow();
   // A plant unlike the model, so CTC has an error for its gain to act on (the slider's top is now 1.41 × the
