@@ -90,6 +90,15 @@ TEST(RobotDefaults, UnitsFollowTheJointType) {
   EXPECT_EQ(unitForJoint("1/s²", JointType::prismatic), "1/s²");
   EXPECT_EQ(unitForJoint("N·m/rad", JointType::revolute), "N·m/rad");
   EXPECT_THROW(scenarioForRobot(Scenario{}, "no_such_robot"), InputError);
+  // The recording (CSV, MAT) too: the SCARA's d3 in m, m/s, N; θ2 in rad.
+  Scenario run = scenarioForRobot(Scenario{}, "scara");
+  run.simulation.duration = 0.01;
+  const Recording recording = runScenario(run, 0).recording;
+  EXPECT_EQ(recording.column(recording.positionColumn(2)).unit, "m");
+  EXPECT_EQ(recording.column(recording.errorRateColumn(2)).unit, "m/s");
+  EXPECT_EQ(recording.column(recording.torqueColumn(2)).unit, "N");
+  EXPECT_EQ(recording.column(recording.positionColumn(1)).unit, "rad");
+  EXPECT_EQ(recording.column(recording.torqueColumn(1)).unit, "N·m");
 }
 
 }  // namespace

@@ -8,20 +8,24 @@
 
 namespace armlab {
 
-void Recording::configure(int dof, const std::vector<std::string>& internalNamesWithUnits) {
+void Recording::configure(int dof, const std::vector<std::string>& internalNamesWithUnits,
+                          const std::vector<bool>& prismatic) {
   dof_ = dof;
   columns_.clear();
   columns_.push_back({"t", "s", {}});
   for (int j = 1; j <= dof; ++j) {
     const std::string i = std::to_string(j);
-    columns_.push_back({"q" + i, "rad", {}});
-    columns_.push_back({"dq" + i, "rad/s", {}});
-    columns_.push_back({"q" + i + "_d", "rad", {}});
-    columns_.push_back({"dq" + i + "_d", "rad/s", {}});
-    columns_.push_back({"e" + i, "rad", {}});
-    columns_.push_back({"de" + i, "rad/s", {}});
-    columns_.push_back({"tau" + i, "N·m", {}});
-    columns_.push_back({"tau_d" + i, "N·m", {}});
+    // A prismatic joint (the SCARA's d3) in m, m/s and N (issue 11: its CSV columns said rad and N·m).
+    const bool slides = static_cast<std::size_t>(j - 1) < prismatic.size() && prismatic[static_cast<std::size_t>(j - 1)];
+    const std::string length = slides ? "m" : "rad", rate = slides ? "m/s" : "rad/s", effort = slides ? "N" : "N·m";
+    columns_.push_back({"q" + i, length, {}});
+    columns_.push_back({"dq" + i, rate, {}});
+    columns_.push_back({"q" + i + "_d", length, {}});
+    columns_.push_back({"dq" + i + "_d", rate, {}});
+    columns_.push_back({"e" + i, length, {}});
+    columns_.push_back({"de" + i, rate, {}});
+    columns_.push_back({"tau" + i, effort, {}});
+    columns_.push_back({"tau_d" + i, effort, {}});
   }
   for (const std::string& full : internalNamesWithUnits) {
     // "name [unit]" → name, unit

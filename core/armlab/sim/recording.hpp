@@ -17,7 +17,8 @@ struct RecordingColumn {
 class Recording {
  public:
   /// Standard layout for an n-joint run: t, then per joint q, dq, q_d, dq_d, e, de, tau, tau_d; then `internals`.
-  void configure(int dof, const std::vector<std::string>& internalNamesWithUnits);
+  /// `prismatic[j]`: joint j slides (its columns in m, m/s, N); missing entries are revolute (rad, rad/s, N·m).
+  void configure(int dof, const std::vector<std::string>& internalNamesWithUnits, const std::vector<bool>& prismatic = {});
   int dof() const { return dof_; }
   int columnCount() const { return static_cast<int>(columns_.size()); }
   std::size_t rowCount() const { return columns_.empty() ? 0 : columns_.front().values.size(); }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/util/error.hpp"
 
 namespace armlab {
@@ -111,7 +112,10 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
 
   const auto internalNames = setup_.controller->internalNames();
   internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
-  recording_.configure(n_, internalNames);
+  std::vector<bool> prismatic(static_cast<std::size_t>(n_), false);
+  if (const auto* chain = dynamic_cast<const SerialChainDynamics*>(setup_.plant.get()))
+    for (int j = 0; j < n_ && j < chain->dof(); ++j) prismatic[static_cast<std::size_t>(j)] = chain->chain().joint(j).type == JointType::prismatic;
+  recording_.configure(n_, internalNames, prismatic);
   row_.setZero(recording_.columnCount());
   // Reserve the whole run up to 2^20 rows (8 MiB a column); longer runs (the workbench allows 1e5 s) grow by
   // doubling instead of asking for gigabytes up front.
