@@ -760,9 +760,14 @@ void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }
 void MainWindow::addRobustnessTab(QTabWidget* tabs) {
   // Issue 12: sweeps of the current scenario; a clicked draw becomes the window's scenario and runs.
   auto* robustness = new RobustnessTab;
-  robustness->setControllerColours(gui::palette());  // QWidget::palette() hides the file's own
   tabs->addTab(robustness, tr("Robustness (sweeps)"));
-  connect(tabs, &QTabWidget::currentChanged, robustness, [this, robustness] { robustness->setScenario(scenario_); });
+  connect(tabs, &QTabWidget::currentChanged, robustness, [this, robustness] {
+    // The dynamics tab's colours: by controller identity (runColour), so a controller looks the same in both tabs.
+    std::vector<QColor> colours;
+    for (int c = 0; c < static_cast<int>(scenario_.controllers.size()); ++c) colours.push_back(runColour(c));
+    robustness->setControllerColours(colours);
+    robustness->setScenario(scenario_);
+  });
   connect(robustness, &RobustnessTab::failed, this, [this](const QString& message) { showError(tr("Robustness: %1").arg(message)); });
   connect(robustness, &RobustnessTab::openDraw, this, [this](const Scenario& scenario) {
     if (!setScenario(scenario)) return;
