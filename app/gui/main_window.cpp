@@ -697,6 +697,22 @@ void MainWindow::setSpeed(double factor) {
 void MainWindow::updateRunButtons() {
   playAction_->setEnabled(!playing_);
   pauseAction_->setEnabled(playing_);
+  // The IAE table's status column follows Run and Pause at once (it said "running" while paused).
+  for (std::size_t c = 0; c < statuses_.size(); ++c) metrics_->setStatus(static_cast<int>(c), runStatusText(statuses_[c]));
+}
+
+QString MainWindow::runStatusText(SimulationStatus status) const {
+  // A run the simulator still has going is "running" only while the runs play; stopped by Pause it is "paused".
+  if (status == SimulationStatus::Running) return playing_ ? tr("running") : simulatedTime_ > 0 ? tr("paused") : tr("ready");
+  return QString::fromUtf8(toString(status));
+}
+
+QString MainWindow::runStateText() const {
+  // Not playing: "paused" while a run can go on, else how the runs ended (a finished run said "paused").
+  if (std::any_of(statuses_.begin(), statuses_.end(), [](SimulationStatus s) { return s == SimulationStatus::Running; }))
+    return simulatedTime_ > 0 ? tr("paused") : tr("ready");
+  const bool allFinished = std::all_of(statuses_.begin(), statuses_.end(), [](SimulationStatus s) { return s == SimulationStatus::Finished; });
+  return allFinished ? tr("finished") : tr("stopped (diverged)");
 }
 
 void MainWindow::scheduleRedraw() {
@@ -756,7 +772,7 @@ void MainWindow::redraw() {
                     .arg(c < static_cast<std::size_t>(names.size()) ? names[static_cast<int>(c)] : QString(),
                          QString::fromStdString(handoff.messages[c])));
     statuses_[c] = status;
-    metrics_->setStatus(static_cast<int>(c), QString::fromUtf8(toString(status)));
+    metrics_->setStatus(static_cast<int>(c), runStatusText(status));
   }
   for (AppliedParameter& applied : handoff.applied) {
     applied_.push_back(applied);
@@ -805,7 +821,7 @@ void MainWindow::redraw() {
     sinceStatusText_.start();
     frameDetail_.statusTextChanged = true;
     timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulatedTime_, 0, 'f', 3).arg(scenario_.simulation.duration, 0, 'f', 1));
-    rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : tr("paused"));
+    rateLabel_->setText(playing_ ? tr("real-time factor %1×").arg(realTimeFactor_, 0, 'f', 2) : runStateText());
   }
 
   const bool allStopped = !statuses_.empty() && std::none_of(statuses_.begin(), statuses_.end(), [](SimulationStatus s) {

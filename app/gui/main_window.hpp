@@ -186,6 +186,9 @@ class MainWindow : public QMainWindow {
   void updateRunButtons();
   void computeFinalMetrics();
   QStringList labels() const;
+  /// The IAE table's status of a run, and the status bar's state when the runs do not play.
+  QString runStatusText(SimulationStatus status) const;
+  QString runStateText() const;
   /// Run `run`'s colour in the charts and the IAE bars.
   QColor runColour(int run) const;
 

@@ -3,12 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <QImage>
+#include <QLabel>
 #include <QLegendMarker>
+#include <QStatusBar>
+#include <QTableWidget>
 #include <QTest>
 #include <QValueAxis>
 #include <cmath>
 
 #include "armlab/widgets/chart_style.hpp"
+#include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 #include "gui_test_support.hpp"
 
@@ -215,4 +219,35 @@ TEST(ChartScope, ControllerColoursFollowTheControllerNotItsPlace) {
   EXPECT_EQ(ctcFirst, armlab::widgets::controllerColour("ctc"));
   // Two runs of one kind are told apart.
   EXPECT_NE(armlab::widgets::controllerColour("smc_sat", 0), armlab::widgets::controllerColour("smc_sat", 1));
+}
+
+// The run's state where the charts are read: the IAE table said "running" while paused, and the status bar said
+// "paused" for a run that had finished.
+TEST(RunStateCues, PausedRunsSayPausedAndFinishedRunsSayFinished) {
+  auto window = armlab::test::makeWindow();
+  ASSERT_TRUE(window->setScenario(armlab::test::defaultScenario(60.0)));
+  QTableWidget* table = window->metricsPanel()->table();
+  const auto statusOf = [&](int run) { return table->item(run, 1) ? table->item(run, 1)->text() : QString(); };
+  EXPECT_EQ(statusOf(0), "ready");
+  window->setSpeed(1.0);
+  window->play();
+  ASSERT_TRUE(armlab::test::waitUntil([&] { return window->latestTime() > 0.2; }));
+  EXPECT_EQ(statusOf(0), "running");
+  window->pause();
+  ASSERT_TRUE(armlab::test::waitUntil([&] { return !window->runner().playing(); }));
+  QCoreApplication::processEvents();
+  EXPECT_EQ(statusOf(0), "paused");
+  const auto statusBarSays = [&](const QString& text) {
+    for (const QLabel* label : window->statusBar()->findChildren<QLabel*>())
+      if (label->text() == text) return true;
+    return false;
+  };
+  EXPECT_TRUE(armlab::test::waitUntil([&] { return statusBarSays("paused"); }));
+  // To the end, as fast as possible: the status bar says so (no "paused").
+  ASSERT_TRUE(window->setScenario(armlab::test::defaultScenario(1.0)));
+  window->setSpeed(0.0);
+  window->play();
+  ASSERT_TRUE(armlab::test::waitUntil([&] { return window->latestTime() >= 1.0 - 1e-9 && !window->runner().playing(); }, 60000));
+  EXPECT_TRUE(armlab::test::waitUntil([&] { return statusBarSays("finished"); })) << "a finished run is not 'paused'";
+  EXPECT_FALSE(statusBarSays("paused"));
 }
