@@ -16,6 +16,14 @@ if(TARGET armlab-cli)
   set_tests_properties(armlab_cli_render_rejects_missing_time PROPERTIES PASS_REGULAR_EXPRESSION "missing --at")
 endif()
 
+# armlab-cli run --mat and --figures: the MAT-file (read back by scipy) and the charts drawn by armlab-figures.
+if(TARGET armlab-cli AND TARGET armlab-figures)
+  add_test(NAME armlab_cli_mat_and_figures
+           COMMAND sh -c "$<TARGET_FILE:armlab-cli> run --preset default --mat ${CMAKE_CURRENT_BINARY_DIR}/cli.mat --figures ${CMAKE_CURRENT_BINARY_DIR}/cli_figures --figure-format svg,png && /usr/bin/python3 -c \"import scipy.io; d = scipy.io.loadmat('${CMAKE_CURRENT_BINARY_DIR}/cli.mat'); print('mat columns', len(d['CTC_columns']))\" && ls ${CMAKE_CURRENT_BINARY_DIR}/cli_figures")
+  set_tests_properties(armlab_cli_mat_and_figures PROPERTIES PASS_REGULAR_EXPRESSION "wrote .*charts.pdf.*mat columns 1[0-9].*torque_q2.svg"
+                       ENVIRONMENT "ARMLAB_FIGURES=$<TARGET_FILE:armlab-figures>")
+endif()
+
 if(TARGET armlab_gui)
   armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
   find_package(Qt6 REQUIRED COMPONENTS Test)
