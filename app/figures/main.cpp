@@ -143,7 +143,7 @@ int run(const Options& options) {
       const int columns = std::max(64, options.width);
       for (std::size_t c = 0; c < runs.size(); ++c) chart->setPoints(static_cast<int>(c), curve(runs[c].recording, (runs[c].recording.*quantity.column)(j), columns));
       if (withDesired) chart->setPoints(static_cast<int>(runs.size()), curve(first, first.desiredPositionColumn(j), columns));
-      chart->fitValueAxis();
+      chart->fitValueAxisToVisible();  // tight, robust (a first-instant spike is left off, with a note)
       stems << QStringLiteral("%1_q%2").arg(QString::fromUtf8(quantity.stem)).arg(j + 1);
       charts.push_back(std::move(chart));
     }

@@ -194,8 +194,10 @@ void TimeSeriesChart::fitValueAxisToVisible() {
 }
 
 void TimeSeriesChart::showSpikeNote() {
-  if (spikeNote_->isVisible() == spikeClipped_) return;
-  spikeNote_->setText(tr("a spike is beyond the axis (right-click: show all)"));
+  // Files (the print look) get the note without the hint about the window's menu.
+  const QString text = printLook_ ? tr("a spike is beyond the axis") : tr("a spike is beyond the axis (right-click: show all)");
+  if (spikeNote_->isVisible() == spikeClipped_ && spikeNote_->text() == text) return;
+  spikeNote_->setText(text);
   spikeNote_->setPos(chart()->plotArea().topRight() - QPointF(spikeNote_->boundingRect().width() + 2, 0));
   spikeNote_->setVisible(spikeClipped_);
 }
@@ -325,6 +327,7 @@ void TimeSeriesChart::setPrintLook(bool on) {
   if (printLook_ == on) return;
   printLook_ = on;
   setRenderHint(QPainter::Antialiasing, on);
+  showSpikeNote();
   for (std::size_t i = 0; i < settled_.size() && i < styles_.size(); ++i) {
     settled_[i]->setPen(linePen(styles_[i], on));
     live_[i]->setPen(linePen(styles_[i], on));
