@@ -96,8 +96,8 @@ void RunControls::showTime(double simulated, double duration) {
   timeLabel_->setText(tr("t = %1 s / %2 s").arg(simulated, 0, 'f', 3).arg(duration, 0, 'f', 1));
 }
 
-void RunControls::showRate(bool playing, double realTimeFactor) {
-  rateLabel_->setText(playing ? tr("real-time factor %1×").arg(realTimeFactor, 0, 'f', 2) : tr("paused"));
+void RunControls::showRate(bool playing, double realTimeFactor, const QString& stoppedText) {
+  rateLabel_->setText(playing ? tr("real-time factor %1×").arg(realTimeFactor, 0, 'f', 2) : stoppedText);
 }
 
 void RunControls::showLatency(double milliseconds) {

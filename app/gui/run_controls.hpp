@@ -27,7 +27,8 @@ class RunControls : public QToolBar {
   /// Checks or unchecks Follow run without emitting followToggled.
   void setFollowChecked(bool following);
   void showTime(double simulated, double duration);
-  void showRate(bool playing, double realTimeFactor);
+  /// While playing the real-time factor, else `stoppedText` (ready, paused, finished, stopped).
+  void showRate(bool playing, double realTimeFactor, const QString& stoppedText);
   void showLatency(double milliseconds);
 
   QAction* playAction() const { return playAction_; }
