@@ -12,6 +12,7 @@ PACKAGES=(
   xvfb xauth imagemagick x11-utils
   libtbb-dev libopenmpi-dev openmpi-bin
   octave python3-scipy poppler-utils librsvg2-bin
+  clang libclang-rt-14-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
