@@ -776,7 +776,8 @@ void MainWindow::showTab(int index) { middleTabs_->setCurrentIndex(index); }
 void MainWindow::addRobustnessTab(QTabWidget* tabs) {
   // Issue 12: sweeps of the current scenario; a clicked draw becomes the window's scenario and runs.
   auto* robustness = new RobustnessTab;
-  tabs->addTab(robustness, tr("Robustness (sweeps)"));
+  robustnessTab_ = robustness;
+  tabs->addTab(scrollable(robustness), tr("Robustness (sweeps)"));  // scrolls, as the IK and LMI tabs, on a small screen
   connect(tabs, &QTabWidget::currentChanged, robustness, [this, robustness] {
     // The dynamics tab's colours: by controller identity (runColour), so a controller looks the same in both tabs.
     std::vector<QColor> colours;
@@ -880,6 +881,13 @@ std::vector<ExportableChart> MainWindow::exportableCharts() const {
       out.push_back({chart, tr("IK: %1").arg(chart->chart()->title()), "ik_" + widgets::fileStem(chart->chart()->title()).replace('-', '_'),
                      QStringLiteral("inverse kinematics")});
   if (lmiTab_) out.push_back({lmiTab_->chartView(), tr("LMI: %1").arg(lmiTab_->chartView()->chart()->title()), QStringLiteral("lmi_gamma_vs_bound"), QStringLiteral("LMI")});
+  if (robustnessTab_) {
+    const char* stems[] = {"robustness_box", "robustness_histogram", "robustness_scatter"};
+    const std::vector<QChartView*> views = robustnessTab_->chartViews();
+    for (std::size_t i = 0; i < views.size(); ++i)
+      out.push_back({views[i], tr("Robustness: %1").arg(views[i]->chart()->title()), QString::fromLatin1(stems[i]),
+                     QStringLiteral("robustness")});
+  }
   return out;
 }
 

@@ -173,6 +173,7 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   QWidget* buildScenarioPanel();
   void addRobustnessTab(QTabWidget* tabs);
+  class RobustnessTab* robustnessTab_ = nullptr;
   void scheduleRedraw();
   void redraw();
   void updateScene();

@@ -33,6 +33,8 @@ class RobustnessTab : public QWidget {
   ~RobustnessTab() override;
   /// The scenario the "current scenario" sweep starts from (the window's).
   void setScenario(const Scenario& scenario) { scenario_ = scenario; }
+  /// The box plot, histogram and scatter, for the window's chart exports.
+  std::vector<QChartView*> chartViews() const { return {boxView_, histogramView_, scatterView_}; }
   /// Controller i is drawn in colours[i % size] (the dynamics tab's palette); empty: the chart theme's.
   void setControllerColours(std::vector<QColor> colours) { colours_ = std::move(colours); }
   /// Chooses the sweep: 0 = the current scenario with the factor table, 1… = the sweep presets in order.

@@ -465,7 +465,9 @@ TEST(WorkbenchWindow, AChartCanShowVelocityOrErrorRate) {
   // Within a pixel: the display decimation draws a column flat within half a pixel as one point.
   EXPECT_NEAR(shownLow, *deLow, rate->valuePerPixel());
   EXPECT_NEAR(shownHigh, *deHigh, rate->valuePerPixel());
-  EXPECT_GT(std::abs(*deHigh - *std::max_element(e.begin(), e.end())), 10 * rate->valuePerPixel()) << "e and ė would not be told apart";
+  // The checks above hold within a pixel: e's extreme must lie more than two pixels from ė's for them to tell the
+  // two apart (the value axis' scale depends on the chart's height and its 1-2-5 ticks).
+  EXPECT_GT(std::abs(*deHigh - *std::max_element(e.begin(), e.end())), 2 * rate->valuePerPixel()) << "e and ė would not be told apart";
   EXPECT_EQ(window->chart(ChartQuantity::Position, 1)->seriesCount(), 2) << "CTC and the desired velocity";
   EXPECT_TRUE(window->chart(ChartQuantity::Position, 1)->valueAxis()->titleText().contains("q̇2"));
 }

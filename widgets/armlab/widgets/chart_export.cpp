@@ -5,6 +5,7 @@
 #include <QResizeEvent>
 #include <QGraphicsView>
 #include <QImage>
+#include <QLayout>
 #include <QPainter>
 #include <QPdfWriter>
 #include <QSaveFile>
@@ -43,12 +44,19 @@ class PrintSession {
     printLook_ = timeSeries_ && timeSeries_->printLook();
     if (graphicsView_) graphicsView_->setRenderHint(QPainter::Antialiasing, true);
     if (timeSeries_) timeSeries_->setPrintLook(true);
+    // A view inside a layout (the chart area's cell under its signal picker) would be put back to its cell's size
+    // by the layout request the resize posts: the parent's layout stands still for the export.
+    if (QWidget* parent = view_->parentWidget(); parent && parent->layout() && parent->layout()->isEnabled()) {
+      parentLayout_ = parent->layout();
+      parentLayout_->setEnabled(false);
+    }
     if (!logical.isEmpty() && logical != size_) resizeTo(logical);
     // Changes waiting for the next layout (an axis' new tick interval) are laid out before the file is drawn.
     QCoreApplication::sendPostedEvents(nullptr, QEvent::LayoutRequest);
   }
   ~PrintSession() {
     if (view_->size() != size_) resizeTo(size_);
+    if (parentLayout_) parentLayout_->setEnabled(true);
     if (timeSeries_) timeSeries_->setPrintLook(printLook_);
     if (graphicsView_) graphicsView_->setRenderHint(QPainter::Antialiasing, antialiased_);
   }
@@ -71,6 +79,7 @@ class PrintSession {
   QSize size_;
   QGraphicsView* graphicsView_ = nullptr;
   TimeSeriesChart* timeSeries_ = nullptr;
+  QLayout* parentLayout_ = nullptr;
   bool antialiased_ = false, printLook_ = false;
 };
 
@@ -84,7 +93,9 @@ void drawView(QWidget* view, QSize logical, QPainter& painter, QPointF at) {
 }
 
 QSize logicalSize(QWidget* view, const ExportOptions& options, const QString& path, bool png) {
-  QSize size = options.size.isEmpty() ? view->size() : options.size;
+  // Without a chosen size: the on-screen size, but at least a page's 800 × 500 px, so that a chart shown small (a
+  // narrow window, six joints) still has room for its whole legend in the file.
+  QSize size = options.size.isEmpty() ? view->size().expandedTo(QSize(800, 500)) : options.size;
   if (size.width() < 16 || size.height() < 16 || size.width() > kMaxSide || size.height() > kMaxSide)
     fail(path, QStringLiteral("size %1×%2 is outside 16…%3 pixels").arg(size.width()).arg(size.height()).arg(kMaxSide));
   if (!(options.dpi >= 24 && options.dpi <= 2400)) fail(path, QStringLiteral("resolution %1 dpi is outside 24…2400").arg(options.dpi));
