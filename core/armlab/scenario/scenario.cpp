@@ -674,19 +674,20 @@ SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex) {
   return setup;
 }
 
-std::uint64_t estimatedRecordingBytes(const Scenario& scenario, int controllerIndex) {
-  const SimulationSetup setup = buildSimulation(scenario, controllerIndex);
-  const SimulatorConfig& config = scenario.simulation;
+namespace {
+
+std::uint64_t recordingBytes(const SimulationSetup& setup) {
+  const SimulatorConfig& config = setup.config;
   const double rows = std::floor(config.duration / config.step / config.recordEvery) + 2.0;
   const double columns = 1.0 + Recording::kPerJoint * setup.nominal->dof() +
                          static_cast<double>(setup.controller->internalNames().size());
   return static_cast<std::uint64_t>(std::min(rows * columns * sizeof(double), 1.8e19));
 }
 
-void requireRecordingFits(const Scenario& scenario, int controllerIndex, std::uint64_t limitBytes) {
-  const std::uint64_t bytes = estimatedRecordingBytes(scenario, controllerIndex);
+void requireSetupRecordingFits(const SimulationSetup& setup, std::uint64_t limitBytes) {
+  const std::uint64_t bytes = recordingBytes(setup);
   if (bytes <= limitBytes) return;
-  const SimulatorConfig& config = scenario.simulation;
+  const SimulatorConfig& config = setup.config;
   const auto gib = [](double b) { return formatted(std::round(b / double(1 << 30) * 10.0) / 10.0) + " GiB"; };
   const double every = std::ceil(static_cast<double>(bytes) / static_cast<double>(limitBytes) * config.recordEvery);
   throw InputError("scenario: simulation.duration = " + formatted(config.duration) + " s at simulation.step = " +
@@ -694,6 +695,16 @@ void requireRecordingFits(const Scenario& scenario, int controllerIndex, std::ui
                    ", more than the " + gib(static_cast<double>(limitBytes)) +
                    " allowed (half of this machine's memory); set simulation.record_every to at least " +
                    formatted(every) + " or shorten the run");
+}
+
+}  // namespace
+
+std::uint64_t estimatedRecordingBytes(const Scenario& scenario, int controllerIndex) {
+  return recordingBytes(buildSimulation(scenario, controllerIndex));
+}
+
+void requireRecordingFits(const Scenario& scenario, int controllerIndex, std::uint64_t limitBytes) {
+  requireSetupRecordingFits(buildSimulation(scenario, controllerIndex), limitBytes);
 }
 
 std::uint64_t defaultRecordingLimitBytes() {
@@ -704,8 +715,9 @@ std::uint64_t defaultRecordingLimitBytes() {
 
 RunResult runScenario(const Scenario& scenario, int controllerIndex) {
   RunResult result;
-  requireRecordingFits(scenario, controllerIndex, defaultRecordingLimitBytes());
   SimulationSetup setup = buildSimulation(scenario, controllerIndex);
+  // Checked on the setup the run uses: building it a second time for the check doubled a sweep draw's set-up.
+  requireSetupRecordingFits(setup, defaultRecordingLimitBytes());
   const ControllerSpec& spec = scenario.controllers[controllerIndex];
   result.label = spec.label.empty() ? setup.controller->displayName() : spec.label;
   const auto start = std::chrono::steady_clock::now();
