@@ -239,12 +239,21 @@ MpiWorld startMpiIfLaunched() {
 }
 
 /// Under MPI: true if any rank's flag is true (errors and interrupts are decided together, so no rank waits for
-/// one that left).
+/// one that left). A rank that gets here first sleeps while it waits: OpenMPI's blocking collectives poll at full
+/// speed, so a rank done with its shard took a core from the others (and from rank 0's join of the shards, whose
+/// bootstrap runs on every core of the node); that capped two ranks on two cores at 1.6× (issue 12). A millisecond
+/// of latency per call is nothing beside a shard.
 bool anyRank(const MpiWorld& world, bool flag) {
 #ifdef ARMLAB_HAVE_MPI
   if (world.active) {
     int local = flag ? 1 : 0, global = 0;
-    MPI_Allreduce(&local, &global, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Request request;
+    MPI_Iallreduce(&local, &global, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD, &request);
+    for (int done = 0;;) {
+      MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+      if (done) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
     return global != 0;
   }
 #endif

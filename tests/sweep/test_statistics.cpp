@@ -8,6 +8,7 @@
 #include <tbb/task_arena.h>
 
 #include "armlab/sweep/statistics.hpp"
+#include "armlab/sweep/sweep_spec.hpp"
 
 namespace {
 
@@ -75,6 +76,29 @@ TEST(SweepStatistics, BootstrapIsTheSameForAnyThreadCount) {
   EXPECT_EQ(one.high, two.high);
   const Interval otherSeed = bootstrapMeanInterval(x, 500, 100);
   EXPECT_NE(one.low, otherSeed.low);
+}
+
+// SplitMix64 as published (Steele, Lea & Flood 2014; Vigna's reference C), written out here so that the test does
+// not lean on the code under test.
+std::uint64_t referenceSplitMix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+TEST(SweepStatistics, HashedOnceStreamIsTheThreeRoundDefinition) {
+  // The bootstrap hashes (seed, resample) once per resample; every draw, and so every interval in summary.json,
+  // must stay what the three-round definition gives: top 53 bits of h(h(seed ^ h(stream)) + counter).
+  for (std::uint64_t seed : {0ull, 1ull, 46ull, 0xFFFFFFFFFFFFFFFFull})
+    for (std::uint64_t stream : {0ull, 7ull, 1999ull})
+      for (std::uint64_t counter : {0ull, 1ull, 299ull, 1ull << 40}) {
+        const std::uint64_t bits =
+            referenceSplitMix64(referenceSplitMix64(seed ^ referenceSplitMix64(stream)) + counter);
+        const double expected = static_cast<double>(bits >> 11) * 0x1.0p-53;
+        EXPECT_EQ(UniformStream(seed, stream).at(counter), expected);
+        EXPECT_EQ(unitUniform(seed, stream, counter), expected);
+      }
 }
 
 TEST(SweepStatistics, SummaryLeavesOutUndefinedValues) {

@@ -78,13 +78,6 @@ std::unique_ptr<Disturbance> makeExpressionDisturbance(const std::vector<std::st
   return std::make_unique<ExpressionDisturbance>(expressions);
 }
 
-std::uint64_t UniformNoise::splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
 double UniformNoise::sample(std::uint64_t k, std::uint64_t channel) const {
   if (amplitude_ == 0.0) return 0.0;
   const std::uint64_t bits = splitmix64(splitmix64(seed_ ^ (channel * 0xD1B54A32D192ED03ull)) + k);

@@ -39,7 +39,13 @@ class UniformNoise {
   double sample(std::uint64_t k, std::uint64_t channel) const;
   double amplitude() const { return amplitude_; }
   std::uint64_t seed() const { return seed_; }
-  static std::uint64_t splitmix64(std::uint64_t x);
+  /// SplitMix64's finaliser (Steele, Lea & Flood 2014). Inline: the sweep bootstrap calls it ~10⁸ times per merge.
+  static std::uint64_t splitmix64(std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+  }
 
  private:
   std::uint64_t seed_;

@@ -35,10 +35,10 @@ Interval bootstrapMeanInterval(const std::vector<double>& values, int resamples,
   std::vector<double> means(static_cast<std::size_t>(resamples));
   // Each resample reads only its own counter stream: the result does not depend on how TBB splits the range.
   tbb::parallel_for(0, resamples, [&](int b) {
+    const UniformStream stream(seed, static_cast<std::uint64_t>(b));  // = unitUniform(seed, b, k), hashed once
     double sum = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      const auto index = static_cast<std::size_t>(unitUniform(seed, static_cast<std::uint64_t>(b), k) *
-                                                  static_cast<double>(n));
+      const auto index = static_cast<std::size_t>(stream.at(k) * static_cast<double>(n));
       sum += values[std::min(index, n - 1)];
     }
     means[static_cast<std::size_t>(b)] = sum / static_cast<double>(n);

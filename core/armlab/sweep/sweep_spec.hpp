@@ -69,4 +69,15 @@ std::uint64_t permuteIndex(std::uint64_t index, std::uint64_t n, std::uint64_t k
 /// Uniform in [0, 1) from (seed, stream, counter) through SplitMix64, identical on every IEEE-754 platform.
 double unitUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter);
 
+/// unitUniform(seed, stream, ·) with the (seed, stream) part hashed once: at(counter) is bit for bit
+/// unitUniform(seed, stream, counter), at one SplitMix64 round instead of three (the bootstrap's inner loop).
+class UniformStream {
+ public:
+  UniformStream(std::uint64_t seed, std::uint64_t stream);
+  double at(std::uint64_t counter) const;
+
+ private:
+  std::uint64_t key_;
+};
+
 }  // namespace armlab::sweep
