@@ -68,3 +68,14 @@ add_custom_command(
   DEPENDS ${ARMLAB_SWEEP_PRESET_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
   COMMENT "Embedding sweep presets")
 target_sources(armlab_core PRIVATE ${ARMLAB_SWEEP_PRESETS_CPP})
+# The thesis's claims and their rules (issue 14): resources/claims/*.json embedded the same way (replicate/claims.hpp).
+file(GLOB ARMLAB_CLAIM_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/claims/*.json)
+set(ARMLAB_CLAIMS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_claims.cpp)
+add_custom_command(
+  OUTPUT ${ARMLAB_CLAIMS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ARMLAB_CLAIMS_CPP} -DINPUT_DIR=${PROJECT_SOURCE_DIR}/resources/claims
+          -DEXTENSION=json -DHEADER=armlab/replicate/claims.hpp -DTYPE=EmbeddedPreset
+          -DFUNCTION=replicate::embeddedClaimFiles -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  DEPENDS ${ARMLAB_CLAIM_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_presets.cmake
+  COMMENT "Embedding the claims table")
+target_sources(armlab_core PRIVATE ${ARMLAB_CLAIMS_CPP})

@@ -10,7 +10,8 @@ add_library(armlab_widgets STATIC
   armlab/widgets/chart_export.cpp
   armlab/widgets/chart_style.cpp
   armlab/widgets/gain_panel.cpp
-  armlab/widgets/metrics_panel.cpp)
+  armlab/widgets/metrics_panel.cpp
+  armlab/widgets/report_pdf.cpp)
 set_target_properties(armlab_widgets PROPERTIES AUTOMOC ON)
 target_include_directories(armlab_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armlab_widgets PUBLIC armlab_core Qt6::Widgets Qt6::Charts Qt6::Svg)

@@ -15,8 +15,32 @@
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 #include "cli_options.hpp"
+#include "ik_output.hpp"
 
 namespace armlab::cli {
+
+void writeIkRunsCsv(std::ostream& out, const KinematicChain& chain, const std::vector<IkPresetRun>& runs) {
+  out << std::setprecision(10);
+  out << "run,t";
+  for (const DhJoint& joint : chain.joints()) out << ",q_" << joint.name;
+  for (const DhJoint& joint : chain.joints()) out << ",qdot_" << joint.name;
+  const std::vector<TaskAxis>& axes = runs.front().run.axes;
+  for (const char* prefix : {"x_", "xd_", "e_"}) {
+    for (TaskAxis axis : axes) out << ',' << prefix << toString(axis);
+  }
+  out << '\n';
+  for (const IkPresetRun& entry : runs) {
+    const ClosedLoopRun& run = entry.run;
+    for (std::size_t k = 0; k < run.time.size(); ++k) {
+      out << entry.label << ',' << run.time[k];
+      for (const Vector* series : {&run.q[k], &run.qDot[k], &run.x[k], &run.xDesired[k], &run.error[k]}) {
+        for (Eigen::Index i = 0; i < series->size(); ++i) out << ',' << (*series)[i];
+      }
+      out << '\n';
+    }
+  }
+}
+
 namespace {
 
 const char* const kIkUsage = R"(usage:
@@ -98,27 +122,7 @@ std::vector<TaskAxis> defaultAxes(const KinematicChain& chain) {
 }
 
 void writeRunsCsv(const std::string& path, const KinematicChain& chain, const std::vector<IkPresetRun>& runs) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    out << std::setprecision(10);
-    out << "run,t";
-    for (const DhJoint& joint : chain.joints()) out << ",q_" << joint.name;
-    for (const DhJoint& joint : chain.joints()) out << ",qdot_" << joint.name;
-    const std::vector<TaskAxis>& axes = runs.front().run.axes;
-    for (const char* prefix : {"x_", "xd_", "e_"}) {
-      for (TaskAxis axis : axes) out << ',' << prefix << toString(axis);
-    }
-    out << '\n';
-    for (const IkPresetRun& entry : runs) {
-      const ClosedLoopRun& run = entry.run;
-      for (std::size_t k = 0; k < run.time.size(); ++k) {
-        out << entry.label << ',' << run.time[k];
-        for (const Vector* series : {&run.q[k], &run.qDot[k], &run.x[k], &run.xDesired[k], &run.error[k]}) {
-          for (Eigen::Index i = 0; i < series->size(); ++i) out << ',' << (*series)[i];
-        }
-        out << '\n';
-      }
-    }
-  });
+  writeFileAtomically(path, [&](std::ostream& out) { writeIkRunsCsv(out, chain, runs); });
 }
 
 void printFigures(const std::string& title, const std::vector<std::pair<std::string, double>>& figures,

@@ -22,12 +22,15 @@
 #include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/decimation.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "figures.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: armlab-figures (SCENARIO.json | --preset NAME) --out DIR [--format svg,pdf,png] [--width W] [--height H]\n"
     "                      [--dpi D]\n"
+    "       armlab-figures --manifest FILE   (the jobs of 'armlab-cli replicate': scenario charts, IK series from\n"
+    "                      a CSV, and an HTML report printed to PDF; docs/replication.md)\n"
     "  --out DIR      folder for <quantity>_q<joint>.<format> and charts.pdf (one chart per page); created if missing\n"
     "  --format LIST  any of svg, pdf, png (default: all three)\n"
     "  --width W, --height H   chart size in pixels (PNG) or 1/96 in (SVG, PDF); default 800 × 500\n"
@@ -35,7 +38,7 @@ constexpr const char* kUsage =
     "exit codes: 0 ok, 2 bad input, 3 a run diverged or failed (its charts are drawn up to the stop)\n";
 
 struct Options {
-  std::string scenarioPath, preset, outDir;
+  std::string scenarioPath, preset, outDir, manifest;
   QStringList formats{"svg", "pdf", "png"};
   int width = 800, height = 500;
   double dpi = 96.0;
@@ -61,6 +64,7 @@ Options parse(const std::vector<std::string>& args) {
     };
     if (a == "--out") options.outDir = value();
     else if (a == "--preset") options.preset = value();
+    else if (a == "--manifest") options.manifest = value();
     else if (a == "--format") options.formats = QString::fromStdString(value()).toLower().split(',', Qt::SkipEmptyParts);
     else if (a == "--width") options.width = static_cast<int>(number(a, value()));
     else if (a == "--height") options.height = static_cast<int>(number(a, value()));
@@ -70,6 +74,11 @@ Options parse(const std::vector<std::string>& args) {
       armlab::require(options.scenarioPath.empty(), "armlab-figures: only one scenario file may be given (got " + a + ")");
       options.scenarioPath = a;
     }
+  }
+  if (!options.manifest.empty()) {
+    armlab::require(options.scenarioPath.empty() && options.preset.empty() && options.outDir.empty(),
+                    "armlab-figures: --manifest takes no scenario, preset or --out");
+    return options;
   }
   armlab::require(options.scenarioPath.empty() != options.preset.empty(), "armlab-figures: give exactly one of SCENARIO.json or --preset NAME");
   armlab::require(!options.outDir.empty(), "armlab-figures: missing --out DIR");
@@ -102,8 +111,12 @@ QList<QPointF> curve(const armlab::Recording& recording, int column, int columns
   return armlab::widgets::decimateMinMax(samples, t.empty() ? 0.0 : t.front(), t.empty() ? 1.0 : t.back(), columns);
 }
 
-int run(const Options& options) {
-  const armlab::Scenario scenario = options.preset.empty() ? armlab::loadScenario(options.scenarioPath) : armlab::loadPreset(options.preset);
+}  // namespace
+
+namespace armlab::figures {
+
+int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, const QStringList& formats, QSize size,
+                       double dpi, bool allPagesPdf) {
   std::vector<armlab::RunResult> runs;
   int exitCode = 0;
   for (std::size_t c = 0; c < scenario.controllers.size(); ++c) {
@@ -113,22 +126,21 @@ int run(const Options& options) {
       exitCode = 3;
     }
   }
-  const QDir out(QString::fromStdString(options.outDir));
-  if (!out.exists() && !QDir().mkpath(out.path())) throw std::runtime_error("armlab-figures: cannot create " + options.outDir);
+  const QDir out(outDir);
+  if (!out.exists() && !QDir().mkpath(out.path())) throw std::runtime_error("armlab-figures: cannot create " + outDir.toStdString());
   const armlab::Recording& first = runs.front().recording;
   double tEnd = 0;
   for (const auto& r : runs)
     if (r.recording.rowCount() > 0) tEnd = std::max(tEnd, r.recording.column(armlab::Recording::kTime).values.back());
   std::vector<std::unique_ptr<armlab::widgets::TimeSeriesChart>> charts;
   QStringList stems;
-  const QSize size(options.width, options.height);
   for (const Quantity& quantity : kQuantities)
     for (int j = 0; j < first.dof(); ++j) {
       const int column = (first.*quantity.column)(j);
       const QString unit = QString::fromStdString(first.column(column).unit);
       auto chart = std::make_unique<armlab::widgets::TimeSeriesChart>(
           QString::fromUtf8(quantity.title).arg(j + 1), QStringLiteral("%1%2 [%3]").arg(QString::fromUtf8(quantity.symbol)).arg(j + 1).arg(unit));
-      chart->resize(size * (96.0 / options.dpi));
+      chart->resize(size * (96.0 / dpi));
       std::vector<armlab::widgets::SeriesStyle> styles;
       std::map<std::string, int> seen;
       for (std::size_t c = 0; c < runs.size(); ++c) {
@@ -140,7 +152,7 @@ int run(const Options& options) {
       chart->setSeries(styles);
       chart->setFollowing(false);
       chart->setTimeRange(0.0, std::max(tEnd, 1e-3));
-      const int columns = std::max(64, options.width);
+      const int columns = std::max(64, size.width());
       for (std::size_t c = 0; c < runs.size(); ++c) chart->setPoints(static_cast<int>(c), curve(runs[c].recording, (runs[c].recording.*quantity.column)(j), columns));
       if (withDesired) chart->setPoints(static_cast<int>(runs.size()), curve(first, first.desiredPositionColumn(j), columns));
       chart->fitValueAxisToVisible();  // tight, robust (a first-instant spike is left off, with a note)
@@ -150,15 +162,27 @@ int run(const Options& options) {
   QList<QWidget*> views;
   for (std::size_t i = 0; i < charts.size(); ++i) {
     views << charts[i].get();
-    for (const QString& format : options.formats) {
+    for (const QString& format : formats) {
       const QString path = out.filePath(stems[static_cast<int>(i)] + "." + format);
-      armlab::widgets::exportWidget(charts[i].get(), path, {size, format == "png" ? options.dpi : 96.0});
+      armlab::widgets::exportWidget(charts[i].get(), path, {size, format == "png" ? dpi : 96.0});
       std::cout << "wrote " << path.toStdString() << '\n';
     }
   }
-  armlab::widgets::exportPdfPages(views, out.filePath("charts.pdf"), {QSize(800, 500), 96.0});
-  std::cout << "wrote " << out.filePath("charts.pdf").toStdString() << '\n';
+  if (allPagesPdf) {
+    armlab::widgets::exportPdfPages(views, out.filePath("charts.pdf"), {QSize(800, 500), 96.0});
+    std::cout << "wrote " << out.filePath("charts.pdf").toStdString() << '\n';
+  }
   return exitCode;
+}
+
+}  // namespace armlab::figures
+
+namespace {
+
+int run(const Options& options) {
+  const armlab::Scenario scenario = options.preset.empty() ? armlab::loadScenario(options.scenarioPath) : armlab::loadPreset(options.preset);
+  return armlab::figures::drawScenarioCharts(scenario, QString::fromStdString(options.outDir), options.formats,
+                                             QSize(options.width, options.height), options.dpi, true);
 }
 
 }  // namespace
@@ -182,7 +206,7 @@ int main(int argc, char** argv) {
   int qtArgc = 1;
   QApplication app(qtArgc, argv);
   try {
-    return run(options);
+    return options.manifest.empty() ? run(options) : armlab::figures::runManifest(options.manifest);
   } catch (const armlab::InputError& error) {
     std::cerr << error.what() << '\n';
     return 2;

@@ -11,13 +11,10 @@
 #include <QFormLayout>
 #include <QImage>
 #include <QMenu>
-#include <QPageSize>
 #include <QPainter>
-#include <QPdfWriter>
 #include <QSaveFile>
 #include <QSettings>
 #include <QSpinBox>
-#include <QTextDocument>
 #include <QUrl>
 #include <cmath>
 #include <set>
@@ -25,6 +22,7 @@
 
 #include "armlab/control/registry.hpp"
 #include "armlab/metrics/metrics.hpp"
+#include "armlab/widgets/report_pdf.hpp"
 #include "recording_export.hpp"
 
 namespace armlab::gui {
@@ -384,24 +382,9 @@ bool WindowExports::writeReport(const QString& folder) {
     writeText(dir.filePath("report.md"), reportMarkdown(report));
     const QString html = reportHtml(report);
     writeText(dir.filePath("report.html"), html);
-    // The same HTML as PDF (Qt's rich-text engine, the figures loaded from the folder).
-    {
-      QTextDocument document;
-      document.setBaseUrl(QUrl::fromLocalFile(dir.absolutePath() + "/"));
-      document.setHtml(html);
-      QSaveFile file(dir.filePath("report.pdf"));
-      if (!file.open(QIODevice::WriteOnly)) throw std::runtime_error("cannot write report.pdf: " + file.errorString().toStdString());
-      QPdfWriter writer(&file);
-      writer.setPageSize(QPageSize(QPageSize::A4));
-      writer.setPageOrientation(QPageLayout::Landscape);  // the metrics table is 14 columns wide
-      writer.setPageMargins(QMarginsF(10, 10, 10, 10), QPageLayout::Millimeter);
-      writer.setResolution(96);  // the HTML's pixel sizes (figures 560 px wide) are CSS pixels
-      writer.setTitle(report.title);
-      writer.setCreator("ArmLab");
-      document.setPageSize(QSizeF(writer.width(), writer.height()));
-      document.print(&writer);
-      if (!file.commit()) throw std::runtime_error("cannot write report.pdf: " + file.errorString().toStdString());
-    }
+    // The same HTML as PDF (Qt's rich-text engine, the figures loaded from the folder); landscape, as the metrics
+    // table is 14 columns wide.
+    widgets::printHtmlToPdf(html, dir.absolutePath(), dir.filePath("report.pdf"), report.title, QPageLayout::Landscape);
     saveScenario(scenario, dir.filePath("scenario.json").toStdString());
   });
 }

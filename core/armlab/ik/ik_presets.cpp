@@ -34,7 +34,11 @@ ClosedLoopOptions scaraOptions(ClosedLoopMethod method) {
   return options;
 }
 
-IkPresetResult twoLinkFuzzyVsDls() {
+IkPresetResult twoLinkFuzzyVsDls() { return runTwoLinkFuzzyVsDls(1.0); }
+
+}  // namespace
+
+IkPresetResult runTwoLinkFuzzyVsDls(double dlsGain) {
   IkPresetResult result;
   result.model = "planar_2link";
   const KinematicChain chain = makePlanarTwoLink();
@@ -44,7 +48,9 @@ IkPresetResult twoLinkFuzzyVsDls() {
   Vector q0(2);
   q0 << 0.5, 0.5;  // thesis C5: start pose not given
   for (ClosedLoopMethod method : {ClosedLoopMethod::fuzzy_pd, ClosedLoopMethod::dls}) {
-    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, twoLinkOptions(method));
+    ClosedLoopOptions options = twoLinkOptions(method);
+    if (method == ClosedLoopMethod::dls) options.clikGain = dlsGain;
+    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
     appendRunFigures(toString(method), run, chain, result.figures);
     result.runs.push_back({toString(method), run});
   }
@@ -57,6 +63,8 @@ IkPresetResult twoLinkFuzzyVsDls() {
       "time_to_converge_s: first time after which ‖e‖ < 1e-3 m to the end of the 10 s run."};
   return result;
 }
+
+namespace {
 
 IkPresetResult scaraRun(const std::function<std::unique_ptr<CartesianTrajectory>()>& makeReference,
                         const std::vector<std::pair<std::string, ClosedLoopOptions>>& methods) {

@@ -31,6 +31,10 @@ std::vector<IkPresetInfo> ikPresets();
 /// Runs the preset; throws InputError listing the names if unknown.
 IkPresetResult runIkPreset(const std::string& name);
 
+/// §3.2.1 (preset two_link_fuzzy_vs_dls) with the DLS comparator's gain K (the thesis gives none; the preset uses
+/// K = 1 /s): DLS's convergence time scales as 1/K, so the sensitivity of "fuzzy is faster" is measured over K.
+IkPresetResult runTwoLinkFuzzyVsDls(double dlsGain);
+
 /// The figures for one run (IAE, max |e| per axis, max |q̇| per joint, time to converge, min σ) with `label.` prefix.
 void appendRunFigures(const std::string& label, const ClosedLoopRun& run, const KinematicChain& chain,
                       std::vector<std::pair<std::string, double>>& figures);

@@ -1,0 +1,138 @@
+// armlab-cli replicate --quick end to end (issue 14): every claim has a computed verdict and a figure, every
+// figure file exists and is non-empty, claims.json parses, two runs give byte-identical CSV, and docs/results.md
+// states the same verdicts as claims.json.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exitCode;
+  std::string output;
+};
+
+CliResult runCli(const std::string& arguments) {
+  const std::string command = std::string(ARMLAB_CLI_PATH) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string output;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  return {WEXITSTATUS(pclose(pipe)), output};
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+const std::set<std::string> kVerdicts = {"holds", "holds in part", "does not hold", "cannot be decided"};
+
+class Replicate : public ::testing::Test {
+ protected:
+  // One quick replication with figures and a second without, shared by every test (each run takes seconds).
+  static void SetUpTestSuite() {
+    root_ = fs::temp_directory_path() / ("armlab_replicate_test_" + std::to_string(::getpid()));
+    fs::create_directories(root_);
+    first_ = runCli("replicate --quick --out " + (root_ / "a").string());
+    second_ = runCli("replicate --quick --no-figures --out " + (root_ / "b").string());
+    std::ifstream in(root_ / "a" / "claims.json");
+    std::stringstream text;
+    text << in.rdbuf();
+    claims_ = nlohmann::json::parse(text.str(), nullptr, false);
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+  static fs::path root_;
+  static CliResult first_, second_;
+  static nlohmann::json claims_;
+};
+fs::path Replicate::root_;
+CliResult Replicate::first_, Replicate::second_;
+nlohmann::json Replicate::claims_;
+
+TEST_F(Replicate, RunsAndClaimsJsonParses) {
+  ASSERT_EQ(first_.exitCode, 0) << first_.output;
+  ASSERT_EQ(second_.exitCode, 0) << second_.output;
+  ASSERT_FALSE(claims_.is_discarded()) << "claims.json does not parse";
+  ASSERT_TRUE(claims_.contains("claims"));
+  EXPECT_GE(claims_["claims"].size(), 10u);
+}
+
+TEST_F(Replicate, EveryClaimHasAVerdictAndAFigureThatExists) {
+  ASSERT_TRUE(claims_.contains("claims")) << first_.output;
+  for (const auto& claim : claims_["claims"]) {
+    const std::string id = claim.value("id", "?");
+    ASSERT_TRUE(claim.contains("verdict")) << id;
+    EXPECT_EQ(kVerdicts.count(claim["verdict"].get<std::string>()), 1u) << id << ": " << claim["verdict"];
+    EXPECT_FALSE(claim["checks"].empty()) << id << ": a verdict without any measured comparison";
+    for (const auto& variant : claim["sensitivity"])
+      EXPECT_EQ(kVerdicts.count(variant["verdict"].get<std::string>()), 1u) << id << ": " << variant["label"];
+    ASSERT_EQ(claim["figure_files"].size(), 3u) << id;
+    for (const auto& file : claim["figure_files"]) {
+      const fs::path path = root_ / "a" / file.get<std::string>();
+      ASSERT_TRUE(fs::exists(path)) << id << ": " << path;
+      EXPECT_GT(fs::file_size(path), 0u) << path;
+    }
+  }
+}
+
+TEST_F(Replicate, EveryFigureTheReportShowsExistsAndIsNotEmpty) {
+  const std::string report = readFile(root_ / "a" / "report.html");
+  const std::regex image("<img src=\"([^\"]+)\"");
+  int images = 0;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), image); it != std::sregex_iterator(); ++it, ++images) {
+    const fs::path png = root_ / "a" / (*it)[1].str();
+    for (const char* format : {".png", ".svg", ".pdf"}) {
+      const fs::path path = fs::path(png).replace_extension(format);
+      ASSERT_TRUE(fs::exists(path)) << path;
+      EXPECT_GT(fs::file_size(path), 0u) << path;
+    }
+  }
+  EXPECT_GT(images, 10);
+  ASSERT_TRUE(fs::exists(root_ / "a" / "report.pdf"));
+  EXPECT_EQ(readFile(root_ / "a" / "report.pdf").rfind("%PDF", 0), 0u);
+}
+
+TEST_F(Replicate, TwoRunsGiveByteIdenticalCsv) {
+  int compared = 0;
+  for (const auto& entry : fs::directory_iterator(root_ / "a" / "data")) {
+    if (entry.path().extension() != ".csv") continue;
+    const fs::path other = root_ / "b" / "data" / entry.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_TRUE(readFile(entry.path()) == readFile(other)) << entry.path().filename() << " differs between two runs";
+    ++compared;
+  }
+  EXPECT_GE(compared, 8 + 6 + 3);  // dynamics, IK, sweeps
+  EXPECT_EQ(readFile(root_ / "a" / "claims.json").size() > 0, true);
+}
+
+// docs/results.md carries a verdict table, "| `id` | section | verdict |", that must state what claims.json computes.
+TEST_F(Replicate, ResultsMdAgreesWithClaimsJson) {
+  ASSERT_TRUE(claims_.contains("claims"));
+  const std::string results = readFile(ARMLAB_RESULTS_MD_PATH);
+  std::map<std::string, std::string> stated;
+  const std::regex row("\\| `(c[0-9a-z_]+)` \\|[^|\\n]*\\| \\*\\*([a-z ]+)\\*\\* \\|");
+  for (auto it = std::sregex_iterator(results.begin(), results.end(), row); it != std::sregex_iterator(); ++it)
+    stated[(*it)[1].str()] = (*it)[2].str();
+  for (const auto& claim : claims_["claims"]) {
+    const std::string id = claim["id"];
+    ASSERT_EQ(stated.count(id), 1u) << "docs/results.md has no verdict row for " << id;
+    EXPECT_EQ(stated[id], claim["verdict"].get<std::string>()) << id << ": docs/results.md and claims.json disagree";
+  }
+  EXPECT_EQ(stated.size(), claims_["claims"].size()) << "docs/results.md names a claim that claims.json does not have";
+}
+
+}  // namespace
