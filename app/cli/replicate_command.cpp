@@ -62,7 +62,7 @@ const char* const kUsage =
     "                 sensitivity to the choices the thesis leaves open (resources/claims/claims.json)\n"
     "  report.html, report.pdf   the claims table and the figures\n"
     "  --quick        a few sweep draws (8) and no slow comparator IK presets: for CI; the verdicts are the same\n"
-    "  --draws N      sweep draws per sweep preset (default 100, --quick 8)\n"
+    "  --draws N      draws per sweep preset (default: the preset's own count, 1,000; --quick 8)\n"
     "  --no-figures   data, claims.json and report.html only (no armlab-figures, no report.pdf)\n"
     "Exit 3 when a run failed (its claims are 'cannot be decided'; everything else is still written).\n"
     "docs/replication.md describes the claims file, the rules and the sensitivity.";
@@ -88,7 +88,7 @@ Options parse(const std::vector<std::string>& args) {
     else throw InputError("unknown option " + quoteInput(a) + " (see 'armlab-cli replicate --help')");
   }
   require(!options.out.empty(), "missing --out DIR (see 'armlab-cli replicate --help')");
-  if (options.draws == 0) options.draws = options.quick ? 8 : 100;
+  if (options.draws == 0 && options.quick) options.draws = 8;  // 0: each sweep preset's own count
   return options;
 }
 
@@ -96,17 +96,19 @@ Options parse(const std::vector<std::string>& args) {
 
 struct DynamicsExperiment {
   const char* preset;
-  const char* thesisFigures;  ///< the thesis's figures this experiment redraws (link 1, link 2)
+  const char* link1Figure;  ///< the thesis's figure of link 1 this experiment redraws (link 2 is the next one)
+  const char* link2Figure;
+  const char* note;         ///< how the experiment differs from the printed figure, if it does
 };
 const DynamicsExperiment kDynamics[] = {
-    {"s4_6_1_model_uncertainty", "Figures 4.1 (link 1) and 4.2 (link 2)"},
-    {"s4_6_2_noise", "Figures 4.4 (link 1) and 4.5 (link 2)"},
-    {"s4_6_3_disturbance", "Figures 4.6 (link 1) and 4.7 (link 2)"},
-    {"s4_14_from_rest", "Figures 4.8 (link 1) and 4.9 (link 2); IAE of Figure 4.10"},
-    {"s4_14_on_trajectory", "Figures 4.8 and 4.9 started on the trajectory (C13)"},
-    {"s4_14_lmi_from_rest", "Figures 4.8 and 4.9 with LMI-synthesized gains (§4.13)"},
-    {"s5_5_from_rest", "Figures 5.1 (link 1) and 5.2 (link 2); IAE of Figure 5.3"},
-    {"s5_5_on_trajectory", "Figures 5.1 and 5.2 started on the trajectory (C13)"},
+    {"s4_6_1_model_uncertainty", "4.1", "4.2", ""},
+    {"s4_6_2_noise", "4.4", "4.5", ""},
+    {"s4_6_3_disturbance", "4.6", "4.7", ""},
+    {"s4_14_from_rest", "4.8", "4.9", " (Figure 4.10 is their IAE)"},
+    {"s4_14_on_trajectory", "4.8", "4.9", ", started on the trajectory (C13)"},
+    {"s4_14_lmi_from_rest", "4.8", "4.9", ", with the LMI-synthesized gains of §4.13"},
+    {"s5_5_from_rest", "5.1", "5.2", " (Figure 5.3 is their IAE)"},
+    {"s5_5_on_trajectory", "5.1", "5.2", ", started on the trajectory (C13)"},
 };
 
 struct IkExperiment {
@@ -200,8 +202,9 @@ struct SweepResult {
 SweepResult runSweep(const std::string& name, std::uint64_t draws, const std::vector<MetricsOptions>& options) {
   SweepResult sweep;
   sweep.spec = loadSweepPreset(name);
-  if (sweep.spec.design == Design::MonteCarlo) sweep.spec.samples = draws;  // the draws depend on the count (LHS)
-  const std::uint64_t count = std::min<std::uint64_t>(sweep.spec.drawCount(), draws);
+  // The Latin hypercube is laid over the drawn count, so a smaller count is a smaller design, not a prefix.
+  if (sweep.spec.design == Design::MonteCarlo && draws > 0) sweep.spec.samples = draws;
+  const std::uint64_t count = draws > 0 ? std::min<std::uint64_t>(sweep.spec.drawCount(), draws) : sweep.spec.drawCount();
   sweep.draws.resize(count);
   // Draw i depends only on the sweep's seed and i: the result is the same at any thread count.
   tbb::parallel_for(std::uint64_t{0}, count, [&](std::uint64_t i) {
@@ -384,16 +387,20 @@ std::string reportHtml(const ordered_json& claims, const std::vector<FigureEntry
          "td,th{border:1px solid #999;padding:2px 4px;vertical-align:top;font-size:7pt}</style></head><body>\n"
          "<h1>ArmLab: replication of the thesis, chapters 3–5</h1>\n"
          "<p>Made by <code>armlab-cli replicate"
-      << (options.quick ? " --quick" : "") << "</code> (" << options.draws
-      << " draws per sweep). Each verdict is computed from the measured numbers by the rule of "
+      << (options.quick ? " --quick" : "") << "</code> ("
+      << (options.draws ? std::to_string(options.draws) : std::string("each preset's own count of")) << " draws per sweep). Each verdict is computed from the measured numbers by the rule of "
          "resources/claims/claims.json (docs/replication.md); none is stored. The sensitivity column shows the "
          "verdict under the other values of the choices the thesis leaves open.</p>\n"
-         "<h2>Claims</h2>\n<table>\n<tr><th>claim</th><th>thesis</th><th>ArmLab measured</th><th>verdict</th>"
+         "<h2>Claims</h2>\n<table width=\"100%\">\n<tr><th>claim</th><th>thesis</th><th>ArmLab measured</th><th>verdict</th>"
          "<th>sensitivity</th></tr>\n";
   for (const auto& claim : claims["claims"]) {
     const std::string verdict = claim["verdict"];
-    out << "<tr><td><b>" << html(claim["section"]) << "</b><br>" << html(claim["id"]) << "<br>figure "
-        << html(claim["figure"]) << "</td><td>“" << html(claim["thesis"]) << "”<br><i>" << html(claim["thesis_number"])
+    const std::string figureFile = "figures/" + claim["figure"].get<std::string>();
+    std::string figureName = claim["figure"];
+    for (std::size_t i = 0; i < figures.size(); ++i)
+      if (figures[i].file == figureFile) figureName = std::to_string(i + 1).insert(0, 1, 'R');
+    out << "<tr><td><b>" << html(claim["section"]) << "</b><br>" << html(claim["id"]) << "<br>Figure "
+        << html(figureName) << "</td><td>“" << html(claim["thesis"]) << "”<br><i>" << html(claim["thesis_number"])
         << "</i><br>reading: " << html(claim["reading"]) << "</td><td>";
     for (const auto& check : claim["checks"])
       out << (check["passed"].get<bool>() ? "✓ " : "✗ ") << html(check["text"]) << "<br>";
@@ -487,14 +494,17 @@ int runReplicate(const std::vector<std::string>& args) {
         if (std::none_of(list.begin(), list.end(), [&](const MetricsOptions& x) { return optionsKey(x) == optionsKey(o); }))
           list.push_back(o);
       }
-  for (const char* name : kSweeps) replication.sweeps.emplace(name, runSweep(name, options.draws, sweepOptions[name]));
+  ordered_json claimsJson = {{"generator", "armlab-cli replicate"},
+                             {"mode", options.quick ? "quick" : "full"},
+                             {"sweep_draws", ordered_json::object()},
+                             {"claims", ordered_json::array()}};
+  for (const char* name : kSweeps) {
+    replication.sweeps.emplace(name, runSweep(name, options.draws, sweepOptions[name]));
+    claimsJson["sweep_draws"][name] = replication.sweeps.at(name).draws.size();
+  }
 
   // Claims: every verdict computed here, from the numbers just measured.
   const auto measure = [&](const MeasureQuery& q) { return replication.measure(q); };
-  ordered_json claimsJson = {{"generator", "armlab-cli replicate"},
-                             {"mode", options.quick ? "quick" : "full"},
-                             {"sweep_draws", options.draws},
-                             {"claims", ordered_json::array()}};
   std::set<std::string> claimFigures;
   for (const Claim& claim : claims) {
     const Evaluation evaluation = replicate::evaluate(claim.rule, measure);
@@ -580,13 +590,18 @@ int runReplicate(const std::vector<std::string>& args) {
     if (error) throw OutputError("cannot create " + folder.string() + ": " + error.message());
     const std::string scenarioText = serializeScenario(result.scenario);
     outputs.stage((folder / "scenario.json").string(), [&](std::ostream& file) { file << scenarioText; });
-    manifest["jobs"].push_back({{"kind", "scenario"}, {"scenario", (folder / "scenario.json").string()}, {"out", folder.string()}});
-    for (const char* quantity : {"error", "torque"})
-      for (int joint = 1; joint <= 2; ++joint)
-        figures.push_back({"figures/" + std::string(experiment.preset) + "/" + quantity + "_q" + std::to_string(joint),
-                           std::string(quantity == std::string("error") ? "Tracking error" : "Torque") + " of joint " +
-                               std::to_string(joint) + ", every controller of preset " + experiment.preset +
-                               " (scenario.json beside it); the thesis's " + experiment.thesisFigures});
+    manifest["jobs"].push_back({{"kind", "scenario"},
+                                {"scenario", (folder / "scenario.json").string()},
+                                {"out", folder.string()},
+                                {"thesis_figures", {experiment.link1Figure, experiment.link2Figure}}});
+    for (const char* figure : {experiment.link1Figure, experiment.link2Figure}) {
+      std::string stem = figure;
+      std::replace(stem.begin(), stem.end(), '.', '_');
+      figures.push_back({"figures/" + std::string(experiment.preset) + "/figure_" + stem,
+                         "Position, tracking error and torque of link " + std::string(figure == experiment.link1Figure ? "1" : "2") +
+                             ", every controller of preset " + experiment.preset + ": the thesis's Figure " + figure +
+                             experiment.note});
+    }
   }
   for (const IkExperiment& experiment : ikList) {
     const auto found = replication.ik.find(experiment.name);

@@ -10,9 +10,11 @@
 namespace armlab::figures {
 
 /// Runs every controller of `scenario` and writes position, error and torque per joint as <quantity>_q<j>.<format>
-/// in `outDir` (with charts.pdf, one chart per page, when `allPagesPdf`). Returns 3 if a run diverged, else 0.
+/// in `outDir` when `singleCharts` (with charts.pdf, one chart per page, when `allPagesPdf`), and for joint j with an entry in
+/// `thesisFigures` ("4.1") the thesis's layout, figure_4_1.<format>: that link's position, error and torque stacked.
+/// Returns 3 if a run diverged, else 0.
 int drawScenarioCharts(const Scenario& scenario, const QString& outDir, const QStringList& formats, QSize size,
-                       double dpi, bool allPagesPdf);
+                       double dpi, bool allPagesPdf, const QStringList& thesisFigures, bool singleCharts);
 
 /// Runs the jobs of a manifest (JSON, docs/replication.md): "scenario" (as above), "series" (columns of a
 /// long-format CSV against t, one series per run and column) and "pdf" (an HTML file printed to PDF). Returns

@@ -116,7 +116,7 @@ QList<QPointF> curve(const armlab::Recording& recording, int column, int columns
 namespace armlab::figures {
 
 int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, const QStringList& formats, QSize size,
-                       double dpi, bool allPagesPdf) {
+                       double dpi, bool allPagesPdf, const QStringList& thesisFigures, bool singleCharts) {
   std::vector<armlab::RunResult> runs;
   int exitCode = 0;
   for (std::size_t c = 0; c < scenario.controllers.size(); ++c) {
@@ -162,9 +162,19 @@ int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, 
   QList<QWidget*> views;
   for (std::size_t i = 0; i < charts.size(); ++i) {
     views << charts[i].get();
-    for (const QString& format : formats) {
+    for (const QString& format : singleCharts ? formats : QStringList{}) {
       const QString path = out.filePath(stems[static_cast<int>(i)] + "." + format);
       armlab::widgets::exportWidget(charts[i].get(), path, {size, format == "png" ? dpi : 96.0});
+      std::cout << "wrote " << path.toStdString() << '\n';
+    }
+  }
+  // The thesis's layout: one figure per link with its position, error and torque stacked (e.g. Figure 4.1, link 1).
+  const int dof = first.dof();
+  for (int j = 0; j < std::min(dof, static_cast<int>(thesisFigures.size())); ++j) {
+    const QList<QWidget*> link{views[j], views[dof + j], views[2 * dof + j]};
+    for (const QString& format : formats) {
+      const QString path = out.filePath(QStringLiteral("figure_%1.%2").arg(QString(thesisFigures[j]).replace('.', '_'), format));
+      armlab::widgets::exportGrid(link, 1, QSize(size.width(), size.height() * 4 / 5), path, format == "png" ? dpi : 96.0);
       std::cout << "wrote " << path.toStdString() << '\n';
     }
   }
@@ -182,7 +192,7 @@ namespace {
 int run(const Options& options) {
   const armlab::Scenario scenario = options.preset.empty() ? armlab::loadScenario(options.scenarioPath) : armlab::loadPreset(options.preset);
   return armlab::figures::drawScenarioCharts(scenario, QString::fromStdString(options.outDir), options.formats,
-                                             QSize(options.width, options.height), options.dpi, true);
+                                             QSize(options.width, options.height), options.dpi, true, {}, true);
 }
 
 }  // namespace

@@ -136,7 +136,10 @@ int runManifest(const std::string& path) {
     const QString kind = field(job, "kind");
     if (kind == "scenario") {
       const Scenario scenario = loadScenario(field(job, "scenario").toStdString());
-      exitCode = std::max(exitCode, drawScenarioCharts(scenario, field(job, "out"), formats, size, 96.0, false));
+      QStringList thesisFigures;
+      for (const QJsonValue& figure : job.value("thesis_figures").toArray()) thesisFigures << figure.toString();
+      exitCode = std::max(exitCode, drawScenarioCharts(scenario, field(job, "out"), formats, size, 96.0, false, thesisFigures,
+                                                       job.value("single_charts").toBool(thesisFigures.isEmpty())));
     } else if (kind == "series") {
       drawSeries(job, formats, size);
     } else if (kind == "pdf") {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <sstream>
 
 #include "armlab/ik/ann_ik.hpp"
 #include "armlab/kinematics/models.hpp"
@@ -54,6 +55,9 @@ IkPresetResult runTwoLinkFuzzyVsDls(double dlsGain) {
     appendRunFigures(toString(method), run, chain, result.figures);
     result.runs.push_back({toString(method), run});
   }
+  std::ostringstream gain;
+  gain << dlsGain;
+  result.description = "§3.2.1: 2-link arm to (-0.5, 0.8), PD-fuzzy IK vs DLS (K = " + gain.str() + " /s), 10 s";
   result.notes = {
       "fuzzy_pd: C4 (5 triangular MFs, Table 3.1, min inference, centre average, ke=0.3 kd=0.2 kF=30), C5 (q̇ = "
       "DLS(λ=0.1)·U, algebraic loop in ė solved by Newton each evaluation, q0 = (0.5, 0.5)).",
