@@ -2,9 +2,6 @@
 // presets, the IK presets, the LMI problems and the sweep presets, computes every claim's verdict from the measured
 // numbers by the rule of resources/claims/claims.json (replicate/claims.hpp), and writes the data as CSV, claims.json,
 // report.html and, through armlab-figures (Qt offscreen; armlab-cli links no Qt), the figures and report.pdf.
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,9 +28,8 @@
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 #include "cli_options.hpp"
+#include "figures_program.hpp"
 #include "ik_output.hpp"
-
-extern char** environ;
 
 namespace armlab::cli {
 namespace {
@@ -425,29 +421,6 @@ std::string reportHtml(const ordered_json& claims, const std::vector<FigureEntry
   return out.str();
 }
 
-std::string figuresProgram() {
-  if (const char* path = std::getenv("ARMLAB_FIGURES")) return path;
-  std::error_code error;
-  const fs::path self = fs::read_symlink("/proc/self/exe", error);
-  if (!error && fs::exists(self.parent_path() / "armlab-figures")) return (self.parent_path() / "armlab-figures").string();
-  return "armlab-figures";
-}
-
-int spawnFigures(const std::string& manifest) {
-  std::string program = figuresProgram();
-  std::vector<std::string> args{program, "--manifest", manifest};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::cout.flush();
-  pid_t child = 0;
-  if (posix_spawnp(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + program + " (build the armlab-figures target, or set ARMLAB_FIGURES)");
-  int status = 0;
-  if (waitpid(child, &status, 0) < 0 || !WIFEXITED(status)) throw std::runtime_error(program + " did not finish");
-  return WEXITSTATUS(status);
-}
-
 int runReplicate(const std::vector<std::string>& args) {
   const Options options = parse(args);
   const auto started = std::chrono::steady_clock::now();
@@ -650,7 +623,7 @@ int runReplicate(const std::vector<std::string>& args) {
   outputs.commit();
   // The figures and the PDF after the data (each written to a temporary and renamed by armlab-figures).
   if (options.figures) {
-    const int figuresExit = spawnFigures((out / "figures" / "manifest.json").string());
+    const int figuresExit = runFiguresProgram({"--manifest", (out / "figures" / "manifest.json").string()});
     if (figuresExit != 0) exitCode = figuresExit == kExitRunFailed ? kExitRunFailed : kExitOutput;
   }
   std::map<std::string, int> tally;

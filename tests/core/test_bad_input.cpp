@@ -133,6 +133,11 @@ INSTANTIATE_TEST_SUITE_P(
         BadInputCase{"lmi_huge_gains", {}, "CLI lmi analyze --kp 1e300 --kv 1e300", 2, {"--kp"}},
         BadInputCase{"lmi_dof_huge", {}, "CLI lmi synthesize --dof 1e10", 2, {"--dof"}},
         BadInputCase{"lmi_unknown_mode_one_line", {}, "CLI lmi nosuch", 2, {"nosuch", "--help"}},
+        // replicate checks its options, and that --out can be a folder, before any experiment runs.
+        BadInputCase{"replicate_without_out", {}, "CLI replicate --quick", 2, {"--out"}},
+        BadInputCase{"replicate_draws_zero", {}, "CLI replicate --out rep --draws 0", 2, {"--draws"}},
+        BadInputCase{"replicate_unknown_option", {}, "CLI replicate --out rep --fast", 2, {"--fast"}},
+        BadInputCase{"replicate_out_is_a_file", {{"taken", "x"}}, "CLI replicate --quick --out taken", 4, {"taken"}},
         BadInputCase{"render_width_huge", {}, "CLI render default --at 1 --png existing.png --width 1e10", 2,
                      {"--width"}},
         BadInputCase{"render_width_nan", {}, "CLI render default --at 1 --png existing.png --width nan", 2,

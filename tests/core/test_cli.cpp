@@ -6,24 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "../cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exitCode;
-  std::string output;  // stdout and stderr
-};
-
-CliResult runCli(const std::string& arguments) {
-  const std::string command = std::string(ARMLAB_CLI_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), output};
-}
+using armlab::testing::CliResult;
+using armlab::testing::runCli;
 
 class Cli : public ::testing::Test {
  protected:

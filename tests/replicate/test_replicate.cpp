@@ -14,23 +14,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../cli_support.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exitCode;
-  std::string output;
-};
-
-CliResult runCli(const std::string& arguments) {
-  const std::string command = std::string(ARMLAB_CLI_PATH) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string output;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  return {WEXITSTATUS(pclose(pipe)), output};
-}
+using armlab::testing::CliResult;
+using armlab::testing::runCli;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -116,7 +107,13 @@ TEST_F(Replicate, TwoRunsGiveByteIdenticalCsv) {
     ++compared;
   }
   EXPECT_GE(compared, 8 + 6 + 3);  // dynamics, IK, sweeps
-  EXPECT_EQ(readFile(root_ / "a" / "claims.json").size() > 0, true);
+  // claims.json too, but for the figure files that --no-figures does not list.
+  nlohmann::json second = nlohmann::json::parse(readFile(root_ / "b" / "claims.json"), nullptr, false);
+  ASSERT_FALSE(second.is_discarded());
+  nlohmann::json first = claims_;
+  for (nlohmann::json* document : {&first, &second})
+    for (auto& claim : (*document)["claims"]) claim.erase("figure_files");
+  EXPECT_EQ(first.dump(), second.dump());
 }
 
 // docs/results.md carries a verdict table, "| `id` | section | verdict |", that must state what claims.json computes.
