@@ -282,6 +282,12 @@ struct Replication {
     ordered_json result = {{"sweep", sweepName}, {"draws", total}};
     for (Verdict v : {Verdict::holds, Verdict::holdsInPart, Verdict::doesNotHold, Verdict::cannotBeDecided})
       result["draws_" + replicate::toString(v)] = counts[v];
+    // The share of draws giving the verdict, with its Wilson score 95 % interval (the draws are independent).
+    const double n = static_cast<double>(total), share = n > 0 ? static_cast<double>(most) / n : 0.0, z = 1.959964;
+    const double centre = (share + z * z / (2 * n)) / (1 + z * z / n);
+    const double half = z * std::sqrt(share * (1 - share) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+    result["share"] = share;
+    result["share_95ci"] = {n > 0 ? centre - half : 0.0, n > 0 ? centre + half : 1.0};
     return result;
   }
 };
@@ -405,7 +411,14 @@ std::string reportHtml(const ordered_json& claims, const std::vector<FigureEntry
     for (const auto& variant : claim["sensitivity"]) {
       out << html(variant["choice"]) << " — " << html(variant["label"]) << ": <b>" << html(variant["verdict"]) << "</b>";
       if (variant.contains("over_draws"))
-        out << " (" << variant["over_draws"]["draws_holds"] << " of " << variant["over_draws"]["draws"] << " draws hold)";
+      {
+        const auto& draws = variant["over_draws"];
+        std::ostringstream share;
+        share << std::fixed << std::setprecision(0) << 100 * draws["share"].get<double>() << " % of "
+              << draws["draws"].get<std::uint64_t>() << " draws, 95 % CI " << 100 * draws["share_95ci"][0].get<double>()
+              << "–" << 100 * draws["share_95ci"][1].get<double>() << " %";
+        out << " (" << share.str() << ")";
+      }
       out << "<br>";
     }
     out << "<i>" << html(claim["sensitivity_summary"]) << "</i></td></tr>\n";
