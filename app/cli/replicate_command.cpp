@@ -295,7 +295,7 @@ struct Replication {
 std::string sensitivitySummary(Verdict verdict, const ordered_json& variants) {
   std::vector<std::string> changed, same;
   for (const auto& variant : variants) {
-    const std::string text = variant["choice"].get<std::string>() + " = " + variant["label"].get<std::string>();
+    const std::string text = variant["choice"].get<std::string>() + " (" + variant["label"].get<std::string>() + ")";
     if (variant["verdict"].get<std::string>() == replicate::toString(verdict)) same.push_back(text);
     else changed.push_back(text + ": " + variant["verdict"].get<std::string>());
   }
