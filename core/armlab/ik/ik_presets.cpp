@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <sstream>
 
 #include "armlab/ik/ann_ik.hpp"
 #include "armlab/kinematics/models.hpp"
@@ -34,7 +35,11 @@ ClosedLoopOptions scaraOptions(ClosedLoopMethod method) {
   return options;
 }
 
-IkPresetResult twoLinkFuzzyVsDls() {
+IkPresetResult twoLinkFuzzyVsDls() { return runTwoLinkFuzzyVsDls(1.0); }
+
+}  // namespace
+
+IkPresetResult runTwoLinkFuzzyVsDls(double dlsGain) {
   IkPresetResult result;
   result.model = "planar_2link";
   const KinematicChain chain = makePlanarTwoLink();
@@ -44,10 +49,15 @@ IkPresetResult twoLinkFuzzyVsDls() {
   Vector q0(2);
   q0 << 0.5, 0.5;  // thesis C5: start pose not given
   for (ClosedLoopMethod method : {ClosedLoopMethod::fuzzy_pd, ClosedLoopMethod::dls}) {
-    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, twoLinkOptions(method));
+    ClosedLoopOptions options = twoLinkOptions(method);
+    if (method == ClosedLoopMethod::dls) options.clikGain = dlsGain;
+    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
     appendRunFigures(toString(method), run, chain, result.figures);
     result.runs.push_back({toString(method), run});
   }
+  std::ostringstream gain;
+  gain << dlsGain;
+  result.description = "§3.2.1: 2-link arm to (-0.5, 0.8), PD-fuzzy IK vs DLS (K = " + gain.str() + " /s), 10 s";
   result.notes = {
       "fuzzy_pd: C4 (5 triangular MFs, Table 3.1, min inference, centre average, ke=0.3 kd=0.2 kF=30), C5 (q̇ = "
       "DLS(λ=0.1)·U, algebraic loop in ė solved by Newton each evaluation, q0 = (0.5, 0.5)).",
@@ -57,6 +67,8 @@ IkPresetResult twoLinkFuzzyVsDls() {
       "time_to_converge_s: first time after which ‖e‖ < 1e-3 m to the end of the 10 s run."};
   return result;
 }
+
+namespace {
 
 IkPresetResult scaraRun(const std::function<std::unique_ptr<CartesianTrajectory>()>& makeReference,
                         const std::vector<std::pair<std::string, ClosedLoopOptions>>& methods) {
