@@ -30,6 +30,7 @@
 #include <nlohmann/json.hpp>
 
 #include "armlab/sweep/statistics.hpp"
+#include "armlab/widgets/time_series_chart.hpp"
 #include "armlab/sweep/sweep_presets.hpp"
 #include "armlab/sweep/sweep_runner.hpp"
 
@@ -52,6 +53,24 @@ void resetChart(QChart* chart, const QString& title) {
 }
 
 QTableWidgetItem* item(const QString& text) { return new QTableWidgetItem(text); }
+
+/// A factor's key path as an axis names it: without its first part when it has several ("perturbations.mass_percent"
+/// is "mass_percent", "perturbations.noise.position" is "noise.position"), so the title fits a narrow chart.
+QString shortFactorName(const QString& path) {
+  const int dot = path.indexOf('.');
+  return dot > 0 && dot + 1 < path.size() ? path.mid(dot + 1) : path;
+}
+
+/// 1-2-5 ticks on `chart`'s value axes that fit its plot: Qt Charts elides a tick label wider than the plot's width
+/// over the tick count (the scatter's factor axis, four fixed "%.3g" ticks, came out cut at 1280×720).
+void applyReadableTicks(QChart* chart) {
+  const QRectF plot = chart->plotArea();
+  for (QAbstractAxis* axis : chart->axes())
+    if (auto* values = qobject_cast<QValueAxis*>(axis)) {
+      values->setTruncateLabels(false);  // the ticks are spaced for their labels instead (readableTickStep)
+      widgets::TimeSeriesChart::applyReadableTicks(values, 4, values->orientation() == Qt::Horizontal ? plot.width() : plot.height());
+    }
+}
 
 }  // namespace
 
@@ -113,6 +132,9 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   histogramView_ = makeChartView();
   scatterView_ = makeChartView();
   scatterView_->setObjectName("robustnessScatter");
+  // Ticks follow the plot's size (a narrow window, the splitter moved) so that no label is elided.
+  for (QChartView* view : {boxView_, scatterView_})
+    connect(view->chart(), &QChart::plotAreaChanged, this, [chart = view->chart()] { applyReadableTicks(chart); });
   charts->addWidget(boxView_);
   charts->addWidget(histogramView_);
   charts->addWidget(scatterView_);
@@ -387,13 +409,11 @@ void RobustnessTab::showResults() {
 
   // Scatter of the metric against the chosen factor; a click opens the nearest draw of that controller.
   QChart* scatter = scatterView_->chart();
-  resetChart(scatter, tr("%1 vs %2").arg(metricTitle, factorChoice_->currentText()));
+  const QString factorName = shortFactorName(factorChoice_->currentText());
+  resetChart(scatter, tr("%1 vs %2").arg(metricTitle, factorName));
   auto* xAxis = new QValueAxis;
   auto* yAxis = new QValueAxis;
-  xAxis->setTitleText(factorChoice_->currentText());
-  xAxis->setLabelFormat("%.3g");
-  xAxis->setTickCount(4);
-  yAxis->setLabelFormat("%.3g");
+  xAxis->setTitleText(factorName);
   yAxis->setTitleText(metricTitle);
   scatter->addAxis(xAxis, Qt::AlignBottom);
   scatter->addAxis(yAxis, Qt::AlignLeft);
@@ -432,8 +452,11 @@ void RobustnessTab::showResults() {
       emit openDraw(scenario);
     });
   }
-  if (xHigh > xLow) xAxis->setRange(xLow, xHigh);
-  yAxis->setRange(low, high);
+  // A margin of 5 % so the extreme draws do not sit on the frame; then ticks that fit (applyReadableTicks).
+  if (xHigh > xLow) xAxis->setRange(xLow - 0.05 * (xHigh - xLow), xHigh + 0.05 * (xHigh - xLow));
+  yAxis->setRange(low - 0.05 * (high - low), high + 0.05 * (high - low));
+  applyReadableTicks(scatter);
+  applyReadableTicks(box);
 
   pairsTable_->setRowCount(0);
   for (const auto& pair : pairs_) {

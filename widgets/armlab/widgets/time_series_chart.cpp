@@ -1,6 +1,8 @@
 #include "armlab/widgets/time_series_chart.hpp"
 
 #include <QChart>
+#include <QGraphicsLayout>
+#include <QFontMetricsF>
 #include <QGraphicsLineItem>
 #include <QGraphicsRectItem>
 #include <QGraphicsSimpleTextItem>
@@ -40,6 +42,13 @@ TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisT
   timeAxis_->setRange(0, followWindow_);
   chart->addAxis(timeAxis_, Qt::AlignBottom);
   chart->addAxis(valueAxis_, Qt::AlignLeft);
+  // Qt Charts elides a tick label to "…" when it exceeds the axis' length over the tick count, or when the layout
+  // squeezes an axis to its 40 % share of a short chart (seen at 1280×720 on every chart). The ticks here are
+  // spaced so that their labels never overlap (readableTickStep), so Qt's elision is off; the legend's frame
+  // margins go too (a 15 px line of entries took 39 px), which leaves the plot the room.
+  for (QValueAxis* axis : {timeAxis_, valueAxis_}) axis->setTruncateLabels(false);
+  chart->legend()->setContentsMargins(0, 0, 0, 0);
+  if (QGraphicsLayout* entries = chart->legend()->layout()) entries->setContentsMargins(0, 0, 0, 0);
   // Live drawing without antialiasing: it costs several times the paint time at ~2 points per pixel column
   // (docs/gui.md); exports switch it on with the print look (chart_export.cpp).
   setRenderHint(QPainter::Antialiasing, false);
@@ -80,6 +89,9 @@ TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisT
   spikeNote_->setZValue(19);
   spikeNote_->hide();
   connect(chart, &QChart::plotAreaChanged, this, [this] {
+    // A new plot size gives each tick label a new room: as many ticks as fit, none elided.
+    applyNiceTicks(timeAxis_, kTimeTicks);
+    applyNiceTicks(valueAxis_, kValueTicks);
     spikeNote_->setPos(this->chart()->plotArea().topRight() - QPointF(spikeNote_->boundingRect().width() + 2, 0));
     showReadout();
   });
@@ -103,17 +115,59 @@ QString TimeSeriesChart::tickLabelFormat(double step, double magnitude) {
   return QStringLiteral("%.%1e").arg(digits);
 }
 
-void TimeSeriesChart::applyNiceTicks(QValueAxis* axis, int ticks) { prepareTicks(axis, axis->min(), axis->max(), ticks); }
+void TimeSeriesChart::applyNiceTicks(QValueAxis* axis, int ticks) {
+  prepareTicks(axis, axis->min(), axis->max(), ticks, axisPixels(axis));
+}
+
+void TimeSeriesChart::applyReadableTicks(QValueAxis* axis, int ticks, double pixels) {
+  prepareTicks(axis, axis->min(), axis->max(), ticks, pixels);
+}
+
+double TimeSeriesChart::axisPixels(const QValueAxis* axis) const {
+  const QRectF plot = chart()->plotArea();
+  return axis == timeAxis_ ? plot.width() : plot.height();
+}
 
 void TimeSeriesChart::setAxisRange(QValueAxis* axis, double min, double max, int ticks) {
   // The ticks first: a range change lays the axis out at once with the interval it has, and a later interval change
   // only at the next layout request (an export drawn before it had 2000 grid lines of the old 0.2 step).
-  prepareTicks(axis, min, max, ticks);
+  prepareTicks(axis, min, max, ticks, axisPixels(axis));
   axis->setRange(min, max);
 }
 
-void TimeSeriesChart::prepareTicks(QValueAxis* axis, double min, double max, int ticks) {
-  const double step = niceTickStep(max - min, ticks);
+double TimeSeriesChart::readableTickStep(double min, double max, int ticks, double pixels, Qt::Orientation orientation,
+                                         const QFont& font) {
+  double step = niceTickStep(max - min, ticks);
+  if (!(pixels > 0) || !(max > min) || !std::isfinite(max - min)) return step;
+  // Labels sit centred on their ticks: neighbours are one step apart on screen, and need their extent along the axis
+  // (the font's height, or the widest label's width) plus a gap of 2 px (digits are about two thirds of the font's
+  // height, so stacked labels 15 px apart read as a column of numbers, not a blur).
+  constexpr double kGap = 2.0;
+  const QFontMetricsF metrics(font);
+  const double magnitude = std::max(std::abs(min), std::abs(max));
+  double coarsestWithTwo = step;
+  for (int attempt = 0; attempt < 24; ++attempt) {
+    const double first = std::ceil(min / step - 1e-9), last = std::floor(max / step + 1e-9);
+    const int count = static_cast<int>(last - first) + 1;
+    if (count < 2) return coarsestWithTwo;  // a scale needs two ticks: the coarsest step that has them
+    coarsestWithTwo = step;
+    double need = metrics.height();
+    if (orientation == Qt::Horizontal) {
+      const QByteArray format = tickLabelFormat(step, magnitude).toLatin1();
+      need = 0;
+      for (double k = first; k <= last; ++k) need = std::max(need, metrics.horizontalAdvance(QString::asprintf(format.constData(), k * step)));
+    }
+    if (need + kGap <= pixels * step / (max - min)) return step;
+    // The next 1-2-5 step up.
+    const double decade = std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    const double q = std::round(step / decade);
+    step = (q < 2 ? 2.0 : q < 5 ? 5.0 : 10.0) * decade;
+  }
+  return step;
+}
+
+void TimeSeriesChart::prepareTicks(QValueAxis* axis, double min, double max, int ticks, double pixels) {
+  const double step = readableTickStep(min, max, ticks, pixels, axis->orientation(), axis->labelsFont());
   const QString format = tickLabelFormat(step, std::max(std::abs(min), std::abs(max)));
   if (axis->tickType() != QValueAxis::TicksDynamic) axis->setTickType(QValueAxis::TicksDynamic);
   if (axis->tickAnchor() != 0.0) axis->setTickAnchor(0.0);

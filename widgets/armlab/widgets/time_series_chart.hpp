@@ -115,6 +115,15 @@ class TimeSeriesChart : public QChartView {
   /// A printf label format for ticks `step` apart on values up to `magnitude`: decimals enough for the step, or
   /// scientific notation beyond 1e5 or below 1e-3.
   static QString tickLabelFormat(double step, double magnitude);
+  /// The step for [min, max] on an axis `pixels` long: the 1-2-5 step of about `ticks` intervals, made coarser until
+  /// neighbouring labels do not overlap (one step apart on screen: a label's width on a horizontal axis, the font's
+  /// height on a vertical one, plus a gap), but never so coarse that fewer than two ticks remain. `pixels` ≤ 0 (not
+  /// laid out yet): no limit. Seen at 1280×720: fixed steps left labels that Qt Charts elided to "…".
+  static double readableTickStep(double min, double max, int ticks, double pixels, Qt::Orientation orientation,
+                                 const QFont& font);
+  /// Dynamic 1-2-5 ticks anchored at 0 for `axis`' range, readable along `pixels` (readableTickStep), labels
+  /// formatted to match: for any chart's value axis (the phase plot, the Robustness tab).
+  static void applyReadableTicks(QValueAxis* axis, int ticks, double pixels);
   /// Width of the plot area in pixels: the decimation's column count.
   int plotColumns() const;
   /// Value units per pixel on the value axis (for the decimation's flat tolerance).
@@ -140,11 +149,13 @@ class TimeSeriesChart : public QChartView {
 
  private:
   void leaveFollowing();
-  /// 1-2-5 ticks anchored at 0 for the axis' current range (labels formatted to match).
-  static void applyNiceTicks(QValueAxis* axis, int ticks);
-  static void prepareTicks(QValueAxis* axis, double min, double max, int ticks);
+  /// 1-2-5 ticks anchored at 0 for the axis' current range, readable at the plot's size (labels formatted to match).
+  void applyNiceTicks(QValueAxis* axis, int ticks);
+  static void prepareTicks(QValueAxis* axis, double min, double max, int ticks, double pixels);
   /// Sets the range with its 1-2-5 ticks already in place (one layout, not two).
-  static void setAxisRange(QValueAxis* axis, double min, double max, int ticks);
+  void setAxisRange(QValueAxis* axis, double min, double max, int ticks);
+  /// The plot's length along `axis` in pixels (0 before the first layout).
+  double axisPixels(const QValueAxis* axis) const;
   double timeAtPosition(QPointF viewPosition) const;
   void showReadout();
   void showMenu(QPoint at);
