@@ -7,6 +7,7 @@ add_library(armlab_widgets STATIC
   armlab/widgets/decimation.cpp
   armlab/widgets/series_history.cpp
   armlab/widgets/time_series_chart.cpp
+  armlab/widgets/phase_plot_chart.cpp
   armlab/widgets/chart_export.cpp
   armlab/widgets/chart_style.cpp
   armlab/widgets/gain_panel.cpp

@@ -2,6 +2,8 @@
 
 #include <QChart>
 #include <QComboBox>
+#include <QElapsedTimer>
+#include <QLineSeries>
 #include <QColor>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -12,7 +14,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "armlab/scenario/robot_defaults.hpp"
+#include "armlab/widgets/chart_export.hpp"
 #include "armlab/widgets/decimation.hpp"
+#include "armlab/widgets/phase_plot_chart.hpp"
 #include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 #include "main_window.hpp"
@@ -24,6 +29,38 @@ const char* quantityName(int quantity) {
   static const char* names[] = {"position", "error", "torque"};
   return names[quantity];
 }
+
+const char* signalName(ChartSignal signal) {
+  static const char* names[] = {"position", "velocity", "error", "error_rate", "torque", "internal", "phase"};
+  return names[static_cast<int>(signal)];
+}
+
+namespace {
+/// A picker entry's data: a ChartSignal, or kInternalItem + the internal's index.
+constexpr int kInternalItem = 1000;
+/// A phase plot redraws at most this often while the runs stream (each redraw replaces whole curves of up to
+/// PhasePlotChart::kMaxPoints points, and takes the frame's one chart rebuild: kChartRebuildsPerFrame).
+constexpr qint64 kPhaseRedrawMs = 100;
+
+/// The joint an internal belongs to, from its name's trailing number (s1, theta_hat_m2, f_hat3), 0-based; −1 when it
+/// has none or it is beyond the robot's joints (weight_norm, theta_hat_alpha).
+int jointOfInternal(const QString& name, int dof) {
+  int digits = 0;
+  while (digits < name.size() && name.at(name.size() - 1 - digits).isDigit()) ++digits;
+  if (digits == 0 || digits == name.size()) return -1;
+  const int number = name.right(digits).toInt();
+  return number >= 1 && number <= dof ? number - 1 : -1;
+}
+
+QElapsedTimer& phaseClock() {
+  static QElapsedTimer clock = [] {
+    QElapsedTimer c;
+    c.start();
+    return c;
+  }();
+  return clock;
+}
+}  // namespace
 
 ChartArea::ChartArea(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
@@ -45,7 +82,8 @@ ChartArea::ChartArea(QWidget* parent) : QWidget(parent) {
   layout->addWidget(scroll, 1);
 }
 
-void ChartArea::rebuild(const QStringList& names, const std::vector<QColor>& colours, const std::vector<Joint>& joints) {
+void ChartArea::rebuild(const QStringList& names, const std::vector<QColor>& colours, const std::vector<Joint>& joints,
+                        const std::vector<std::vector<Internal>>& internals) {
   for (QToolButton* button : jointButtons_) delete button;
   jointButtons_.clear();
   for (auto& row : charts_)
@@ -70,6 +108,30 @@ void ChartArea::rebuild(const QStringList& names, const std::vector<QColor>& col
   signals_.clear();
   for (int q = 0; q < 3; ++q)
     for (int j = 0; j < dof; ++j) signals_.push_back(q == 0 ? ChartSignal::Position : q == 1 ? ChartSignal::Error : ChartSignal::Torque);
+  shownInternal_.assign(signals_.size(), -1);
+  phasePlots_.assign(signals_.size(), nullptr);  // the cells own them (deleted with the cells above)
+  phaseDrawnUntil_.assign(signals_.size(), -1.0);
+  phaseDrawnAt_.assign(signals_.size(), 0);
+  // Every run's internals, each name (and unit) once: "s1" of P-SMC and of the HJI law are one signal, a curve each.
+  internals_.clear();
+  for (std::size_t run = 0; run < internals.size(); ++run)
+    for (std::size_t i = 0; i < internals[run].size(); ++i) {
+      const Internal& internal = internals[run][i];
+      auto found = std::find_if(internals_.begin(), internals_.end(), [&](const InternalSignal& known) {
+        return known.internal.name == internal.name && known.recordedUnit == internal.unit;
+      });
+      if (found == internals_.end()) {
+        InternalSignal signal{internal, internal.unit, jointOfInternal(internal.name, dof),
+                              std::vector<int>(static_cast<std::size_t>(names.size()), -1)};
+        // A law's per-joint internal reads in its joint's units (s3 of the SCARA's sliding d3 in m/s, not rad/s);
+        // the recording names it as the controller does.
+        if (signal.joint >= 0 && joints[static_cast<std::size_t>(signal.joint)].prismatic)
+          signal.internal.unit = QString::fromStdString(unitForJoint(internal.unit.toStdString(), JointType::prismatic));
+        internals_.push_back(std::move(signal));
+        found = internals_.end() - 1;
+      }
+      if (run < found->channel.size()) found->channel[run] = kChannelsPerJoint * dof + static_cast<int>(i);
+    }
   for (int q = 0; q < 3; ++q)
     for (int j = 0; j < dof; ++j) {
       auto* chart = new widgets::TimeSeriesChart(QString(), QString());
@@ -107,9 +169,27 @@ void ChartArea::rebuild(const QStringList& names, const std::vector<QColor>& col
       picker->addItem(tr("error e"), static_cast<int>(ChartSignal::Error));
       picker->addItem(tr("error rate ė"), static_cast<int>(ChartSignal::ErrorRate));
       picker->addItem(prismatic ? tr("force τ") : tr("torque τ"), static_cast<int>(ChartSignal::Torque));
+      picker->addItem(tr("phase plot e vs ė"), static_cast<int>(ChartSignal::Phase));
+      // The controllers' internals of this joint (s1 on joint 1) and those of no joint (a weight norm), naming the
+      // runs that have them.
+      for (std::size_t i = 0; i < internals_.size(); ++i) {
+        const InternalSignal& signal = internals_[i];
+        if (signal.joint != j && signal.joint != -1) continue;
+        QStringList owners;
+        for (std::size_t run = 0; run < signal.channel.size(); ++run)
+          if (signal.channel[run] >= 0 && static_cast<int>(run) < names.size()) owners << names[static_cast<int>(run)];
+        const QString name = signal.internal.unit.isEmpty() ? signal.internal.name
+                                                            : QStringLiteral("%1 [%2]").arg(signal.internal.name, signal.internal.unit);
+        picker->addItem(tr("%1: %2").arg(name, owners.join(", ")), kInternalItem + static_cast<int>(i));
+      }
+      // The list may hold long entries (a 6-joint adaptive law's estimates): the cell's width does not follow them.
+      picker->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+      picker->setMinimumContentsLength(10);
       picker->setCurrentIndex(picker->findData(static_cast<int>(signals_[static_cast<std::size_t>(q * dof + j)])));
       connect(picker, &QComboBox::activated, this, [this, q, j, picker] {
-        setSignal(static_cast<ChartQuantity>(q), j, static_cast<ChartSignal>(picker->currentData().toInt()));
+        const int data = picker->currentData().toInt();
+        if (data >= kInternalItem) showSignal(static_cast<std::size_t>(q), static_cast<std::size_t>(j), ChartSignal::Internal, data - kInternalItem);
+        else showSignal(static_cast<std::size_t>(q), static_cast<std::size_t>(j), static_cast<ChartSignal>(data), -1);
       });
       cellLayout->addWidget(picker);
       cellLayout->addWidget(chart, 1);
@@ -147,7 +227,7 @@ void ChartArea::fitJointsToWidth() {
   bool changed = false;
   for (std::size_t j = 0; j < jointButtons_.size(); ++j) {
     const bool visible = static_cast<int>(j) < fitting;
-    if (jointButtons_[j]->isChecked() == visible && charts_[0][j]->isHidden() != visible) continue;
+    if (jointButtons_[j]->isChecked() == visible && cells_[0][j]->isHidden() != visible) continue;
     const QSignalBlocker block(jointButtons_[j]);
     jointButtons_[j]->setChecked(visible);
     changed = true;
@@ -190,7 +270,8 @@ void ChartArea::relayout() {
       widgets::TimeSeriesChart* chart = charts_[q][j];
       // Drawn afresh when shown again: its settled part was not kept up while hidden.
       if (visible && chart->isHidden() && q * dof + j < chartStates_.size()) chartStates_[q * dof + j].valid = false;
-      chart->setVisible(visible);
+      if (visible && cells_[q][j]->isHidden()) phaseDrawnUntil_[q * dof + j] = -1.0;
+      showCellView(q, j, visible);
       cells_[q][j]->setVisible(visible);
       if (visible) grid_->addWidget(cells_[q][j], static_cast<int>(q), column);
     }
@@ -209,52 +290,134 @@ QToolButton* ChartArea::jointButton(int joint) const {
 
 void ChartArea::configure(std::size_t row, std::size_t joint) {
   const std::size_t dof = joints_.size();
-  const ChartSignal shown = signals_[row * dof + joint];
+  const std::size_t index = row * dof + joint;
+  const ChartSignal shown = signals_[index];
   const Joint& info = joints_[joint];
   const int j = static_cast<int>(joint) + 1;
   const bool named = !info.name.isEmpty() && info.name != QStringLiteral("q%1").arg(j);  // the PUMA's are q1…q6
   const QString which = named ? QStringLiteral("%1 (%2)").arg(j).arg(info.name) : QString::number(j);
   const QString length = info.prismatic ? QStringLiteral("m") : QStringLiteral("rad");
+  const InternalSignal* internal =
+      shown == ChartSignal::Internal && shownInternal_[index] >= 0 ? &internals_[static_cast<std::size_t>(shownInternal_[index])] : nullptr;
   QString title, axis;
   switch (shown) {
     case ChartSignal::Position: title = tr("Joint %1 position: desired (dashed) and actual").arg(which), axis = tr("q%1 [%2]").arg(j).arg(length); break;
     case ChartSignal::Velocity: title = tr("Joint %1 velocity: desired (dashed) and actual").arg(which), axis = tr("q̇%1 [%2/s]").arg(j).arg(length); break;
+    case ChartSignal::Phase:  // the time chart stands hidden behind the phase plot; it keeps the error's look
     case ChartSignal::Error: title = tr("Joint %1 tracking error e = q_d − q").arg(which), axis = tr("e%1 [%2]").arg(j).arg(length); break;
     case ChartSignal::ErrorRate: title = tr("Joint %1 error rate ė = q̇_d − q̇").arg(which), axis = tr("ė%1 [%2/s]").arg(j).arg(length); break;
     case ChartSignal::Torque:
       title = info.prismatic ? tr("Joint %1 force").arg(which) : tr("Joint %1 torque").arg(which);
       axis = tr("τ%1 [%2]").arg(j).arg(info.prismatic ? QStringLiteral("N") : QStringLiteral("N·m"));
       break;
+    case ChartSignal::Internal:
+      title = tr("Controllers' internal %1").arg(internal ? internal->internal.name : QString());
+      axis = internal && !internal->internal.unit.isEmpty() ? QStringLiteral("%1 [%2]").arg(internal->internal.name, internal->internal.unit)
+                                                            : (internal ? internal->internal.name : QString());
+      break;
   }
   widgets::TimeSeriesChart* chart = charts_[row][joint];
   chart->chart()->setTitle(title);
   chart->valueAxis()->setTitleText(axis);
   std::vector<widgets::SeriesStyle> styles;
-  for (int c = 0; c < labels_.size(); ++c)
-    styles.push_back({labels_[c], c < static_cast<int>(colours_.size()) ? colours_[static_cast<std::size_t>(c)] : QColor(Qt::gray),
-                      false, true});
+  for (int c = 0; c < labels_.size(); ++c) {
+    // A run whose controller has no such internal keeps its legend entry (and colour), saying so.
+    const bool lacks = internal && (static_cast<std::size_t>(c) >= internal->channel.size() || internal->channel[static_cast<std::size_t>(c)] < 0);
+    styles.push_back({lacks ? tr("%1 (none)").arg(labels_[c]) : labels_[c],
+                      c < static_cast<int>(colours_.size()) ? colours_[static_cast<std::size_t>(c)] : QColor(Qt::gray), false, true});
+  }
+  if (shown == ChartSignal::Phase) {
+    widgets::PhasePlotChart*& phase = phasePlots_[index];
+    if (!phase) {
+      phase = new widgets::PhasePlotChart;
+      phase->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Expanding);
+      phase->setObjectName(QStringLiteral("phase:%1:%2").arg(quantityName(static_cast<int>(row))).arg(j));
+      phase->hide();
+      cells_[row][joint]->layout()->addWidget(phase);
+      static_cast<QVBoxLayout*>(cells_[row][joint]->layout())->setStretchFactor(phase, 1);
+    }
+    phase->chart()->setTitle(tr("Joint %1 phase plot: ė against e").arg(which));
+    phase->errorAxis()->setTitleText(tr("e%1 [%2]").arg(j).arg(length));
+    phase->rateAxis()->setTitleText(tr("ė%1 [%2/s]").arg(j).arg(length));
+    phase->setCurves(styles);
+    phaseDrawnUntil_[index] = -1.0;
+  }
   // The desired trajectory last, so its dashed line is drawn over runs that track it closely.
   if (shown == ChartSignal::Position || shown == ChartSignal::Velocity) styles.push_back({tr("desired"), widgets::desiredColour(), true, true});
   chart->setSeries(styles);
-  if (row * dof + joint < chartStates_.size()) chartStates_[row * dof + joint].valid = false;
+  if (index < chartStates_.size()) chartStates_[index].valid = false;
+}
+
+void ChartArea::showCellView(std::size_t row, std::size_t joint, bool jointShown) {
+  const std::size_t index = row * joints_.size() + joint;
+  const bool phase = signals_[index] == ChartSignal::Phase;
+  charts_[row][joint]->setVisible(jointShown && !phase);
+  if (phasePlots_[index]) phasePlots_[index]->setVisible(jointShown && phase);
+}
+
+void ChartArea::syncPicker(std::size_t row, std::size_t joint) {
+  const std::size_t index = row * joints_.size() + joint;
+  if (auto* picker = cells_[row][joint]->findChild<QComboBox*>()) {
+    const QSignalBlocker block(picker);
+    const int data = signals_[index] == ChartSignal::Internal ? kInternalItem + shownInternal_[index] : static_cast<int>(signals_[index]);
+    picker->setCurrentIndex(picker->findData(data));
+  }
+}
+
+void ChartArea::showSignal(std::size_t row, std::size_t joint, ChartSignal signal, int internal) {
+  const std::size_t dof = joints_.size();
+  if (row >= charts_.size() || joint >= dof) return;
+  if (signal == ChartSignal::Internal && (internal < 0 || internal >= static_cast<int>(internals_.size()))) return;
+  const std::size_t index = row * dof + joint;
+  signals_[index] = signal;
+  shownInternal_[index] = signal == ChartSignal::Internal ? internal : -1;
+  syncPicker(row, joint);
+  configure(row, joint);
+  showCellView(row, joint, jointVisible(static_cast<int>(joint)));
+  emit redrawNeeded();
 }
 
 void ChartArea::setSignal(ChartQuantity row, int joint, ChartSignal signal) {
-  const auto q = static_cast<std::size_t>(row);
-  const std::size_t dof = joints_.size();
-  if (q >= charts_.size() || joint < 0 || static_cast<std::size_t>(joint) >= dof) return;
-  signals_[q * dof + static_cast<std::size_t>(joint)] = signal;
-  if (auto* picker = cells_[q][static_cast<std::size_t>(joint)]->findChild<QComboBox*>()) {
-    const QSignalBlocker block(picker);
-    picker->setCurrentIndex(picker->findData(static_cast<int>(signal)));
-  }
-  configure(q, static_cast<std::size_t>(joint));
-  emit redrawNeeded();
+  if (joint < 0 || signal == ChartSignal::Internal) return;  // an internal needs its name: setInternal
+  showSignal(static_cast<std::size_t>(row), static_cast<std::size_t>(joint), signal, -1);
+}
+
+bool ChartArea::setInternal(ChartQuantity row, int joint, const QString& name) {
+  for (std::size_t i = 0; i < internals_.size(); ++i)
+    if (internals_[i].internal.name == name && joint >= 0) {
+      showSignal(static_cast<std::size_t>(row), static_cast<std::size_t>(joint), ChartSignal::Internal, static_cast<int>(i));
+      return true;
+    }
+  return false;
 }
 
 ChartSignal ChartArea::signal(ChartQuantity row, int joint) const {
   const std::size_t index = static_cast<std::size_t>(row) * joints_.size() + static_cast<std::size_t>(joint);
   return index < signals_.size() ? signals_[index] : ChartSignal::Position;
+}
+
+QString ChartArea::internal(ChartQuantity row, int joint) const {
+  const std::size_t index = static_cast<std::size_t>(row) * joints_.size() + static_cast<std::size_t>(joint);
+  if (index >= signals_.size() || signals_[index] != ChartSignal::Internal || shownInternal_[index] < 0) return {};
+  return internals_[static_cast<std::size_t>(shownInternal_[index])].internal.name;
+}
+
+widgets::PhasePlotChart* ChartArea::phasePlot(ChartQuantity row, int joint) const {
+  const std::size_t index = static_cast<std::size_t>(row) * joints_.size() + static_cast<std::size_t>(joint);
+  return joint >= 0 && index < phasePlots_.size() ? phasePlots_[index] : nullptr;
+}
+
+QWidget* ChartArea::shownView(ChartQuantity row, int joint) const {
+  if (signal(row, joint) == ChartSignal::Phase)
+    if (widgets::PhasePlotChart* phase = phasePlot(row, joint)) return phase;
+  return chart(row, joint);
+}
+
+QString ChartArea::stem(ChartQuantity row, int joint) const {
+  const ChartSignal shown = signal(row, joint);
+  if (shown == ChartSignal::Internal)
+    return QStringLiteral("internal_%1_q%2").arg(widgets::fileStem(internal(row, joint)).replace('-', '_')).arg(joint + 1);
+  return QStringLiteral("%1_q%2").arg(QString::fromLatin1(signalName(shown))).arg(joint + 1);
 }
 
 void ChartArea::setFollowing(bool following) {
@@ -303,14 +466,39 @@ int ChartArea::drawFrom(const std::vector<widgets::SeriesHistory>& histories, bo
         again = false;
         widgets::TimeSeriesChart* chart = charts_[q][j];
         ChartState& state = chartStates_[index];
-        if (chart->isHidden()) break;  // a hidden joint's column costs nothing; it settles afresh when shown
         const ChartSignal shown = signals_[index];
+        if (shown == ChartSignal::Phase) {
+          // An XY chart of the shown time range: redrawn whole, so while streaming only at kPhaseRedrawMs and within
+          // the frame's rebuild budget; paused or stopped, whenever the charts are drawn.
+          if (cells_[q][j]->isHidden() || !phasePlots_[index]) break;
+          const qint64 now = phaseClock().elapsed();
+          const bool due = !streaming || phaseDrawnUntil_[index] < 0 ||
+                           (latest != phaseDrawnUntil_[index] && now - phaseDrawnAt_[index] >= kPhaseRedrawMs && rebuildsLeft > 0);
+          if (due) {
+            if (streaming && phaseDrawnUntil_[index] >= 0) --rebuildsLeft;
+            ++rebuilds;
+            drawPhase(index, j, histories, t0, t1);
+            phaseDrawnUntil_[index] = latest;
+            phaseDrawnAt_[index] = now;
+            if (detail) detail->settledCharts += QString::number(index) + 'p';
+          }
+          break;
+        }
+        if (chart->isHidden()) break;  // a hidden joint's column costs nothing; it settles afresh when shown
         const int k = shown == ChartSignal::Position ? kPosition : shown == ChartSignal::Velocity ? kVelocity
                       : shown == ChartSignal::Error  ? kError    : shown == ChartSignal::ErrorRate ? kErrorRate : kTorque;
         const auto channel = [&](int kind) { return kChannelsPerJoint * static_cast<int>(j) + kind; };
-        // The curves in legend order: one per controller, then (q, q̇) the desired trajectory.
+        // The curves in legend order: one per controller, then (q, q̇) the desired trajectory. An internal is each
+        // run's own channel; a run whose controller lacks it has no curve.
         std::vector<widgets::SampleView> curves;
-        for (const widgets::SeriesHistory& history : histories) curves.push_back(history.view(channel(k)));
+        const InternalSignal* internal =
+            shown == ChartSignal::Internal && shownInternal_[index] >= 0 ? &internals_[static_cast<std::size_t>(shownInternal_[index])] : nullptr;
+        for (std::size_t r = 0; r < histories.size(); ++r) {
+          const int internalChannel = internal && r < internal->channel.size() ? internal->channel[r] : -1;
+          if (shown != ChartSignal::Internal) curves.push_back(histories[r].view(channel(k)));
+          else if (internalChannel >= 0 && internalChannel < histories[r].channels()) curves.push_back(histories[r].view(internalChannel));
+          else curves.push_back(widgets::SampleView{});
+        }
         if (!histories.empty() && (shown == ChartSignal::Position || shown == ChartSignal::Velocity))
           curves.push_back(histories[0].view(channel(shown == ChartSignal::Position ? kDesiredPosition : kDesiredVelocity)));
         curves.resize(std::min<std::size_t>(curves.size(), static_cast<std::size_t>(chart->seriesCount())));
@@ -401,6 +589,37 @@ int ChartArea::drawFrom(const std::vector<widgets::SeriesHistory>& histories, bo
       }
     }
   return rebuilds;
+}
+
+void ChartArea::drawPhase(std::size_t index, std::size_t joint, const std::vector<widgets::SeriesHistory>& histories,
+                          double t0, double t1) {
+  widgets::PhasePlotChart* plot = phasePlots_[index];
+  const int e = kChannelsPerJoint * static_cast<int>(joint) + kError;
+  const int rate = kChannelsPerJoint * static_cast<int>(joint) + kErrorRate;
+  for (std::size_t r = 0; r < histories.size() && static_cast<int>(r) < plot->curveCount(); ++r) {
+    QList<QPointF> points;
+    const widgets::SeriesHistory& history = histories[r];
+    if (!history.empty()) {
+      const widgets::SampleView error = history.view(e), errorRate = history.view(rate);
+      const double* begin = error.time;
+      const std::size_t first = static_cast<std::size_t>(std::lower_bound(begin, begin + error.size, t0) - begin);
+      const std::size_t last = static_cast<std::size_t>(std::upper_bound(begin, begin + error.size, t1) - begin);
+      if (last > first) {
+        // Evenly thinned to kMaxPoints, the last sample kept. A bin of a compacted history (a long run) stands for
+        // several samples: its midpoints of e and of ė, a point within the bin's spread of each.
+        const std::size_t count = last - first;
+        const std::size_t stride = (count + widgets::PhasePlotChart::kMaxPoints - 1) / widgets::PhasePlotChart::kMaxPoints;
+        const auto at = [&](std::size_t i) {
+          return QPointF(0.5 * (error.minimum[i] + error.maximum[i]), 0.5 * (errorRate.minimum[i] + errorRate.maximum[i]));
+        };
+        points.reserve(static_cast<qsizetype>(count / stride + 2));
+        for (std::size_t i = first; i < last; i += stride) points.append(at(i));
+        if ((count - 1) % stride != 0) points.append(at(last - 1));
+      }
+    }
+    plot->setPoints(static_cast<int>(r), points);
+  }
+  plot->fitAxes();
 }
 
 }  // namespace armlab::gui

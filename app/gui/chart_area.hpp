@@ -7,6 +7,7 @@
 #include <QString>
 #include <QStringList>
 #include <QWidget>
+#include <QtGlobal>
 #include <limits>
 #include <vector>
 
@@ -18,6 +19,7 @@ class QHBoxLayout;
 class QToolButton;
 
 namespace armlab::widgets {
+class PhasePlotChart;
 class TimeSeriesChart;
 }
 
@@ -27,10 +29,14 @@ struct FrameDetail;
 
 enum class ChartQuantity { Position = 0, Error = 1, Torque = 2 };
 /// What a chart plots (issue 11, item 3): chosen per chart with the picker above it; a row starts with its quantity.
-enum class ChartSignal { Position, Velocity, Error, ErrorRate, Torque };
+/// Internal: one of the controllers' internals (ChartArea::setInternal); Phase: the joint's e against ė, an XY chart
+/// in the time chart's place.
+enum class ChartSignal { Position, Velocity, Error, ErrorRate, Torque, Internal, Phase };
 
-/// "position", "error", "torque": chart object names and export file stems.
+/// "position", "error", "torque": chart object names (the row a chart is in).
 const char* quantityName(int quantity);
+/// "position", "velocity", "error", "error_rate", "torque", "internal", "phase": export file stems (the signal shown).
+const char* signalName(ChartSignal signal);
 
 class ChartArea : public QWidget {
   Q_OBJECT
@@ -42,9 +48,18 @@ class ChartArea : public QWidget {
     QString name;            ///< e.g. "θ1", "d3" (empty: "q<i>")
     bool prismatic = false;  ///< m, m/s, N instead of rad, rad/s, N·m
   };
+  /// One of a controller's internals as its recording names it (Controller::internalNames()).
+  struct Internal {
+    QString name;  ///< e.g. "s1", "theta_hat_alpha", "weight_norm"
+    QString unit;  ///< e.g. "rad/s"
+  };
   /// New charts for these runs (legend labels in run order) and joints; forgets what was drawn.
   /// `colours`: one per label, by the controller's identity (MainWindow::runColour), not its place in the list.
-  void rebuild(const QStringList& labels, const std::vector<QColor>& colours, const std::vector<Joint>& joints);
+  /// `internals`: per run, its controller's internals, in the order its display history holds them after the
+  /// joints' channels (runChannelCount). The pickers offer each name once, on its joint's charts (a trailing joint
+  /// number: s1, theta_hat_m2) or on every chart (weight_norm, theta_hat_alpha).
+  void rebuild(const QStringList& labels, const std::vector<QColor>& colours, const std::vector<Joint>& joints,
+               const std::vector<std::vector<Internal>>& internals = {});
   /// Shows or hides joint `joint`'s column of charts.
   void setJointVisible(int joint, bool visible);
   bool jointVisible(int joint) const;
@@ -53,6 +68,16 @@ class ChartArea : public QWidget {
   /// Switches chart (quantity row, joint) to `signal`: title, axis and curves follow, and it is drawn afresh.
   void setSignal(ChartQuantity row, int joint, ChartSignal signal);
   ChartSignal signal(ChartQuantity row, int joint) const;
+  /// Switches chart (row, joint) to the controllers' internal `name` (e.g. "s1"); false if no run has it.
+  bool setInternal(ChartQuantity row, int joint, const QString& name);
+  /// The internal chart (row, joint) shows ("" unless its signal is Internal).
+  QString internal(ChartQuantity row, int joint) const;
+  /// The view shown in cell (row, joint): its phase plot for Phase, else its time chart.
+  QWidget* shownView(ChartQuantity row, int joint) const;
+  /// The phase plot of cell (row, joint) (objectName "phase:<row>:<joint>"), null until it was first chosen.
+  widgets::PhasePlotChart* phasePlot(ChartQuantity row, int joint) const;
+  /// The file stem for what cell (row, joint) shows, e.g. "error_rate_q1", "internal_s1_q1", "phase_q2".
+  QString stem(ChartQuantity row, int joint) const;
   static constexpr int kMaxAutoJoints = 3;
   static constexpr int kMinimumColumnWidth = 250;
   /// Joints shown now.
@@ -111,12 +136,35 @@ class ChartArea : public QWidget {
   std::vector<std::vector<widgets::TimeSeriesChart*>> charts_;  // [quantity][joint]
   std::vector<ChartState> chartStates_;  ///< row-major over charts_
   std::vector<ChartSignal> signals_;     ///< row-major over charts_
+  std::vector<int> shownInternal_;       ///< row-major over charts_: index into internals_ (Internal), else −1
+  std::vector<widgets::PhasePlotChart*> phasePlots_;  ///< row-major over charts_: made when first chosen
+  std::vector<double> phaseDrawnUntil_;  ///< row-major: the latest sample time its phase plot holds (−1: redraw)
+  std::vector<qint64> phaseDrawnAt_;     ///< row-major: when (ms) it was last drawn
+  /// Every internal of the runs, each name once: its unit, its joint (−1: none) and its channel in each run (−1: the
+  /// run's controller has none).
+  struct InternalSignal {
+    Internal internal;     ///< its unit as the chart shows it (in the joint's units)
+    QString recordedUnit;  ///< as the recording names it
+    int joint = -1;
+    std::vector<int> channel;
+  };
+  std::vector<InternalSignal> internals_;
   std::vector<std::vector<QWidget*>> cells_;  ///< [row][joint]: the signal picker above the chart
   std::vector<Joint> joints_;
   QStringList labels_;
   std::vector<QColor> colours_;  ///< one per label, by controller identity (MainWindow::runColour)
   /// Title, axis and curves of chart (row, joint) for its signal.
   void configure(std::size_t row, std::size_t joint);
+  /// Cell (row, joint) shows its phase plot or its time chart, as its signal says (and its joint is shown).
+  void showCellView(std::size_t row, std::size_t joint, bool jointShown);
+  /// Redraws the phase plot of chart `index` (row-major) from the histories over [t0, t1].
+  void drawPhase(std::size_t index, std::size_t joint, const std::vector<widgets::SeriesHistory>& histories, double t0,
+                 double t1);
+  /// Sets the picker of cell (row, joint) to what it shows.
+  void syncPicker(std::size_t row, std::size_t joint);
+  /// Cell (row, joint) shows `signal` (`internal`: index into internals_ for Internal): picker, title, axes and
+  /// curves follow, and it is drawn afresh.
+  void showSignal(std::size_t row, std::size_t joint, ChartSignal signal, int internal);
   std::vector<double> torqueChartShownTime_;
   bool following_ = true;
   double userT0_ = 0, userT1_ = 10;

@@ -19,6 +19,7 @@
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSet>
 #include <QMimeData>
 #include <QPushButton>
 #include <QSaveFile>
@@ -442,9 +443,22 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   // read back right after load(), they could still be the previous run's, and the charts got too few curves.)
   controllerLabels_.clear();
   for (const std::string& label : labels) controllerLabels_ << QString::fromStdString(label);
+  // Each run's controller internals, as its recording names them (the charts' pickers offer them), and its display
+  // history: the joints' channels, then those internals (runChannelCount).
+  std::vector<std::vector<ChartArea::Internal>> internals;
+  std::vector<int> channelCounts;
+  for (const auto& simulator : simulators) {
+    const Recording& recording = simulator->recording();
+    auto& run = internals.emplace_back();
+    for (int c = recording.firstInternalColumn(); c < recording.columnCount(); ++c)
+      run.push_back({QString::fromStdString(recording.column(c).name), QString::fromStdString(recording.column(c).unit)});
+    channelCounts.push_back(runChannelCount(recording));
+  }
   generation_ = runner_->load(std::move(simulators));
   if (lmiTab_) lmiTab_->setDof(dof_);
-  histories_.assign(labels.size(), widgets::SeriesHistory(kChannelsPerJoint * dof_, std::size_t{1} << 15));
+  histories_.clear();
+  histories_.reserve(labels.size());
+  for (const int channels : channelCounts) histories_.emplace_back(channels, std::size_t{1} << 15);
   statuses_.assign(labels.size(), SimulationStatus::Running);
   finalMetricsDone_ = false;
   awaitingChart_.clear();
@@ -460,7 +474,7 @@ bool MainWindow::setScenario(const Scenario& scenario) {
     names << QString::fromStdString(labels[c]);
     colours.push_back(runColour(static_cast<int>(c)));
   }
-  chartArea_->rebuild(controllerLabels_, colours, joints);
+  chartArea_->rebuild(controllerLabels_, colours, joints, internals);
   gains_->setControllers(parameters);
   metrics_->setJointTypes(types);
   metrics_->setControllers(names, colours, dof_);
@@ -862,7 +876,7 @@ void MainWindow::computeFinalMetrics() {
 }
 
 bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& path, const widgets::ExportOptions& options) {
-  widgets::TimeSeriesChart* view = chart(quantity, joint);
+  QWidget* view = chartArea_->shownView(quantity, joint);  // the phase plot when the cell shows one
   if (!view) {
     showError(tr("Export: there is no %1 chart for joint %2").arg(quantityName(static_cast<int>(quantity))).arg(joint + 1));
     return false;
@@ -872,10 +886,19 @@ bool MainWindow::exportChart(ChartQuantity quantity, int joint, const QString& p
 
 std::vector<ExportableChart> MainWindow::exportableCharts() const {
   std::vector<ExportableChart> out;
+  // Each cell as it is shown (its phase plot, or its time chart), named after the signal it shows (a chart switched
+  // to ė is error_rate_q1, not the row's error_q1); two cells showing the same signal get distinct names.
+  QSet<QString> stems;
   for (std::size_t q = 0; q < charts_.size(); ++q)
-    for (std::size_t j = 0; j < charts_[q].size(); ++j)
-      out.push_back({charts_[q][j], charts_[q][j]->chart()->title(),
-                     QStringLiteral("%1_q%2").arg(quantityName(static_cast<int>(q))).arg(j + 1), QStringLiteral("dynamics")});
+    for (std::size_t j = 0; j < charts_[q].size(); ++j) {
+      const auto row = static_cast<ChartQuantity>(q);
+      auto* view = qobject_cast<QChartView*>(chartArea_->shownView(row, static_cast<int>(j)));
+      const QString base = chartArea_->stem(row, static_cast<int>(j));
+      QString stem = base;
+      for (int n = 2; stems.contains(stem); ++n) stem = QStringLiteral("%1_%2").arg(base).arg(n);
+      stems.insert(stem);
+      out.push_back({view, view->chart()->title(), stem, QStringLiteral("dynamics")});
+    }
   if (ikTab_)
     for (widgets::TimeSeriesChart* chart : ikTab_->charts())
       out.push_back({chart, tr("IK: %1").arg(chart->chart()->title()), "ik_" + widgets::fileStem(chart->chart()->title()).replace('-', '_'),

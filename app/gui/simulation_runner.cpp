@@ -16,6 +16,10 @@ namespace armlab::gui {
 
 using Clock = std::chrono::steady_clock;
 
+int runChannelCount(const Recording& recording) {
+  return kChannelsPerJoint * recording.dof() + (recording.columnCount() - recording.firstInternalColumn());
+}
+
 struct SimulationRunner::Run {
   std::unique_ptr<Simulator> simulator;
   /// The rows moved from the simulator's recording to disk (its first `spill->rows()` rows); null until the first.
@@ -225,7 +229,10 @@ void SimulationRunner::handOff(bool force) {
     ControllerStream& stream = fresh[r];
     const std::size_t count = rows - firstNew;
     stream.time.reserve(count);
-    stream.values.reserve(count * static_cast<std::size_t>(kChannelsPerJoint * dof));
+    stream.values.reserve(count * static_cast<std::size_t>(runChannelCount(recording)));
+    // The controller's internals are recorded in any case (Simulator::recordRow): handing them on is a copy of a
+    // few doubles a row here, on the simulation thread, and nothing in the simulator's step.
+    const int firstInternal = recording.firstInternalColumn(), columns = recording.columnCount();
     const auto& time = recording.column(Recording::kTime).values;
     for (std::size_t row = firstNew; row < rows; ++row) {
       stream.time.push_back(time[row]);
@@ -243,6 +250,7 @@ void SimulationRunner::handOff(bool force) {
         if (row + run.spilledRows() > 0) run.iae[jj] += 0.5 * (std::abs(error) + run.lastAbsError[jj]) * (time[row] - run.lastTime);
         run.lastAbsError[jj] = std::abs(error);
       }
+      for (int c = firstInternal; c < columns; ++c) stream.values.push_back(recording.column(c).values[row]);
       run.lastTime = time[row];
     }
     run.handedRows = run.spilledRows() + rows;

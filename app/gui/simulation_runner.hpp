@@ -22,12 +22,17 @@
 
 namespace armlab::gui {
 
-/// Plotted channels per joint j, in this order at index kChannelsPerJoint·j + k.
+/// Plotted channels per joint j, in this order at index kChannelsPerJoint·j + k; after the joints' channels come the
+/// run's controller internals (Recording::firstInternalColumn() on, in internalNames() order): runChannelCount().
 enum Channel {
   kDesiredPosition = 0, kPosition = 1, kError = 2, kTorque = 3,
   kVelocity = 4, kDesiredVelocity = 5, kErrorRate = 6,  ///< q̇, q̇_d, ė: signals a chart can be switched to (issue 11)
   kChannelsPerJoint = 7
 };
+
+/// Channels a run hands to the GUI: kChannelsPerJoint per joint, then every internal of its controller (the sliding
+/// variable, adaptive estimates, a network's weight norm: a chart can show any of them, issue 11).
+int runChannelCount(const Recording& recording);
 
 /// New samples of one controller's run since the last hand-off: time and, row-major, the plotted channels.
 struct ControllerStream {

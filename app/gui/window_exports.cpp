@@ -203,11 +203,12 @@ bool WindowExports::exportChartGrid(const QString& path, double dpi, const QStri
     QList<QWidget*> views;
     const std::vector<ExportableChart> charts = chartsOf(group);
     for (const ExportableChart& chart : charts) views << chart.view;
-    // The dynamics charts keep their on-screen arrangement: one row per quantity, one column per joint.
-    int columns = 0;
-    for (const ExportableChart& chart : charts) columns += chart.stem.startsWith("position_");
-    if (columns == 0) columns = std::min<int>(3, static_cast<int>(views.size()));
-    widgets::exportGrid(views, std::max(1, columns), QSize(560, 360), path, dpi);
+    // The dynamics charts keep their on-screen arrangement: three rows (position, error, torque at first), one column
+    // per joint (whatever signal each shows: the stems follow the signal, not the row).
+    int dynamics = 0;
+    for (const ExportableChart& chart : charts) dynamics += chart.group == QStringLiteral("dynamics");
+    const int columns = dynamics / 3;
+    widgets::exportGrid(views, std::max(1, columns > 0 ? columns : std::min<int>(3, static_cast<int>(views.size()))), QSize(560, 360), path, dpi);
   });
 }
 

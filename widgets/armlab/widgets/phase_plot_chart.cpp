@@ -1,0 +1,96 @@
+#include "armlab/widgets/phase_plot_chart.hpp"
+
+#include <QChart>
+#include <QGraphicsLayout>
+#include <QLegend>
+#include <QLineSeries>
+#include <QPen>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+
+namespace armlab::widgets {
+
+PhasePlotChart::PhasePlotChart(QWidget* parent)
+    // Built with its chart (QChartView(parent) makes a default chart that setChart() would leak, issue 18).
+    : QChartView(new QChart, parent), errorAxis_(new QValueAxis), rateAxis_(new QValueAxis) {
+  QChart* chart = this->chart();
+  chart->setMargins(QMargins(4, 2, 4, 2));
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->legend()->setFont(QFont(font().family(), 8));
+  QFont titleFont = chart->titleFont();
+  titleFont.setPointSize(9);
+  titleFont.setBold(true);
+  chart->setTitleFont(titleFont);
+  for (QValueAxis* axis : {errorAxis_, rateAxis_}) {
+    QFont axisFont = axis->labelsFont();
+    axisFont.setPointSize(8);
+    axis->setLabelsFont(axisFont);
+    axis->setTitleFont(axisFont);
+  }
+  chart->addAxis(errorAxis_, Qt::AlignBottom);
+  chart->addAxis(rateAxis_, Qt::AlignLeft);
+  // As the time charts: readable ticks instead of Qt's elision, and a legend without frame margins.
+  for (QValueAxis* axis : {errorAxis_, rateAxis_}) axis->setTruncateLabels(false);
+  chart->legend()->setContentsMargins(0, 0, 0, 0);
+  if (QGraphicsLayout* entries = chart->legend()->layout()) entries->setContentsMargins(0, 0, 0, 0);
+  setRenderHint(QPainter::Antialiasing, false);  // as the live time charts: exports turn it on
+  setMinimumSize(220, 150);
+  connect(chart, &QChart::plotAreaChanged, this, &PhasePlotChart::applyTicks);
+}
+
+void PhasePlotChart::setCurves(const std::vector<SeriesStyle>& styles) {
+  for (QLineSeries* s : curves_) {
+    chart()->removeSeries(s);
+    delete s;
+  }
+  curves_.clear();
+  for (const SeriesStyle& style : styles) {
+    auto* s = new QLineSeries;
+    s->setName(style.name);
+    QPen pen(style.colour);
+    pen.setWidthF(0.0);  // cosmetic 1 px, the raster engine's fast path (TimeSeriesChart::linePen)
+    if (style.dashed) pen.setStyle(Qt::DashLine);
+    s->setPen(pen);
+    chart()->addSeries(s);
+    s->attachAxis(errorAxis_);
+    s->attachAxis(rateAxis_);
+    curves_.push_back(s);
+  }
+}
+
+void PhasePlotChart::setPoints(int index, const QList<QPointF>& points) {
+  if (index < 0 || index >= curveCount()) return;
+  QLineSeries* s = curves_[static_cast<std::size_t>(index)];
+  if (points.isEmpty() && s->count() == 0) return;
+  s->replace(points);
+}
+
+void PhasePlotChart::fitAxes() {
+  double xLow = INFINITY, xHigh = -INFINITY, yLow = INFINITY, yHigh = -INFINITY;
+  for (QLineSeries* s : curves_) {
+    if (!s->isVisible()) continue;
+    for (const QPointF& p : s->points()) {
+      if (!std::isfinite(p.x()) || !std::isfinite(p.y())) continue;
+      xLow = std::min(xLow, p.x()), xHigh = std::max(xHigh, p.x());
+      yLow = std::min(yLow, p.y()), yHigh = std::max(yHigh, p.y());
+    }
+  }
+  const auto fit = [](QValueAxis* axis, double low, double high) {
+    if (!(high >= low)) low = -1, high = 1;  // nothing drawn yet
+    double span = high - low;
+    if (span < 1e-12 * std::max(1.0, std::abs(high))) span = std::max(1e-9, 0.1 * std::abs(high));
+    axis->setRange(low - 0.05 * span, high + 0.05 * span);
+  };
+  fit(errorAxis_, xLow, xHigh);
+  fit(rateAxis_, yLow, yHigh);
+  applyTicks();
+}
+
+void PhasePlotChart::applyTicks() {
+  const QRectF plot = chart()->plotArea();
+  TimeSeriesChart::applyReadableTicks(errorAxis_, TimeSeriesChart::kValueTicks, plot.width());
+  TimeSeriesChart::applyReadableTicks(rateAxis_, TimeSeriesChart::kValueTicks, plot.height());
+}
+
+}  // namespace armlab::widgets
