@@ -310,21 +310,26 @@ void ChartArea::configure(std::size_t row, std::size_t joint) {
       title = info.prismatic ? tr("Joint %1 force").arg(which) : tr("Joint %1 torque").arg(which);
       axis = tr("τ%1 [%2]").arg(j).arg(info.prismatic ? QStringLiteral("N") : QStringLiteral("N·m"));
       break;
-    case ChartSignal::Internal:
-      title = tr("Controllers' internal %1").arg(internal ? internal->internal.name : QString());
-      axis = internal && !internal->internal.unit.isEmpty() ? QStringLiteral("%1 [%2]").arg(internal->internal.name, internal->internal.unit)
-                                                            : (internal ? internal->internal.name : QString());
+    case ChartSignal::Internal: {
+      const QString name = internal ? internal->internal.name : QString();
+      const QString unit = internal ? internal->internal.unit : QString();
+      title = tr("Controllers' internal %1").arg(name);
+      // The value axis of a short chart has room for about a dozen characters: a long name ("theta_hat_alpha") is
+      // in the title already, so its axis says only the unit.
+      axis = unit.isEmpty() ? name : name.size() + unit.size() <= 10 ? QStringLiteral("%1 [%2]").arg(name, unit) : QStringLiteral("[%1]").arg(unit);
       break;
+    }
   }
   widgets::TimeSeriesChart* chart = charts_[row][joint];
   chart->chart()->setTitle(title);
   chart->valueAxis()->setTitleText(axis);
   std::vector<widgets::SeriesStyle> styles;
   for (int c = 0; c < labels_.size(); ++c) {
-    // A run whose controller has no such internal keeps its legend entry (and colour), saying so.
+    // A run whose controller has no such internal keeps its (empty) curve, so the curves stay in run order, but
+    // not a legend entry: the legend lists who has it, as the picker does.
     const bool lacks = internal && (static_cast<std::size_t>(c) >= internal->channel.size() || internal->channel[static_cast<std::size_t>(c)] < 0);
     styles.push_back({lacks ? tr("%1 (none)").arg(labels_[c]) : labels_[c],
-                      c < static_cast<int>(colours_.size()) ? colours_[static_cast<std::size_t>(c)] : QColor(Qt::gray), false, true});
+                      c < static_cast<int>(colours_.size()) ? colours_[static_cast<std::size_t>(c)] : QColor(Qt::gray), false, !lacks});
   }
   if (shown == ChartSignal::Phase) {
     widgets::PhasePlotChart*& phase = phasePlots_[index];

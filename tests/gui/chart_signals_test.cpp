@@ -209,6 +209,13 @@ TEST(ChartSignals, APhasePlotShowsTheErrorAgainstItsRate) {
   for (const armlab::gui::ExportableChart& c : window->exportableCharts())
     if (c.view == phase) exported = c.stem == "phase_q1";
   EXPECT_TRUE(exported);
+  QTemporaryDir dir;
+  ASSERT_TRUE(dir.isValid());
+  const QString svg = dir.filePath("phase.svg");
+  ASSERT_TRUE(window->exportChart(ChartQuantity::Error, 0, svg)) << window->lastError().toStdString();
+  const QByteArray file = armlab::test::readAll(svg);
+  EXPECT_TRUE(file.contains("phase plot")) << "the file holds the chart shown, not the time chart behind it";
+  EXPECT_TRUE(file.contains("SMC (sat)")) << "with its whole legend";
   ASSERT_TRUE(pick(*window, "signal:error:1", "error e"));
   EXPECT_FALSE(window->chart(ChartQuantity::Error, 0)->isHidden());
   EXPECT_TRUE(phase->isHidden());

@@ -15,6 +15,7 @@
 #include <functional>
 #include <stdexcept>
 
+#include "armlab/widgets/phase_plot_chart.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 
 namespace armlab::widgets {
@@ -40,10 +41,12 @@ class PrintSession {
   PrintSession(QWidget* view, QSize logical) : view_(view), size_(view->size()) {
     graphicsView_ = qobject_cast<QGraphicsView*>(view);
     timeSeries_ = qobject_cast<TimeSeriesChart*>(view);
+    phasePlot_ = qobject_cast<PhasePlotChart*>(view);
     antialiased_ = graphicsView_ && graphicsView_->renderHints().testFlag(QPainter::Antialiasing);
-    printLook_ = timeSeries_ && timeSeries_->printLook();
+    printLook_ = (timeSeries_ && timeSeries_->printLook()) || (phasePlot_ && phasePlot_->printLook());
     if (graphicsView_) graphicsView_->setRenderHint(QPainter::Antialiasing, true);
     if (timeSeries_) timeSeries_->setPrintLook(true);
+    if (phasePlot_) phasePlot_->setPrintLook(true);
     // A view inside a layout (the chart area's cell under its signal picker) would be put back to its cell's size
     // by the layout request the resize posts: the parent's layout stands still for the export.
     if (QWidget* parent = view_->parentWidget(); parent && parent->layout() && parent->layout()->isEnabled()) {
@@ -58,6 +61,7 @@ class PrintSession {
     if (view_->size() != size_) resizeTo(size_);
     if (parentLayout_) parentLayout_->setEnabled(true);
     if (timeSeries_) timeSeries_->setPrintLook(printLook_);
+    if (phasePlot_) phasePlot_->setPrintLook(printLook_);
     if (graphicsView_) graphicsView_->setRenderHint(QPainter::Antialiasing, antialiased_);
   }
   PrintSession(const PrintSession&) = delete;
@@ -79,6 +83,7 @@ class PrintSession {
   QSize size_;
   QGraphicsView* graphicsView_ = nullptr;
   TimeSeriesChart* timeSeries_ = nullptr;
+  PhasePlotChart* phasePlot_ = nullptr;
   QLayout* parentLayout_ = nullptr;
   bool antialiased_ = false, printLook_ = false;
 };

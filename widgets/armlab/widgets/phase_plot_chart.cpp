@@ -45,18 +45,31 @@ void PhasePlotChart::setCurves(const std::vector<SeriesStyle>& styles) {
     delete s;
   }
   curves_.clear();
+  styles_ = styles;
   for (const SeriesStyle& style : styles) {
     auto* s = new QLineSeries;
     s->setName(style.name);
-    QPen pen(style.colour);
-    pen.setWidthF(0.0);  // cosmetic 1 px, the raster engine's fast path (TimeSeriesChart::linePen)
-    if (style.dashed) pen.setStyle(Qt::DashLine);
-    s->setPen(pen);
+    s->setPen(curvePen(style));
     chart()->addSeries(s);
     s->attachAxis(errorAxis_);
     s->attachAxis(rateAxis_);
     curves_.push_back(s);
   }
+}
+
+QPen PhasePlotChart::curvePen(const SeriesStyle& style) const {
+  QPen pen(style.colour);
+  // Live: cosmetic 1 px, the raster engine's fast path (TimeSeriesChart::linePen); files: 1.6 px.
+  pen.setWidthF(printLook_ ? 1.6 : 0.0);
+  if (style.dashed) pen.setStyle(Qt::DashLine);
+  return pen;
+}
+
+void PhasePlotChart::setPrintLook(bool on) {
+  if (printLook_ == on) return;
+  printLook_ = on;
+  setRenderHint(QPainter::Antialiasing, on);
+  for (std::size_t i = 0; i < curves_.size() && i < styles_.size(); ++i) curves_[i]->setPen(curvePen(styles_[i]));
 }
 
 void PhasePlotChart::setPoints(int index, const QList<QPointF>& points) {

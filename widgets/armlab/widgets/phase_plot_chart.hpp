@@ -5,6 +5,7 @@
 // chart, not a time chart: no following, zoom or time readout; the axes fit the curves with readable 1-2-5 ticks.
 #include <QChartView>
 #include <QList>
+#include <QPen>
 #include <QPointF>
 #include <vector>
 
@@ -28,6 +29,9 @@ class PhasePlotChart : public QChartView {
   void setPoints(int index, const QList<QPointF>& points);
   /// Fits both axes to the curves' points (5 % margins) with ticks readable at the plot's size.
   void fitAxes();
+  /// Print look (exports): antialiased 1.6 px lines; off (live): cosmetic 1 px lines, as the time charts.
+  void setPrintLook(bool on);
+  bool printLook() const { return printLook_; }
   QValueAxis* errorAxis() const { return errorAxis_; }
   QValueAxis* rateAxis() const { return rateAxis_; }
 
@@ -37,6 +41,9 @@ class PhasePlotChart : public QChartView {
 
  private:
   void applyTicks();
+  QPen curvePen(const SeriesStyle& style) const;
+  bool printLook_ = false;
+  std::vector<SeriesStyle> styles_;
   QValueAxis* errorAxis_;
   QValueAxis* rateAxis_;
   std::vector<QLineSeries*> curves_;
