@@ -1,7 +1,6 @@
 #include "armlab/widgets/phase_plot_chart.hpp"
 
 #include <QChart>
-#include <QGraphicsLayout>
 #include <QLegend>
 #include <QLineSeries>
 #include <QPen>
@@ -15,25 +14,7 @@ PhasePlotChart::PhasePlotChart(QWidget* parent)
     // Built with its chart (QChartView(parent) makes a default chart that setChart() would leak, issue 18).
     : QChartView(new QChart, parent), errorAxis_(new QValueAxis), rateAxis_(new QValueAxis) {
   QChart* chart = this->chart();
-  chart->setMargins(QMargins(4, 2, 4, 2));
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  chart->legend()->setFont(QFont(font().family(), 8));
-  QFont titleFont = chart->titleFont();
-  titleFont.setPointSize(9);
-  titleFont.setBold(true);
-  chart->setTitleFont(titleFont);
-  for (QValueAxis* axis : {errorAxis_, rateAxis_}) {
-    QFont axisFont = axis->labelsFont();
-    axisFont.setPointSize(8);
-    axis->setLabelsFont(axisFont);
-    axis->setTitleFont(axisFont);
-  }
-  chart->addAxis(errorAxis_, Qt::AlignBottom);
-  chart->addAxis(rateAxis_, Qt::AlignLeft);
-  // As the time charts: readable ticks instead of Qt's elision, and a legend without frame margins.
-  for (QValueAxis* axis : {errorAxis_, rateAxis_}) axis->setTruncateLabels(false);
-  chart->legend()->setContentsMargins(0, 0, 0, 0);
-  if (QGraphicsLayout* entries = chart->legend()->layout()) entries->setContentsMargins(0, 0, 0, 0);
+  applyChartLook(chart, font().family(), errorAxis_, rateAxis_);  // the time charts' look, readable ticks
   setRenderHint(QPainter::Antialiasing, false);  // as the live time charts: exports turn it on
   setMinimumSize(220, 150);
   connect(chart, &QChart::plotAreaChanged, this, &PhasePlotChart::applyTicks);
@@ -49,7 +30,7 @@ void PhasePlotChart::setCurves(const std::vector<SeriesStyle>& styles) {
   for (const SeriesStyle& style : styles) {
     auto* s = new QLineSeries;
     s->setName(style.name);
-    s->setPen(curvePen(style));
+    s->setPen(TimeSeriesChart::linePen(style, printLook_));
     chart()->addSeries(s);
     s->attachAxis(errorAxis_);
     s->attachAxis(rateAxis_);
@@ -57,19 +38,11 @@ void PhasePlotChart::setCurves(const std::vector<SeriesStyle>& styles) {
   }
 }
 
-QPen PhasePlotChart::curvePen(const SeriesStyle& style) const {
-  QPen pen(style.colour);
-  // Live: cosmetic 1 px, the raster engine's fast path (TimeSeriesChart::linePen); files: 1.6 px.
-  pen.setWidthF(printLook_ ? 1.6 : 0.0);
-  if (style.dashed) pen.setStyle(Qt::DashLine);
-  return pen;
-}
-
 void PhasePlotChart::setPrintLook(bool on) {
   if (printLook_ == on) return;
   printLook_ = on;
   setRenderHint(QPainter::Antialiasing, on);
-  for (std::size_t i = 0; i < curves_.size() && i < styles_.size(); ++i) curves_[i]->setPen(curvePen(styles_[i]));
+  for (std::size_t i = 0; i < curves_.size() && i < styles_.size(); ++i) curves_[i]->setPen(TimeSeriesChart::linePen(styles_[i], printLook_));
 }
 
 void PhasePlotChart::setPoints(int index, const QList<QPointF>& points) {

@@ -41,7 +41,6 @@ class PhasePlotChart : public QChartView {
 
  private:
   void applyTicks();
-  QPen curvePen(const SeriesStyle& style) const;
   bool printLook_ = false;
   std::vector<SeriesStyle> styles_;
   QValueAxis* errorAxis_;

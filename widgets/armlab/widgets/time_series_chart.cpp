@@ -18,37 +18,41 @@
 
 namespace armlab::widgets {
 
+void applyChartLook(QChart* chart, const QString& fontFamily, QValueAxis* horizontal, QValueAxis* vertical) {
+  chart->setMargins(QMargins(4, 2, 4, 2));
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->legend()->setFont(QFont(fontFamily, 8));
+  // The legend's frame margins made a 15 px line of entries 39 px high, taken from the plot of a short chart.
+  chart->legend()->setContentsMargins(0, 0, 0, 0);
+  if (QGraphicsLayout* entries = chart->legend()->layout()) entries->setContentsMargins(0, 0, 0, 0);
+  QFont titleFont = chart->titleFont();
+  titleFont.setPointSize(9);
+  titleFont.setBold(true);
+  chart->setTitleFont(titleFont);
+  for (QValueAxis* axis : {horizontal, vertical}) {
+    QFont axisFont = axis->labelsFont();
+    axisFont.setPointSize(8);
+    axis->setLabelsFont(axisFont);
+    axis->setTitleFont(axisFont);
+    // Qt Charts elides a tick label to "…" when it exceeds the axis' length over the tick count, or when the layout
+    // squeezes an axis to its 40 % share of a short chart (seen at 1280×720 on every chart). The ticks are spaced
+    // so that their labels never overlap (TimeSeriesChart::readableTickStep) instead.
+    axis->setTruncateLabels(false);
+  }
+  chart->addAxis(horizontal, Qt::AlignBottom);
+  chart->addAxis(vertical, Qt::AlignLeft);
+}
+
 TimeSeriesChart::TimeSeriesChart(const QString& title, const QString& valueAxisTitle, QWidget* parent)
     // The view is built with its chart: QChartView(parent) makes a default QChart of its own, and setChart()
     // releases that one without deleting it (Qt's documentation), which leaked a whole chart per view (issue 18).
     : QChartView(new QChart, parent), timeAxis_(new QValueAxis), valueAxis_(new QValueAxis) {
   QChart* chart = this->chart();
   chart->setTitle(title);
-  chart->setMargins(QMargins(4, 2, 4, 2));
-  chart->legend()->setAlignment(Qt::AlignBottom);
-  chart->legend()->setFont(QFont(font().family(), 8));
-  QFont titleFont = chart->titleFont();
-  titleFont.setPointSize(9);
-  titleFont.setBold(true);
-  chart->setTitleFont(titleFont);
   timeAxis_->setTitleText("t [s]");
   valueAxis_->setTitleText(valueAxisTitle);
-  for (QValueAxis* axis : {timeAxis_, valueAxis_}) {
-    QFont axisFont = axis->labelsFont();
-    axisFont.setPointSize(8);
-    axis->setLabelsFont(axisFont);
-    axis->setTitleFont(axisFont);
-  }
   timeAxis_->setRange(0, followWindow_);
-  chart->addAxis(timeAxis_, Qt::AlignBottom);
-  chart->addAxis(valueAxis_, Qt::AlignLeft);
-  // Qt Charts elides a tick label to "…" when it exceeds the axis' length over the tick count, or when the layout
-  // squeezes an axis to its 40 % share of a short chart (seen at 1280×720 on every chart). The ticks here are
-  // spaced so that their labels never overlap (readableTickStep), so Qt's elision is off; the legend's frame
-  // margins go too (a 15 px line of entries took 39 px), which leaves the plot the room.
-  for (QValueAxis* axis : {timeAxis_, valueAxis_}) axis->setTruncateLabels(false);
-  chart->legend()->setContentsMargins(0, 0, 0, 0);
-  if (QGraphicsLayout* entries = chart->legend()->layout()) entries->setContentsMargins(0, 0, 0, 0);
+  applyChartLook(chart, font().family(), timeAxis_, valueAxis_);
   // Live drawing without antialiasing: it costs several times the paint time at ~2 points per pixel column
   // (docs/gui.md); exports switch it on with the print look (chart_export.cpp).
   setRenderHint(QPainter::Antialiasing, false);

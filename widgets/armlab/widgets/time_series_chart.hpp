@@ -40,6 +40,12 @@ struct SeriesStyle {
   bool inLegend = true;
 };
 
+/// The workbench charts' look, shared by the time charts and the phase plot: small margins, the legend below without
+/// its frame margins (a 15 px line of entries took 39 px), 9 pt bold title, 8 pt axes, and Qt's elision of tick
+/// labels off (their ticks are spaced for them instead: TimeSeriesChart::readableTickStep). `horizontal` and
+/// `vertical` are added to the chart at the bottom and the left.
+void applyChartLook(QChart* chart, const QString& fontFamily, QValueAxis* horizontal, QValueAxis* vertical);
+
 class TimeSeriesChart : public QChartView {
   Q_OBJECT
  public:
@@ -124,6 +130,8 @@ class TimeSeriesChart : public QChartView {
   /// Dynamic 1-2-5 ticks anchored at 0 for `axis`' range, readable along `pixels` (readableTickStep), labels
   /// formatted to match: for any chart's value axis (the phase plot, the Robustness tab).
   static void applyReadableTicks(QValueAxis* axis, int ticks, double pixels);
+  /// A curve's pen: live, a cosmetic 1 px line (the raster engine's fast path); print look (files), 1.6 px.
+  static QPen linePen(const SeriesStyle& style, bool printLook);
   /// Width of the plot area in pixels: the decimation's column count.
   int plotColumns() const;
   /// Value units per pixel on the value axis (for the decimation's flat tolerance).
@@ -162,7 +170,6 @@ class TimeSeriesChart : public QChartView {
   void showSpikeNote();
   /// The range (and tick count) fitValueAxis(low, high) would set; false if it would keep the axis as it is.
   bool fittedValueRange(double low, double high, double& min, double& max, int& ticks) const;
-  static QPen linePen(const SeriesStyle& style, bool printLook);
   QValueAxis* timeAxis_;
   QValueAxis* valueAxis_;
   std::vector<QLineSeries*> settled_, live_;
