@@ -12,6 +12,7 @@
 #include <QFileInfo>
 #include <QFontMetricsF>
 #include <QLineSeries>
+#include <QLogValueAxis>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTabWidget>
@@ -23,6 +24,7 @@
 #include <set>
 
 #include "armlab/scenario/presets.hpp"
+#include "armlab/widgets/metrics_panel.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 #include "chart_area.hpp"
 #include "gui_test_support.hpp"
@@ -245,6 +247,14 @@ TEST(ChartSignals, TickLabelsAreWholeAt1280x720And1600x1000) {
         EXPECT_GE(tickValues(chart->valueAxis()).size(), 3u) << chart->objectName().toStdString() << ", plot " << plot.height() << " px";
       }
     EXPECT_EQ(checked, 6) << size.width();
+    // The IAE bars' log axis: a label per decade, each the font's height (plus 2 px) from the next.
+    const QLogValueAxis* iae = window->metricsPanel()->iaeAxis();
+    const double plotHeight = window->metricsPanel()->barChart()->chart()->plotArea().height();
+    const double decades = std::log10(iae->max() / iae->min());
+    EXPECT_FALSE(iae->labelsTruncated()) << size.width();
+    EXPECT_GE(plotHeight / decades, QFontMetricsF(iae->labelsFont()).height() + 2)
+        << size.width() << ": " << decades << " decades on " << plotHeight << " px";
+    EXPECT_GE(decades, 2.0) << "still a log scale";
   }
 }
 

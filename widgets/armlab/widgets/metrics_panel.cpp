@@ -10,6 +10,8 @@
 #include <QHeaderView>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <QFontMetricsF>
+#include <QGraphicsLayout>
 #include <QLogValueAxis>
 #include <algorithm>
 #include <cmath>
@@ -45,6 +47,9 @@ MetricsPanel::MetricsPanel(QWidget* parent) : QWidget(parent), table_(new QTable
   chart->setMargins(QMargins(2, 2, 2, 2));
   chart->legend()->setAlignment(Qt::AlignBottom);
   chart->legend()->setFont(QFont(font().family(), 8));
+  // The legend without its frame margins (39 → 21 px), as the time charts (applyChartLook): the bars get the room.
+  chart->legend()->setContentsMargins(0, 0, 0, 0);
+  if (QGraphicsLayout* entries = chart->legend()->layout()) entries->setContentsMargins(0, 0, 0, 0);
   chart->setAnimationOptions(QChart::NoAnimation);
   // No antialiasing: the bars and grid lines are axis-aligned rectangles, and antialiased repaints of the chart
   // (each time a bar grows by a pixel, a quarter of the frames) cost 0.8 ms median, up to 5 ms (docs/gui-engineering.md).
@@ -91,6 +96,9 @@ void MetricsPanel::setControllers(const QStringList& labels, const std::vector<Q
   const bool anyPrismatic = std::find(jointTypes_.begin(), jointTypes_.end(), JointType::prismatic) != jointTypes_.end();
   barAxis_->setTitleText(anyPrismatic ? tr("IAE [rad·s; m·s prismatic], log scale") : tr("IAE [rad·s], log scale"));
   barAxis_->setLabelFormat("%g");
+  // Qt elides a label taller than the plot's height over the label count (every decade label was "…" at
+  // 1280×720); the decades shown are limited to those whose labels stand clear of each other instead (setLiveIae).
+  barAxis_->setTruncateLabels(false);
   decadeLow_ = kInitialLogFloor, decadeHigh_ = 1.0;
   setDecadeRange(barAxis_, decadeLow_, decadeHigh_);
   QFont axisFont = barAxis_->labelsFont();
@@ -146,7 +154,14 @@ void MetricsPanel::setLiveIae(const std::vector<std::vector<double>>& iae, bool 
     const double high = std::pow(10.0, std::ceil(std::log10(highest * 1.0001)));
     // At most kMaxDecades: CTC on an exact model has an IAE of 1e-13, and 14 decade labels in a short panel were
     // all elided to "…" (a PUMA comparison at 1280×720); bars below the floor are drawn at it (the table has them).
-    const double low = std::max(std::pow(10.0, std::floor(std::log10(lowest))), high * std::pow(10.0, -kMaxDecades));
+    // Fewer on a short plot: one label per decade, each the font's height plus 2 px apart.
+    double decades = kMaxDecades;
+    const double plotHeight = barView_->chart()->plotArea().height();
+    if (plotHeight > 0) {
+      const double labelPitch = QFontMetricsF(barAxis_->labelsFont()).height() + 2.0;
+      decades = std::clamp(std::floor(plotHeight / labelPitch) - 1.0, 1.0, kMaxDecades);
+    }
+    const double low = std::max(std::pow(10.0, std::floor(std::log10(lowest))), high * std::pow(10.0, -decades));
     if (low != decadeLow_ || std::max(high, 10.0 * low) != decadeHigh_) {
       decadeLow_ = low, decadeHigh_ = std::max(high, 10.0 * low);
       setDecadeRange(barAxis_, decadeLow_, decadeHigh_);
