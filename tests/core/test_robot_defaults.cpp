@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
+#include <utility>
 
 #include <cmath>
 
@@ -26,23 +28,35 @@ Scenario opening(const std::string& controller) {
 // Every controller on every robot, from the opening scenario moved to the robot: it runs 2 s without diverging, and
 // the strong trackers (CTC, SMC with boundary layer, hybrid) hold every joint within 1e-3 after the first second.
 // The adaptive PD-SMC runs on every robot too (the general chain's regressor, docs/serial_chains.md).
-// The shipped URDF robots (puma560_urdf, ur5e, panda_like, scara_urdf) are left out: with these inertia-scaled
-// defaults several laws diverge on them within 10 ms (the PUMA file without its armature leaves a wrist of tiny
-// inertia) — a known gap of the window's robot defaults, stated in docs/gui.md; their tracking under every law with
-// bandwidth-tuned gains is tested in tests/dynamics (EveryController*).
+// The shipped URDF robots (puma560_urdf, ur5e, panda_like, scara_urdf) take their defaults from a closed-loop
+// bandwidth on joint sines off the middle of the limits (urdfJointSines): with the 2-link gains scaled by M_jj / M_ref
+// the adaptive law diverged on the UR5e, and on the Panda-like arm PID, adaptive PD-SMC and HJI diverged at the
+// middle pose (q2 = 0 aligns joints 1 and 3). Left: on the PUMA file (no armature in URDF, a wrist of tiny inertia)
+// the per-joint laws without the model (PID, P-SMC, HJI, RBF) still diverge within 3 ms at 1 kHz, torque on joint 4
+// reaching joint 6 through M⁻¹; stated in docs/gui.md. The boundary-layer SMC holds the URDF arms within 1e-2 (its
+// band is φ / c of the bandwidth-sized slope), the exact-model laws within 1e-3.
+const std::set<std::pair<std::string, std::string>> kKnownToDiverge = {
+    {"puma560_urdf", "pid"}, {"puma560_urdf", "psmc"}, {"puma560_urdf", "hji_nn"}, {"puma560_urdf", "rbf_ctc"}};
+
 TEST(RobotDefaults, EveryControllerRunsOnEveryRobot) {
   const std::vector<std::string> urdfRobots = shippedUrdfRobotNames();
   for (const RobotInfo& robot : robotKinds())
     for (const ControllerInfo& controller : controllerKinds()) {
-      if (std::find(urdfRobots.begin(), urdfRobots.end(), robot.kind) != urdfRobots.end()) continue;
       std::vector<std::string> dropped;
       const Scenario moved = scenarioForRobot(opening(controller.kind), robot.kind, &dropped);
       ASSERT_TRUE(dropped.empty()) << robot.kind << " " << controller.kind << ": " << dropped.front();
       const RunResult result = runScenario(moved, 0);
+      if (kKnownToDiverge.count({robot.kind, controller.kind})) {
+        // Still the gap it was: if this starts to pass, the list and docs/gui.md are out of date.
+        EXPECT_EQ(result.status, SimulationStatus::Diverged) << robot.kind << " " << controller.kind;
+        continue;
+      }
       EXPECT_EQ(result.status, SimulationStatus::Finished) << robot.kind << " " << controller.kind << ": " << result.message;
       if (controller.kind != "ctc" && controller.kind != "smc_sat" && controller.kind != "hybrid") continue;
+      const bool urdf = std::find(urdfRobots.begin(), urdfRobots.end(), robot.kind) != urdfRobots.end();
+      const double bound = urdf && controller.kind == "smc_sat" ? 1e-2 : 1e-3;
       for (std::size_t j = 0; j < result.metrics.joints.size(); ++j)
-        EXPECT_LT(result.metrics.joints[j].maxErrorAfterSettling, 1e-3)
+        EXPECT_LT(result.metrics.joints[j].maxErrorAfterSettling, bound)
             << robot.kind << " " << controller.kind << " joint " << j + 1;
     }
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "armlab/control/registry.hpp"
+#include "armlab/model/robot_library.hpp"
 #include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/sim/simulator.hpp"
@@ -64,6 +65,37 @@ TrajectorySpec jointSines(const DynamicsModel& model) {
   }
   sines.frequency = {1.0};
   return sines;
+}
+
+}  // namespace
+
+TrajectorySpec urdfJointSines(const DynamicsModel& model) {
+  TrajectorySpec sines;
+  sines.kind = "sines";
+  const auto* chain = dynamic_cast<const SerialChainDynamics*>(&model);
+  for (int j = 0; j < model.dof(); ++j) {
+    double offset = 0.0;
+    if (chain) {
+      const DhJoint& joint = chain->chain().joint(j);
+      const double middle = 0.5 * (joint.lowerLimit + joint.upperLimit);
+      // Revolute joints half a radian off the middle: the middle is often a singular pose (the Panda's q2 = 0 lines
+      // up joints 1 and 3 and leaves M a nearly massless mode that per-joint torque gains drive unstable at 1 kHz).
+      const double low = joint.lowerLimit + 0.25, high = std::max(low, joint.upperLimit - 0.25);
+      offset = joint.type == JointType::revolute ? std::clamp(middle + 0.5, low, high) : middle;
+    }
+    sines.offset.push_back(offset);
+  }
+  sines.amplitude = {0.2};
+  sines.frequency = {1.0};
+  return sines;
+}
+
+namespace {
+
+/// The URDF robots: shipped ones and kind "urdf".
+bool fromBandwidthKind(const std::string& kind) {
+  const std::vector<std::string> urdfKinds = shippedUrdfRobotNames();
+  return kind == "urdf" || std::find(urdfKinds.begin(), urdfKinds.end(), kind) != urdfKinds.end();
 }
 
 template <typename T>
@@ -149,7 +181,7 @@ Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::ve
     if (kind == "two_link") {
       s.trajectory = TrajectorySpec{};  // (4.103)-(4.104), the thesis's own
     } else {
-      s.trajectory = jointSines(*model);
+      s.trajectory = fromBandwidthKind(kind) ? urdfJointSines(*model) : jointSines(*model);
     }
   }
   // q_d(0): where a run from rest starts, and where the inertias are taken.
@@ -162,10 +194,21 @@ Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::ve
   if (kind == "two_link" && s.robot.parameterForm == "lumped") s.perturbations.uncertainty.linkMassPercent.clear();
   resizeTo(s.perturbations.disturbance.expressions, n, std::string("0"));
 
+  // URDF robots get every law's gains from one closed-loop bandwidth (10 rad/s, ζ = 1, as their presets), scaled
+  // by each joint's inertia at q_d(0) (bandwidth_gains.hpp): the 2-link-arm gains scaled by M_jj / M_ref diverged
+  // within 10 ms on the PUMA file, whose wrist (no armature in URDF) is tiny, and the adaptive law on the UR5e.
+  const bool fromBandwidth = fromBandwidthKind(kind);
   std::vector<ControllerSpec> kept;
   for (ControllerSpec controller : s.controllers) {
     try {
-      controller.parameters = robotGains(controller.kind, *model, start.position);
+      if (fromBandwidth) {
+        controller.parameters.clear();
+        controller.tuningBandwidth = kUrdfDefaultBandwidth;
+        controller.tuningDampingRatio = 1.0;
+      } else {
+        controller.parameters = robotGains(controller.kind, *model, start.position);
+        controller.tuningBandwidth = 0.0;
+      }
       // A controller that cannot run on this robot (the adaptive PD-SMC's regressor is the 2-link arm's) is dropped.
       Scenario single = s;
       single.controllers = {controller};

@@ -38,17 +38,27 @@ std::map<std::string, std::vector<double>> robotGains(const std::string& control
                                                      ConstVectorRef q);
 
 /// `base` moved to robot `kind` with defaults that run on it:
-/// - the trajectory: kept if it has the robot's joint count (the thesis trajectories have two), else joint sines
+/// - the trajectory: kept if it has the robot's joint count (the thesis trajectories have two), else on a URDF robot
+///   urdfJointSines, on the others joint sines
 ///   q_j = o_j + a_j sin t with o_j = 0 if inside the limits (else their middle) and a_j = min(0.3 rad, a quarter of
 ///   the range) for a revolute joint; a prismatic joint moves a_j = min(0.1 m, a tenth of its stroke) about
 ///   lower limit + 3 a_j;
 /// - the initial condition: "trajectory" stays; "rest" starts at q_d(0) (no step at t = 0);
 /// - per-joint lists (link mass %, disturbance expressions) resized to the joint count; robot parameters dropped
 ///   (they describe the 2-link arm only);
-/// - every controller's gains back to their defaults on this robot (robotGains at q_d(0));
+/// - every controller's gains back to their defaults on this robot: robotGains at q_d(0), or on a URDF robot (a
+///   shipped one or kind "urdf") gains from the closed-loop bandwidth kUrdfDefaultBandwidth with ζ = 1
+///   (`controllers[i].tuning`);
 /// - a controller that cannot run on the robot (the adaptive PD-SMC's regressor is the 2-link arm's) is dropped,
 ///   its reason appended to `dropped`; if none is left, CTC.
 /// Throws InputError if `kind` is unknown.
+/// The URDF robots' default trajectory: q_j = o_j + 0.2 sin t, revolute o_j half a radian above the middle of the
+/// limits (kept 0.25 rad inside them), prismatic at the middle of the stroke.
+TrajectorySpec urdfJointSines(const DynamicsModel& model);
+
+/// ω (rad/s) of the URDF robots' default gains: the bandwidth of their presets (s4_6_1_ur5e, s4_14_ur5e, …).
+constexpr double kUrdfDefaultBandwidth = 10.0;
+
 Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::vector<std::string>* dropped = nullptr);
 
 }  // namespace armlab
