@@ -55,6 +55,9 @@ set_source_files_properties(
 find_package(TBB REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 target_link_libraries(armlab_core PUBLIC TBB::tbb PRIVATE PkgConfig::MATIO)
+# Gain tuning (issue 15, tune/): NLopt's derivative-free local and global optimisers (Debian libnlopt-cxx-dev).
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
+target_link_libraries(armlab_core PRIVATE PkgConfig::NLOPT)
 # Sweep presets: resources/sweeps/*.json embedded like the scenario presets.
 armlab_embed(sweep_presets ${PROJECT_SOURCE_DIR}/resources/sweeps json armlab/sweep/sweep_presets.hpp EmbeddedPreset
              embeddedSweepPresets)

@@ -10,7 +10,7 @@ PACKAGES=(
   libmuparser-dev nlohmann-json3-dev liborocos-kdl-dev libmatio-dev
   liburdfdom-dev libkdl-parser-dev libdart-dev libdart-utils-urdf-dev
   xvfb xauth imagemagick x11-utils
-  libtbb-dev libopenmpi-dev openmpi-bin
+  libtbb-dev libopenmpi-dev openmpi-bin libnlopt-cxx-dev
   octave python3-scipy poppler-utils librsvg2-bin
   clang libclang-rt-14-dev
 )

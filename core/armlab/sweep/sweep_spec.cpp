@@ -28,10 +28,11 @@ std::string formatNumber(double x) {
 }
 
 /// Checks that an object has only the allowed keys, naming the first other one.
-void rejectUnknownKeys(const Json& object, const std::set<std::string>& allowed, const std::string& path) {
+void rejectUnknownKeys(const Json& object, const std::set<std::string>& allowed, const std::string& path,
+                       const std::string& owner = "sweep") {
   for (auto it = object.begin(); it != object.end(); ++it)
     if (!allowed.count(it.key()))
-      throw InputError("sweep: unknown key \"" + (path.empty() ? it.key() : path + "." + it.key()) + "\"");
+      throw InputError(owner + ": unknown key \"" + (path.empty() ? it.key() : path + "." + it.key()) + "\"");
 }
 
 double numberAt(const Json& object, const std::string& key, const std::string& path) {
@@ -301,6 +302,54 @@ Scenario scenarioWithValues(const SweepSpec& spec, const std::vector<double>& va
   return parseScenario(json.dump());
 }
 
+BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::string& baseFolder,
+                               const std::string& owner) {
+  const Json base = Json::parse(baseJsonText);
+  require(base.is_object(), owner + ": base must be an object: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
+  BaseScenario result;
+  rejectUnknownKeys(base, {"preset", "file", "scenario", "set"}, "base", owner);
+  require(base.contains("preset") + base.contains("file") + base.contains("scenario") == 1,
+          owner + ": base needs exactly one of preset, file, scenario");
+  try {
+    if (base.contains("preset")) {
+      require(base.at("preset").is_string(), owner + ": base.preset must be a string");
+      result.scenario = loadPreset(base.at("preset").get<std::string>());
+      result.description = "preset " + base.at("preset").get<std::string>();
+    } else if (base.contains("file")) {
+      require(base.at("file").is_string(), owner + ": base.file must be a string");
+      std::filesystem::path file(base.at("file").get<std::string>());
+      if (file.is_relative()) file = std::filesystem::path(baseFolder) / file;
+      result.scenario = loadScenario(file.string());
+      result.description = "file " + base.at("file").get<std::string>();
+    } else {
+      result.scenario = parseScenario(base.at("scenario").dump());
+      result.description = "inline scenario";
+    }
+  } catch (const InputError& error) {
+    throw InputError(std::string(owner + ": base: ") + error.what());
+  }
+  if (base.contains("set")) {
+    // Fixed changes to the base by key path, before any factor (e.g. a sine disturbance in place of the preset's
+    // staged one, so that its amplitudes can be factors).
+    const Json& set = base.at("set");
+    require(set.is_object(), owner + ": base.set must be an object of key path: value");
+    OrderedJson scenarioJson = OrderedJson::parse(serializeScenario(result.scenario));
+    for (auto it = set.begin(); it != set.end(); ++it) {
+      try {
+        setAtPath(scenarioJson, it.key(), OrderedJson::parse(it.value().dump()));
+      } catch (const InputError& error) {
+        throw InputError(owner + ": base.set." + it.key() + ": " + error.what());
+      }
+    }
+    try {
+      result.scenario = parseScenario(scenarioJson.dump());
+    } catch (const InputError& error) {
+      throw InputError(std::string(owner + ": base.set: ") + error.what());
+    }
+  }
+  return result;
+}
+
 SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder) {
   Json json;
   try {
@@ -328,47 +377,9 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
 
   require(json.contains("base") && json.at("base").is_object(),
           "sweep: base is required: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
-  const Json& base = json.at("base");
-  rejectUnknownKeys(base, {"preset", "file", "scenario", "set"}, "base");
-  require(base.contains("preset") + base.contains("file") + base.contains("scenario") == 1,
-          "sweep: base needs exactly one of preset, file, scenario");
-  try {
-    if (base.contains("preset")) {
-      require(base.at("preset").is_string(), "sweep: base.preset must be a string");
-      spec.base = loadPreset(base.at("preset").get<std::string>());
-      spec.baseDescription = "preset " + base.at("preset").get<std::string>();
-    } else if (base.contains("file")) {
-      require(base.at("file").is_string(), "sweep: base.file must be a string");
-      std::filesystem::path file(base.at("file").get<std::string>());
-      if (file.is_relative()) file = std::filesystem::path(baseFolder) / file;
-      spec.base = loadScenario(file.string());
-      spec.baseDescription = "file " + base.at("file").get<std::string>();
-    } else {
-      spec.base = parseScenario(base.at("scenario").dump());
-      spec.baseDescription = "inline scenario";
-    }
-  } catch (const InputError& error) {
-    throw InputError(std::string("sweep: base: ") + error.what());
-  }
-  if (base.contains("set")) {
-    // Fixed changes to the base by key path, before any factor (e.g. a sine disturbance in place of the preset's
-    // staged one, so that its amplitudes can be factors).
-    const Json& set = base.at("set");
-    require(set.is_object(), "sweep: base.set must be an object of key path: value");
-    OrderedJson scenarioJson = OrderedJson::parse(serializeScenario(spec.base));
-    for (auto it = set.begin(); it != set.end(); ++it) {
-      try {
-        setAtPath(scenarioJson, it.key(), OrderedJson::parse(it.value().dump()));
-      } catch (const InputError& error) {
-        throw InputError("sweep: base.set." + it.key() + ": " + error.what());
-      }
-    }
-    try {
-      spec.base = parseScenario(scenarioJson.dump());
-    } catch (const InputError& error) {
-      throw InputError(std::string("sweep: base.set: ") + error.what());
-    }
-  }
+  BaseScenario base = parseBaseScenario(json.at("base").dump(), baseFolder, "sweep");
+  spec.base = std::move(base.scenario);
+  spec.baseDescription = std::move(base.description);
   spec.baseScenarioJson = serializeScenario(spec.base);
   spec.joints = buildSimulation(spec.base, 0).nominal->dof();
 

@@ -50,6 +50,15 @@ struct SweepSpec {
   int controllerCount() const { return static_cast<int>(base.controllers.size()); }
 };
 
+/// A spec's "base": {"preset": NAME} | {"file": PATH} | {"scenario": {...}}, with optional "set": {key path: value}
+/// applied on top. Shared by sweep and tune specifications; errors start "<owner>: base".
+struct BaseScenario {
+  Scenario scenario;
+  std::string description;  ///< "preset s4_6_2_noise", "file base.json" or "inline scenario"
+};
+BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::string& baseFolder,
+                               const std::string& owner);
+
 /// Parses a sweep specification; `baseFolder` resolves a relative "base": {"file": ...}. Throws InputError
 /// "sweep: <key path>: <problem>" — a factor's errors name its path and distribution.
 SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder = ".");

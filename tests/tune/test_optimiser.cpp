@@ -1,0 +1,139 @@
+// The NLopt wrapper on objectives whose minimum is known in closed form, for every local and global method the
+// tuning spec accepts; the history it keeps; determinism for a fixed seed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "armlab/tune/optimiser.hpp"
+#include "armlab/util/error.hpp"
+
+namespace {
+
+using armlab::tune::minimise;
+using armlab::tune::OptimiserSettings;
+
+/// ISE of a PD loop on a double integrator, ẍ = −kp x − kd ẋ from x(0) = 1, ẋ(0) = 0: from the Lyapunov equation
+/// AᵀP + PA = −diag(1, 0), ∫x² dt = P₁₁ = (kd² + kp) / (2 kp kd); plus a gain penalty ρ kp. For fixed kp the ISE is
+/// least at kd = √kp, where it is 1/√kp, so the cost 1/√kp + ρ kp is least at kp* = (2ρ)^(−2/3), kd* = √kp*.
+/// With ρ = 1/16: kp* = 4, kd* = 2, cost 0.75.
+constexpr double kRho = 1.0 / 16.0;
+double pdCost(const std::vector<double>& gains) {
+  const double kp = gains[0], kd = gains[1];
+  return (kd * kd + kp) / (2.0 * kp * kd) + kRho * kp;
+}
+
+OptimiserSettings pdSettings(const std::string& algorithm, int evaluations) {
+  OptimiserSettings s;
+  s.algorithm = algorithm;
+  s.lower = {0.5, 0.2};
+  s.upper = {20.0, 10.0};
+  s.start = {15.0, 0.5};  // far from the optimum, in the under-damped corner
+  s.maxEvaluations = evaluations;
+  s.seed = 7;
+  s.relativeTolerance = 1e-10;
+  return s;
+}
+
+struct Case {
+  const char* algorithm;
+  int evaluations;
+  double tolerance;  // on each gain, absolute: the stated accuracy of the method at this budget
+};
+
+class ClosedFormOptimum : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ClosedFormOptimum, PdGainsOnADoubleIntegratorReachTheAnalyticMinimum) {
+  const Case c = GetParam();
+  const auto result = minimise(pdCost, pdSettings(c.algorithm, c.evaluations));
+  EXPECT_NEAR(result.best[0], 4.0, c.tolerance) << c.algorithm;
+  EXPECT_NEAR(result.best[1], 2.0, c.tolerance) << c.algorithm;
+  EXPECT_NEAR(result.bestCost, 0.75, 1e-3) << c.algorithm;
+  EXPECT_LE(static_cast<int>(result.evaluations.size()), c.evaluations);
+  // The history: the start first, numbered from 1, and the best is the least cost in it.
+  ASSERT_FALSE(result.evaluations.empty());
+  EXPECT_EQ(result.evaluations.front().parameters, pdSettings(c.algorithm, 1).start);
+  double least = INFINITY;
+  for (std::size_t i = 0; i < result.evaluations.size(); ++i) {
+    EXPECT_EQ(result.evaluations[i].iteration, static_cast<int>(i) + 1);
+    least = std::min(least, result.evaluations[i].cost);
+  }
+  EXPECT_EQ(result.bestCost, least);
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, ClosedFormOptimum,
+                         ::testing::Values(Case{"LN_BOBYQA", 300, 1e-3}, Case{"LN_NELDERMEAD", 600, 1e-3},
+                                           Case{"LN_SBPLX", 600, 1e-3}, Case{"GN_CRS2_LM", 3000, 0.05},
+                                           Case{"GN_ISRES", 6000, 0.1}, Case{"GN_DIRECT_L", 3000, 0.05}),
+                         [](const auto& info) { return std::string(info.param.algorithm); });
+
+TEST(Optimiser, AMinimumOnABoundIsFound) {
+  // (x − 5)² + (y + 3)² on [0, 2] × [0, 2]: least at the corner (2, 0).
+  OptimiserSettings s;
+  s.lower = {0, 0};
+  s.upper = {2, 2};
+  s.start = {1, 1};
+  s.maxEvaluations = 200;
+  const auto result = minimise([](const std::vector<double>& x) { return std::pow(x[0] - 5, 2) + std::pow(x[1] + 3, 2); }, s);
+  EXPECT_NEAR(result.best[0], 2.0, 1e-6);
+  EXPECT_NEAR(result.best[1], 0.0, 1e-6);
+}
+
+TEST(Optimiser, AStochasticMethodRepeatsItsEvaluationsForAFixedSeedAndNotForAnother) {
+  auto run = [](std::uint64_t seed) {
+    OptimiserSettings s = pdSettings("GN_CRS2_LM", 200);
+    s.seed = seed;
+    return minimise(pdCost, s).evaluations;
+  };
+  const auto first = run(3), again = run(3), other = run(4);
+  ASSERT_EQ(first.size(), again.size());
+  for (std::size_t i = 0; i < first.size(); ++i) {
+    EXPECT_EQ(first[i].parameters, again[i].parameters);
+    EXPECT_EQ(first[i].cost, again[i].cost);
+  }
+  bool differs = first.size() != other.size();
+  for (std::size_t i = 1; !differs && i < first.size(); ++i) differs = first[i].parameters != other[i].parameters;
+  EXPECT_TRUE(differs);
+}
+
+TEST(Optimiser, TheBudgetIsNeverExceeded) {
+  const auto result = minimise(pdCost, pdSettings("GN_ISRES", 37));
+  EXPECT_EQ(result.evaluations.size(), 37u);
+  EXPECT_EQ(minimise(pdCost, pdSettings("LN_BOBYQA", 1)).evaluations.size(), 1u);
+}
+
+TEST(Optimiser, BadSettingsAreRejectedNamingTheProblem) {
+  auto message = [](OptimiserSettings s) {
+    try {
+      minimise(pdCost, s);
+    } catch (const armlab::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  OptimiserSettings s = pdSettings("LN_NOSUCH", 10);
+  EXPECT_NE(message(s).find("LN_NOSUCH"), std::string::npos);
+  s = pdSettings("LN_BOBYQA", 10);
+  s.start[0] = 100;
+  EXPECT_NE(message(s).find("outside its bounds"), std::string::npos);
+  s = pdSettings("LN_BOBYQA", 10);
+  s.lower[1] = NAN;
+  EXPECT_NE(message(s).find("finite bounds"), std::string::npos);
+  s = pdSettings("LN_BOBYQA", 0);
+  EXPECT_NE(message(s).find("evaluations"), std::string::npos);
+}
+
+TEST(Optimiser, ANonFiniteCostIsALogicErrorNotAResult) {
+  EXPECT_THROW(minimise([](const std::vector<double>&) { return NAN; }, pdSettings("LN_BOBYQA", 5)), std::logic_error);
+  // Also when NLopt made the call (its C++ wrapper would report a bare "nlopt failure"): the error is ours.
+  int calls = 0;
+  EXPECT_THROW(minimise([&](const std::vector<double>& x) { return ++calls > 3 ? NAN : pdCost(x); },
+                        pdSettings("LN_BOBYQA", 20)),
+               std::logic_error);
+}
+
+TEST(Optimiser, APopulationMethodKeepsToASmallBudget) {
+  // CRS2's first population is 10 (n + 1) = 30 points: a budget of 12 still stops at 12.
+  EXPECT_EQ(minimise(pdCost, pdSettings("GN_CRS2_LM", 12)).evaluations.size(), 12u);
+}
+
+}  // namespace
