@@ -5,6 +5,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "armlab/tune/tune_spec.hpp"
 #include "armlab/util/error.hpp"
@@ -114,6 +115,21 @@ TEST(TuneSpec, ARobustCostIsTheMeanOrQuantileOverTheDrawsWhateverTheThreadCount)
   EXPECT_NE(costs.front(), costs.back());  // the factor really changes the run
   EXPECT_NE(errorOf("{" + common + R"(, "statistic": "quantile", "quantile": 1.5}})").find("robust.quantile"),
             std::string::npos);
+}
+
+TEST(TuneSpec, TheShippedSpecsParseAndTuneTheirNamedControllerFromItsPrintedGains) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(ARMLAB_TUNING_DIR)) {
+    if (entry.path().extension() != ".json") continue;
+    ++count;
+    TuneSpec spec;
+    ASSERT_NO_THROW(spec = loadTuneSpec(entry.path().string())) << entry.path();
+    // No start is given: the printed gains of the base are where each tuning begins.
+    const SimulationSetup setup = buildSimulation(candidateScenario(spec, spec.optimiser.start), 0);
+    for (const auto& parameter : spec.parameters)
+      EXPECT_EQ(setup.controller->parameters().value(parameter.name + "1"), parameter.start) << entry.path();
+  }
+  EXPECT_GE(count, 8);
 }
 
 }  // namespace
