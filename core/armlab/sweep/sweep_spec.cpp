@@ -13,6 +13,7 @@
 #include "armlab/perturbation/disturbance.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/util/json_checks.hpp"
 
 namespace armlab::sweep {
 
@@ -20,20 +21,6 @@ using Json = nlohmann::json;
 using OrderedJson = nlohmann::ordered_json;
 
 namespace {
-
-std::string formatNumber(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
-
-/// Checks that an object has only the allowed keys, naming the first other one.
-void rejectUnknownKeys(const Json& object, const std::set<std::string>& allowed, const std::string& path,
-                       const std::string& owner = "sweep") {
-  for (auto it = object.begin(); it != object.end(); ++it)
-    if (!allowed.count(it.key()))
-      throw InputError(owner + ": unknown key \"" + (path.empty() ? it.key() : path + "." + it.key()) + "\"");
-}
 
 double numberAt(const Json& object, const std::string& key, const std::string& path) {
   require(object.contains(key), "sweep: " + path + "." + key + " is required");
@@ -54,7 +41,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
   const std::string kind = json.at("kind").get<std::string>();
   Distribution d;
   if (kind == "uniform" || kind == "log_uniform") {
-    rejectUnknownKeys(json, {"kind", "min", "max"}, path);
+    rejectUnknownKeys(json, {"kind", "min", "max"}, path, "sweep");
     d.kind = kind == "uniform" ? DistributionKind::Uniform : DistributionKind::LogUniform;
     d.minimum = numberAt(json, "min", path);
     d.maximum = numberAt(json, "max", path);
@@ -62,7 +49,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
     require(d.kind == DistributionKind::Uniform || d.minimum > 0,
             "sweep: " + path + ": log_uniform needs min > 0 (" + d.describe() + ")");
   } else if (kind == "normal") {
-    rejectUnknownKeys(json, {"kind", "mean", "sd", "min", "max"}, path);
+    rejectUnknownKeys(json, {"kind", "mean", "sd", "min", "max"}, path, "sweep");
     d.kind = DistributionKind::Normal;
     d.mean = numberAt(json, "mean", path);
     d.deviation = numberAt(json, "sd", path);
@@ -74,7 +61,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
     require((d.maximum - d.mean) / d.deviation > -8 && (d.minimum - d.mean) / d.deviation < 8,
             "sweep: " + path + ": the truncation interval lies more than 8 sd from the mean (" + d.describe() + ")");
   } else if (kind == "list") {
-    rejectUnknownKeys(json, {"kind", "values"}, path);
+    rejectUnknownKeys(json, {"kind", "values"}, path, "sweep");
     d.kind = DistributionKind::List;
     require(json.contains("values") && json.at("values").is_array() && !json.at("values").empty(),
             "sweep: " + path + ".values must be a non-empty array of numbers");
@@ -83,7 +70,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
       d.values.push_back(v.get<double>());
     }
   } else if (kind == "grid") {
-    rejectUnknownKeys(json, {"kind", "min", "max", "points"}, path);
+    rejectUnknownKeys(json, {"kind", "min", "max", "points"}, path, "sweep");
     d.kind = DistributionKind::Grid;
     d.minimum = numberAt(json, "min", path);
     d.maximum = numberAt(json, "max", path);
@@ -358,7 +345,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
     throw InputError(std::string("sweep: malformed JSON: ") + error.what());
   }
   require(json.is_object(), "sweep: the specification must be a JSON object");
-  rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "");
+  rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "", "sweep");
   SweepSpec spec;
   if (json.contains("name")) {
     require(json.at("name").is_string(), "sweep: name must be a string");
@@ -389,7 +376,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
   for (std::size_t f = 0; f < factors.size(); ++f) {
     const std::string where = "factors[" + std::to_string(f) + "]";
     require(factors[f].is_object(), "sweep: " + where + " must be an object");
-    rejectUnknownKeys(factors[f], {"path", "distribution", "integer"}, where);
+    rejectUnknownKeys(factors[f], {"path", "distribution", "integer"}, where, "sweep");
     require(factors[f].contains("path") && factors[f].at("path").is_string(),
             "sweep: " + where + ".path must be a string (a scenario key path, e.g. perturbations.mass_percent)");
     Factor factor;
@@ -409,7 +396,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
 
   const Json design = json.contains("design") ? json.at("design") : Json::object();
   require(design.is_object(), "sweep: design must be an object");
-  rejectUnknownKeys(design, {"kind", "samples", "latin_hypercube"}, "design");
+  rejectUnknownKeys(design, {"kind", "samples", "latin_hypercube"}, "design", "sweep");
   const std::string kind = design.contains("kind") && design.at("kind").is_string()
                                ? design.at("kind").get<std::string>()
                                : (design.contains("kind") ? std::string("?") : std::string("monte_carlo"));

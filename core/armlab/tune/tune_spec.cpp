@@ -12,6 +12,7 @@
 
 #include "armlab/sweep/statistics.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/util/json_checks.hpp"
 
 namespace armlab::tune {
 
@@ -19,19 +20,7 @@ using Json = nlohmann::json;
 
 namespace {
 
-std::string formatNumber(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
-
-void rejectUnknownKeys(const Json& object, const std::set<std::string>& allowed, const std::string& path) {
-  for (auto it = object.begin(); it != object.end(); ++it)
-    if (!allowed.count(it.key()))
-      throw InputError("tune: unknown key \"" + (path.empty() ? it.key() : path + "." + it.key()) + "\"");
-}
-
-/// A finite number at `key`; NaN cannot be written in JSON, but ±1e999 overflows to ±inf and is refused here.
+/// A finite number at `key` (JSON has no NaN; an overflowing literal such as 1e999 fails at parsing, above).
 double numberAt(const Json& object, const std::string& key, const std::string& path) {
   const Json& value = object.at(key);
   require(value.is_number() && std::isfinite(value.get<double>()),
@@ -129,7 +118,7 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
     throw InputError(std::string("tune: a number overflows: ") + error.what());
   }
   require(json.is_object(), "tune: the specification must be a JSON object");
-  rejectUnknownKeys(json, {"name", "base", "controller", "parameters", "cost", "optimiser", "robust"}, "");
+  rejectUnknownKeys(json, {"name", "base", "controller", "parameters", "cost", "optimiser", "robust"}, "", "tune");
   TuneSpec spec;
   if (json.contains("name")) {
     require(json.at("name").is_string(), "tune: name must be a string");
@@ -154,7 +143,7 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
     const std::string where = "parameters[" + std::to_string(p) + "]";
     require(entry.is_object() && entry.contains("name") && entry.at("name").is_string(),
             "tune: " + where + " must be an object with a name (see 'armlab-cli controllers')");
-    rejectUnknownKeys(entry, {"name", "min", "max", "start"}, where);
+    rejectUnknownKeys(entry, {"name", "min", "max", "start"}, where, "tune");
     TunedParameter parameter;
     parameter.name = entry.at("name").get<std::string>();
     const std::string named = where + " (" + parameter.name + ")";
@@ -186,13 +175,13 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
 
   const Json cost = json.contains("cost") ? json.at("cost") : Json::object();
   require(cost.is_object(), "tune: cost must be an object");
-  rejectUnknownKeys(cost, {"rms_torque_weight", "chattering_weight"}, "cost");
+  rejectUnknownKeys(cost, {"rms_torque_weight", "chattering_weight"}, "cost", "tune");
   spec.weights.rmsTorque = nonNegativeWeight(cost, "rms_torque_weight");
   spec.weights.chattering = nonNegativeWeight(cost, "chattering_weight");
 
   const Json optimiser = json.contains("optimiser") ? json.at("optimiser") : Json::object();
   require(optimiser.is_object(), "tune: optimiser must be an object");
-  rejectUnknownKeys(optimiser, {"algorithm", "evaluations", "seed", "relative_tolerance"}, "optimiser");
+  rejectUnknownKeys(optimiser, {"algorithm", "evaluations", "seed", "relative_tolerance"}, "optimiser", "tune");
   if (optimiser.contains("algorithm")) {
     require(optimiser.at("algorithm").is_string(), "tune: optimiser.algorithm must be a string");
     spec.optimiser.algorithm = optimiser.at("algorithm").get<std::string>();
@@ -224,7 +213,7 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
   if (json.contains("robust")) {
     const Json& robust = json.at("robust");
     require(robust.is_object(), "tune: robust must be an object");
-    rejectUnknownKeys(robust, {"factors", "design", "seed", "statistic", "quantile"}, "robust");
+    rejectUnknownKeys(robust, {"factors", "design", "seed", "statistic", "quantile"}, "robust", "tune");
     const std::string statistic =
         robust.contains("statistic") && robust.at("statistic").is_string() ? robust.at("statistic").get<std::string>()
                                                                            : (robust.contains("statistic") ? "?" : "mean");
