@@ -10,10 +10,11 @@
 #include <iostream>
 #include <string>
 
+#include "armlab/control/registry.hpp"
 #include "armlab/ik/ik_presets.hpp"
 #include "armlab/scenario/presets.hpp"
-#include "armlab/util/error.hpp"
 #include "armlab/scenario/robot_defaults.hpp"
+#include "armlab/util/error.hpp"
 #include "armlab/util/process_memory.hpp"
 #include "armlab/widgets/gain_panel.hpp"
 #include "benchmark_mode.hpp"
@@ -24,11 +25,18 @@
 
 namespace {
 
+/// Every robot kind the scenario format knows, from the registry (so a robot added there is listed here).
+QString robotHelp() {
+  QStringList kinds;
+  for (const armlab::RobotInfo& info : armlab::robotKinds()) kinds << QString::fromStdString(info.kind);
+  return "move the scenario to this robot (" + kinds.join(", ") +
+         ") with defaults that run on it, as picking it in the window does";
+}
+
 /// The command line's options: one list for the help printed without a display and for the window's run.
 struct CommandLine {
   QCommandLineOption preset{"preset", "open the named preset", "name"};
-  QCommandLineOption robot{"robot", "move the scenario to this robot (two_link, planar_2link_chain, scara, puma560) with "
-                                    "defaults that run on it, as picking it in the window does", "kind"};
+  QCommandLineOption robot{"robot", robotHelp(), "kind"};
   QCommandLineOption controllers{"controllers", "compare these controller kinds (comma separated)", "kinds"};
   QCommandLineOption disturbance{"disturbance", "disturbance kind (none, thesis_4_59, staged_c11)", "kind"};
   QCommandLineOption duration{"duration", "run duration (s)", "seconds"};
