@@ -216,13 +216,6 @@ double Distribution::atQuantile(double u) const {
   return 0.0;
 }
 
-UniformStream::UniformStream(std::uint64_t seed, std::uint64_t stream)
-    : key_(UniformNoise::splitmix64(seed ^ UniformNoise::splitmix64(stream))) {}
-
-double UniformStream::at(std::uint64_t counter) const {
-  return static_cast<double>(UniformNoise::splitmix64(key_ + counter) >> 11) * 0x1.0p-53;
-}
-
 double unitUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
   return UniformStream(seed, stream).at(counter);
 }

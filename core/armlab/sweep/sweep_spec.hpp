@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "armlab/perturbation/disturbance.hpp"
 #include "armlab/scenario/scenario.hpp"
 
 namespace armlab::sweep {
@@ -82,8 +83,12 @@ double unitUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t count
 /// unitUniform(seed, stream, counter), at one SplitMix64 round instead of three (the bootstrap's inner loop).
 class UniformStream {
  public:
-  UniformStream(std::uint64_t seed, std::uint64_t stream);
-  double at(std::uint64_t counter) const;
+  UniformStream(std::uint64_t seed, std::uint64_t stream)
+      : key_(UniformNoise::splitmix64(seed ^ UniformNoise::splitmix64(stream))) {}
+  /// Inline: the bootstrap's inner loop (10⁸ calls per merge of 1,000 draws) spent a fifth of its time calling it.
+  double at(std::uint64_t counter) const {
+    return static_cast<double>(UniformNoise::splitmix64(key_ + counter) >> 11) * 0x1.0p-53;
+  }
 
  private:
   std::uint64_t key_;
