@@ -151,6 +151,7 @@ TEST(SerialChainErrors, IntegratorCallsDoNotAllocate) {
       m.computeTerms(q, qd, data);
       m.forwardDynamics(q, qd, torque, data);
       m.inverseDynamics(q, qd, data.acceleration, data, out);
+      m.referenceTorque(q, qd, torque, data.acceleration, data, out);  // the sliding-mode law's recursion
     }
     EXPECT_EQ(allocationCount.load() - before, 0) << m.name();
   }

@@ -4,7 +4,6 @@
 
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/util/error.hpp"
-#include "armlab/util/small_matrix.hpp"
 
 namespace armlab {
 
@@ -47,14 +46,14 @@ ComputedTorqueController::ComputedTorqueController(int dof) : Controller(dof), s
 }
 
 void ComputedTorqueController::compute(const ControlInput& in, VectorRef torque, VectorRef) {
-  nominal_->computeTerms(in.position, in.velocity, nominalData_);
   for (int j = 0; j < dof_; ++j) {
     const double e = in.desired.position[j] - in.position[j];     // (2.37)
     const double de = in.desired.velocity[j] - in.velocity[j];    // (2.38)
     servo_[j] = in.desired.acceleration[j] + parameters_.value(kp_ + j) * e + parameters_.value(kd_ + j) * de;
   }
-  torque = nominalData_.bias;  // (2.35) with τ' of (2.39)
-  multiplyAddInto(nominalData_.mass, servo_, torque);
+  // (2.35) with τ' of (2.39): M0 τ' + N0 q̇ + G0 + F0 is the nominal inverse dynamics at q̈ = τ' (a chain's RNEA,
+  // O(n), builds neither M nor N).
+  nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
 }
 
 // ------------------------------------------------------------------------------------------ SMC (2.46)–(2.56)
@@ -68,7 +67,6 @@ SlidingModeController::SlidingModeController(int dof, bool saturation)
 }
 
 void SlidingModeController::compute(const ControlInput& in, VectorRef torque, VectorRef) {
-  nominal_->computeTerms(in.position, in.velocity, nominalData_);
   for (int j = 0; j < dof_; ++j) {
     const double c = parameters_.value(c_ + j);
     const double e = in.desired.position[j] - in.position[j];
@@ -77,10 +75,9 @@ void SlidingModeController::compute(const ControlInput& in, VectorRef torque, Ve
     referenceVelocity_[j] = in.desired.velocity[j] + c * e;            // q̇_r, so s = q̇_r − q̇
     referenceAcceleration_[j] = in.desired.acceleration[j] + c * de;  // q̈_r
   }
-  // (2.53): u_eq = M0 q̈_r + N0 q̇_r + G0 + F0. N0 q̇_r needs the Christoffel N (thesis E1).
-  torque = nominalData_.gravity + nominalData_.friction;
-  multiplyAddInto(nominalData_.mass, referenceAcceleration_, torque);
-  multiplyAddInto(nominalData_.coriolis, referenceVelocity_, torque);
+  // (2.53): u_eq = M0 q̈_r + N0 q̇_r + G0 + F0. N0 q̇_r needs the Christoffel N (thesis E1), not the matrix: a
+  // chain computes it by one recursion.
+  nominal_->referenceTorque(in.position, in.velocity, referenceVelocity_, referenceAcceleration_, nominalData_, torque);
   for (int j = 0; j < dof_; ++j) {
     const double switching = saturation_ ? saturate(surface_[j] / parameters_.value(phi_)) : signum(surface_[j]);
     torque[j] += parameters_.value(k_ + j) * switching;  // (2.55)
@@ -124,15 +121,14 @@ HybridCtcSmcController::HybridCtcSmcController(int dof)
 }
 
 void HybridCtcSmcController::compute(const ControlInput& in, VectorRef torque, VectorRef) {
-  nominal_->computeTerms(in.position, in.velocity, nominalData_);
   for (int j = 0; j < dof_; ++j) {
     const double e = in.position[j] - in.desired.position[j];   // (4.67), C8
     const double de = in.velocity[j] - in.desired.velocity[j];
     servo_[j] = in.desired.acceleration[j] - parameters_.value(kp_ + j) * e - parameters_.value(kv_ + j) * de;
     delta_[j] = e + parameters_.value(nabla_ + j) * de;           // (4.79)
   }
-  torque = nominalData_.bias;  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0
-  multiplyAddInto(nominalData_.mass, servo_, torque);
+  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0, the nominal inverse dynamics at the servo acceleration.
+  nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
   for (int j = 0; j < dof_; ++j) torque[j] -= parameters_.value(k_ + j) * delta_[j];  // −kδ (Table 4.1; C8)
 }
 

@@ -52,9 +52,16 @@ class DynamicsModel {
   /// Fills every field of `data` but `acceleration` for state (q, q̇). Overridable for speed.
   virtual void computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const;
 
-  /// τ = M q̈ + N q̇ + G + F (the left side of (2.20) without τ_d), into `torque`.
+  /// τ = M q̈ + N q̇ + G + F (the left side of (2.20) without τ_d), into `torque`. The computed-torque laws call it
+  /// with q̈ = the servo acceleration (2.35), (4.75). The default goes through computeTerms and may fill `data`;
+  /// an override (the chain's RNEA) may leave `data` untouched.
   virtual void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
                                VectorRef torque) const;
+  /// τ = M(q) q̈_r + N(q, q̇) q̇_r + G(q) + F(q̇), N the Christoffel matrix (thesis E1): the equivalent control of the
+  /// sliding-mode law (2.53) for a reference motion (q̇_r, q̈_r). Equals inverseDynamics when q̇_r = q̇. The default
+  /// goes through computeTerms; an override (the chain's recursion) need not build N.
+  virtual void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
+                               DynamicsData& data, VectorRef torque) const;
 
   /// q̈ = M⁻¹ (τ − N q̇ − G − F) into `data.acceleration`. `torque` already includes −τ_d where relevant. Only
   /// `acceleration` is guaranteed: an override may skip the other fields (the 2-link arm does, for speed).

@@ -210,6 +210,37 @@ void checkPerJoint(const Vector& values, int n, const std::string& name, const s
             name + ": " + what + " of joint " + std::to_string(i + 1) + " must be a finite number >= 0");
 }
 
+// The RNEA's two passes on the motion computeChainMotion left in `data` (with velocities). `qdd` null means q̈ = 0,
+// which gives the bias N q̇ + G + F of forward dynamics.
+void newtonEulerPasses(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef qd, const double* qdd,
+                       VectorRef torque) {
+  const int n = model.dof();
+  // Forward: a_j = a_{j−1} + Ṡ_j q̇_j + S_j q̈_j, the base accelerating by −g (gravity as a fictitious force);
+  // f_j = Y_j a_j + v_j ×* Y_j v_j (rate of change of body j's momentum in the base frame).
+  SpatialVector acceleration = SpatialVector::Zero();
+  acceleration.tail<3>() = -model.activeGravity();
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    if (qdd != nullptr)
+      acceleration += data.axisRates[index] * qd[j] + data.axes[index] * qdd[j];
+    else
+      acceleration += data.axisRates[index] * qd[j];
+    data.accelerations[index] = acceleration;
+    const SpatialVector momentum = data.inertias[index] * data.velocities[index];
+    data.forces[index].noalias() = data.inertias[index] * acceleration;
+    data.forces[index] += forceCrossProduct(data.velocities[index], momentum);
+  }
+  // Backward: joint j carries bodies j..n−1.
+  const SerialChainInertialParameters& p = model.parameters();
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    if (j + 1 < n) data.forces[index] += data.forces[index + 1];
+    torque[j] = data.axes[index].dot(data.forces[index]);
+    if (qdd != nullptr && p.armature.size() > 0) torque[j] += p.armature[j] * qdd[j];
+    torque[j] += jointFriction(p, j, qd[j]);
+  }
+}
+
 }  // namespace
 
 SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof()), frames(chain) {
@@ -354,12 +385,29 @@ void SerialChainDynamics::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, C
   computeInverseDynamicsRnea(*this, threadWorkspace(*this), q, qd, qdd, torque);
 }
 
+void SerialChainDynamics::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
+                                          DynamicsData& data, VectorRef torque) const {
+  (void)data;  // the recursion needs none of M, N, G
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
+  checkJointVector(qdr, "reference velocity");
+  checkJointVector(qddr, "reference acceleration");
+  checkOutputSize(*this, torque.size(), "torque");
+  computeReferenceTorque(*this, threadWorkspace(*this), q, qd, qdr, qddr, torque);
+}
+
 void SerialChainDynamics::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,
                                           DynamicsData& data) const {
+  checkJointVector(q, "q");
+  checkJointVector(qd, "qd");
   checkJointVector(torque, "torque");
-  computeTerms(q, qd, data);
+  checkData(*this, data);
+  // M by the CRBA and the bias N q̇ + G + F by the RNEA at q̈ = 0, from one kinematic pass: the plant needs N q̇,
+  // never the matrix N (O(n²) 6×6 products in computeTerms). Measured against computeTerms and the articulated-body
+  // algorithm in docs/serial_chains.md ("Speed").
   const int n = dof();
   SerialChainData& workspace = threadWorkspace(*this);
+  computeMassMatrixAndBias(*this, workspace, q, qd, data.mass, data.bias);
   Eigen::Map<Matrix> factor(workspace.factorStorage.data(), n, n);
   factor = data.mass;
   // M is SPD (property 2.1): an in-place Cholesky factorisation into the workspace, no allocation.
@@ -434,29 +482,54 @@ void computeMassCoriolisGravity(const SerialChainDynamics& model, SerialChainDat
 
 void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque) {
-  const int n = model.dof();
   computeChainMotion(model, data, q, qd, true);
-  // Forward: a_j = a_{j−1} + Ṡ_j q̇_j + S_j q̈_j, the base accelerating by −g (gravity as a fictitious force);
-  // f_j = Y_j a_j + v_j ×* Y_j v_j (rate of change of body j's momentum in the base frame).
-  SpatialVector acceleration = SpatialVector::Zero();
-  acceleration.tail<3>() = -model.activeGravity();
+  newtonEulerPasses(model, data, qd, qdd.data(), torque);
+}
+
+void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                            ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, VectorRef torque) {
+  const int n = model.dof();
+  computeChainMotion(model, data, q, qd, true);  // S_j, v_j, Ṡ_j = v_j × S_j (actual velocity)
+  // N q̇_r = Σ_i J_iᵀ (Y_i J̇_i q̇_r + B_i J_i q̇_r) (Echeandia & Wensing 2021; thesis E1), with J_i q̇_r = w_i the
+  // reference velocity of body i and J̇_i q̇_r = Σ_{k ≤ i} Ṡ_k q̇_r,k. Body i then carries
+  // f_i = Y_i a_i + B_i w_i, a_i = J_i q̈_r + J̇_i q̇_r − [0; g] (G as for the RNEA), and
+  // B_i w = ½ (v ×* Y w − Y (v × w) + w ×* Y v). With w = v this is the RNEA's f_i (B_i v = v ×* Y v).
+  SpatialVector referenceVelocity = SpatialVector::Zero();
+  SpatialVector referenceAcceleration = SpatialVector::Zero();
+  referenceAcceleration.tail<3>() = -model.activeGravity();
   for (int j = 0; j < n; ++j) {
     const auto index = static_cast<std::size_t>(j);
-    acceleration += data.axisRates[index] * qd[j] + data.axes[index] * qdd[j];
-    data.accelerations[index] = acceleration;
-    const SpatialVector momentum = data.inertias[index] * data.velocities[index];
-    data.forces[index].noalias() = data.inertias[index] * acceleration;
-    data.forces[index] += forceCrossProduct(data.velocities[index], momentum);
+    referenceVelocity += data.axes[index] * qdr[j];
+    referenceAcceleration += data.axisRates[index] * qdr[j] + data.axes[index] * qddr[j];
+    const SpatialMatrix& inertia = data.inertias[index];
+    const SpatialVector& velocity = data.velocities[index];
+    const SpatialVector referenceMomentum = inertia * referenceVelocity;
+    const SpatialVector momentum = inertia * velocity;
+    const SpatialVector velocityCross = motionCrossProduct(velocity, referenceVelocity);
+    SpatialVector coriolis = forceCrossProduct(velocity, referenceMomentum);
+    coriolis.noalias() -= inertia * velocityCross;
+    coriolis += forceCrossProduct(referenceVelocity, momentum);
+    data.forces[index].noalias() = inertia * referenceAcceleration;
+    data.forces[index] += 0.5 * coriolis;
   }
-  // Backward: joint j carries bodies j..n−1.
   const SerialChainInertialParameters& p = model.parameters();
   for (int j = n - 1; j >= 0; --j) {
     const auto index = static_cast<std::size_t>(j);
     if (j + 1 < n) data.forces[index] += data.forces[index + 1];
     torque[j] = data.axes[index].dot(data.forces[index]);
-    if (p.armature.size() > 0) torque[j] += p.armature[j] * qdd[j];
-    torque[j] += jointFriction(p, j, qd[j]);
+    if (p.armature.size() > 0) torque[j] += p.armature[j] * qddr[j];  // the armature's M_jj q̈_r,j
+    torque[j] += jointFriction(p, j, qd[j]);                             // F(q̇) at the actual rate (2.53)
   }
+}
+
+void computeMassMatrixAndBias(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                              ConstVectorRef qd, MatrixRef mass, VectorRef bias) {
+  // One pass of frames, axes, inertias and velocities serves both: the CRBA needs no velocity, the RNEA at q̈ = 0
+  // no composite.
+  computeChainMotion(model, data, q, qd, true);
+  accumulateComposites(data, model.dof(), false);
+  fillMassMatrix(model, data, mass);
+  newtonEulerPasses(model, data, qd, nullptr, bias);
 }
 
 }  // namespace armlab

@@ -13,7 +13,10 @@
 //   N = Σ_i J_iᵀ (Y_i J̇_i + B_i J_i),  B_i = ½ (v_i×* Y_i − Y_i v_i× + (Y_i v_i)⊼), where f⊼ v = v×* f.
 //   Then N q̇ is the true Coriolis/centripetal torque, N + Nᵀ = Ṁ, and N(q, x) y = N(q, y) x: the Christoffel form;
 // - G = −Σ_i J_iᵀ Y_i [0; g] from the same composite inertias, U = −Σ m_i gᵀ c_i (so G = ∂U/∂q);
-// - inverse dynamics by the recursive Newton–Euler algorithm (RNEA), independent of the composite path.
+// - inverse dynamics by the recursive Newton–Euler algorithm (RNEA), independent of the composite path; the
+//   computed-torque laws call it at q̈ = the servo acceleration, forward dynamics at q̈ = 0 for the bias N q̇ + G + F,
+//   and the sliding-mode law's M q̈_r + N q̇_r + G + F has its own recursion: only laws that need the matrix N itself
+//   (the HJI and RBF laws, the Lyapunov checks) build it.
 //
 // A SerialChainDynamics is a description (style.md §2): evaluating it never changes it. The scratch space of the
 // DynamicsModel overrides is one SerialChainData per thread, built on the first call and rebuilt only when the joint
@@ -93,8 +96,12 @@ class SerialChainDynamics final : public DynamicsModel {
   /// τ = M q̈ + N q̇ + G + F by the RNEA (O(n), not through M and N).
   void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
                        VectorRef torque) const override;
-  /// Throws InputError if M(q) is not positive definite (cannot happen for parameters that passed the constructor
-  /// unless a configuration makes a joint move no mass).
+  /// M q̈_r + N(q, q̇) q̇_r + G + F(q̇) by one recursion (computeReferenceTorque), without N.
+  void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, DynamicsData& data,
+                       VectorRef torque) const override;
+  /// q̈ from M (CRBA), the bias N q̇ + G + F (RNEA at q̈ = 0) and a Cholesky solve; fills data.mass and data.bias
+  /// (not coriolis, gravity, friction). Throws InputError if M(q) is not positive definite (cannot happen for
+  /// parameters that passed the constructor unless a configuration makes a joint move no mass).
   void forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque, DynamicsData& data) const override;
   double potentialEnergy(ConstVectorRef q) const override;
   /// Mass +x % scales each link's mass and inertia about its centre of mass (thesis C1), per link with
@@ -139,6 +146,14 @@ Vector linkParameterVector(const SerialChainDynamics& model);
 /// that move it) from the same N = Σ J_iᵀ (Y_i J̇_i + B_i J_i), which is linear in each link's spatial inertia Y_i.
 void computeRegressor(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q, ConstVectorRef qd,
                       ConstVectorRef qdr, ConstVectorRef qddr, MatrixRef regressor);
+/// M(q) by the CRBA into `mass` and the bias N q̇ + G + F (the RNEA at q̈ = 0) into `bias`, sharing one pass of
+/// frames, inertias and velocities: what forward dynamics needs, without the matrix N.
+void computeMassMatrixAndBias(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                              ConstVectorRef qd, MatrixRef mass, VectorRef bias);
+/// τ = M q̈_r + N(q, q̇) q̇_r + G + F(q̇), N the Christoffel matrix of computeMassCoriolisGravity, by an RNEA-like
+/// recursion with the reference motion (q̇_r, q̈_r) and the actual velocity (the sliding-mode law's (2.53)).
+void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                            ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, VectorRef torque);
 /// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm.
 void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque);

@@ -17,8 +17,8 @@ inline void multiplyInto(const Matrix& a, const Vector& x, Vector& out) {
   }
 }
 
-template <typename Out>
-inline void multiplyAddInto(const Matrix& a, const Vector& x, Out&& out) {
+template <typename X, typename Out>
+inline void multiplyAddInto(const Matrix& a, const X& x, Out&& out) {
   const Eigen::Index rows = a.rows(), cols = a.cols();
   for (Eigen::Index r = 0; r < rows; ++r) {
     double sum = 0.0;

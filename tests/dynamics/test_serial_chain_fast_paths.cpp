@@ -1,0 +1,154 @@
+// The paths that compute only what each caller needs (issue 16) against the full-terms path they replace, on every
+// test chain and every shipped robot (the named DH robots and the embedded URDF ones):
+// - the computed-torque laws' torque M v + N q̇ + G + F as inverse dynamics (RNEA) at q̈ = v;
+// - the sliding-mode law's M q̈_r + N(q, q̇) q̇_r + G + F by one recursion, without the matrix N (thesis E1);
+// - the plant's q̈ from M (CRBA), the bias by the RNEA at q̈ = 0 and a Cholesky solve, without N.
+// The new paths sum the same terms in another order (no term is dropped or approximated), so they may differ from
+// the old ones in the last digits only: bounded here at 1e-12 relative. The 2-link closed form (TwoLinkArm) keeps
+// the old arithmetic: its controller torques are asserted equal bit for bit.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "armlab/control/registry.hpp"
+#include "armlab/model/robot_library.hpp"
+#include "armlab/model/two_link_arm.hpp"
+#include "armlab/model/urdf_import.hpp"
+#include "chain_test_models.hpp"
+
+namespace armlab {
+namespace {
+
+std::vector<SerialChainDynamics> everyChain() {
+  std::vector<SerialChainDynamics> chains = testing::allTestModels();
+  for (const auto& kind : shippedUrdfRobotNames()) chains.push_back(importShippedUrdfRobot(kind).dynamics);
+  return chains;
+}
+
+struct RandomState {
+  Vector q, qd, a, b;  // a, b: an acceleration and a second rate (q̈ or v, q̇_r)
+};
+
+std::vector<RandomState> randomStates(const SerialChainDynamics& m, int count) {
+  std::mt19937_64 random(16);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<RandomState> states;
+  for (int i = 0; i < count; ++i) {
+    RandomState s{sampleConfiguration(m.chain(), random, true), Vector(m.dof()), Vector(m.dof()), Vector(m.dof())};
+    for (int j = 0; j < m.dof(); ++j) {
+      s.qd[j] = 2.0 * normal(random);
+      s.a[j] = 10.0 * normal(random);
+      s.b[j] = 2.0 * normal(random);
+    }
+    states.push_back(s);
+  }
+  return states;
+}
+
+// |x − y| ≤ 1e-12 (|y| + scale): relative to the vector's magnitude (an entry near zero is a cancellation of terms of
+// the size of the others).
+void expectClose(const Vector& x, const Vector& y, double scale, const std::string& what) {
+  const double bound = 1e-12 * (y.cwiseAbs().maxCoeff() + scale);
+  EXPECT_LE((x - y).cwiseAbs().maxCoeff(), bound) << what << ": " << x.transpose() << " vs " << y.transpose();
+}
+
+TEST(ChainFastPaths, ComputedTorqueByRneaEqualsTheTermsForm) {
+  for (const auto& m : everyChain()) {
+    const int n = m.dof();
+    DynamicsData data(n);
+    Vector fast(n);
+    for (const auto& s : randomStates(m, 40)) {
+      m.computeTerms(s.q, s.qd, data);
+      const Vector terms = data.bias + data.mass * s.a;  // the CTC law's old torque (2.35)
+      m.inverseDynamics(s.q, s.qd, s.a, data, fast);
+      expectClose(fast, terms, (data.mass * s.a).cwiseAbs().maxCoeff(), m.name() + " CTC torque");
+    }
+  }
+}
+
+TEST(ChainFastPaths, ReferenceTorqueEqualsTheChristoffelTermsForm) {
+  for (const auto& m : everyChain()) {
+    const int n = m.dof();
+    DynamicsData data(n);
+    Vector fast(n);
+    for (const auto& s : randomStates(m, 40)) {
+      m.computeTerms(s.q, s.qd, data);
+      // (2.53): M q̈_r + N(q, q̇) q̇_r + G + F with the full Christoffel matrix.
+      const Vector terms = data.gravity + data.friction + data.mass * s.a + data.coriolis * s.b;
+      m.referenceTorque(s.q, s.qd, s.b, s.a, data, fast);
+      const double scale = (data.mass * s.a).cwiseAbs().maxCoeff() + (data.coriolis * s.b).cwiseAbs().maxCoeff();
+      expectClose(fast, terms, scale, m.name() + " reference torque");
+      // With q̇_r = q̇ it is the inverse dynamics (B_i v_i = v_i ×* Y_i v_i).
+      Vector inverse(n);
+      m.inverseDynamics(s.q, s.qd, s.a, data, inverse);
+      m.referenceTorque(s.q, s.qd, s.qd, s.a, data, fast);
+      expectClose(fast, inverse, scale, m.name() + " reference torque at q̇_r = q̇");
+    }
+  }
+}
+
+TEST(ChainFastPaths, ForwardDynamicsEqualsTheTermsForm) {
+  for (const auto& m : everyChain()) {
+    const int n = m.dof();
+    DynamicsData data(n);
+    for (const auto& s : randomStates(m, 40)) {
+      m.computeTerms(s.q, s.qd, data);
+      const Matrix mass = data.mass;
+      const Vector bias = data.bias;
+      const Vector torque = bias + mass * s.a;  // then q̈ = a
+      const Vector terms = mass.llt().solve(torque - bias);  // the old path: M and N q̇ + G + F from computeTerms
+      DynamicsData fresh(n);
+      m.forwardDynamics(s.q, s.qd, torque, fresh);
+      // The solve amplifies the bias's rounding by the condition number of M: compare in torque space, M q̈.
+      expectClose(mass * fresh.acceleration, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈");
+      EXPECT_LE((fresh.acceleration - s.a).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + s.a.cwiseAbs().maxCoeff()))
+          << m.name();
+      // What forward dynamics leaves in data: M (same CRBA, bit for bit) and the bias (RNEA at q̈ = 0).
+      EXPECT_EQ((fresh.mass - mass).cwiseAbs().maxCoeff(), 0.0) << m.name();
+      expectClose(fresh.bias, bias, 1.0, m.name() + " bias");
+    }
+  }
+}
+
+// Drives a controller on the nominal model and returns its torque.
+Vector controllerTorque(const std::string& kind, const DynamicsModel& model, const RandomState& s, double time) {
+  auto controller = makeController(kind, model.dof());
+  controller->reset(model);
+  TrajectorySample desired(model.dof());
+  desired.position = s.q + 0.1 * s.b;
+  desired.velocity = s.b;
+  desired.acceleration = s.a;
+  Vector state = Vector::Zero(controller->stateSize()), derivative = Vector::Zero(controller->stateSize());
+  controller->initialState(state);
+  const ControlInput input{time, s.q, s.qd, desired, state};
+  Vector torque(model.dof());
+  controller->compute(input, torque, derivative);
+  return torque;
+}
+
+TEST(ChainFastPaths, TwoLinkClosedFormKeepsTheOldArithmeticBitForBit) {
+  // The CTC, hybrid and SMC laws on the 2-link arm (2.30) went through computeTerms and still do, in the same order.
+  const TwoLinkArm arm;
+  DynamicsData data(2);
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int i = 0; i < 20; ++i) {
+    RandomState s{Vector(2), Vector(2), Vector(2), Vector(2)};
+    for (int j = 0; j < 2; ++j) {
+      s.q[j] = normal(random), s.qd[j] = normal(random), s.a[j] = 5.0 * normal(random), s.b[j] = normal(random);
+    }
+    arm.computeTerms(s.q, s.qd, data);
+    const Vector desired = s.q + 0.1 * s.b;  // as controllerTorque sets q_d
+    const Vector e = desired - s.q, de = s.b - s.qd;
+    // CTC with its defaults kp = 25, kd = 10 (2.35), (2.39), in the old order: bias, then + M τ'.
+    Vector servo(2), old(2);
+    for (int j = 0; j < 2; ++j) servo[j] = s.a[j] + 25.0 * e[j] + 10.0 * de[j];
+    for (int r = 0; r < 2; ++r) old[r] = data.bias[r] + (data.mass(r, 0) * servo[0] + data.mass(r, 1) * servo[1]);
+    const Vector ctc = controllerTorque("ctc", arm, s, 0.0);
+    EXPECT_EQ(ctc[0], old[0]);
+    EXPECT_EQ(ctc[1], old[1]);
+  }
+}
+
+}  // namespace
+}  // namespace armlab
