@@ -1,11 +1,21 @@
-# The render subcommand draws through the OSMesa headless renderer (scenes/, added after app/ by the top level; a
-# target named here is resolved when CMake generates). armlab-cli links no Qt, so libOSMesa comes first among the
-# GL libraries on its link line (stack-notes).
+# The render command draws through the OSMesa headless renderer (scenes/, added after app/ by the top level; a
+# target named here is resolved when CMake generates). It is its own program, armlab-render, which armlab-cli runs
+# for `render` (cli/render_launcher.cpp): armlab-cli then loads none of OSG, OSMesa (→ LLVM) or X11 at start-up
+# (issue 16). armlab-render is armlab-cli's own dispatcher (cli/main.cpp) with the render command only; it links no
+# Qt, so libOSMesa comes first among the GL libraries on its link line (stack-notes).
 if(ARMLAB_BUILD_GUI AND EXISTS ${PROJECT_SOURCE_DIR}/scenes/CMakeLists.txt)
-  target_link_libraries(armlab-cli PRIVATE armlab_scenes_headless)
+  add_executable(armlab-render ${CMAKE_CURRENT_SOURCE_DIR}/render/render_command.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_command.cpp
+                 ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_options.cpp)
+  target_include_directories(armlab-render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  target_link_libraries(armlab-render PRIVATE armlab_core armlab_scenes_headless)
+  target_compile_options(armlab-render PRIVATE -Wall -Wextra)
+  # Building armlab-cli builds the program its render command runs (tests and users call `armlab-cli render`).
+  add_dependencies(armlab-cli armlab-render)
+  install(TARGETS armlab-render RUNTIME DESTINATION bin)
 else()
   # Without the scene libraries the command is not compiled in.
-  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/render_command.cpp PROPERTIES HEADER_FILE_ONLY ON)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/cli/render_launcher.cpp PROPERTIES HEADER_FILE_ONLY ON)
 endif()
 
 # MPI (issue 12): under mpirun the sweep command splits its draws across ranks. Optional, but on by default and

@@ -1,6 +1,4 @@
 // armlab-cli run / compare / presets: dynamic-control experiments (chapters 2, 4, 5).
-#include <spawn.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -20,9 +18,9 @@
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 #include "cli_options.hpp"
+#include "program_launch.hpp"
 #include "recording_export.hpp"
 
-extern char** environ;
 
 namespace armlab::cli {
 namespace {
@@ -148,33 +146,13 @@ void printTable(const Scenario& scenario, const std::vector<RunResult>& runs) {
 // The charts are drawn by armlab-figures (app/figures), the workbench's chart code on Qt's offscreen platform, so
 // that armlab-cli links no Qt. It runs the scenario again, saved beside the figures (the same seed gives the same
 // numbers bit for bit), which also leaves every figure reproducible from that file.
-std::string figuresProgram() {
-  if (const char* path = std::getenv("ARMLAB_FIGURES")) return path;
-  std::error_code error;
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const std::filesystem::path beside = self.parent_path() / "armlab-figures";
-    if (std::filesystem::exists(beside)) return beside.string();
-  }
-  return "armlab-figures";  // from PATH
-}
-
 int drawFigures(const Scenario& scenario, const RunOptions& options) {
   std::filesystem::create_directories(options.figuresDir);
   const std::string scenarioPath = (std::filesystem::path(options.figuresDir) / "scenario.json").string();
   saveScenario(scenario, scenarioPath);
-  const std::string program = figuresProgram();
-  std::vector<std::string> args{program, scenarioPath, "--out", options.figuresDir, "--format", options.figureFormats};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::cout.flush();
-  pid_t child = 0;
-  if (posix_spawnp(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start " + program + " (build the armlab-figures target, or set ARMLAB_FIGURES)");
-  int status = 0;
-  if (waitpid(child, &status, 0) < 0 || !WIFEXITED(status)) throw std::runtime_error(program + " did not finish");
-  return WEXITSTATUS(status);
+  return runProgram(siblingProgram("ARMLAB_FIGURES", "armlab-figures"),
+                    {scenarioPath, "--out", options.figuresDir, "--format", options.figureFormats},
+                    "build the armlab-figures target, or set ARMLAB_FIGURES");
 }
 
 int executeRuns(Scenario scenario, const RunOptions& options) {

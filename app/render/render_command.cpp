@@ -1,5 +1,6 @@
 // armlab-cli render SCENARIO --at T --png FILE: runs a scenario to time T and renders the arm scene headless
-// through OSMesa (issue 3, item 6). SCENARIO is a scenario file or a preset name.
+// through OSMesa (issue 3, item 6). SCENARIO is a scenario file or a preset name. Built into armlab-render, which
+// armlab-cli runs for `render` (app/cli/render_launcher.cpp), so that armlab-cli loads no 3D libraries (issue 16).
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 #include "cli_options.hpp"
+#include "render_usage.hpp"
 
 namespace armlab::cli {
 namespace {
@@ -96,12 +98,7 @@ int runRender(const std::vector<std::string>& args) {
   return 0;
 }
 
-const CommandRegistrar registrar{CliCommand{
-    "render", "render the arm at a time of a scenario to a PNG (headless, OSMesa)",
-    "armlab-cli render SCENARIO --at T --png FILE [--width W] [--height H] [--view home|front] [--controller I]\n"
-    "  SCENARIO  a scenario JSON file or a preset name\n"
-    "  --at T    simulated time (s) to draw; the run stops there\n",
-    runRender}};
+const CommandRegistrar registrar{CliCommand{"render", kRenderSummary, kRenderUsage, runRender}};
 
 }  // namespace
 }  // namespace armlab::cli
