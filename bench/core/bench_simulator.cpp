@@ -2,9 +2,12 @@
 // controller on the 2-link arm with gravity tracking (4.103) — the figure issue #2 asks for — and the same with the
 // controller sampled at 1 kHz (evaluated once per step instead of at every RK4 stage).
 //   ./build/bench/core/armlab_bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// The counter "realtime" is simulated seconds per wall second (e.g. 3000 means 10 s in 3.3 ms).
+// The counter "realtime" is simulated seconds per wall second (e.g. 3000 means 10 s in 3.3 ms), timed by a steady
+// clock around the runs: Google Benchmark's kIsRate would divide by CPU time, which on a loaded machine (the thread
+// waiting for a core) overstates it (issue 16: 2,444× printed for a wall figure of 1,520×).
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <vector>
 
 #include "armlab/control/registry.hpp"
@@ -13,6 +16,13 @@
 #include "armlab/util/process_memory.hpp"
 
 namespace {
+
+// Simulated seconds per wall second over `iterations` runs of `simulatedSeconds` each that took `wall` in all.
+double wallClockRealTimeFactor(double simulatedSeconds, benchmark::IterationCount iterations,
+                               std::chrono::steady_clock::duration wall) {
+  const double wallSeconds = std::chrono::duration<double>(wall).count();
+  return wallSeconds > 0.0 ? simulatedSeconds * static_cast<double>(iterations) / wallSeconds : 0.0;
+}
 
 void runTenSeconds(benchmark::State& state, const std::string& kind, const std::string& preset,
                    bool sampled = false, int recordEvery = 1) {
@@ -27,15 +37,16 @@ void runTenSeconds(benchmark::State& state, const std::string& kind, const std::
   scenario.simulation.duration = 10.0;
   scenario.simulation.step = 1e-3;
   scenario.simulation.recordEvery = recordEvery;
+  std::chrono::steady_clock::duration wall{};
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     armlab::Simulator simulator(armlab::buildSimulation(scenario));
     const auto status = simulator.run();
     benchmark::DoNotOptimize(simulator.recording().rowCount());
+    wall += std::chrono::steady_clock::now() - start;
     if (status != armlab::SimulationStatus::Finished) state.SkipWithError(simulator.message().c_str());
   }
-  state.counters["realtime"] =
-      benchmark::Counter(scenario.simulation.duration * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["realtime"] = wallClockRealTimeFactor(scenario.simulation.duration, state.iterations(), wall);
 }
 
 const int registered = [] {
