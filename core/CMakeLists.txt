@@ -55,8 +55,22 @@ set_source_files_properties(
 
 # Sweeps (issue 12): oneTBB runs the draws on every core; the MAT export of the rows uses libmatio.
 find_package(TBB REQUIRED)
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-target_link_libraries(armlab_core PUBLIC TBB::tbb PRIVATE PkgConfig::MATIO)
+target_link_libraries(armlab_core PUBLIC TBB::tbb)
+# libmatio is loaded when the first MAT-file is written (util/matio_library.*), not linked: it brings HDF5 and ~30
+# libraries (curl, OpenSSL, GnuTLS, Kerberos, LDAP) that every armlab-cli command paid for at start-up (issue 16).
+# Only its header is used at build time; the run-time name is the library's SONAME.
+pkg_check_modules(MATIO REQUIRED matio)
+target_include_directories(armlab_core PUBLIC ${MATIO_INCLUDE_DIRS})
+find_library(ARMLAB_MATIO_LIBRARY NAMES matio HINTS ${MATIO_LIBRARY_DIRS} REQUIRED)
+execute_process(COMMAND objdump -p ${ARMLAB_MATIO_LIBRARY} OUTPUT_VARIABLE ARMLAB_MATIO_HEADERS ERROR_QUIET)
+if(ARMLAB_MATIO_HEADERS MATCHES "SONAME +([^ \n]+)")
+  set(ARMLAB_MATIO_SONAME ${CMAKE_MATCH_1})
+else()
+  get_filename_component(ARMLAB_MATIO_SONAME ${ARMLAB_MATIO_LIBRARY} NAME)
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/armlab/util/matio_library.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "ARMLAB_MATIO_SONAME=\"${ARMLAB_MATIO_SONAME}\"")
+target_link_libraries(armlab_core PUBLIC ${CMAKE_DL_LIBS})
 # Sweep presets: resources/sweeps/*.json embedded like the scenario presets.
 file(GLOB ARMLAB_SWEEP_PRESET_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/resources/sweeps/*.json)
 set(ARMLAB_SWEEP_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/embedded_sweep_presets.cpp)

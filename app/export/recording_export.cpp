@@ -1,6 +1,6 @@
 #include "recording_export.hpp"
 
-#include <matio.h>
+#include "armlab/util/matio_library.hpp"
 
 #include <cctype>
 #include <filesystem>
@@ -56,13 +56,13 @@ std::string matlabName(const std::string& text) {
 }
 
 MatFileWriter::MatFileWriter(std::string path) : path_(std::move(path)), temporary_(path_ + ".tmp.mat") {
-  file_ = Mat_CreateVer(temporary_.c_str(), nullptr, MAT_FT_MAT5);
+  file_ = matioLibrary().createVer(temporary_.c_str(), nullptr, MAT_FT_MAT5);
   if (!file_) throw std::runtime_error("MAT export: cannot create " + path_);
 }
 
 MatFileWriter::~MatFileWriter() {
   if (!file_) return;
-  Mat_Close(file_);
+  matioLibrary().close(file_);
   std::error_code ignored;
   std::filesystem::remove(temporary_, ignored);
 }
@@ -80,9 +80,9 @@ void MatFileWriter::add(const std::string& label, const Recording& recording, do
   const auto write = [&](const std::string& name, matio_classes type, matio_types data, std::size_t rows, std::size_t cols,
                          void* values) {
     size_t dims[2] = {rows, cols};
-    matvar_t* variable = Mat_VarCreate(name.c_str(), type, data, 2, dims, values, MAT_F_DONT_COPY_DATA);
-    const bool ok = variable && Mat_VarWrite(file_, variable, MAT_COMPRESSION_NONE) == 0;
-    if (variable) Mat_VarFree(variable);
+    matvar_t* variable = matioLibrary().varCreate(name.c_str(), type, data, 2, dims, values, MAT_F_DONT_COPY_DATA);
+    const bool ok = variable && matioLibrary().varWrite(file_, variable, MAT_COMPRESSION_NONE) == 0;
+    if (variable) matioLibrary().varFree(variable);
     if (!ok) throw std::runtime_error("MAT export: writing " + name + " to " + path_ + " failed");
   };
   std::vector<std::u16string> names;
@@ -96,24 +96,24 @@ void MatFileWriter::add(const std::string& label, const Recording& recording, do
   // <run>_columns: a cell array (one row per column) of "name [unit]" strings, as MATLAB's cellstr.
   const std::string cellName = matlabName(prefix + "_columns");
   size_t cellDims[2] = {names.size(), 1};
-  matvar_t* cell = Mat_VarCreate(cellName.c_str(), MAT_C_CELL, MAT_T_CELL, 2, cellDims, nullptr, 0);
+  matvar_t* cell = matioLibrary().varCreate(cellName.c_str(), MAT_C_CELL, MAT_T_CELL, 2, cellDims, nullptr, 0);
   bool ok = cell != nullptr;
   for (std::size_t i = 0; ok && i < names.size(); ++i) {
     size_t dims[2] = {1, names[i].size()};
     // Copied by matio (no MAT_F_DONT_COPY_DATA), and freed with the cell.
-    matvar_t* text = Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF16, 2, dims, names[i].data(), 0);
+    matvar_t* text = matioLibrary().varCreate(nullptr, MAT_C_CHAR, MAT_T_UTF16, 2, dims, names[i].data(), 0);
     ok = text != nullptr;
     // Returns the cell's previous element (none here), so its result tells nothing about success.
-    if (ok) Mat_VarSetCell(cell, static_cast<int>(i), text);
+    if (ok) matioLibrary().varSetCell(cell, static_cast<int>(i), text);
   }
-  ok = ok && Mat_VarWrite(file_, cell, MAT_COMPRESSION_NONE) == 0;
-  if (cell) Mat_VarFree(cell);
+  ok = ok && matioLibrary().varWrite(file_, cell, MAT_COMPRESSION_NONE) == 0;
+  if (cell) matioLibrary().varFree(cell);
   if (!ok) throw std::runtime_error("MAT export: writing " + cellName + " to " + path_ + " failed");
 }
 
 void MatFileWriter::commit() {
   if (!file_) throw std::runtime_error("MAT export: " + path_ + " is already closed");
-  const int closed = Mat_Close(file_);
+  const int closed = matioLibrary().close(file_);
   file_ = nullptr;
   std::error_code error;
   if (closed != 0) {

@@ -28,7 +28,9 @@ endif()
 if(TARGET armlab_gui)
   armlab_add_test(armlab_widget_tests SOURCES decimation_test.cpp LIBS armlab_widgets)
   find_package(Qt6 REQUIRED COMPONENTS Test)
-  armlab_add_test(armlab_window_tests SOURCES window_test.cpp chart_ownership_test.cpp export_test.cpp chart_scope_test.cpp LIBS armlab_gui Qt6::Test)
+  # window_test reads the MAT-file back through matio itself (the program loads it on demand: util/matio_library).
+  armlab_add_test(armlab_window_tests SOURCES window_test.cpp chart_ownership_test.cpp export_test.cpp chart_scope_test.cpp
+                  LIBS armlab_gui Qt6::Test ${ARMLAB_MATIO_LIBRARY})
   # File → Open robot (URDF): no window needed, the scenario it builds.
   armlab_add_test(armlab_open_robot_tests SOURCES urdf_robot_test.cpp LIBS armlab_gui)
   target_compile_definitions(armlab_open_robot_tests PRIVATE

@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-#include <matio.h>
+#include "armlab/util/matio_library.hpp"
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
@@ -130,18 +130,18 @@ void writeCharMatrix(mat_t* file, const std::string& name, const std::vector<std
     for (std::size_t k = 0; k < rows[i].size(); ++k)
       data[i + k * rows.size()] = static_cast<unsigned char>(rows[i][k]) < 128 ? rows[i][k] : '?';  // column-major
   std::size_t dims[2] = {rows.size(), width};
-  matvar_t* variable = Mat_VarCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT8, 2, dims, data.data(), MAT_F_DONT_COPY_DATA);
-  const bool ok = variable && Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
-  if (variable) Mat_VarFree(variable);
+  matvar_t* variable = matioLibrary().varCreate(name.c_str(), MAT_C_CHAR, MAT_T_UINT8, 2, dims, data.data(), MAT_F_DONT_COPY_DATA);
+  const bool ok = variable && matioLibrary().varWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
+  if (variable) matioLibrary().varFree(variable);
   if (!ok) throw std::runtime_error("cannot write MAT variable " + name);
 }
 
 void writeDoubleColumn(mat_t* file, const std::string& name, std::vector<double>& values) {
   std::size_t dims[2] = {values.size(), 1};
   matvar_t* variable =
-      Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, values.data(), MAT_F_DONT_COPY_DATA);
-  const bool ok = variable && Mat_VarWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
-  if (variable) Mat_VarFree(variable);
+      matioLibrary().varCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, values.data(), MAT_F_DONT_COPY_DATA);
+  const bool ok = variable && matioLibrary().varWrite(file, variable, MAT_COMPRESSION_NONE) == 0;
+  if (variable) matioLibrary().varFree(variable);
   if (!ok) throw std::runtime_error("cannot write MAT variable " + name);
 }
 
@@ -545,7 +545,7 @@ void finishSweep(const SweepSpec& spec, const std::string& folder, std::uint64_t
   const std::string matPath = (fs::path(folder) / "rows.mat").string();
   const std::string matTemporary = matPath + ".tmp";
   // A fixed header text: matio's default holds the creation time, and the file must not depend on when it was written.
-  mat_t* mat = Mat_CreateVer(matTemporary.c_str(), "MATLAB 5.0 MAT-file, written by ArmLab armlab-cli sweep", MAT_FT_MAT5);
+  mat_t* mat = matioLibrary().createVer(matTemporary.c_str(), "MATLAB 5.0 MAT-file, written by ArmLab armlab-cli sweep", MAT_FT_MAT5);
   if (!mat) throw std::runtime_error("cannot write " + matPath);
   try {
     std::vector<std::string> variableNames;
@@ -570,11 +570,11 @@ void finishSweep(const SweepSpec& spec, const std::string& folder, std::uint64_t
       return paths;
     }());
   } catch (...) {
-    Mat_Close(mat);
+    matioLibrary().close(mat);
     fs::remove(matTemporary);
     throw;
   }
-  if (Mat_Close(mat) != 0) throw std::runtime_error("cannot write " + matPath);
+  if (matioLibrary().close(mat) != 0) throw std::runtime_error("cannot write " + matPath);
   fs::rename(matTemporary, matPath);
 
   writeSummary(spec, folder, names, labels, store, rows);
