@@ -1,6 +1,8 @@
 // Cost of the serial-chain dynamics in the integrator's inner loop, per model: computeTerms (M, N, G, F and the
-// bias), forwardDynamics (computeTerms + in-place Cholesky), inverseDynamics (RNEA). For scale, the closed-form
-// TwoLinkArm and Orocos KDL's ChainDynParam (M, C q̇, G — it gives no N matrix) on the same chains.
+// bias), forwardDynamics (M by the CRBA + the bias by the RNEA at q̈ = 0 + in-place Cholesky), the two forward
+// dynamics it was chosen against (issue 16: computeTerms + Cholesky, the path before; the articulated-body algorithm),
+// inverseDynamics (RNEA, the computed-torque laws' path). For scale, the closed-form TwoLinkArm and Orocos KDL's
+// ChainDynParam (M, C q̇, G — it gives no N matrix) on the same chains.
 //   ./build/bench/dynamics/armlab_bench_dynamics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -8,12 +10,14 @@
 
 #include "armlab/model/robot_library.hpp"
 #include "armlab/model/two_link_arm.hpp"
+#include "armlab/model/urdf_import.hpp"
 #include "kdl_chain.hpp"
 
 namespace {
 
 using armlab::DynamicsData;
 using armlab::DynamicsModel;
+using armlab::Matrix;
 using armlab::Vector;
 
 struct State {
@@ -40,6 +44,32 @@ void forwardDynamics(benchmark::State& state, const DynamicsModel& model) {
   for (auto _ : state) {
     model.forwardDynamics(s.q, s.qd, s.torque, data);
     benchmark::DoNotOptimize(data.acceleration.data());
+  }
+}
+
+// The forward dynamics before issue 16: every term (the full N), then q̈ = M⁻¹ (τ − bias) by Cholesky.
+void forwardDynamicsTermsCholesky(benchmark::State& state, const armlab::SerialChainDynamics& model) {
+  const State s = stateFor(model);
+  const int n = model.dof();
+  DynamicsData data(n);
+  Matrix factorStorage(n, n);
+  for (auto _ : state) {
+    model.computeTerms(s.q, s.qd, data);
+    factorStorage = data.mass;
+    Eigen::LLT<Eigen::Ref<Matrix>> cholesky(factorStorage);
+    data.acceleration = s.torque - data.bias;
+    cholesky.solveInPlace(data.acceleration);
+    benchmark::DoNotOptimize(data.acceleration.data());
+  }
+}
+
+void forwardDynamicsAba(benchmark::State& state, const armlab::SerialChainDynamics& model) {
+  const State s = stateFor(model);
+  armlab::SerialChainData data(model.chain());
+  Vector acceleration(model.dof());
+  for (auto _ : state) {
+    armlab::computeForwardDynamicsAba(model, data, s.q, s.qd, s.torque, acceleration);
+    benchmark::DoNotOptimize(acceleration.data());
   }
 }
 
@@ -74,7 +104,8 @@ void kdlTerms(benchmark::State& state, const armlab::SerialChainDynamics& model)
 const int registered = [] {
   static const armlab::TwoLinkArm twoLink(armlab::TwoLinkPhysicalParameters::thesisEquivalent());
   static const std::vector<armlab::SerialChainDynamics> chains = {
-      armlab::makePlanarTwoLinkChain(), armlab::makeScaraDynamics(), armlab::makePuma560Dynamics()};
+      armlab::makePlanarTwoLinkChain(), armlab::makeScaraDynamics(), armlab::makePuma560Dynamics(),
+      armlab::importShippedUrdfRobot("ur5e").dynamics, armlab::importShippedUrdfRobot("panda_like").dynamics};
   benchmark::RegisterBenchmark("computeTerms/two_link_closed_form", [](benchmark::State& s) { computeTerms(s, twoLink); });
   benchmark::RegisterBenchmark("forwardDynamics/two_link_closed_form",
                                [](benchmark::State& s) { forwardDynamics(s, twoLink); });
@@ -84,6 +115,10 @@ const int registered = [] {
                                  [model](benchmark::State& s) { computeTerms(s, *model); });
     benchmark::RegisterBenchmark(("forwardDynamics/" + chain.name()).c_str(),
                                  [model](benchmark::State& s) { forwardDynamics(s, *model); });
+    benchmark::RegisterBenchmark(("forwardDynamicsTermsCholesky/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { forwardDynamicsTermsCholesky(s, *model); });
+    benchmark::RegisterBenchmark(("forwardDynamicsAba/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { forwardDynamicsAba(s, *model); });
     benchmark::RegisterBenchmark(("inverseDynamicsRnea/" + chain.name()).c_str(),
                                  [model](benchmark::State& s) { inverseDynamics(s, *model); });
     benchmark::RegisterBenchmark(("kdlMassCoriolisGravity/" + chain.name()).c_str(),

@@ -2,7 +2,8 @@
 // test chain and every shipped robot (the named DH robots and the embedded URDF ones):
 // - the computed-torque laws' torque M v + N q̇ + G + F as inverse dynamics (RNEA) at q̈ = v;
 // - the sliding-mode law's M q̈_r + N(q, q̇) q̇_r + G + F by one recursion, without the matrix N (thesis E1);
-// - the plant's q̈ from M (CRBA), the bias by the RNEA at q̈ = 0 and a Cholesky solve, without N.
+// - the plant's q̈ by the articulated-body algorithm, without M or N; and M (CRBA) + the bias by the RNEA at q̈ = 0
+//   + Cholesky, which it was measured against.
 // The new paths sum the same terms in another order (no term is dropped or approximated), so they may differ from
 // the old ones in the last digits only: bounded here at 1e-12 relative. The 2-link closed form (TwoLinkArm) keeps
 // the old arithmetic: its controller torques are asserted equal bit for bit.
@@ -98,14 +99,20 @@ TEST(ChainFastPaths, ForwardDynamicsEqualsTheTermsForm) {
       const Vector torque = bias + mass * s.a;  // then q̈ = a
       const Vector terms = mass.llt().solve(torque - bias);  // the old path: M and N q̇ + G + F from computeTerms
       DynamicsData fresh(n);
-      m.forwardDynamics(s.q, s.qd, torque, fresh);
+      m.forwardDynamics(s.q, s.qd, torque, fresh);  // the articulated-body algorithm
       // The solve amplifies the bias's rounding by the condition number of M: compare in torque space, M q̈.
-      expectClose(mass * fresh.acceleration, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈");
+      expectClose(mass * fresh.acceleration, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (ABA)");
       EXPECT_LE((fresh.acceleration - s.a).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + s.a.cwiseAbs().maxCoeff()))
           << m.name();
-      // What forward dynamics leaves in data: M (same CRBA, bit for bit) and the bias (RNEA at q̈ = 0).
-      EXPECT_EQ((fresh.mass - mass).cwiseAbs().maxCoeff(), 0.0) << m.name();
-      expectClose(fresh.bias, bias, 1.0, m.name() + " bias");
+      // The alternative it was measured against: M by the same CRBA (bit for bit) and the bias by the RNEA at q̈ = 0.
+      SerialChainData workspace(m.chain());
+      Matrix crbaMass(n, n);
+      Vector rneaBias(n);
+      computeMassMatrixAndBias(m, workspace, s.q, s.qd, crbaMass, rneaBias);
+      EXPECT_EQ((crbaMass - mass).cwiseAbs().maxCoeff(), 0.0) << m.name();
+      expectClose(rneaBias, bias, 1.0, m.name() + " bias");
+      const Vector cholesky = crbaMass.llt().solve(torque - rneaBias);
+      expectClose(mass * cholesky, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (CRBA + RNEA)");
     }
   }
 }

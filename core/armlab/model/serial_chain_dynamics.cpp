@@ -254,7 +254,7 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   compositeInertias.resize(n, SpatialMatrix::Zero());
   compositeCoriolis.resize(n, SpatialMatrix::Zero());
   compositeAxes.resize(n, SpatialVector::Zero());
-  factorStorage.resize(n * n, 0.0);
+  factorStorage.resize(std::max(n * n, 2 * n), 0.0);  // the Cholesky factor, or the ABA's D and u
 }
 
 LinkInertia combineInertias(const LinkInertia& a, const LinkInertia& b) {
@@ -402,19 +402,11 @@ void SerialChainDynamics::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, C
   checkJointVector(qd, "qd");
   checkJointVector(torque, "torque");
   checkData(*this, data);
-  // M by the CRBA and the bias N q̇ + G + F by the RNEA at q̈ = 0, from one kinematic pass: the plant needs N q̇,
-  // never the matrix N (O(n²) 6×6 products in computeTerms). Measured against computeTerms and the articulated-body
-  // algorithm in docs/serial_chains.md ("Speed").
-  const int n = dof();
-  SerialChainData& workspace = threadWorkspace(*this);
-  computeMassMatrixAndBias(*this, workspace, q, qd, data.mass, data.bias);
-  Eigen::Map<Matrix> factor(workspace.factorStorage.data(), n, n);
-  factor = data.mass;
-  // M is SPD (property 2.1): an in-place Cholesky factorisation into the workspace, no allocation.
-  Eigen::LLT<Eigen::Ref<Matrix>> cholesky(factor);
-  if (cholesky.info() != Eigen::Success) throw InputError(name_ + ": the mass matrix is not positive definite at this q");
-  data.acceleration = torque - data.bias;
-  cholesky.solveInPlace(data.acceleration);
+  // The articulated-body algorithm: O(n), and neither M nor the matrix N, which the plant never needs. It measured
+  // faster than M (CRBA) + bias (RNEA at q̈ = 0) + Cholesky on every chain of 2–7 joints, and both far faster than
+  // computeTerms + Cholesky (docs/serial_chains.md, "Speed").
+  if (!computeForwardDynamicsAba(*this, threadWorkspace(*this), q, qd, torque, data.acceleration))
+    throw InputError(name_ + ": the mass matrix is not positive definite at this q");
 }
 
 double SerialChainDynamics::potentialEnergy(ConstVectorRef q) const {
@@ -520,6 +512,53 @@ void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& d
     if (p.armature.size() > 0) torque[j] += p.armature[j] * qddr[j];  // the armature's M_jj q̈_r,j
     torque[j] += jointFriction(p, j, qd[j]);                             // F(q̇) at the actual rate (2.53)
   }
+}
+
+bool computeForwardDynamicsAba(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                               ConstVectorRef qd, ConstVectorRef torque, VectorRef acceleration) {
+  // Featherstone's articulated-body algorithm (RBDA §7.3) with every quantity in the base frame, so no spatial
+  // transforms between bodies: IA_j, pA_j the articulated inertia and bias force of bodies j..n−1 with joint j free.
+  const int n = model.dof();
+  computeChainMotion(model, data, q, qd, true);
+  const SerialChainInertialParameters& p = model.parameters();
+  std::vector<SpatialMatrix>& articulated = data.compositeInertias;  // IA_j
+  std::vector<SpatialVector>& bias = data.forces;                    // pA_j
+  std::vector<SpatialVector>& projected = data.compositeAxes;        // U_j = IA_j S_j
+  std::vector<SpatialVector>& velocityProduct = data.accelerations;  // c_j = Ṡ_j q̇_j
+  double* pivot = data.factorStorage.data();                         // D_j, then u_j (n + n of n² entries)
+  double* reduced = pivot + n;
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    articulated[index] = data.inertias[index];
+    const SpatialVector momentum = data.inertias[index] * data.velocities[index];
+    bias[index] = forceCrossProduct(data.velocities[index], momentum);  // v ×* Y v
+    velocityProduct[index] = data.axisRates[index] * qd[j];
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    projected[index].noalias() = articulated[index] * data.axes[index];
+    pivot[j] = data.axes[index].dot(projected[index]) + (p.armature.size() > 0 ? p.armature[j] : 0.0);
+    // D_j is the Schur complement of M's trailing block: positive exactly when M is positive definite.
+    if (!(pivot[j] > 0.0)) return false;
+    reduced[j] = torque[j] - jointFriction(p, j, qd[j]) - data.axes[index].dot(bias[index]);
+    if (j == 0) break;
+    // Ia = IA − U Uᵀ / D, pa = pA + Ia c + U u / D, handed to the parent body.
+    SpatialMatrix handed = articulated[index];
+    handed.noalias() -= (projected[index] / pivot[j]) * projected[index].transpose();
+    articulated[index - 1] += handed;
+    bias[index - 1] += bias[index];
+    bias[index - 1].noalias() += handed * velocityProduct[index];
+    bias[index - 1] += projected[index] * (reduced[j] / pivot[j]);
+  }
+  SpatialVector bodyAcceleration = SpatialVector::Zero();
+  bodyAcceleration.tail<3>() = -model.activeGravity();  // gravity as the base accelerating by −g
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    bodyAcceleration += velocityProduct[index];
+    acceleration[j] = (reduced[j] - projected[index].dot(bodyAcceleration)) / pivot[j];
+    bodyAcceleration += data.axes[index] * acceleration[j];
+  }
+  return true;
 }
 
 void computeMassMatrixAndBias(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,

@@ -14,8 +14,8 @@
 //   Then N q̇ is the true Coriolis/centripetal torque, N + Nᵀ = Ṁ, and N(q, x) y = N(q, y) x: the Christoffel form;
 // - G = −Σ_i J_iᵀ Y_i [0; g] from the same composite inertias, U = −Σ m_i gᵀ c_i (so G = ∂U/∂q);
 // - inverse dynamics by the recursive Newton–Euler algorithm (RNEA), independent of the composite path; the
-//   computed-torque laws call it at q̈ = the servo acceleration, forward dynamics at q̈ = 0 for the bias N q̇ + G + F,
-//   and the sliding-mode law's M q̈_r + N q̇_r + G + F has its own recursion: only laws that need the matrix N itself
+//   computed-torque laws call it at q̈ = the servo acceleration; forward dynamics is the articulated-body algorithm;
+//   the sliding-mode law's M q̈_r + N q̇_r + G + F has its own recursion: only laws that need the matrix N itself
 //   (the HJI and RBF laws, the Lyapunov checks) build it.
 //
 // A SerialChainDynamics is a description (style.md §2): evaluating it never changes it. The scratch space of the
@@ -99,9 +99,9 @@ class SerialChainDynamics final : public DynamicsModel {
   /// M q̈_r + N(q, q̇) q̇_r + G + F(q̇) by one recursion (computeReferenceTorque), without N.
   void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, DynamicsData& data,
                        VectorRef torque) const override;
-  /// q̈ from M (CRBA), the bias N q̇ + G + F (RNEA at q̈ = 0) and a Cholesky solve; fills data.mass and data.bias
-  /// (not coriolis, gravity, friction). Throws InputError if M(q) is not positive definite (cannot happen for
-  /// parameters that passed the constructor unless a configuration makes a joint move no mass).
+  /// q̈ by the articulated-body algorithm (computeForwardDynamicsAba); writes only data.acceleration. Throws
+  /// InputError if M(q) is not positive definite (cannot happen for parameters that passed the constructor unless a
+  /// configuration makes a joint move no mass).
   void forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque, DynamicsData& data) const override;
   double potentialEnergy(ConstVectorRef q) const override;
   /// Mass +x % scales each link's mass and inertia about its centre of mass (thesis C1), per link with
@@ -147,9 +147,15 @@ Vector linkParameterVector(const SerialChainDynamics& model);
 void computeRegressor(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q, ConstVectorRef qd,
                       ConstVectorRef qdr, ConstVectorRef qddr, MatrixRef regressor);
 /// M(q) by the CRBA into `mass` and the bias N q̇ + G + F (the RNEA at q̈ = 0) into `bias`, sharing one pass of
-/// frames, inertias and velocities: what forward dynamics needs, without the matrix N.
+/// frames, inertias and velocities: forward dynamics by M + bias + Cholesky without the matrix N (measured against
+/// the articulated-body algorithm, which forwardDynamics uses).
 void computeMassMatrixAndBias(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                               ConstVectorRef qd, MatrixRef mass, VectorRef bias);
+/// q̈ = M⁻¹ (τ − N q̇ − G − F) by the articulated-body algorithm (O(n), without M or N), what forwardDynamics
+/// uses. Uses factorStorage for 2n scalars. False (q̈ not written in full) when a pivot D_j is not positive, i.e.
+/// M(q) is not positive definite.
+bool computeForwardDynamicsAba(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                               ConstVectorRef qd, ConstVectorRef torque, VectorRef acceleration);
 /// τ = M q̈_r + N(q, q̇) q̇_r + G + F(q̇), N the Christoffel matrix of computeMassCoriolisGravity, by an RNEA-like
 /// recursion with the reference motion (q̇_r, q̈_r) and the actual velocity (the sliding-mode law's (2.53)).
 void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
