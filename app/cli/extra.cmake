@@ -20,12 +20,22 @@ endif()
 
 # MPI (issue 12): under mpirun the sweep command splits its draws across ranks. Optional, but on by default and
 # built and tested in CI (scripts/setup.sh installs OpenMPI); without it the sweep runs on one machine only.
-option(ARMLAB_WITH_MPI "Build armlab-cli with MPI support for sweeps (OpenMPI)" ON)
+# armlab-cli itself links no MPI (OpenMPI's libraries were a fifth of its start-up, issue 16): under mpirun its sweep
+# command replaces itself by armlab-sweep-mpi — armlab-cli's dispatcher with the sweep commands built with MPI — so
+# `mpirun -np R armlab-cli sweep ...` works as before, and a sweep without mpirun never loads MPI.
+option(ARMLAB_WITH_MPI "Build armlab-sweep-mpi, the MPI build of the sweep command (OpenMPI)" ON)
 if(ARMLAB_WITH_MPI)
   find_package(MPI COMPONENTS CXX)
   if(MPI_CXX_FOUND)
-    target_link_libraries(armlab-cli PRIVATE MPI::MPI_CXX)
-    target_compile_definitions(armlab-cli PRIVATE ARMLAB_HAVE_MPI=1)
+    add_executable(armlab-sweep-mpi ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_command.cpp
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_command.cpp
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli/program_launch.cpp)
+    target_link_libraries(armlab-sweep-mpi PRIVATE armlab_core MPI::MPI_CXX nlohmann_json::nlohmann_json)
+    target_compile_definitions(armlab-sweep-mpi PRIVATE ARMLAB_HAVE_MPI=1)
+    target_compile_options(armlab-sweep-mpi PRIVATE -Wall -Wextra)
+    target_compile_definitions(armlab-cli PRIVATE ARMLAB_MPI_HANDOFF=1)
+    add_dependencies(armlab-cli armlab-sweep-mpi)
+    install(TARGETS armlab-sweep-mpi RUNTIME DESTINATION bin)
   else()
     message(WARNING "ARMLAB_WITH_MPI: MPI not found; armlab-cli sweep runs without MPI")
   endif()

@@ -2,6 +2,7 @@
 
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
@@ -24,12 +25,31 @@ std::string siblingProgram(const char* environmentVariable, const std::string& n
   return name;  // from PATH
 }
 
-int runProgram(const std::string& program, const std::vector<std::string>& args, const std::string& hint) {
-  std::vector<std::string> all{program};
-  all.insert(all.end(), args.begin(), args.end());
+namespace {
+// argv for `program`: its own name, then `args`, then the terminating null (pointers into `storage`).
+std::vector<char*> argumentVector(const std::string& program, const std::vector<std::string>& args,
+                                  std::vector<std::string>& storage) {
+  storage = {program};
+  storage.insert(storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
+  for (std::string& a : storage) argv.push_back(a.data());
   argv.push_back(nullptr);
+  return argv;
+}
+}  // namespace
+
+void replaceProcess(const std::string& program, const std::vector<std::string>& args, const std::string& hint) {
+  std::vector<std::string> storage;
+  std::vector<char*> argv = argumentVector(program, args, storage);
+  std::cout.flush();  // the new image writes to the same standard output after what this one printed
+  std::cerr.flush();
+  execvp(program.c_str(), argv.data());
+  throw std::runtime_error("cannot start " + program + " (" + hint + ")");
+}
+
+int runProgram(const std::string& program, const std::vector<std::string>& args, const std::string& hint) {
+  std::vector<std::string> storage;
+  std::vector<char*> argv = argumentVector(program, args, storage);
   std::cout.flush();  // the child writes to the same standard output after what this process printed
   pid_t child = 0;
   if (posix_spawnp(&child, program.c_str(), nullptr, nullptr, argv.data(), environ) != 0)

@@ -27,6 +27,7 @@
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
+#include "program_launch.hpp"
 
 namespace armlab::cli {
 namespace {
@@ -222,12 +223,16 @@ struct MpiWorld {
   bool active = false;
 };
 
-/// MPI is started only when the process was launched by mpirun (OpenMPI or PMI variables set): the same binary
-/// runs alone without an MPI runtime.
+/// Whether mpirun started this process (OpenMPI or PMI variables set).
+[[maybe_unused]] bool launchedByMpirun() {
+  return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
+}
+
+/// MPI is started only when the process was launched by mpirun: the same binary runs alone without an MPI runtime.
 MpiWorld startMpiIfLaunched() {
   MpiWorld world;
 #ifdef ARMLAB_HAVE_MPI
-  if (std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK")) {
+  if (launchedByMpirun()) {
     int provided = 0;
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &world.rank);
@@ -394,6 +399,16 @@ const CommandRegistrar sweepCommand({
         return 0;
       }
       if (!o.slurmPath.empty()) return emitSlurm(o, specFrom(o));
+#ifdef ARMLAB_MPI_HANDOFF
+      // armlab-cli links no MPI (its libraries cost every command's start-up, issue 16): under mpirun each rank
+      // becomes armlab-sweep-mpi, this command built with MPI, with the same arguments and process.
+      if (launchedByMpirun()) {
+        std::vector<std::string> mpiArgs{"sweep"};
+        mpiArgs.insert(mpiArgs.end(), args.begin(), args.end());
+        replaceProcess(siblingProgram("ARMLAB_SWEEP_MPI", "armlab-sweep-mpi"), mpiArgs,
+                       "build the armlab-sweep-mpi target, or set ARMLAB_SWEEP_MPI");
+      }
+#endif
       return runSweep(o);
     }});
 

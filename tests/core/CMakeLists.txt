@@ -19,3 +19,10 @@ if(TARGET armlab)
 else()
   target_compile_definitions(armlab_bad_input_tests PRIVATE ARMLAB_GUI_PATH="")
 endif()
+
+# armlab-cli starts without the libraries only some commands need (issue 16): the 3D stack is armlab-render's, MPI
+# armlab-sweep-mpi's, and libmatio (with HDF5, curl, TLS) is loaded when a MAT-file is written. ldd lists what the
+# loader maps at start-up.
+add_test(NAME armlab_cli_links_no_3d_stack_mpi_or_hdf5 COMMAND ldd $<TARGET_FILE:armlab-cli>)
+set_tests_properties(armlab_cli_links_no_3d_stack_mpi_or_hdf5 PROPERTIES PASS_REGULAR_EXPRESSION "libc\\.so"
+                     FAIL_REGULAR_EXPRESSION "libosg|libOpenThreads|libOSMesa|libGL|libLLVM|libX11|libxcb|libmatio|libhdf5|libcurl|libmpi|libopen-pal")
