@@ -53,68 +53,67 @@ void expectClose(const Vector& x, const Vector& y, double scale, const std::stri
   EXPECT_LE((x - y).cwiseAbs().maxCoeff(), bound) << what << ": " << x.transpose() << " vs " << y.transpose();
 }
 
-TEST(ChainFastPaths, ComputedTorqueByRneaEqualsTheTermsForm) {
+// Runs check(model, data, state) on 40 random states of every chain, `data` sized for the model.
+template <typename Check>
+void onEveryChainState(Check check) {
   for (const auto& m : everyChain()) {
-    const int n = m.dof();
-    DynamicsData data(n);
-    Vector fast(n);
-    for (const auto& s : randomStates(m, 40)) {
-      m.computeTerms(s.q, s.qd, data);
-      const Vector terms = data.bias + data.mass * s.a;  // the CTC law's old torque (2.35)
-      m.inverseDynamics(s.q, s.qd, s.a, data, fast);
-      expectClose(fast, terms, (data.mass * s.a).cwiseAbs().maxCoeff(), m.name() + " CTC torque");
-    }
+    DynamicsData data(m.dof());
+    for (const auto& s : randomStates(m, 40)) check(m, data, s);
   }
+}
+
+TEST(ChainFastPaths, ComputedTorqueByRneaEqualsTheTermsForm) {
+  onEveryChainState([](const SerialChainDynamics& m, DynamicsData& data, const RandomState& s) {
+    m.computeTerms(s.q, s.qd, data);
+    const Vector terms = data.bias + data.mass * s.a;  // the CTC law's old torque (2.35)
+    Vector fast(m.dof());
+    m.inverseDynamics(s.q, s.qd, s.a, data, fast);
+    expectClose(fast, terms, (data.mass * s.a).cwiseAbs().maxCoeff(), m.name() + " CTC torque");
+  });
 }
 
 TEST(ChainFastPaths, ReferenceTorqueEqualsTheChristoffelTermsForm) {
-  for (const auto& m : everyChain()) {
+  onEveryChainState([](const SerialChainDynamics& m, DynamicsData& data, const RandomState& s) {
     const int n = m.dof();
-    DynamicsData data(n);
     Vector fast(n);
-    for (const auto& s : randomStates(m, 40)) {
-      m.computeTerms(s.q, s.qd, data);
-      // (2.53): M q̈_r + N(q, q̇) q̇_r + G + F with the full Christoffel matrix.
-      const Vector terms = data.gravity + data.friction + data.mass * s.a + data.coriolis * s.b;
-      m.referenceTorque(s.q, s.qd, s.b, s.a, data, fast);
-      const double scale = (data.mass * s.a).cwiseAbs().maxCoeff() + (data.coriolis * s.b).cwiseAbs().maxCoeff();
-      expectClose(fast, terms, scale, m.name() + " reference torque");
-      // With q̇_r = q̇ it is the inverse dynamics (B_i v_i = v_i ×* Y_i v_i).
-      Vector inverse(n);
-      m.inverseDynamics(s.q, s.qd, s.a, data, inverse);
-      m.referenceTorque(s.q, s.qd, s.qd, s.a, data, fast);
-      expectClose(fast, inverse, scale, m.name() + " reference torque at q̇_r = q̇");
-    }
-  }
+    m.computeTerms(s.q, s.qd, data);
+    // (2.53): M q̈_r + N(q, q̇) q̇_r + G + F with the full Christoffel matrix.
+    const Vector terms = data.gravity + data.friction + data.mass * s.a + data.coriolis * s.b;
+    m.referenceTorque(s.q, s.qd, s.b, s.a, data, fast);
+    const double scale = (data.mass * s.a).cwiseAbs().maxCoeff() + (data.coriolis * s.b).cwiseAbs().maxCoeff();
+    expectClose(fast, terms, scale, m.name() + " reference torque");
+    // With q̇_r = q̇ it is the inverse dynamics (B_i v_i = v_i ×* Y_i v_i).
+    Vector inverse(n);
+    m.inverseDynamics(s.q, s.qd, s.a, data, inverse);
+    m.referenceTorque(s.q, s.qd, s.qd, s.a, data, fast);
+    expectClose(fast, inverse, scale, m.name() + " reference torque at q̇_r = q̇");
+  });
 }
 
 TEST(ChainFastPaths, ForwardDynamicsEqualsTheTermsForm) {
-  for (const auto& m : everyChain()) {
+  onEveryChainState([](const SerialChainDynamics& m, DynamicsData& data, const RandomState& s) {
     const int n = m.dof();
-    DynamicsData data(n);
-    for (const auto& s : randomStates(m, 40)) {
-      m.computeTerms(s.q, s.qd, data);
-      const Matrix mass = data.mass;
-      const Vector bias = data.bias;
-      const Vector torque = bias + mass * s.a;  // then q̈ = a
-      const Vector terms = mass.llt().solve(torque - bias);  // the old path: M and N q̇ + G + F from computeTerms
-      DynamicsData fresh(n);
-      m.forwardDynamics(s.q, s.qd, torque, fresh);  // the articulated-body algorithm
-      // The solve amplifies the bias's rounding by the condition number of M: compare in torque space, M q̈.
-      expectClose(mass * fresh.acceleration, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (ABA)");
-      EXPECT_LE((fresh.acceleration - s.a).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + s.a.cwiseAbs().maxCoeff()))
-          << m.name();
-      // The alternative it was measured against: M by the same CRBA (bit for bit) and the bias by the RNEA at q̈ = 0.
-      SerialChainData workspace(m.chain());
-      Matrix crbaMass(n, n);
-      Vector rneaBias(n);
-      computeMassMatrixAndBias(m, workspace, s.q, s.qd, crbaMass, rneaBias);
-      EXPECT_EQ((crbaMass - mass).cwiseAbs().maxCoeff(), 0.0) << m.name();
-      expectClose(rneaBias, bias, 1.0, m.name() + " bias");
-      const Vector cholesky = crbaMass.llt().solve(torque - rneaBias);
-      expectClose(mass * cholesky, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (CRBA + RNEA)");
-    }
-  }
+    m.computeTerms(s.q, s.qd, data);
+    const Matrix mass = data.mass;
+    const Vector bias = data.bias;
+    const Vector torque = bias + mass * s.a;  // then q̈ = a
+    const Vector terms = mass.llt().solve(torque - bias);  // the old path: M and N q̇ + G + F from computeTerms
+    DynamicsData fresh(n);
+    m.forwardDynamics(s.q, s.qd, torque, fresh);  // the articulated-body algorithm
+    // The solve amplifies the bias's rounding by the condition number of M: compare in torque space, M q̈.
+    expectClose(mass * fresh.acceleration, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (ABA)");
+    EXPECT_LE((fresh.acceleration - s.a).cwiseAbs().maxCoeff(), 1e-8 * (1.0 + s.a.cwiseAbs().maxCoeff()))
+        << m.name();
+    // The alternative it was measured against: M by the same CRBA (bit for bit) and the bias by the RNEA at q̈ = 0.
+    SerialChainData workspace(m.chain());
+    Matrix crbaMass(n, n);
+    Vector rneaBias(n);
+    computeMassMatrixAndBias(m, workspace, s.q, s.qd, crbaMass, rneaBias);
+    EXPECT_EQ((crbaMass - mass).cwiseAbs().maxCoeff(), 0.0) << m.name();
+    expectClose(rneaBias, bias, 1.0, m.name() + " bias");
+    const Vector cholesky = crbaMass.llt().solve(torque - rneaBias);
+    expectClose(mass * cholesky, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (CRBA + RNEA)");
+  });
 }
 
 // Drives a controller on the nominal model and returns its torque.
