@@ -1,5 +1,4 @@
 // armlab-cli run / compare / presets: dynamic-control experiments (chapters 2, 4, 5).
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,9 +17,8 @@
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
 #include "cli_options.hpp"
-#include "program_launch.hpp"
+#include "figures_program.hpp"
 #include "recording_export.hpp"
-
 
 namespace armlab::cli {
 namespace {
@@ -150,9 +148,7 @@ int drawFigures(const Scenario& scenario, const RunOptions& options) {
   std::filesystem::create_directories(options.figuresDir);
   const std::string scenarioPath = (std::filesystem::path(options.figuresDir) / "scenario.json").string();
   saveScenario(scenario, scenarioPath);
-  return runProgram(siblingProgram("ARMLAB_FIGURES", "armlab-figures"),
-                    {scenarioPath, "--out", options.figuresDir, "--format", options.figureFormats},
-                    "build the armlab-figures target, or set ARMLAB_FIGURES");
+  return runFiguresProgram({scenarioPath, "--out", options.figuresDir, "--format", options.figureFormats});
 }
 
 int executeRuns(Scenario scenario, const RunOptions& options) {

@@ -13,6 +13,7 @@
 #include "armlab/perturbation/disturbance.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/util/json_checks.hpp"
 
 namespace armlab::sweep {
 
@@ -20,19 +21,6 @@ using Json = nlohmann::json;
 using OrderedJson = nlohmann::ordered_json;
 
 namespace {
-
-std::string formatNumber(double x) {
-  std::ostringstream out;
-  out << x;
-  return out.str();
-}
-
-/// Checks that an object has only the allowed keys, naming the first other one.
-void rejectUnknownKeys(const Json& object, const std::set<std::string>& allowed, const std::string& path) {
-  for (auto it = object.begin(); it != object.end(); ++it)
-    if (!allowed.count(it.key()))
-      throw InputError("sweep: unknown key \"" + (path.empty() ? it.key() : path + "." + it.key()) + "\"");
-}
 
 double numberAt(const Json& object, const std::string& key, const std::string& path) {
   require(object.contains(key), "sweep: " + path + "." + key + " is required");
@@ -53,7 +41,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
   const std::string kind = json.at("kind").get<std::string>();
   Distribution d;
   if (kind == "uniform" || kind == "log_uniform") {
-    rejectUnknownKeys(json, {"kind", "min", "max"}, path);
+    rejectUnknownKeys(json, {"kind", "min", "max"}, path, "sweep");
     d.kind = kind == "uniform" ? DistributionKind::Uniform : DistributionKind::LogUniform;
     d.minimum = numberAt(json, "min", path);
     d.maximum = numberAt(json, "max", path);
@@ -61,7 +49,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
     require(d.kind == DistributionKind::Uniform || d.minimum > 0,
             "sweep: " + path + ": log_uniform needs min > 0 (" + d.describe() + ")");
   } else if (kind == "normal") {
-    rejectUnknownKeys(json, {"kind", "mean", "sd", "min", "max"}, path);
+    rejectUnknownKeys(json, {"kind", "mean", "sd", "min", "max"}, path, "sweep");
     d.kind = DistributionKind::Normal;
     d.mean = numberAt(json, "mean", path);
     d.deviation = numberAt(json, "sd", path);
@@ -73,7 +61,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
     require((d.maximum - d.mean) / d.deviation > -8 && (d.minimum - d.mean) / d.deviation < 8,
             "sweep: " + path + ": the truncation interval lies more than 8 sd from the mean (" + d.describe() + ")");
   } else if (kind == "list") {
-    rejectUnknownKeys(json, {"kind", "values"}, path);
+    rejectUnknownKeys(json, {"kind", "values"}, path, "sweep");
     d.kind = DistributionKind::List;
     require(json.contains("values") && json.at("values").is_array() && !json.at("values").empty(),
             "sweep: " + path + ".values must be a non-empty array of numbers");
@@ -82,7 +70,7 @@ Distribution parseDistribution(const Json& json, const std::string& path) {
       d.values.push_back(v.get<double>());
     }
   } else if (kind == "grid") {
-    rejectUnknownKeys(json, {"kind", "min", "max", "points"}, path);
+    rejectUnknownKeys(json, {"kind", "min", "max", "points"}, path, "sweep");
     d.kind = DistributionKind::Grid;
     d.minimum = numberAt(json, "min", path);
     d.maximum = numberAt(json, "max", path);
@@ -228,10 +216,15 @@ double Distribution::atQuantile(double u) const {
   return 0.0;
 }
 
+UniformStream::UniformStream(std::uint64_t seed, std::uint64_t stream)
+    : key_(UniformNoise::splitmix64(seed ^ UniformNoise::splitmix64(stream))) {}
+
+double UniformStream::at(std::uint64_t counter) const {
+  return static_cast<double>(UniformNoise::splitmix64(key_ + counter) >> 11) * 0x1.0p-53;
+}
+
 double unitUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter) {
-  const std::uint64_t bits =
-      UniformNoise::splitmix64(UniformNoise::splitmix64(seed ^ UniformNoise::splitmix64(stream)) + counter);
-  return static_cast<double>(bits >> 11) * 0x1.0p-53;
+  return UniformStream(seed, stream).at(counter);
 }
 
 std::uint64_t permuteIndex(std::uint64_t index, std::uint64_t n, std::uint64_t key) {
@@ -296,6 +289,54 @@ Scenario scenarioWithValues(const SweepSpec& spec, const std::vector<double>& va
   return parseScenario(json.dump());
 }
 
+BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::string& baseFolder,
+                               const std::string& owner) {
+  const Json base = Json::parse(baseJsonText);
+  require(base.is_object(), owner + ": base must be an object: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
+  BaseScenario result;
+  rejectUnknownKeys(base, {"preset", "file", "scenario", "set"}, "base", owner);
+  require(base.contains("preset") + base.contains("file") + base.contains("scenario") == 1,
+          owner + ": base needs exactly one of preset, file, scenario");
+  try {
+    if (base.contains("preset")) {
+      require(base.at("preset").is_string(), owner + ": base.preset must be a string");
+      result.scenario = loadPreset(base.at("preset").get<std::string>());
+      result.description = "preset " + base.at("preset").get<std::string>();
+    } else if (base.contains("file")) {
+      require(base.at("file").is_string(), owner + ": base.file must be a string");
+      std::filesystem::path file(base.at("file").get<std::string>());
+      if (file.is_relative()) file = std::filesystem::path(baseFolder) / file;
+      result.scenario = loadScenario(file.string());
+      result.description = "file " + base.at("file").get<std::string>();
+    } else {
+      result.scenario = parseScenario(base.at("scenario").dump());
+      result.description = "inline scenario";
+    }
+  } catch (const InputError& error) {
+    throw InputError(std::string(owner + ": base: ") + error.what());
+  }
+  if (base.contains("set")) {
+    // Fixed changes to the base by key path, before any factor (e.g. a sine disturbance in place of the preset's
+    // staged one, so that its amplitudes can be factors).
+    const Json& set = base.at("set");
+    require(set.is_object(), owner + ": base.set must be an object of key path: value");
+    OrderedJson scenarioJson = OrderedJson::parse(serializeScenario(result.scenario));
+    for (auto it = set.begin(); it != set.end(); ++it) {
+      try {
+        setAtPath(scenarioJson, it.key(), OrderedJson::parse(it.value().dump()));
+      } catch (const InputError& error) {
+        throw InputError(owner + ": base.set." + it.key() + ": " + error.what());
+      }
+    }
+    try {
+      result.scenario = parseScenario(scenarioJson.dump());
+    } catch (const InputError& error) {
+      throw InputError(std::string(owner + ": base.set: ") + error.what());
+    }
+  }
+  return result;
+}
+
 SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder) {
   Json json;
   try {
@@ -304,7 +345,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
     throw InputError(std::string("sweep: malformed JSON: ") + error.what());
   }
   require(json.is_object(), "sweep: the specification must be a JSON object");
-  rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "");
+  rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "", "sweep");
   SweepSpec spec;
   if (json.contains("name")) {
     require(json.at("name").is_string(), "sweep: name must be a string");
@@ -323,47 +364,9 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
 
   require(json.contains("base") && json.at("base").is_object(),
           "sweep: base is required: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
-  const Json& base = json.at("base");
-  rejectUnknownKeys(base, {"preset", "file", "scenario", "set"}, "base");
-  require(base.contains("preset") + base.contains("file") + base.contains("scenario") == 1,
-          "sweep: base needs exactly one of preset, file, scenario");
-  try {
-    if (base.contains("preset")) {
-      require(base.at("preset").is_string(), "sweep: base.preset must be a string");
-      spec.base = loadPreset(base.at("preset").get<std::string>());
-      spec.baseDescription = "preset " + base.at("preset").get<std::string>();
-    } else if (base.contains("file")) {
-      require(base.at("file").is_string(), "sweep: base.file must be a string");
-      std::filesystem::path file(base.at("file").get<std::string>());
-      if (file.is_relative()) file = std::filesystem::path(baseFolder) / file;
-      spec.base = loadScenario(file.string());
-      spec.baseDescription = "file " + base.at("file").get<std::string>();
-    } else {
-      spec.base = parseScenario(base.at("scenario").dump());
-      spec.baseDescription = "inline scenario";
-    }
-  } catch (const InputError& error) {
-    throw InputError(std::string("sweep: base: ") + error.what());
-  }
-  if (base.contains("set")) {
-    // Fixed changes to the base by key path, before any factor (e.g. a sine disturbance in place of the preset's
-    // staged one, so that its amplitudes can be factors).
-    const Json& set = base.at("set");
-    require(set.is_object(), "sweep: base.set must be an object of key path: value");
-    OrderedJson scenarioJson = OrderedJson::parse(serializeScenario(spec.base));
-    for (auto it = set.begin(); it != set.end(); ++it) {
-      try {
-        setAtPath(scenarioJson, it.key(), OrderedJson::parse(it.value().dump()));
-      } catch (const InputError& error) {
-        throw InputError("sweep: base.set." + it.key() + ": " + error.what());
-      }
-    }
-    try {
-      spec.base = parseScenario(scenarioJson.dump());
-    } catch (const InputError& error) {
-      throw InputError(std::string("sweep: base.set: ") + error.what());
-    }
-  }
+  BaseScenario base = parseBaseScenario(json.at("base").dump(), baseFolder, "sweep");
+  spec.base = std::move(base.scenario);
+  spec.baseDescription = std::move(base.description);
   spec.baseScenarioJson = serializeScenario(spec.base);
   spec.joints = buildSimulation(spec.base, 0).nominal->dof();
 
@@ -373,7 +376,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
   for (std::size_t f = 0; f < factors.size(); ++f) {
     const std::string where = "factors[" + std::to_string(f) + "]";
     require(factors[f].is_object(), "sweep: " + where + " must be an object");
-    rejectUnknownKeys(factors[f], {"path", "distribution", "integer"}, where);
+    rejectUnknownKeys(factors[f], {"path", "distribution", "integer"}, where, "sweep");
     require(factors[f].contains("path") && factors[f].at("path").is_string(),
             "sweep: " + where + ".path must be a string (a scenario key path, e.g. perturbations.mass_percent)");
     Factor factor;
@@ -393,7 +396,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
 
   const Json design = json.contains("design") ? json.at("design") : Json::object();
   require(design.is_object(), "sweep: design must be an object");
-  rejectUnknownKeys(design, {"kind", "samples", "latin_hypercube"}, "design");
+  rejectUnknownKeys(design, {"kind", "samples", "latin_hypercube"}, "design", "sweep");
   const std::string kind = design.contains("kind") && design.at("kind").is_string()
                                ? design.at("kind").get<std::string>()
                                : (design.contains("kind") ? std::string("?") : std::string("monte_carlo"));

@@ -50,6 +50,15 @@ struct SweepSpec {
   int controllerCount() const { return static_cast<int>(base.controllers.size()); }
 };
 
+/// A spec's "base": {"preset": NAME} | {"file": PATH} | {"scenario": {...}}, with optional "set": {key path: value}
+/// applied on top. Shared by sweep and tune specifications; errors start "<owner>: base".
+struct BaseScenario {
+  Scenario scenario;
+  std::string description;  ///< "preset s4_6_2_noise", "file base.json" or "inline scenario"
+};
+BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::string& baseFolder,
+                               const std::string& owner);
+
 /// Parses a sweep specification; `baseFolder` resolves a relative "base": {"file": ...}. Throws InputError
 /// "sweep: <key path>: <problem>" — a factor's errors name its path and distribution.
 SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder = ".");
@@ -68,5 +77,16 @@ inline Scenario scenarioForDraw(const SweepSpec& spec, std::uint64_t index) {
 std::uint64_t permuteIndex(std::uint64_t index, std::uint64_t n, std::uint64_t key);
 /// Uniform in [0, 1) from (seed, stream, counter) through SplitMix64, identical on every IEEE-754 platform.
 double unitUniform(std::uint64_t seed, std::uint64_t stream, std::uint64_t counter);
+
+/// unitUniform(seed, stream, ·) with the (seed, stream) part hashed once: at(counter) is bit for bit
+/// unitUniform(seed, stream, counter), at one SplitMix64 round instead of three (the bootstrap's inner loop).
+class UniformStream {
+ public:
+  UniformStream(std::uint64_t seed, std::uint64_t stream);
+  double at(std::uint64_t counter) const;
+
+ private:
+  std::uint64_t key_;
+};
 
 }  // namespace armlab::sweep
