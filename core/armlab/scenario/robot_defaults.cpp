@@ -93,7 +93,7 @@ TrajectorySpec urdfJointSines(const DynamicsModel& model) {
 namespace {
 
 /// The URDF robots: shipped ones and kind "urdf".
-bool fromBandwidthKind(const std::string& kind) {
+bool isUrdfKind(const std::string& kind) {
   const std::vector<std::string> urdfKinds = shippedUrdfRobotNames();
   return kind == "urdf" || std::find(urdfKinds.begin(), urdfKinds.end(), kind) != urdfKinds.end();
 }
@@ -176,12 +176,13 @@ Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::ve
   const std::unique_ptr<DynamicsModel> model = buildSimulation(probe).nominal->clone();
   const int n = model->dof();
 
+  const bool urdf = isUrdfKind(kind);
   const int joints = trajectoryJoints(s.trajectory);
   if (joints >= 0 && joints != n) {
     if (kind == "two_link") {
       s.trajectory = TrajectorySpec{};  // (4.103)-(4.104), the thesis's own
     } else {
-      s.trajectory = fromBandwidthKind(kind) ? urdfJointSines(*model) : jointSines(*model);
+      s.trajectory = urdf ? urdfJointSines(*model) : jointSines(*model);
     }
   }
   // q_d(0): where a run from rest starts, and where the inertias are taken.
@@ -195,13 +196,13 @@ Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::ve
   resizeTo(s.perturbations.disturbance.expressions, n, std::string("0"));
 
   // URDF robots get every law's gains from one closed-loop bandwidth (10 rad/s, ζ = 1, as their presets), scaled
-  // by each joint's inertia at q_d(0) (bandwidth_gains.hpp): the 2-link-arm gains scaled by M_jj / M_ref diverged
-  // within 10 ms on the PUMA file, whose wrist (no armature in URDF) is tiny, and the adaptive law on the UR5e.
-  const bool fromBandwidth = fromBandwidthKind(kind);
+  // by each joint's inertia at q_d(0) (bandwidth_gains.hpp): with the 2-link-arm gains scaled by M_jj / M_ref the
+  // adaptive law diverged on the UR5e and three laws on the Panda-like arm. Four model-free laws still diverge on
+  // the PUMA file (its wrist is tiny without armature): test RobotDefaults.EveryControllerRunsOnEveryRobot.
   std::vector<ControllerSpec> kept;
   for (ControllerSpec controller : s.controllers) {
     try {
-      if (fromBandwidth) {
+      if (urdf) {
         controller.parameters.clear();
         controller.tuningBandwidth = kUrdfDefaultBandwidth;
         controller.tuningDampingRatio = 1.0;
