@@ -50,7 +50,11 @@ if(TARGET armlab_gui)
     target_compile_options(armlab_view_tests PRIVATE -Wall -Wextra)
     add_test(NAME armlab_view_tests
              COMMAND ${XVFB_RUN} -a -s "-screen 0 1024x768x24" $<TARGET_FILE:armlab_view_tests>)
-    set_tests_properties(armlab_view_tests PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;LP_NUM_THREADS=0" TIMEOUT 300)
+    # No session bus: libdbus would otherwise fork from Qt's D-Bus thread to autolaunch one (a dbus-launch per run;
+    # under AddressSanitizer the forked child can deadlock on the allocator's lock, scripts/sanitize).
+    set_tests_properties(armlab_view_tests PROPERTIES ENVIRONMENT
+      "QT_QPA_PLATFORM=xcb;LP_NUM_THREADS=0;DBUS_SESSION_BUS_ADDRESS=unix:path=/nonexistent/armlab-tests-have-no-session-bus"
+      TIMEOUT 300)
   else()
     message(WARNING "xvfb-run not found: the 3D view's render-thread tests are not built (scripts/setup.sh installs xvfb)")
   endif()
