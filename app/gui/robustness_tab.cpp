@@ -46,8 +46,13 @@ QChartView* makeChartView() {
 }
 
 void resetChart(QChart* chart, const QString& title) {
-  chart->removeAllSeries();
-  for (auto* axis : chart->axes()) chart->removeAxis(axis);
+  chart->removeAllSeries();  // deletes the series
+  // removeAxis hands the axis back to the caller (issue 18's audit): without the delete every redraw (a metric or
+  // factor picked, a sweep finished) leaked two axes per chart.
+  for (auto* axis : chart->axes()) {
+    chart->removeAxis(axis);
+    delete axis;
+  }
   chart->setTitle(title);
   chart->legend()->setAlignment(Qt::AlignBottom);
 }
@@ -115,6 +120,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   auto* choices = new QHBoxLayout;
   choices->addWidget(new QLabel(tr("Metric")));
   metricChoice_ = new QComboBox;
+  metricChoice_->setObjectName("robustnessMetric");
   choices->addWidget(metricChoice_, 1);
   choices->addWidget(new QLabel(tr("Scatter against factor")));
   factorChoice_ = new QComboBox;
