@@ -1,5 +1,6 @@
 #include "main_window.hpp"
 #include "urdf_robot.hpp"
+#include "armlab/scenes/urdf_visuals.hpp"
 
 #include <QApplication>
 #include <QChart>
@@ -179,6 +180,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     showSceneMode();
     lastTrailTime_ = -1;
     frameScene(index == 0 ? dynamicsReach_ : sceneReach_);
+    showRobotVisuals(index == 0);
     if (index == 0) updateScene();
   });
   lmiTab_ = new LmiTab;
@@ -421,6 +423,16 @@ bool MainWindow::setScenario(const Scenario& scenario) {
   const DynamicsModel& plant = *simulators.front()->setup().plant;
   dof_ = plant.dof();
   drawnModel_ = scenes::canDraw(plant) ? plant.clone() : nullptr;
+  // A URDF robot with visual elements is drawn from them (as `armlab-cli render` does); built here once per scenario,
+  // posed on the render thread with every scene change that moves the arm.
+  showRobotVisuals(false);
+  robotVisuals_.reset();
+  if (view3d_ && drawnModel_)
+    if (const std::optional<UrdfRobot> urdf = urdfRobotOf(scenario.robot); urdf && !urdf->visuals.empty()) {
+      robotVisuals_ = std::make_shared<scenes::UrdfVisuals>(*urdf);
+      for (const std::string& mesh : robotVisuals_->skippedMeshes())
+        showError(tr("3D view: cannot read the mesh %1 (left out)").arg(QString::fromStdString(mesh)));
+    }
   if (drawnModel_) {
     // The arm at its start (and the ghost at q_d(0)) before Run, not only the pedestal.
     const Vector q0 = simulators.front()->position();
@@ -428,10 +440,14 @@ bool MainWindow::setScenario(const Scenario& scenario) {
     simulators.front()->setup().trajectory->evaluate(0.0, desired);
     dynamicsReach_ = scenes::chainReach(scenes::robotPose(plant, q0));
     frameScene(dynamicsReach_);
-    if (middleTabs_->currentIndex() == 0)
-      changeScene([actual = scenes::robotPose(plant, q0), ghost = scenes::robotPose(plant, desired.position)](scenes::ArmScene& scene) {
+    if (middleTabs_->currentIndex() == 0) {
+      changeScene([actual = scenes::robotPose(plant, q0), ghost = scenes::robotPose(plant, desired.position),
+                   visuals = robotVisuals_, q0](scenes::ArmScene& scene) {
         scene.setPose(actual, ghost);
+        if (visuals) visuals->setPose(q0);
       });
+      showRobotVisuals(true);
+    }
   }
   const std::vector<JointType> types = jointTypes(plant);
   const std::vector<std::string> jointNameList = jointNames(plant);
@@ -822,14 +838,21 @@ void MainWindow::updateScene() {
   const bool extendsTrail = history.lastTime() > lastTrailTime_;
   if (extendsTrail) lastTrailTime_ = history.lastTime();
   changeScene([actual = scenes::robotPose(*drawnModel_, q), desired = scenes::robotPose(*drawnModel_, qd),
-               extendsTrail](scenes::ArmScene& scene) {
+               extendsTrail, visuals = robotVisuals_, q](scenes::ArmScene& scene) {
     scene.setPose(actual, desired);
+    if (visuals) visuals->setPose(q);
     if (extendsTrail) scene.appendTrailPoint(actual.endEffector.translation());
   });
 }
 
 void MainWindow::changeScene(std::function<void(scenes::ArmScene&)> change) {
   if (view3d_) view3d_->changeScene(std::move(change));
+}
+
+void MainWindow::showRobotVisuals(bool shown) {
+  changeScene([visuals = shown ? robotVisuals_ : nullptr](scenes::ArmScene& scene) {
+    scene.setRobotBody(visuals ? visuals->root() : nullptr);
+  });
 }
 
 void MainWindow::showSceneMode() {

@@ -38,6 +38,7 @@ class TimeSeriesChart;
 }  // namespace armlab::widgets
 namespace armlab::scenes {
 class ArmScene;
+class UrdfVisuals;
 }
 
 namespace armlab::gui {
@@ -127,6 +128,8 @@ class MainWindow : public QMainWindow {
   std::vector<ExportableChart> exportableCharts() const;
 
   QString lastError() const { return lastError_; }
+  /// The URDF robot's visuals the 3D view draws, or null (a robot without any, or a DH-coded one).
+  const scenes::UrdfVisuals* robotVisuals() const { return robotVisuals_.get(); }
   /// Shows `message` in the error banner (and a message box unless quietErrors).
   void showError(const QString& message);
   /// Hides the error banner.
@@ -209,6 +212,11 @@ class MainWindow : public QMainWindow {
   bool playing_ = false;
   int dof_ = 2;
   std::unique_ptr<DynamicsModel> drawnModel_;  ///< the plant the 3D view draws (null: no geometry to draw)
+  /// A URDF robot's own visual elements, drawn instead of its DH cylinders on the Dynamics tab (null: none). Shared
+  /// with the render thread's scene changes, which pose it; the scene graph holds its root node.
+  std::shared_ptr<scenes::UrdfVisuals> robotVisuals_;
+  /// Puts the robot's visuals in the scene (the Dynamics tab) or takes them out (the IK tab draws its own chain).
+  void showRobotVisuals(bool shown);
 
   static constexpr double kFramePeriodMs = 16.0;
   QTimer redrawTimer_;

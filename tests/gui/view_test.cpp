@@ -8,11 +8,17 @@
 #include <QImage>
 #include <QTest>
 #include <QWheelEvent>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
 #include "armlab/scenes/arm_scene.hpp"
 #include "armlab/scenes/chain_pose.hpp"
+#include "armlab/model/robot_library.hpp"
+#include "armlab/scenario/robot_defaults.hpp"
+#include "armlab/sim/simulator.hpp"
+#include "armlab/scenes/urdf_visuals.hpp"
+#include "main_window.hpp"
 #include "osg_view_widget.hpp"
 
 using armlab::gui::OsgViewWidget;
@@ -154,4 +160,91 @@ TEST_F(ThreadedView, AppliesChangesInOrderAndDrawsABurstAsFewFrames) {
   view->changeScene([](ArmScene& scene) { scene.clearTrail(); });
   ASSERT_TRUE(view->waitForFrame());
   EXPECT_EQ(view->trailSize(), 0);
+}
+
+namespace {
+
+// Pixels of the shipped UR5e's "joint" material (0.2, 0.5, 0.75) under the scene's lighting: blue ahead, green at
+// about two thirds of it, little red. The world z axis (green under half of blue), the grey-blue links of the
+// cylinders (red over two thirds of blue) and the floor do not pass.
+bool isUr5eJointBlue(QRgb p) {
+  const double r = qRed(p), g = qGreen(p), b = qBlue(p);
+  return b > 60 && g > 0.55 * b && g < 0.85 * b && r < 0.4 * b;
+}
+// ArmScene's own joint colour (ScenePalette::joint, orange): red ahead, green at about half of it, little blue.
+bool isSceneJointOrange(QRgb p) {
+  const double r = qRed(p), g = qGreen(p), b = qBlue(p);
+  return r > 80 && g > 0.35 * r && g < 0.8 * r && b < 0.3 * r;
+}
+int countPixels(const QImage& image, bool (*test)(QRgb)) {
+  int n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) n += test(image.pixel(x, y));
+  return n;
+}
+
+}  // namespace
+
+// Issue 13, item 6: in the workbench a URDF robot with visual elements is drawn from them, as `armlab-cli render`
+// draws it, instead of its DH cylinders; a robot without visuals (the DH-coded PUMA) gets the cylinders back. The
+// visuals follow the run: after it, their last frame is where forward kinematics puts the last recorded q.
+TEST(WindowView, DrawsAUrdfRobotFromItsOwnVisuals) {
+  application();
+  armlab::gui::MainWindow::Options options;
+  options.quietErrors = true;
+  armlab::gui::MainWindow window(options);
+  window.resize(1280, 720);
+  window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  auto* view = window.findChild<OsgViewWidget*>();
+  ASSERT_NE(view, nullptr);
+  ASSERT_TRUE(view->valid()) << "no OpenGL context (is this running under Xvfb with QT_QPA_PLATFORM=xcb?)";
+  const auto frameAfter = [&](const armlab::Scenario& scenario) {
+    EXPECT_TRUE(window.setScenario(scenario)) << window.lastError().toStdString();
+    view->changeScene([](ArmScene&) {});
+    EXPECT_TRUE(view->waitForFrame());
+    return view->frame();
+  };
+  armlab::Scenario base;
+  base.simulation.duration = 0.5;
+  const QImage ur5e = frameAfter(armlab::scenarioForRobot(base, "ur5e"));
+  ASSERT_NE(window.robotVisuals(), nullptr);
+  EXPECT_GT(countPixels(ur5e, isUr5eJointBlue), 80) << "the UR5e's own joint housings are not drawn";
+  EXPECT_LT(countPixels(ur5e, isSceneJointOrange), 20) << "the DH cylinders are drawn over the URDF visuals";
+
+  // The visuals follow the run: at its end they show the last recorded q (near q_d(0.5): CTC on the exact model),
+  // each body where forward kinematics puts it.
+  const armlab::Scenario moving = window.scenario();
+  window.play();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((window.latestTime() < 0.5 - 1e-9 || window.runner().playing()) && std::chrono::steady_clock::now() < deadline)
+    QTest::qWait(20);
+  ASSERT_GE(window.latestTime(), 0.5 - 1e-9);
+  QTest::qWait(100);  // the last frame's scene change
+  armlab::Vector shown;
+  osg::Matrixd lastBody;
+  const auto* visuals = window.robotVisuals();
+  view->changeScene([&](ArmScene&) {  // read on the render thread, which owns the scene
+    shown = visuals->pose();
+    lastBody = visuals->frameMatrix(static_cast<int>(shown.size()));
+  });
+  ASSERT_TRUE(view->waitForFrame());
+  const armlab::UrdfRobot robot = armlab::importShippedUrdfRobot("ur5e");
+  armlab::Scenario probe = moving;
+  const armlab::SimulationSetup setup = armlab::buildSimulation(probe);
+  armlab::TrajectorySample end(robot.dynamics.dof());
+  setup.trajectory->evaluate(0.5, end);
+  ASSERT_EQ(shown.size(), end.position.size());
+  EXPECT_LT((shown - end.position).cwiseAbs().maxCoeff(), 0.05) << "the visuals do not show the run's last pose";
+  EXPECT_GT((shown - setup.initialPosition).cwiseAbs().maxCoeff(), 0.01) << "the visuals did not move with the run";
+  const Eigen::Vector3d expected = (robot.base * armlab::forwardKinematics(robot.dynamics.chain(), shown)).translation();
+  const osg::Vec3d drawn = lastBody.getTrans();
+  EXPECT_NEAR(drawn.x(), expected.x(), 1e-9);
+  EXPECT_NEAR(drawn.y(), expected.y(), 1e-9);
+  EXPECT_NEAR(drawn.z(), expected.z(), 1e-9);
+
+  const QImage puma = frameAfter(armlab::scenarioForRobot(base, "puma560"));
+  EXPECT_EQ(window.robotVisuals(), nullptr);
+  EXPECT_GT(countPixels(puma, isSceneJointOrange), 100) << "the DH-coded PUMA lost its cylinders";
+  EXPECT_LT(countPixels(puma, isUr5eJointBlue), 20) << "the UR5e's visuals outlived its scenario";
 }

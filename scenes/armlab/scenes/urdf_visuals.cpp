@@ -73,6 +73,7 @@ UrdfVisuals::UrdfVisuals(const UrdfRobot& robot)
 
 void UrdfVisuals::setPose(ConstVectorRef q) {
   const std::vector<armlab::JointFrame> frames = jointFrames(chain_, q);
+  q_ = q;
   for (std::size_t k = 0; k < frames.size(); ++k) frames_[k]->setMatrix(toOsg(base_ * frames[k].pose));
 }
 

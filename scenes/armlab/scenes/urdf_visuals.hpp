@@ -17,6 +17,10 @@ class UrdfVisuals {
   osg::Node* root() const { return root_.get(); }
   /// Moves every body to joint positions q (dof() entries; checked).
   void setPose(ConstVectorRef q);
+  /// The joint positions of the last setPose.
+  const Vector& pose() const { return q_; }
+  /// Where body k (0 the base, k the body moved by joint k) is drawn: base · T_0k(pose()).
+  osg::Matrixd frameMatrix(int k) const { return frames_.at(static_cast<std::size_t>(k))->getMatrix(); }
   const std::vector<std::string>& skippedMeshes() const { return skippedMeshes_; }
 
  private:
@@ -25,6 +29,7 @@ class UrdfVisuals {
   osg::ref_ptr<osg::Group> root_;
   std::vector<osg::ref_ptr<osg::MatrixTransform>> frames_;  // 0..n
   std::vector<std::string> skippedMeshes_;
+  Vector q_;
 };
 
 }  // namespace armlab::scenes
