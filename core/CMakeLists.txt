@@ -6,7 +6,9 @@ target_include_directories(armlab_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armlab_core PUBLIC Eigen3::Eigen PRIVATE nlohmann_json::nlohmann_json muparser::muparser)
 # URDF import (model/urdf_import.*, issue 13): urdfdom (BSD) parses the files.
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
-target_link_libraries(armlab_core PRIVATE PkgConfig::URDFDOM)
+# tinyxml2 (zlib licence) reads the <transmission> elements urdfdom skips (rotor inertia).
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)
+target_link_libraries(armlab_core PRIVATE PkgConfig::URDFDOM PkgConfig::TINYXML2)
 target_compile_options(armlab_core PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(armlab_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

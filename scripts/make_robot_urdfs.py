@@ -65,9 +65,19 @@ def solid_cylinder(mass, radius, length):
 
 
 class Writer:
-    def __init__(self, name, comment):
-        self.lines = ['<?xml version="1.0"?>', "<!--", comment.strip("\n"), "-->", f'<robot name="{name}">']
+    def __init__(self, name, comment, drake=False):
+        namespace = ' xmlns:drake="http://drake.mit.edu"' if drake else ""
+        self.lines = ['<?xml version="1.0"?>', "<!--", comment.strip("\n"), "-->", f'<robot name="{name}"{namespace}>']
         self.materials = set()
+        self.transmissions = []
+
+    def transmission(self, joint, rotor_inertia, gear_ratio):
+        """A motor on `joint` (Drake's URDF extension): the joint sees rotor_inertia * gear_ratio^2 more inertia."""
+        self.transmissions.append(
+            f'  <transmission name="{joint}_transmission"><type>transmission_interface/SimpleTransmission</type>'
+            f'<joint name="{joint}"/>\n    <actuator name="{joint}_motor"><mechanicalReduction>{num(gear_ratio)}'
+            f'</mechanicalReduction><drake:rotor_inertia value="{num(rotor_inertia)}"/>'
+            f'<drake:gear_ratio value="{num(gear_ratio)}"/></actuator></transmission>')
 
     def material(self, name, rgba):
         if name not in self.materials:
@@ -102,6 +112,7 @@ class Writer:
         self.lines.append("  </joint>")
 
     def save(self, file_name):
+        self.lines += self.transmissions
         self.lines.append("</robot>")
         with open(os.path.join(OUT, file_name), "w") as out:
             out.write("\n".join(self.lines) + "\n")
@@ -192,14 +203,19 @@ the joint axis); link 3's principal moments violate the triangle inequality (0.0
 published, the importer lists it as a warning.
 Friction (<dynamics>): joint-side values of the same source, viscous B G^2 and Coulomb |G| (|Tc+| + |Tc-|)/2 (the
 toolbox's Coulomb friction is asymmetric; ArmLab's (thesis C2) is symmetric, so this is the mean).
-Not in this file: the motor (armature) inertia J_m G^2 = 0.784, 2.325, 0.577, 0.191, 0.171, 0.194 kg m^2, which URDF
-cannot hold (the DH-coded robot 'puma560' includes it). Effort and velocity limits: not published there (0).
-Visual geometry: cylinders along the DH segments, sizes ours.
-""")
+Motors (<transmission>, Drake's URDF extension, read by ArmLab's importer): rotor inertia J_m = 200e-6 (joints 1-3)
+and 33e-6 kg m^2 (4-6) with gear ratios G = -62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686, so each joint
+sees J_m G^2 = 0.784, 2.325, 0.577, 0.191, 0.171, 0.194 kg m^2 more inertia, as the DH-coded robot 'puma560'.
+Tools that ignore transmissions (KDL's parser, DART, MuJoCo) read the rigid links only: without the rotors the wrist
+moves 4e-5 kg m^2 against a motor friction referred to the joint of 0.22 N m s, stiffer than RK4 at 1 ms.
+Effort and velocity limits: not published there (0). Visual geometry: cylinders along the DH segments, sizes ours.
+""", drake=True)
     w.material("base", "0.25 0.25 0.28 1")
     w.material("joint", "0.3 0.3 0.33 1")
     w.material("link", "0.78 0.78 0.8 1")
     standard_dh_robot(w, rows, links, [0.09, 0.07, 0.055, 0.04, 0.035, 0.03], "link")
+    for j, row in enumerate(table):
+        w.transmission(f"joint{j + 1}", row[3], row[4])
     w.save("puma560.urdf")
 
 

@@ -8,7 +8,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libdsdp-dev liblapack-dev libblas-dev
   libmuparser-dev nlohmann-json3-dev liborocos-kdl-dev libmatio-dev
-  liburdfdom-dev libkdl-parser-dev libdart-dev libdart-utils-urdf-dev
+  liburdfdom-dev libtinyxml2-dev libkdl-parser-dev libdart-dev libdart-utils-urdf-dev
   xvfb xauth imagemagick x11-utils
   libtbb-dev libopenmpi-dev openmpi-bin libnlopt-cxx-dev
   octave python3-scipy poppler-utils librsvg2-bin

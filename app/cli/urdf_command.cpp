@@ -17,8 +17,9 @@ const char* kUsage =
     "  the serial chain read from FILE (root to LINK, or the file's single chain): joints, limits, friction,\n"
     "  the equivalent DH table, each moving body's mass, and warnings (e.g. the triangle inequality)\n"
     "armlab-cli urdf export ROBOT FILE [--drop-armature]\n"
-    "  writes the DH-coded robot ROBOT (planar_2link_chain, scara, puma560) as URDF, atomically; URDF has no rotor\n"
-    "  inertia, so a robot with one needs --drop-armature\n"
+    "  writes the DH-coded robot ROBOT (planar_2link_chain, scara, puma560) as URDF, atomically; a rotor inertia\n"
+    "  (armature) goes on the joint's <transmission> as Drake's <drake:rotor_inertia> (read back by the importer),\n"
+    "  or is left out with --drop-armature\n"
     "In scenarios: \"robot\": {\"kind\": \"urdf\", \"file\": \"arm.urdf\", \"tip\": \"tool0\"} (file relative to the\n"
     "scenario's folder).";
 

@@ -10,11 +10,14 @@ the joint axis); link 3's principal moments violate the triangle inequality (0.0
 published, the importer lists it as a warning.
 Friction (<dynamics>): joint-side values of the same source, viscous B G^2 and Coulomb |G| (|Tc+| + |Tc-|)/2 (the
 toolbox's Coulomb friction is asymmetric; ArmLab's (thesis C2) is symmetric, so this is the mean).
-Not in this file: the motor (armature) inertia J_m G^2 = 0.784, 2.325, 0.577, 0.191, 0.171, 0.194 kg m^2, which URDF
-cannot hold (the DH-coded robot 'puma560' includes it). Effort and velocity limits: not published there (0).
-Visual geometry: cylinders along the DH segments, sizes ours.
+Motors (<transmission>, Drake's URDF extension, read by ArmLab's importer): rotor inertia J_m = 200e-6 (joints 1-3)
+and 33e-6 kg m^2 (4-6) with gear ratios G = -62.6111, 107.815, -53.7063, 76.0364, 71.923, 76.686, so each joint
+sees J_m G^2 = 0.784, 2.325, 0.577, 0.191, 0.171, 0.194 kg m^2 more inertia, as the DH-coded robot 'puma560'.
+Tools that ignore transmissions (KDL's parser, DART, MuJoCo) read the rigid links only: without the rotors the wrist
+moves 4e-5 kg m^2 against a motor friction referred to the joint of 0.22 N m s, stiffer than RK4 at 1 ms.
+Effort and velocity limits: not published there (0). Visual geometry: cylinders along the DH segments, sizes ours.
 -->
-<robot name="puma560">
+<robot name="puma560" xmlns:drake="http://drake.mit.edu">
   <material name="base"><color rgba="0.25 0.25 0.28 1"/></material>
   <material name="joint"><color rgba="0.3 0.3 0.33 1"/></material>
   <material name="link"><color rgba="0.78 0.78 0.8 1"/></material>
@@ -81,4 +84,16 @@ Visual geometry: cylinders along the DH segments, sizes ours.
   </link>
   <joint name="tool_fixed" type="fixed"><parent link="link6"/><child link="tool"/><origin xyz="0.0 0.0 0.0" rpy="0.0 0.0 0.0"/>
   </joint>
+  <transmission name="joint1_transmission"><type>transmission_interface/SimpleTransmission</type><joint name="joint1"/>
+    <actuator name="joint1_motor"><mechanicalReduction>-62.6111</mechanicalReduction><drake:rotor_inertia value="0.0002"/><drake:gear_ratio value="-62.6111"/></actuator></transmission>
+  <transmission name="joint2_transmission"><type>transmission_interface/SimpleTransmission</type><joint name="joint2"/>
+    <actuator name="joint2_motor"><mechanicalReduction>107.815</mechanicalReduction><drake:rotor_inertia value="0.0002"/><drake:gear_ratio value="107.815"/></actuator></transmission>
+  <transmission name="joint3_transmission"><type>transmission_interface/SimpleTransmission</type><joint name="joint3"/>
+    <actuator name="joint3_motor"><mechanicalReduction>-53.7063</mechanicalReduction><drake:rotor_inertia value="0.0002"/><drake:gear_ratio value="-53.7063"/></actuator></transmission>
+  <transmission name="joint4_transmission"><type>transmission_interface/SimpleTransmission</type><joint name="joint4"/>
+    <actuator name="joint4_motor"><mechanicalReduction>76.0364</mechanicalReduction><drake:rotor_inertia value="3.3e-05"/><drake:gear_ratio value="76.0364"/></actuator></transmission>
+  <transmission name="joint5_transmission"><type>transmission_interface/SimpleTransmission</type><joint name="joint5"/>
+    <actuator name="joint5_motor"><mechanicalReduction>71.923</mechanicalReduction><drake:rotor_inertia value="3.3e-05"/><drake:gear_ratio value="71.923"/></actuator></transmission>
+  <transmission name="joint6_transmission"><type>transmission_interface/SimpleTransmission</type><joint name="joint6"/>
+    <actuator name="joint6_motor"><mechanicalReduction>76.686</mechanicalReduction><drake:rotor_inertia value="3.3e-05"/><drake:gear_ratio value="76.686"/></actuator></transmission>
 </robot>

@@ -31,13 +31,11 @@ Scenario opening(const std::string& controller) {
 // The shipped URDF robots (puma560_urdf, ur5e, panda_like, scara_urdf) take their defaults from a closed-loop
 // bandwidth on joint sines off the middle of the limits (urdfJointSines): with the 2-link gains scaled by M_jj / M_ref
 // the adaptive law diverged on the UR5e, and on the Panda-like arm PID, adaptive PD-SMC and HJI diverged at the
-// middle pose (q2 = 0 aligns joints 1 and 3). Left: on the PUMA file (no armature in URDF, a wrist of tiny inertia)
-// the per-joint laws without the model (PID, P-SMC, HJI, RBF) still diverge within 3 ms at 1 kHz, torque on joint 4
-// reaching joint 6 through M⁻¹; stated in docs/gui.md. The boundary-layer SMC holds the URDF arms within 1e-2 (its
-// band is φ / c of the bandwidth-sized slope), the exact-model laws within 1e-3.
-const std::set<std::pair<std::string, std::string>> kKnownToDiverge = {
-    {"puma560_urdf", "pid"}, {"puma560_urdf", "psmc"}, {"puma560_urdf", "hji_nn"}, {"puma560_urdf", "rbf_ctc"}};
-
+// middle pose (q2 = 0 aligns joints 1 and 3). The PUMA file's per-joint laws without the model (PID, P-SMC, HJI,
+// RBF) diverged within 3 ms at 1 kHz while the file had no rotors (a wrist of 4e-5 kg·m² against 0.22 N·m·s of motor
+// friction referred to the joint: stiffer than RK4 at 1 ms); with the rotor inertias on its transmissions they run.
+// The boundary-layer SMC holds the URDF arms within 1e-2 (its band is φ / c of the bandwidth-sized slope), the
+// exact-model laws within 1e-3.
 TEST(RobotDefaults, EveryControllerRunsOnEveryRobot) {
   const std::vector<std::string> urdfRobots = shippedUrdfRobotNames();
   for (const RobotInfo& robot : robotKinds())
@@ -46,11 +44,6 @@ TEST(RobotDefaults, EveryControllerRunsOnEveryRobot) {
       const Scenario moved = scenarioForRobot(opening(controller.kind), robot.kind, &dropped);
       ASSERT_TRUE(dropped.empty()) << robot.kind << " " << controller.kind << ": " << dropped.front();
       const RunResult result = runScenario(moved, 0);
-      if (kKnownToDiverge.count({robot.kind, controller.kind})) {
-        // Still the gap it was: if this starts to pass, the list and docs/gui.md are out of date.
-        EXPECT_EQ(result.status, SimulationStatus::Diverged) << robot.kind << " " << controller.kind;
-        continue;
-      }
       EXPECT_EQ(result.status, SimulationStatus::Finished) << robot.kind << " " << controller.kind << ": " << result.message;
       if (controller.kind != "ctc" && controller.kind != "smc_sat" && controller.kind != "hybrid") continue;
       const bool urdf = std::find(urdfRobots.begin(), urdfRobots.end(), robot.kind) != urdfRobots.end();

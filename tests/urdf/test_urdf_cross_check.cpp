@@ -103,6 +103,10 @@ TEST_P(UrdfCrossCheck, KdlParserGivesTheSameMassCoriolisGravityAndTorques) {
     model.computeTerms(q, qd, data);
     model.inverseDynamics(q, qd, qdd, data, torque);
     model.friction(qd, friction);
+    // kdl_parser reads no <transmission>: KDL has the rigid links only, without the rotors' J_m G² (the PUMA file).
+    const Vector& armature = model.parameters().armature;
+    data.mass.diagonal() -= armature;
+    torque -= armature.cwiseProduct(qdd);
     worst[0] = std::max(worst[0], relativeDifference(data.mass, massKdl.data));
     worst[1] = std::max(worst[1], relativeDifference(data.coriolis * qd, coriolisKdl.data));
     worst[2] = std::max(worst[2], relativeDifference(data.gravity, gravityKdl.data));
@@ -155,6 +159,7 @@ TEST_P(UrdfCrossCheck, DartGivesTheSameMassMatrixAndBiasForces) {
                               static_cast<Eigen::Index>(index[static_cast<std::size_t>(k)]));
     }
     model.computeTerms(q, qd, data);
+    data.mass.diagonal() -= model.parameters().armature;  // DART's URDF loader reads no <transmission> either
     worstMass = std::max(worstMass, relativeDifference(data.mass, mass));
     worstBias = std::max(worstBias, relativeDifference(data.coriolis * qd + data.gravity, bias));
   }

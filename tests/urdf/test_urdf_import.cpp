@@ -178,9 +178,81 @@ void expectSameDynamics(const SerialChainDynamics& a, const SerialChainDynamics&
   }
 }
 
+TEST(UrdfExport, Puma560WithItsDrivesRoundTripsThroughTransmissions) {
+  // With drives the PUMA has armature, which URDF's model cannot hold: written on each joint's <transmission>
+  // (Drake's drake:rotor_inertia) and read back, the whole model returns, drives included.
+  const SerialChainDynamics withDrives = makePuma560Dynamics();
+  ASSERT_GT(withDrives.parameters().armature.minCoeff(), 0.1);
+  const std::string xml = dhChainToUrdf(withDrives, "puma560");
+  EXPECT_NE(xml.find("<drake:rotor_inertia"), std::string::npos);
+  UrdfImportOptions options;
+  options.gravity = withDrives.parameters().gravity;
+  const UrdfRobot back = importUrdf(xml, options, "puma560 export");
+  expectSameDynamics(withDrives, back.dynamics, 1e-12);
+  EXPECT_LT((back.dynamics.parameters().armature - withDrives.parameters().armature).cwiseAbs().maxCoeff(), 1e-15);
+  // Dropped on request: the file has no transmissions and reads back as the rigid links.
+  const UrdfRobot dropped = importUrdf(dhChainToUrdf(withDrives, "puma560", true), options);
+  EXPECT_EQ(dropped.dynamics.parameters().armature.cwiseAbs().maxCoeff(), 0.0);
+}
+
+// The transmission forms the importer reads, and what it refuses, each naming the transmission.
+TEST(UrdfImport, RotorInertiaFromTransmissions) {
+  const auto oneJoint = [](const std::string& transmission) {
+    return "<robot name=\"r\" xmlns:drake=\"http://drake.mit.edu\"><link name=\"base\"/>"
+           "<link name=\"l1\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" "
+           "iyz=\"0\" izz=\"0.1\"/></inertial></link>"
+           "<joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"l1\"/><axis xyz=\"0 0 1\"/>"
+           "<limit lower=\"-1\" upper=\"1\" effort=\"0\" velocity=\"0\"/></joint>" +
+           transmission + "</robot>";
+  };
+  const auto armatureOf = [&](const std::string& transmission) {
+    return importUrdf(oneJoint(transmission)).dynamics.parameters().armature[0];
+  };
+  EXPECT_EQ(armatureOf(""), 0.0);
+  // Drake's gear ratio, ROS's mechanical reduction, none (ratio 1): J_m G² each time.
+  EXPECT_DOUBLE_EQ(armatureOf("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                              "<drake:rotor_inertia value=\"2e-4\"/><drake:gear_ratio value=\"-62.5\"/></actuator></transmission>"),
+                   2e-4 * 62.5 * 62.5);
+  EXPECT_DOUBLE_EQ(armatureOf("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                              "<mechanicalReduction>50</mechanicalReduction><drake:rotor_inertia value=\"1e-4\"/>"
+                              "</actuator></transmission>"),
+                   1e-4 * 2500.0);
+  EXPECT_DOUBLE_EQ(armatureOf("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                              "<drake:rotor_inertia value=\"0.3\"/></actuator></transmission>"),
+                   0.3);
+  // A ROS transmission without a rotor inertia adds nothing.
+  EXPECT_EQ(armatureOf("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                       "<mechanicalReduction>50</mechanicalReduction></actuator></transmission>"),
+            0.0);
+  const auto refusal = [&](const std::string& transmission) {
+    try {
+      importUrdf(oneJoint(transmission));
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(refusal("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                    "<drake:rotor_inertia value=\"-1\"/></actuator></transmission>")
+                .find("transmission 't': <drake:rotor_inertia> must be ≥ 0"),
+            std::string::npos);
+  EXPECT_NE(refusal("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                    "<drake:rotor_inertia value=\"abc\"/></actuator></transmission>")
+                .find("transmission 't': <drake:rotor_inertia> must be a finite number, got 'abc'"),
+            std::string::npos);
+  EXPECT_NE(refusal("<transmission name=\"t\"><joint name=\"nope\"/><actuator name=\"m\">"
+                    "<drake:rotor_inertia value=\"1\"/></actuator></transmission>")
+                .find("drives joint 'nope', which the file does not have"),
+            std::string::npos);
+  EXPECT_NE(refusal("<transmission name=\"t\"><joint name=\"j1\"/><actuator name=\"m\">"
+                    "<drake:rotor_inertia value=\"1\"/></actuator></transmission>"
+                    "<transmission name=\"u\"><joint name=\"j1\"/><actuator name=\"m\">"
+                    "<drake:rotor_inertia value=\"1\"/></actuator></transmission>")
+                .find("transmission 'u': joint 'j1' already has a rotor inertia"),
+            std::string::npos);
+}
+
 TEST(UrdfExport, Puma560WrittenAsUrdfAndReadBackHasTheSameDynamics) {
-  // With drives the PUMA has armature, which URDF cannot hold: refused by default, left out on request.
-  EXPECT_THROW(dhChainToUrdf(makePuma560Dynamics(), "puma"), InputError);
   const SerialChainDynamics rigid = makePuma560Dynamics(true, false);
   const std::string xml = dhChainToUrdf(rigid, "puma560");
   UrdfImportOptions options;
@@ -242,15 +314,14 @@ TEST(UrdfImport, ImportedChainCanBeShared) {
 namespace armlab {
 namespace {
 
-TEST(ShippedRobots, Puma560FileReproducesTheDhModelLessItsArmature) {
+TEST(ShippedRobots, Puma560FileReproducesTheDhModelWithItsDrives) {
   // The file is written by scripts/make_robot_urdfs.py from the same published table as makePuma560Dynamics:
-  // an independent path (Python, URDF, import) to the same rigid links and friction.
-  const SerialChainDynamics dh = makePuma560Dynamics();
-  SerialChainInertialParameters withoutArmature = dh.parameters();
-  withoutArmature.armature = Vector::Zero(6);
-  const SerialChainDynamics expected("puma560", dh.chain(), withoutArmature, true);
+  // an independent path (Python, URDF, import) to the same rigid links, friction and, through the transmissions'
+  // rotor inertias and gear ratios, the same armature J_m G².
+  const SerialChainDynamics expected = makePuma560Dynamics();
   const UrdfRobot shipped = importShippedUrdfRobot("puma560_urdf");
   expectSameDynamics(expected, shipped.dynamics, 1e-9);
+  EXPECT_LT((shipped.dynamics.parameters().armature - expected.parameters().armature).cwiseAbs().maxCoeff(), 1e-12);
   // Link 3's published inertia violates the triangle inequality: reported, not refused.
   ASSERT_FALSE(shipped.warnings.empty());
   EXPECT_NE(shipped.warnings[0].find("link3"), std::string::npos);

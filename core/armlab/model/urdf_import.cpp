@@ -4,6 +4,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include "armlab/util/atomic_file.hpp"
@@ -213,6 +215,55 @@ std::filesystem::path resolveMesh(const std::string& filename, const std::filesy
   }
   const std::filesystem::path path(name);
   return path.is_absolute() ? path : folder / path;
+}
+
+/// The value of `actuator`'s child `name`: its "value" attribute (Drake's form, <drake:rotor_inertia value="…"/>) or
+/// its text (ROS's <mechanicalReduction>62.6</mechanicalReduction>); nullopt if absent.
+std::optional<double> actuatorNumber(const tinyxml2::XMLElement& actuator, const char* name, const std::string& where) {
+  const tinyxml2::XMLElement* element = actuator.FirstChildElement(name);
+  if (!element) return std::nullopt;
+  const char* text = element->Attribute("value") ? element->Attribute("value") : element->GetText();
+  double value = std::numeric_limits<double>::quiet_NaN();
+  if (text) {
+    std::istringstream in(text);
+    in >> value;
+    if (in.fail() || !(in >> std::ws).eof()) value = std::numeric_limits<double>::quiet_NaN();
+  }
+  require(std::isfinite(value), where + ": <" + name + "> must be a finite number, got '" + (text ? text : "") + "'");
+  return value;
+}
+
+/// Reflected rotor inertia per joint from the file's <transmission> elements. URDF's own model has no rotor
+/// inertia; Drake's URDF extension puts it on the transmission's actuator, <drake:rotor_inertia value="J_m"/> with
+/// <drake:gear_ratio value="G"/> (or ROS's <mechanicalReduction>G</mechanicalReduction>), and the joint then sees
+/// J_m G² added to M_jj: the armature of serial_chain_dynamics.hpp. A transmission without a rotor inertia adds
+/// nothing (ROS's transmissions describe hardware interfaces only). urdfdom skips <transmission>, so it is read here.
+std::map<std::string, double> transmissionArmature(const std::string& xml, const ImportContext& context) {
+  std::map<std::string, double> armature;
+  tinyxml2::XMLDocument document;
+  if (document.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) return armature;  // urdfdom has judged it
+  const tinyxml2::XMLElement* robot = document.FirstChildElement("robot");
+  if (!robot) return armature;
+  for (const tinyxml2::XMLElement* transmission = robot->FirstChildElement("transmission"); transmission;
+       transmission = transmission->NextSiblingElement("transmission")) {
+    const std::string name = transmission->Attribute("name") ? transmission->Attribute("name") : "";
+    const std::string where = context.where("transmission '" + name + "'");
+    const tinyxml2::XMLElement* actuator = transmission->FirstChildElement("actuator");
+    if (!actuator) continue;
+    const std::optional<double> rotorInertia = actuatorNumber(*actuator, "drake:rotor_inertia", where);
+    if (!rotorInertia) continue;
+    std::optional<double> gear = actuatorNumber(*actuator, "drake:gear_ratio", where);
+    if (!gear) gear = actuatorNumber(*actuator, "mechanicalReduction", where);
+    require(*rotorInertia >= 0.0, where + ": <drake:rotor_inertia> must be ≥ 0 (kg·m²)");
+    const tinyxml2::XMLElement* joint = transmission->FirstChildElement("joint");
+    const char* jointName = joint ? joint->Attribute("name") : nullptr;
+    require(jointName != nullptr, where + ": a rotor inertia needs the <joint name=…> it drives");
+    require(joint->NextSiblingElement("joint") == nullptr,
+            where + ": drives more than one joint (only simple transmissions, one joint each, carry a rotor inertia)");
+    require(armature.count(jointName) == 0, where + ": joint '" + jointName + "' already has a rotor inertia");
+    armature[jointName] = *rotorInertia * (gear ? *gear * *gear : 1.0);
+  }
+  return armature;
 }
 
 }  // namespace
@@ -466,9 +517,14 @@ UrdfRobot importUrdf(const std::string& xml, const UrdfImportOptions& options, c
                           chainJoints[static_cast<std::size_t>(body - 1)]->name +
                           "') has no <inertial>: a moving body needs a mass and an inertia"));
   }
+  std::map<std::string, double> armature = transmissionArmature(xml, context);
   std::vector<double> effort, velocity;
   for (int j = 0; j < n; ++j) {
     const urdf::Joint& joint = *chainJoints[static_cast<std::size_t>(j)];
+    if (const auto found = armature.find(joint.name); found != armature.end()) {
+      parameters.armature[j] = found->second;
+      armature.erase(found);
+    }
     if (joint.dynamics) {
       require(std::isfinite(joint.dynamics->damping) && joint.dynamics->damping >= 0.0,
               context.where("joint '" + joint.name + "': <dynamics damping> must be finite and ≥ 0"));
@@ -480,6 +536,10 @@ UrdfRobot importUrdf(const std::string& xml, const UrdfImportOptions& options, c
     effort.push_back(joint.limits ? joint.limits->effort : 0.0);
     velocity.push_back(joint.limits ? joint.limits->velocity : 0.0);
   }
+  for (const auto& [jointName, value] : armature)
+    require(model->getJoint(jointName) != nullptr,
+            context.where("a <transmission> drives joint '" + jointName + "', which the file does not have"));
+  // (A rotor inertia on a joint off the chain, locked or fixed, moves nothing: ignored.)
   require(options.gravity.allFinite(), context.where("gravity must be finite"));
   parameters.gravity = base.linear().transpose() * options.gravity;
 
@@ -540,16 +600,19 @@ std::string dhChainToUrdf(const SerialChainDynamics& model, const std::string& r
   const SerialChainInertialParameters& p = model.parameters();
   const int n = chain.dof();
   const bool hasArmature = p.armature.size() > 0 && p.armature.cwiseAbs().maxCoeff() > 0.0;
-  require(!hasArmature || dropArmature,
-          "URDF export of '" + model.name() + "': the chain has rotor inertia (armature), which URDF cannot hold");
   std::ostringstream out;
   out << "<?xml version=\"1.0\"?>\n<!-- Written by ArmLab from the DH chain '" << model.name()
       << "' (docs/serial_chains.md). Link i's frame sits on joint i's axis (DH frame i-1 turned by joint i); the "
          "fixed link 'tool' is DH frame n. Gravity is not part of URDF: the chain's is "
       << vector3(p.gravity) << " m/s^2 in the base frame.";
-  if (hasArmature) out << " Armature (rotor inertia) left out: " << p.armature.transpose().format(Eigen::IOFormat(17));
+  if (hasArmature && dropArmature)
+    out << " Armature (rotor inertia) left out: " << p.armature.transpose().format(Eigen::IOFormat(17));
+  else if (hasArmature)
+    out << " The armature (reflected rotor inertia J_m G^2) is on each joint's <transmission>, in Drake's URDF"
+           " extension (drake:rotor_inertia with gear ratio 1: the DH model knows the product only).";
   out << " Effort and velocity limits are not known to the DH model: 0 means not given. -->\n";
-  out << "<robot name=\"" << robotName << "\">\n  <link name=\"base_link\"/>\n";
+  out << "<robot name=\"" << robotName << "\"" << (hasArmature && !dropArmature ? " xmlns:drake=\"http://drake.mit.edu\"" : "")
+      << ">\n  <link name=\"base_link\"/>\n";
   auto afterJoint = [&](int i) {  // Tx(a_i) Rx(α_i): from link i's frame to DH frame i
     const DhJoint& joint = chain.joint(i);
     return Eigen::Isometry3d(Eigen::Translation3d(joint.a, 0.0, 0.0) *
@@ -582,7 +645,15 @@ std::string dhChainToUrdf(const SerialChainDynamics& model, const std::string& r
     out << "  </joint>\n";
   }
   out << "  <link name=\"tool\"/>\n  <joint name=\"tool_fixed\" type=\"fixed\">\n    <parent link=\"link" << n
-      << "\"/>\n    <child link=\"tool\"/>\n    " << originElement(afterJoint(n - 1)) << "\n  </joint>\n</robot>\n";
+      << "\"/>\n    <child link=\"tool\"/>\n    " << originElement(afterJoint(n - 1)) << "\n  </joint>\n";
+  for (int i = 0; i < n && hasArmature && !dropArmature; ++i) {
+    const std::string jointName = chain.joint(i).name.empty() ? "joint" + std::to_string(i + 1) : chain.joint(i).name;
+    out << "  <transmission name=\"" << jointName << "_transmission\">\n"
+        << "    <type>transmission_interface/SimpleTransmission</type>\n    <joint name=\"" << jointName << "\"/>\n"
+        << "    <actuator name=\"" << jointName << "_motor\"><drake:rotor_inertia value=\"" << number(p.armature[i])
+        << "\"/><drake:gear_ratio value=\"1\"/></actuator>\n  </transmission>\n";
+  }
+  out << "</robot>\n";
   return out.str();
 }
 

@@ -68,8 +68,9 @@ UrdfRobot importUrdfFile(const std::filesystem::path& path, const UrdfImportOpti
 
 /// The chain as URDF text: links base_link, link1…linkn and a fixed "tool" link at DH frame n; link i's frame sits
 /// on joint i's axis (DH frame i−1 turned by joint i), so joint origins carry the DH parameters; inertias about the
-/// centre of mass with the full tensor; friction as <dynamics damping friction>. URDF has no rotor inertia: a chain
-/// with armature is rejected unless `dropArmature` (then the file's comment says what was left out).
+/// centre of mass with the full tensor; friction as <dynamics damping friction>; the armature (rotor inertia) on
+/// each joint's <transmission> as Drake's <drake:rotor_inertia> with gear ratio 1, which importUrdf reads back, or
+/// left out with `dropArmature` (then the file's comment says what was left out).
 std::string dhChainToUrdf(const SerialChainDynamics& model, const std::string& robotName, bool dropArmature = false);
 /// dhChainToUrdf written atomically.
 void saveDhChainAsUrdf(const SerialChainDynamics& model, const std::string& robotName, const std::string& path,

@@ -197,8 +197,8 @@ Scenario scenarioForRobot(const Scenario& base, const std::string& kind, std::ve
 
   // URDF robots get every law's gains from one closed-loop bandwidth (10 rad/s, ζ = 1, as their presets), scaled
   // by each joint's inertia at q_d(0) (bandwidth_gains.hpp): with the 2-link-arm gains scaled by M_jj / M_ref the
-  // adaptive law diverged on the UR5e and three laws on the Panda-like arm. Four model-free laws still diverge on
-  // the PUMA file (its wrist is tiny without armature): test RobotDefaults.EveryControllerRunsOnEveryRobot.
+  // adaptive law diverged on the UR5e and three laws on the Panda-like arm (test
+  // RobotDefaults.EveryControllerRunsOnEveryRobot).
   std::vector<ControllerSpec> kept;
   for (ControllerSpec controller : s.controllers) {
     try {
