@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "armlab/util/error.hpp"
 
@@ -80,7 +81,50 @@ class ScaraThesisTrajectory final : public CartesianTrajectory {
   std::string text_;
 };
 
+/// from + (to − from) s(t), s = (1 − cos(2πt/T))/2 on [0, T], 0 outside: out to `to` at T/2, back at T, then held.
+class CartesianLineTrajectory final : public CartesianTrajectory {
+ public:
+  CartesianLineTrajectory(std::vector<TaskAxis> axes, Vector from, Vector to, double period)
+      : axes_(std::move(axes)), from_(std::move(from)), to_(std::move(to)), period_(period) {}
+  std::vector<TaskAxis> axes() const override { return axes_; }
+  std::string description() const override { return "Cartesian line out and back (one pass of " + formatted(period_) + " s)"; }
+  void evaluate(double t, VectorRef position, VectorRef velocity, VectorRef acceleration) const override {
+    // One pass, then held at `from`: the time to converge after the pass is then the recovery time.
+    const double omega = 2 * std::numbers::pi / period_;
+    const bool moving = t >= 0 && t <= period_;
+    const double s = moving ? 0.5 * (1 - std::cos(omega * t)) : 0.0;
+    const double ds = moving ? 0.5 * omega * std::sin(omega * t) : 0.0;
+    const double dds = moving ? 0.5 * omega * omega * std::cos(omega * t) : 0.0;
+    position = from_ + s * (to_ - from_);
+    velocity = ds * (to_ - from_);
+    acceleration = dds * (to_ - from_);
+  }
+  std::unique_ptr<CartesianTrajectory> clone() const override {
+    return std::make_unique<CartesianLineTrajectory>(*this);
+  }
+
+ private:
+  static std::string formatted(double value) {
+    std::ostringstream out;
+    out << value;
+    return out.str();
+  }
+  std::vector<TaskAxis> axes_;
+  Vector from_, to_;
+  double period_;
+};
+
 }  // namespace
+
+std::unique_ptr<CartesianTrajectory> makeCartesianLine(const std::vector<TaskAxis>& axes, const Vector& from,
+                                                       const Vector& to, double period) {
+  require(!axes.empty(), "Cartesian line: no task axes");
+  require(static_cast<int>(axes.size()) == from.size() && from.size() == to.size(),
+          "Cartesian line: 'from' and 'to' need one value per task axis (" + std::to_string(axes.size()) + ")");
+  require(from.allFinite() && to.allFinite(), "Cartesian line contains a non-finite value");
+  require(std::isfinite(period) && period > 0, "Cartesian line: period must be positive");
+  return std::make_unique<CartesianLineTrajectory>(axes, from, to, period);
+}
 
 std::unique_ptr<CartesianTrajectory> makeCartesianSetpoint(const std::vector<TaskAxis>& axes, const Vector& point) {
   require(!axes.empty(), "Cartesian set-point: no task axes");

@@ -37,6 +37,12 @@ class CartesianTrajectory {
 /// non-finite value.
 std::unique_ptr<CartesianTrajectory> makeCartesianSetpoint(const std::vector<TaskAxis>& axes, const Vector& point);
 
+/// A straight line out and back: x_d = from + (to − from)(1 − cos(2πt/T))/2 for t ∈ [0, T] (at `to` at T/2, at
+/// rest at 0 and T), x_d = from outside [0, T]; for passes near and beyond a singular boundary (issue 15). Throws InputError on size mismatch, non-finite
+/// values or T ≤ 0.
+std::unique_ptr<CartesianTrajectory> makeCartesianLine(const std::vector<TaskAxis>& axes, const Vector& from,
+                                                       const Vector& to, double period);
+
 /// SCARA reference of (3.49)–(3.51) (nonsingular) or (3.56)–(3.58) (singular pass, thesis E12):
 ///   θ1_d = π/3 + 0.1 sin 7t,  θ1_d + θ2_d = π/2 + 0.1 sin 7t + c cos t,  θ4_d = 0 (thesis C6),
 ///   x_d = L11 cos θ1_d + L2 cos(θ1_d + θ2_d), y_d likewise with sin, z_d = 1 + v t, yaw_d = θ1_d + θ2_d − θ4_d,

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
+#include "armlab/ik/adaptive_damping.hpp"
+#include "armlab/perturbation/disturbance.hpp"
 #include "armlab/util/error.hpp"
 
 namespace armlab {
@@ -16,19 +19,35 @@ const char* toString(ClosedLoopMethod method) {
     case ClosedLoopMethod::pseudo_inverse: return "pseudo_inverse";
     case ClosedLoopMethod::smc_pd: return "smc_pd";
     case ClosedLoopMethod::novakovic: return "novakovic";
+    case ClosedLoopMethod::dls_nakamura: return "dls_nakamura";
+    case ClosedLoopMethod::dls_fuzzy: return "dls_fuzzy";
+    case ClosedLoopMethod::fuzzy_pd_t2: return "fuzzy_pd_t2";
   }
   return "?";
 }
 
-std::vector<std::string> closedLoopMethodNames() { return {"fuzzy_pd", "dls", "pseudo_inverse", "smc_pd", "novakovic"}; }
+namespace {
+
+constexpr ClosedLoopMethod kAllMethods[] = {
+    ClosedLoopMethod::fuzzy_pd,     ClosedLoopMethod::dls,       ClosedLoopMethod::pseudo_inverse,
+    ClosedLoopMethod::smc_pd,       ClosedLoopMethod::novakovic, ClosedLoopMethod::dls_nakamura,
+    ClosedLoopMethod::dls_fuzzy,    ClosedLoopMethod::fuzzy_pd_t2};
+
+}  // namespace
+
+std::vector<std::string> closedLoopMethodNames() {
+  std::vector<std::string> names;
+  for (ClosedLoopMethod method : kAllMethods) names.emplace_back(toString(method));
+  return names;
+}
 
 ClosedLoopMethod closedLoopMethodFromString(const std::string& name) {
-  for (ClosedLoopMethod method : {ClosedLoopMethod::fuzzy_pd, ClosedLoopMethod::dls, ClosedLoopMethod::pseudo_inverse,
-                                  ClosedLoopMethod::smc_pd, ClosedLoopMethod::novakovic}) {
+  std::string known;
+  for (ClosedLoopMethod method : kAllMethods) {
     if (name == toString(method)) return method;
+    known += (known.empty() ? "" : ", ") + std::string(toString(method));
   }
-  throw InputError("unknown closed-loop IK method '" + name +
-                   "' (known: fuzzy_pd, dls, pseudo_inverse, smc_pd, novakovic)");
+  throw InputError("unknown closed-loop IK method " + quoteInput(name) + " (known: " + known + ")");
 }
 
 const char* toString(ClosedLoopIntegrator integrator) {
@@ -111,12 +130,38 @@ bool isSecondOrder(ClosedLoopMethod method) {
 
 double saturation(double value) { return std::clamp(value, -1.0, 1.0); }
 
+bool usesDlsMap(ClosedLoopMethod method) {
+  return method == ClosedLoopMethod::fuzzy_pd || method == ClosedLoopMethod::fuzzy_pd_t2 ||
+         method == ClosedLoopMethod::dls || method == ClosedLoopMethod::dls_nakamura ||
+         method == ClosedLoopMethod::dls_fuzzy;
+}
+
+bool isFuzzyPd(ClosedLoopMethod method) {
+  return method == ClosedLoopMethod::fuzzy_pd || method == ClosedLoopMethod::fuzzy_pd_t2;
+}
+
+// Noise channels of UniformNoise: task axes first, joints after (one sample per step and channel).
+constexpr std::uint64_t kJointNoiseChannel = 64;
+
 /// The closed-loop right-hand side with its scratch, sized once (nothing allocates per evaluation).
 class ClosedLoopSystem {
  public:
   ClosedLoopSystem(const KinematicChain& chain, const CartesianTrajectory& reference, const ClosedLoopOptions& options)
       : chain_(chain), reference_(reference), options_(options), axes_(reference.axes()), n_(chain.dof()),
-        m_(reference.dimension()), data_(chain), fuzzy_(FuzzyPdInference::thesisTable31()) {
+        m_(reference.dimension()), data_(chain), fuzzy_(FuzzyPdInference::thesisTable31()),
+        targetNoise_(options.noiseSeed, options.targetNoise), jointNoise_(options.noiseSeed, options.jointNoise) {
+    if (options.method == ClosedLoopMethod::fuzzy_pd_t2) type2_.emplace(fuzzy_, options.footprint);
+    if (options.method == ClosedLoopMethod::dls_fuzzy) {
+      dampingRule_.emplace(options.dampingMin, options.dampingMax, options.manipulabilityThreshold,
+                           options.dampingErrorScale);
+    }
+    damping_ = usesDlsMap(options.method) ? options.dlsDamping : std::numeric_limits<double>::quiet_NaN();
+    targetOffset_ = Vector::Zero(reference.dimension());
+    jointOffset_ = Vector::Zero(chain.dof());
+    xTrue_.resize(m_);
+    xdTrue_.resize(m_);
+    errorTrue_.resize(m_);
+    jacobianTrue_.resize(m_, n_);
     x_.resize(m_);
     xd_.resize(m_);
     xdDot_.resize(m_);
@@ -135,16 +180,33 @@ class ClosedLoopSystem {
 
   int stateSize() const { return isSecondOrder(options_.method) ? 2 * n_ : n_; }
   int dof() const { return n_; }
+  bool noisy() const { return options_.targetNoise > 0 || options_.jointNoise > 0; }
 
-  /// dy/dt at (t, y). Leaves x_, xd_, error_, qDot_ and jacobian_ for the observer.
+  /// Draws the noise of integration step k; every stage of that step sees it (a zero-order hold per step).
+  void setNoiseStep(long k) {
+    if (!noisy()) return;
+    const auto index = static_cast<std::uint64_t>(k);
+    for (int i = 0; i < m_; ++i) targetOffset_[i] = targetNoise_.sample(index, static_cast<std::uint64_t>(i));
+    for (int j = 0; j < n_; ++j)
+      jointOffset_[j] = jointNoise_.sample(index, kJointNoiseChannel + static_cast<std::uint64_t>(j));
+  }
+
+  /// dy/dt at (t, y). Leaves x_, xd_, error_, qDot_ and jacobian_ (as the loop measured them) for the observer.
   void derivative(double t, const Vector& y, Vector& dy) {
     q_ = y.head(n_);
     reference_.evaluate(t, xd_, xdDot_, xdDdot_);
+    if (noisy()) {
+      xd_ += targetOffset_;
+      q_ += jointOffset_;
+    }
     taskCoordinates(chain_, axes_, q_, data_, x_, jacobian_);
     taskError();
     switch (options_.method) {
-      case ClosedLoopMethod::fuzzy_pd: fuzzyRates(); break;
+      case ClosedLoopMethod::fuzzy_pd:
+      case ClosedLoopMethod::fuzzy_pd_t2: fuzzyRates(); break;
       case ClosedLoopMethod::dls: dlsRates(); break;
+      case ClosedLoopMethod::dls_nakamura:
+      case ClosedLoopMethod::dls_fuzzy: adaptiveDlsRates(); break;
       case ClosedLoopMethod::pseudo_inverse: pseudoInverseRates(); break;
       case ClosedLoopMethod::smc_pd:
       case ClosedLoopMethod::novakovic: qDot_ = y.tail(n_); break;
@@ -168,11 +230,23 @@ class ClosedLoopSystem {
     }
   }
 
-  const Vector& taskValue() const { return x_; }
-  const Vector& desired() const { return xd_; }
-  const Vector& error() const { return error_; }
+  /// After derivative(t, y): without noise the loop's own x, x_d, e; with noise the true ones, x_d(t) − FK(q).
+  void observeTruth(double t, const Vector& y) {
+    if (!noisy()) return;
+    reference_.evaluate(t, xdTrue_, xdDot_, xdDdot_);
+    taskCoordinates(chain_, axes_, y.head(n_), data_, xTrue_, jacobianTrue_);
+    errorTrue_ = xdTrue_ - xTrue_;
+    for (int i = 0; i < m_; ++i) {
+      if (axes_[static_cast<std::size_t>(i)] == TaskAxis::yaw) errorTrue_[i] = std::remainder(errorTrue_[i], 2 * std::numbers::pi);
+    }
+  }
+  const Vector& taskValue() const { return noisy() ? xTrue_ : x_; }
+  const Vector& desired() const { return noisy() ? xdTrue_ : xd_; }
+  const Vector& error() const { return noisy() ? errorTrue_ : error_; }
   const Vector& jointRate() const { return qDot_; }
-  const Matrix& taskJacobian() const { return jacobian_; }
+  const Matrix& taskJacobian() const { return noisy() ? jacobianTrue_ : jacobian_; }
+  /// λ of the last evaluation (NaN for methods without a DLS map).
+  double damping() const { return damping_; }
 
  private:
   void taskError() {
@@ -191,8 +265,8 @@ class ClosedLoopSystem {
 
   double fuzzyOutput(int axis, double errorDot) const {
     // thesis C4: inputs scaled by ke, kd and clipped to [−1, 1]; output scaled by kF (3.1).
-    return options_.fuzzyKf * fuzzy_.evaluate(saturation(options_.fuzzyKe * error_[axis]),
-                                              saturation(options_.fuzzyKd * errorDot));
+    const double e = saturation(options_.fuzzyKe * error_[axis]), ed = saturation(options_.fuzzyKd * errorDot);
+    return options_.fuzzyKf * (type2_ ? type2_->evaluate(e, ed) : fuzzy_.evaluate(e, ed));
   }
 
   void fuzzyRates() {
@@ -231,6 +305,24 @@ class ClosedLoopSystem {
     updateDampedInverse();
     command_ = xdDot_ + options_.clikGain * error_;
     qDot_.noalias() = dampedInverse_ * command_;
+  }
+
+  void adaptiveDlsRates() {
+    // (2.17) in its row form J_DLS⁺ = Jᵀ(JJᵀ + λ²I)⁻¹ (the same map for λ > 0), which stays defined at λ = 0 for a
+    // redundant J of full row rank; λ = 0 only where w ≥ w0 > 0, so JJᵀ is then invertible.
+    const double w = manipulabilityMeasure(jacobian_);
+    damping_ = dampingRule_ ? dampingRule_->damping(w, error_.norm())
+                            : nakamuraDamping(w, options_.dampingMax, options_.manipulabilityThreshold);
+    command_ = xdDot_ + options_.clikGain * error_;
+    if (m_ <= n_) {
+      loopMatrix_.noalias() = jacobian_ * jacobian_.transpose();
+      loopMatrix_.diagonal().array() += damping_ * damping_;
+      qDot_.noalias() = jacobian_.transpose() * loopMatrix_.ldlt().solve(command_);
+    } else {
+      Matrix normal = jacobian_.transpose() * jacobian_;
+      normal.diagonal().array() += damping_ * damping_;
+      qDot_ = normal.ldlt().solve(jacobian_.transpose() * command_);
+    }
   }
 
   void pseudoInverseRates() {
@@ -274,8 +366,13 @@ class ClosedLoopSystem {
   int n_, m_;
   KinematicData data_;
   FuzzyPdInference fuzzy_;
+  std::optional<IntervalType2FuzzyPd> type2_;
+  std::optional<FuzzyDampingRule> dampingRule_;
+  UniformNoise targetNoise_, jointNoise_;
+  double damping_;
   Vector x_, xd_, xdDot_, xdDdot_, error_, errorDot_, command_, sliding_, qDot_, q_;
-  Matrix jacobian_, shifted_, dampedInverse_, loopMatrix_;
+  Vector targetOffset_, jointOffset_, xTrue_, xdTrue_, errorTrue_;
+  Matrix jacobian_, shifted_, dampedInverse_, loopMatrix_, jacobianTrue_;
 };
 
 void checkOptions(const KinematicChain& chain, const CartesianTrajectory& reference, ConstVectorRef q0,
@@ -299,10 +396,22 @@ void checkOptions(const KinematicChain& chain, const CartesianTrajectory& refere
     require(options.initialVelocity.size() == chain.dof() && options.initialVelocity.allFinite(),
             "closed-loop IK initialVelocity must have one finite entry per joint");
   }
-  if (options.method == ClosedLoopMethod::fuzzy_pd) {
+  if (isFuzzyPd(options.method)) {
     require(options.integrator == ClosedLoopIntegrator::rk4,
-            "fuzzy_pd integrates with rk4 only (its piecewise-linear inference has no useful Jacobian)");
+            std::string(toString(options.method)) +
+                " integrates with rk4 only (its piecewise-linear inference has no useful Jacobian)");
   }
+  const auto finite = [](double value) { return std::isfinite(value); };
+  require(finite(options.dampingMax) && options.dampingMax > 0, "adaptive DLS: damping maximum λmax must be positive");
+  require(finite(options.dampingMin) && options.dampingMin >= 0 && options.dampingMin <= options.dampingMax,
+          "adaptive DLS: damping minimum λmin must lie in [0, λmax]");
+  require(finite(options.manipulabilityThreshold) && options.manipulabilityThreshold > 0,
+          "adaptive DLS: manipulability threshold w0 must be positive");
+  require(finite(options.dampingErrorScale) && options.dampingErrorScale > 0,
+          "adaptive DLS: error scale e0 must be positive");
+  require(finite(options.targetNoise) && options.targetNoise >= 0, "closed-loop IK target noise must be ≥ 0");
+  require(finite(options.jointNoise) && options.jointNoise >= 0, "closed-loop IK joint noise must be ≥ 0");
+  // The footprint is checked by IntervalType2FuzzyPd against the input sets.
 }
 
 }  // namespace
@@ -323,6 +432,8 @@ ClosedLoopRun runClosedLoopIk(const KinematicChain& chain, const CartesianTrajec
                               std::lround(options.recordInterval / h), options.convergenceTolerance);
   ClosedLoopRun& run = recorder.run();
   run.minSmallestSingularValue = std::numeric_limits<double>::infinity();
+  run.minDamping = std::numeric_limits<double>::infinity();
+  run.maxDamping = -std::numeric_limits<double>::infinity();
   Vector k1(size), k2(size), k3(size), k4(size), stage(size);
   Matrix stateJacobian(size, size), iteration(size, size);
   Eigen::PartialPivLU<Matrix> lu(size);
@@ -330,12 +441,16 @@ ClosedLoopRun runClosedLoopIk(const KinematicChain& chain, const CartesianTrajec
 
   for (long k = 0; k <= steps; ++k) {
     const double t = options.startTime + static_cast<double>(k) * h;
+    system.setNoiseStep(k);
     system.derivative(t, y, k1);
     if (!k1.allFinite() || !y.allFinite()) {
       recorder.abort("state became non-finite at t = " + std::to_string(t) + " s; run stopped");
       break;
     }
     // Observe at t_k (the first stage of the step is the derivative there).
+    system.observeTruth(t, y);
+    run.minDamping = std::min(run.minDamping, system.damping());
+    run.maxDamping = std::max(run.maxDamping, system.damping());
     recorder.observe(k, k == steps, y.head(n), system.jointRate(), system.taskValue(), system.desired(),
                      system.error());
     if ((k % 20) == 0) {
@@ -372,6 +487,9 @@ ClosedLoopRun runClosedLoopIk(const KinematicChain& chain, const CartesianTrajec
       k4 = lu.solve(k3);
       y += 1.5 * h * k2 + 0.5 * h * k4;
     }
+  }
+  if (!usesDlsMap(options.method) || !(run.minDamping <= run.maxDamping)) {
+    run.minDamping = run.maxDamping = std::numeric_limits<double>::quiet_NaN();
   }
   return recorder.finish();
 }

@@ -9,6 +9,15 @@
 //   smc_pd    (3.29)–(3.34), C6 θ̈ = Jᵀ u,  u = kp e + kd ė + H sat(s/φ),  s = β e + ė.
 //   novakovic (3.41)–(3.43)    θ̈ = ϑ Jᵀ S,  ϑ = (w + δ v) / D,  w = Sᵀ(α ė + ẍ_d − J̇ θ̇),  v = ½ SᵀS,  S = α e + ė,
 //                              D = SᵀJJᵀS + ε² (3.46, Burton–Zinober) or max(SᵀJJᵀS, μ²) (3.48, Spong).
+//   dls_nakamura (issue 15)    q̇ = Jᵀ(JJᵀ + λ²I)⁻¹ (ẋ_d + K e), λ = λ0 (1 − w/w0) for w < w0, else 0.
+//   dls_fuzzy    (thesis §6.2) the same map with λ from the fuzzy rule of adaptive_damping.hpp (w, ‖e‖).
+//   fuzzy_pd_t2  (§6.2)        fuzzy_pd with interval type-2 input sets (footprint δ) and Karnik–Mendel
+//                              reduction (fuzzy.hpp); δ = 0 is fuzzy_pd bit for bit.
+// Every method can see noise: uniform noise on the target (added to x_d) and on the measured joints (the loop
+// computes x and J at q + n), one sample per integration step (SplitMix64, seeded); the recorded error and the
+// metrics are always the true ones, x_d − FK(q).
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,7 +27,7 @@
 
 namespace armlab {
 
-enum class ClosedLoopMethod { fuzzy_pd, dls, pseudo_inverse, smc_pd, novakovic };
+enum class ClosedLoopMethod { fuzzy_pd, dls, pseudo_inverse, smc_pd, novakovic, dls_nakamura, dls_fuzzy, fuzzy_pd_t2 };
 const char* toString(ClosedLoopMethod method);
 /// Throws InputError listing the names if unknown.
 ClosedLoopMethod closedLoopMethodFromString(const std::string& name);
@@ -51,6 +60,17 @@ struct ClosedLoopOptions {
   double novakovicDelta = 10.0;  ///< δ of (3.42)
   NovakovicDenominator denominator = NovakovicDenominator::burton_zinober;
   double denominatorEpsilon = 1e-2;  ///< ε of (3.46) or μ of (3.48)
+  // dls_nakamura / dls_fuzzy (issue 15 item 2; the gain K is clikGain)
+  double dampingMax = 0.1;   ///< λ0 of Nakamura's rule, λmax of the fuzzy rule (the thesis's fixed λ)
+  double dampingMin = 0.0;   ///< λmin of the fuzzy rule
+  double manipulabilityThreshold = 0.1;  ///< w0 (defaultManipulabilityThreshold gives a robot's own)
+  double dampingErrorScale = 0.05;       ///< e0: ‖e‖ at which the fuzzy rule's error input is "large"
+  // fuzzy_pd_t2 (issue 15 item 3)
+  double footprint = 0.1;  ///< δ of the interval type-2 input sets (input units, after ke / kd scaling)
+  // noise seen by the loop (any method)
+  double targetNoise = 0.0;  ///< amplitude of the uniform noise on x_d (task units)
+  double jointNoise = 0.0;   ///< amplitude of the uniform noise on the measured joints (rad or m)
+  std::uint64_t noiseSeed = 1;
   /// Initial joint velocity for the second-order methods (empty: at rest).
   Vector initialVelocity;
 };
@@ -67,6 +87,8 @@ struct ClosedLoopRun {
   Vector maxAbsError;      ///< max |e_i| per task axis
   double timeToConverge = 0;  ///< s after startTime; NaN if ‖e‖ does not stay below the tolerance to the end
   double minSmallestSingularValue = 0;  ///< min over the run of σ_min of the task Jacobian
+  /// Range of the DLS damping λ over the observed steps (NaN for methods without a DLS map).
+  double minDamping = std::numeric_limits<double>::quiet_NaN(), maxDamping = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Builds a ClosedLoopRun sample by sample: metrics from every observed step (trapezoidal IAE), the sampled

@@ -2,9 +2,13 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
+#include <memory>
+#include <tuple>
 #include <numbers>
 #include <sstream>
 
+#include "armlab/ik/adaptive_damping.hpp"
 #include "armlab/ik/ann_ik.hpp"
 #include "armlab/kinematics/models.hpp"
 #include "armlab/util/error.hpp"
@@ -128,6 +132,147 @@ IkPresetResult scaraTable33() {
   return result;
 }
 
+// Issue 15 item 2: fixed-λ DLS against Nakamura's rule and the fuzzy rule, all with K = 10 /s and λ ≤ 0.1 (the
+// thesis's λ), w0 = defaultManipulabilityThreshold (10 % of the robot's largest w), e0 = 0.05, RK4 at 0.1 ms.
+// These values were fixed before the first run (docs/results.md, "Adaptive DLS damping").
+std::vector<std::pair<std::string, ClosedLoopOptions>> dampingMethods(const KinematicChain& chain,
+                                                                      const std::vector<TaskAxis>& axes) {
+  ClosedLoopOptions fixed;
+  fixed.method = ClosedLoopMethod::dls;
+  fixed.clikGain = 10;
+  fixed.step = 1e-4;
+  fixed.recordInterval = 1e-3;
+  fixed.dlsDamping = 0.1;
+  fixed.dampingMax = 0.1;
+  fixed.dampingMin = 0.0;
+  fixed.manipulabilityThreshold = defaultManipulabilityThreshold(chain, axes);
+  fixed.dampingErrorScale = 0.05;
+  ClosedLoopOptions nakamura = fixed, fuzzy = fixed;
+  nakamura.method = ClosedLoopMethod::dls_nakamura;
+  fuzzy.method = ClosedLoopMethod::dls_fuzzy;
+  return {{"dls", fixed}, {"dls_nakamura", nakamura}, {"dls_fuzzy", fuzzy}};
+}
+
+void appendDampingFigures(const std::string& label, const ClosedLoopRun& run,
+                          std::vector<std::pair<std::string, double>>& figures) {
+  figures.emplace_back(label + ".min_damping", run.minDamping);
+  figures.emplace_back(label + ".max_damping", run.maxDamping);
+}
+
+/// Runs every damping method on each named trajectory (labels "<trajectory>.<method>").
+IkPresetResult dampingComparison(const std::string& model, const KinematicChain& chain,
+                                 const std::vector<std::tuple<std::string, std::shared_ptr<CartesianTrajectory>, Vector,
+                                                              double>>& trajectories) {
+  IkPresetResult result;
+  result.model = model;
+  for (const auto& [name, reference, q0, duration] : trajectories) {
+    for (auto [method, options] : dampingMethods(chain, reference->axes())) {
+      options.duration = duration;
+      const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
+      const std::string label = name + "." + method;
+      appendRunFigures(label, run, chain, result.figures);
+      appendDampingFigures(label, run, result.figures);
+      result.runs.push_back({label, run});
+    }
+  }
+  std::ostringstream threshold;
+  threshold << dampingMethods(chain, std::get<1>(trajectories.front())->axes()).front().second.manipulabilityThreshold;
+  result.notes = {"dls: λ = 0.1; dls_nakamura: λ = 0.1 (1 − w/w0) for w < w0; dls_fuzzy: λ = 0.1 F(w/w0, ‖e‖/0.05), "
+                  "rule table in docs/kinematics.md; all q̇ = J_DLS⁺(ẋ_d + K e), K = 10 /s, RK4 0.1 ms.",
+                  "w = √det(J Jᵀ) of the task Jacobian; w0 = " + threshold.str() +
+                      " (10 % of the largest w over 2000 configurations in the limits).",
+                  "Line trajectories: one pass out to the far point and back in 4 s, then held for 2 s; 'near' ends "
+                  "at 0.99 of the reach, 'beyond' at 1.02 (outside the workspace: the error there is unavoidable)."};
+  return result;
+}
+
+/// A task point on the ray from the base axis through `from`, at `fraction` of the reach `reach` (planar
+/// distance on the first two axes for the SCARA, spatial distance for a position task).
+Vector radialPoint(const Vector& from, int radialAxes, double reach, double fraction) {
+  Vector to = from;
+  const double distance = from.head(radialAxes).norm();
+  to.head(radialAxes) *= fraction * reach / distance;
+  return to;
+}
+
+Vector taskValue(const KinematicChain& chain, const std::vector<TaskAxis>& axes, const Vector& q) {
+  KinematicData data(chain);
+  Vector values(static_cast<Eigen::Index>(axes.size()));
+  Matrix jacobian(static_cast<Eigen::Index>(axes.size()), chain.dof());
+  taskCoordinates(chain, axes, q, data, values, jacobian);
+  return values;
+}
+
+IkPresetResult scaraAdaptiveDamping() {
+  const KinematicChain chain = makeScara();
+  const std::vector<TaskAxis> axes = {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw};
+  std::shared_ptr<CartesianTrajectory> singular = makeScaraTrajectory356();
+  Vector q0(4);
+  q0 << 0.0, kPi / 2, 1.0, 0.0;  // elbow at 90°: planar distance √2 of the reach 2 (L11 = L2 = 1)
+  const Vector from = taskValue(chain, axes, q0);
+  const double reach = ScaraParameters{}.l11 + ScaraParameters{}.l2;
+  std::shared_ptr<CartesianTrajectory> near = makeCartesianLine(axes, from, radialPoint(from, 2, reach, 0.99), 4.0);
+  std::shared_ptr<CartesianTrajectory> beyond = makeCartesianLine(axes, from, radialPoint(from, 2, reach, 1.02), 4.0);
+  return dampingComparison("scara", chain,
+                           {{"singular_pass", singular, *singular->referenceJoints(0.0), 10.0},
+                            {"near_reach", near, q0, 6.0},
+                            {"beyond_reach", beyond, q0, 6.0}});
+}
+
+IkPresetResult pumaAdaptiveDamping() {
+  const KinematicChain chain = makePuma560();
+  const std::vector<TaskAxis> axes = {TaskAxis::x, TaskAxis::y, TaskAxis::z};
+  const Vector q0 = Vector::Zero(6);  // Corke's qz: upper arm forward, forearm up
+  const Vector from = taskValue(chain, axes, q0);
+  // The wrist centre (the flange: d6 = 0) is farthest from the shoulder with the elbow stretched:
+  // √((a2 + √(a3² + d4²))² + d3²) = 0.877 m; on that sphere the position Jacobian loses rank (elbow singularity).
+  const double a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318;
+  const double reach = std::hypot(a2 + std::hypot(a3, d4), d3);
+  std::shared_ptr<CartesianTrajectory> near = makeCartesianLine(axes, from, radialPoint(from, 3, reach, 0.99), 4.0);
+  std::shared_ptr<CartesianTrajectory> beyond = makeCartesianLine(axes, from, radialPoint(from, 3, reach, 1.02), 4.0);
+  return dampingComparison("puma560", chain, {{"near_reach", near, q0, 6.0}, {"beyond_reach", beyond, q0, 6.0}});
+}
+
+/// Issue 15 item 3: the §3.2.1 loop (C4, C5) with type-1 and interval type-2 sets under uniform noise of 0.01 m on
+/// the target and 0.01 rad on the measured joints (seed 1; the same noise for every run), and without noise.
+IkPresetResult twoLinkType2Noise() {
+  IkPresetResult result;
+  result.model = "planar_2link";
+  const KinematicChain chain = makePlanarTwoLink();
+  const auto reference = makeCartesianSetpoint({TaskAxis::x, TaskAxis::y}, (Vector(2) << -0.5, 0.8).finished());
+  Vector q0(2);
+  q0 << 0.5, 0.5;
+  const auto addRun = [&](const std::string& label, ClosedLoopMethod method, double footprint, bool noisy) {
+    ClosedLoopOptions options = twoLinkOptions(method);
+    options.footprint = footprint;
+    if (noisy) {
+      options.targetNoise = 0.01;
+      options.jointNoise = 0.01;
+      options.noiseSeed = 1;
+    }
+    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
+    appendRunFigures(label, run, chain, result.figures);
+    appendSteadyStateFigures(label, run, 8.0, result.figures);
+    result.runs.push_back({label, run});
+  };
+  addRun("clean.type1", ClosedLoopMethod::fuzzy_pd, 0.0, false);
+  addRun("clean.type2_fou0.1", ClosedLoopMethod::fuzzy_pd_t2, 0.1, false);
+  addRun("noisy.type1", ClosedLoopMethod::fuzzy_pd, 0.0, true);
+  for (double footprint : {0.05, 0.1, 0.2}) {
+    std::ostringstream label;
+    label << "noisy.type2_fou" << footprint;
+    addRun(label.str(), ClosedLoopMethod::fuzzy_pd_t2, footprint, true);
+  }
+  result.notes = {"fuzzy_pd: C4/C5 as in two_link_fuzzy_vs_dls; fuzzy_pd_t2: the same rule base with each input "
+                  "triangle's sloped feet moved out (upper MF) and in (lower MF) by the footprint δ, interval firing, "
+                  "Karnik–Mendel reduction, output (y_l + y_r)/2.",
+                  "noise: uniform ±0.01 m on the target and ±0.01 rad on the measured joints, one sample per 1 ms "
+                  "step, seed 1 (identical in every noisy run); errors and metrics are the true ones.",
+                  "rms_error_after_8s / rms_joint_rate_after_8s: RMS of ‖e‖ and ‖q̇‖ over the samples with t ≥ 8 s (the clean "
+                  "type-1 loop converges at 6.04 s)."};
+  return result;
+}
+
 struct PresetEntry {
   IkPresetInfo info;
   std::function<IkPresetResult()> run;
@@ -175,11 +320,34 @@ const std::vector<PresetEntry>& presetTable() {
          return result;
        }},
       {{"scara_table_3_3", "Table 3.3: SMC+PD IK vs an MLP (ANN) IK along (3.49)-(3.51), IAE per axis"}, scaraTable33},
+      {{"scara_adaptive_damping", "§6.2: fixed vs Nakamura vs fuzzy DLS damping, SCARA singular pass and reach lines"},
+       scaraAdaptiveDamping},
+      {{"puma560_adaptive_damping", "§6.2: fixed vs Nakamura vs fuzzy DLS damping, PUMA 560 lines to the reach"},
+       pumaAdaptiveDamping},
+      {{"two_link_fuzzy_t2_noise", "§6.2: type-1 vs interval type-2 fuzzy PD IK under target and joint noise"},
+       twoLinkType2Noise},
   };
   return table;
 }
 
 }  // namespace
+
+void appendSteadyStateFigures(const std::string& label, const ClosedLoopRun& run, double from,
+                              std::vector<std::pair<std::string, double>>& figures) {
+  double errorSquares = 0, rateSquares = 0;
+  long count = 0;
+  for (std::size_t k = 0; k < run.time.size(); ++k) {
+    if (run.time[k] < from) continue;
+    errorSquares += run.error[k].squaredNorm();
+    rateSquares += run.qDot[k].squaredNorm();
+    ++count;
+  }
+  std::ostringstream suffix;
+  suffix << "_after_" << from << "s";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  figures.emplace_back(label + ".rms_error" + suffix.str(), count > 0 ? std::sqrt(errorSquares / count) : nan);
+  figures.emplace_back(label + ".rms_joint_rate" + suffix.str(), count > 0 ? std::sqrt(rateSquares / count) : nan);
+}
 
 void appendRunFigures(const std::string& label, const ClosedLoopRun& run, const KinematicChain& chain,
                       std::vector<std::pair<std::string, double>>& figures) {

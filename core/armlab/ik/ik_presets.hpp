@@ -39,4 +39,9 @@ IkPresetResult runTwoLinkFuzzyVsDls(double dlsGain);
 void appendRunFigures(const std::string& label, const ClosedLoopRun& run, const KinematicChain& chain,
                       std::vector<std::pair<std::string, double>>& figures);
 
+/// RMS of ‖e‖ and of ‖q̇‖ over the recorded samples with t ≥ `from` (`label.rms_error_after_<from>s`,
+/// `label.rms_joint_rate_after_<from>s`): the steady-state error and joint-rate chatter under noise.
+void appendSteadyStateFigures(const std::string& label, const ClosedLoopRun& run, double from,
+                              std::vector<std::pair<std::string, double>>& figures);
+
 }  // namespace armlab
