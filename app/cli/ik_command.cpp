@@ -1,5 +1,6 @@
 // armlab-cli ik: point and trajectory inverse kinematics and the chapter-3 presets (issue 4).
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -9,6 +10,7 @@
 
 #include "armlab/ik/closed_loop_ik.hpp"
 #include "armlab/ik/ik_presets.hpp"
+#include "armlab/ik/ik_scenario.hpp"
 #include "armlab/ik/ik_solver.hpp"
 #include "armlab/kinematics/models.hpp"
 #include "armlab/util/atomic_file.hpp"
@@ -46,6 +48,7 @@ namespace {
 const char* const kIkUsage = R"(usage:
   armlab-cli ik --list-models | --list-solvers | --list-methods | --list-presets
   armlab-cli ik --preset NAME [--csv FILE] [--json]
+  armlab-cli ik --scenario FILE.json [--csv FILE] [--json]
   armlab-cli ik --model NAME --target X,Y,Z[,ROLL,PITCH,YAW] [--position-only] [--solver NAME]
                 [--q0 Q1,...] [--tolerance T] [--max-iterations N] [--time-budget S] [--seed N] [--json] [--csv FILE]
   armlab-cli ik --model NAME --trajectory scara_3_49|scara_3_56|point [--point V1,...] --method NAME
@@ -54,7 +57,18 @@ const char* const kIkUsage = R"(usage:
 
 Point IK solves FK(q) = target (full pose, or position only) and reports status, joints, residual and iterations;
 without ROLL,PITCH,YAW the target is position-only. Trajectory IK integrates a closed-loop method of chapter 3
-along a Cartesian reference (--gain: K of the dls / pseudo_inverse comparators); 'point' holds --point (task axes: planar x,y; scara x,y,z,yaw; others x,y,z).
+along a Cartesian reference (--gain: K of the dls / pseudo_inverse / dls_nakamura / dls_fuzzy loops); 'point' holds --point (task axes: planar x,y; scara x,y,z,yaw; others x,y,z).
+Closed-loop methods: fuzzy_pd (Table 3.1 PD-fuzzy), fuzzy_pd_t2 (its interval type-2 version, Karnik-Mendel),
+dls (fixed lambda), dls_nakamura (lambda from the manipulability, Nakamura's rule), dls_fuzzy (lambda from fuzzy
+rules on the manipulability and the error norm), pseudo_inverse, smc_pd, novakovic.
+--scenario FILE.json sets one closed-loop run with every parameter; unknown keys are rejected:
+  {"model": "scara", "method": "dls_fuzzy", "q0": [0, 1.5708, 1, 0], "duration": 6, "step": 1e-4, "gain": 10,
+   "trajectory": {"kind": "line", "from": [..], "to": [..], "period": 4},   (or scara_3_49, scara_3_56, point)
+   "damping": {"lambda": 0.1, "lambda_min": 0, "lambda_max": 0.1, "manipulability_threshold": 0.1, "error_scale": 0.05},
+   "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1},
+   "noise": {"target": 0.01, "joints": 0.01, "seed": 1},
+   "start": 0, "record_interval": 1e-3, "integrator": "rk4", "convergence_tolerance": 1e-3}
+  (manipulability_threshold defaults to 10 % of the model's largest manipulability; docs/kinematics.md.)
 The CSV (written atomically) holds the sampled run(s) in long format; --json prints a JSON summary.
 Exit status: 0 converged / run completed, 3 not converged / run stopped, 2 bad input.)";
 
@@ -63,7 +77,7 @@ struct IkArguments {
   std::string preset, model, solver = "lm_restarts", trajectory, method = "smc_pd", integrator = "rk4";
   std::vector<double> target, q0, point;
   bool positionOnly = false, json = false;
-  std::string csvPath;
+  std::string csvPath, scenarioPath;
   double tolerance = 1e-6, timeBudget = 0.05, duration = 10.0, start = 0.0, step = -1.0, gain = 1.0;
   int maxIterations = 200;
   std::uint64_t seed = 1;
@@ -82,6 +96,7 @@ IkArguments parseIkArguments(const std::vector<std::string>& args) {
     else if (a == "--list-methods") parsed.listMethods = true;
     else if (a == "--list-presets") parsed.listPresets = true;
     else if (a == "--preset") parsed.preset = value();
+    else if (a == "--scenario") parsed.scenarioPath = parsePath(value(), a);
     else if (a == "--model") parsed.model = value();
     else if (a == "--solver") parsed.solver = value();
     else if (a == "--target") parsed.target = parseNumberList(value(), a);
@@ -114,12 +129,6 @@ Vector toVector(const std::vector<double>& values) {
 std::vector<double> toStd(ConstVectorRef values) { return {values.data(), values.data() + values.size()}; }
 
 nlohmann::json finiteOrNull(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(); }
-
-std::vector<TaskAxis> defaultAxes(const KinematicChain& chain) {
-  if (chain.name() == "scara") return {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw};
-  if (chain.naturalTask()[2] == 0.0) return {TaskAxis::x, TaskAxis::y};
-  return {TaskAxis::x, TaskAxis::y, TaskAxis::z};
-}
 
 void writeRunsCsv(const std::string& path, const KinematicChain& chain, const std::vector<IkPresetRun>& runs) {
   writeFileAtomically(path, [&](std::ostream& out) { writeIkRunsCsv(out, chain, runs); });
@@ -204,17 +213,48 @@ int runPointIk(const IkArguments& parsed, const KinematicChain& chain) {
   return result.status == IkStatus::converged ? 0 : 3;
 }
 
-int runTrajectoryIk(const IkArguments& parsed, const KinematicChain& chain) {
-  std::unique_ptr<CartesianTrajectory> reference;
-  if (parsed.trajectory == "scara_3_49" || parsed.trajectory == "scara_3_56") {
-    require(chain.name() == "scara", "trajectory " + parsed.trajectory + " needs --model scara");
-    reference = parsed.trajectory == "scara_3_49" ? makeScaraTrajectory349() : makeScaraTrajectory356();
-  } else if (parsed.trajectory == "point") {
-    reference = makeCartesianSetpoint(defaultAxes(chain), toVector(parsed.point));
-  } else {
-    throw InputError("unknown trajectory '" + parsed.trajectory + "' (known: scara_3_49, scara_3_56, point)");
+/// Runs one closed-loop IK scenario (from --scenario FILE or from the trajectory options) and prints it.
+int runIkScenario(const IkScenario& scenario, const KinematicChain& chain, const IkArguments& parsed) {
+  const IkRunSetup setup = resolveIkScenario(scenario, chain);
+  const ClosedLoopOptions& options = setup.options;
+  const ClosedLoopRun run = runClosedLoopIk(chain, *setup.reference, setup.q0, options);
+  const std::string method = toString(options.method);
+  std::vector<std::pair<std::string, double>> figures;
+  appendRunFigures(method, run, chain, figures);
+  if (std::isfinite(run.minDamping)) {
+    figures.emplace_back(method + ".min_damping", run.minDamping);
+    figures.emplace_back(method + ".max_damping", run.maxDamping);
   }
-  ClosedLoopOptions options;
+  if (!parsed.csvPath.empty()) writeRunsCsv(parsed.csvPath, chain, {{method, run}});
+  if (parsed.json) {
+    const nlohmann::json out = {{"model", chain.name()},
+                                {"trajectory", setup.reference->description()},
+                                {"method", method},
+                                {"integrator", toString(options.integrator)},
+                                {"step", options.step},
+                                {"completed", run.completed},
+                                {"message", run.message},
+                                {"final_q", toStd(run.q.back())},
+                                {"figures", figuresJson(figures)}};
+    std::cout << out.dump(2) << '\n';
+  } else {
+    printFigures(method + " on " + setup.reference->description(), figures, {});
+    if (!run.completed) std::cout << "  " << run.message << '\n';
+  }
+  return run.completed ? 0 : 3;
+}
+
+int runTrajectoryIk(const IkArguments& parsed, const KinematicChain& chain) {
+  IkScenario scenario;
+  scenario.model = parsed.model;
+  scenario.trajectory = parsed.trajectory;
+  require(parsed.trajectory == "scara_3_49" || parsed.trajectory == "scara_3_56" || parsed.trajectory == "point",
+          "unknown trajectory " + quoteInput(parsed.trajectory) +
+              " (known: scara_3_49, scara_3_56, point; a line and every method parameter: --scenario FILE)");
+  if (parsed.trajectory == "point") require(!parsed.point.empty(), "--trajectory point needs --point V1,...");
+  scenario.point = parsed.point;
+  scenario.q0 = parsed.q0;
+  ClosedLoopOptions& options = scenario.options;
   options.method = closedLoopMethodFromString(parsed.method);
   require(parsed.integrator == "rk4" || parsed.integrator == "rosenbrock2",
           "unknown integrator '" + parsed.integrator + "' (known: rk4, rosenbrock2)");
@@ -227,34 +267,17 @@ int runTrajectoryIk(const IkArguments& parsed, const KinematicChain& chain) {
   // C6: the SMC loop needs ≈ 5 µs with RK4; the first-order loops are fine at 1 ms.
   options.step = parsed.step > 0 ? parsed.step : (stiff && options.integrator == ClosedLoopIntegrator::rk4 ? 5e-6 : 1e-3);
   options.recordInterval = std::max(1e-3, options.step);
-  Vector q0;
-  if (!parsed.q0.empty()) {
-    q0 = toVector(parsed.q0);
-  } else {
-    const std::optional<Vector> onTrajectory = reference->referenceJoints(parsed.start);
-    require(onTrajectory.has_value(), "--q0 is required for this trajectory");
-    q0 = *onTrajectory;
-  }
-  const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
-  std::vector<std::pair<std::string, double>> figures;
-  appendRunFigures(parsed.method, run, chain, figures);
-  if (!parsed.csvPath.empty()) writeRunsCsv(parsed.csvPath, chain, {{parsed.method, run}});
-  if (parsed.json) {
-    const nlohmann::json out = {{"model", chain.name()},
-                                {"trajectory", reference->description()},
-                                {"method", parsed.method},
-                                {"integrator", toString(options.integrator)},
-                                {"step", options.step},
-                                {"completed", run.completed},
-                                {"message", run.message},
-                                {"final_q", toStd(run.q.back())},
-                                {"figures", figuresJson(figures)}};
-    std::cout << out.dump(2) << '\n';
-  } else {
-    printFigures(parsed.method + " on " + reference->description(), figures, {});
-    if (!run.completed) std::cout << "  " << run.message << '\n';
-  }
-  return run.completed ? 0 : 3;
+  return runIkScenario(scenario, chain, parsed);
+}
+
+int runScenarioFile(const IkArguments& parsed) {
+  std::ifstream file(parsed.scenarioPath);
+  require(file.good(), "cannot read IK scenario " + quoteInput(parsed.scenarioPath));
+  std::ostringstream content;
+  content << file.rdbuf();
+  const IkScenario scenario = parseIkScenario(content.str());
+  const KinematicChain chain = makeKinematicModel(scenario.model);
+  return runIkScenario(scenario, chain, parsed);
 }
 
 int runIkCommand(const std::vector<std::string>& args) {
@@ -270,7 +293,9 @@ int runIkCommand(const std::vector<std::string>& args) {
   }
   if (!parsed.csvPath.empty()) checkOutputTarget(parsed.csvPath);
   if (!parsed.preset.empty()) return runPreset(parsed);
-  require(!parsed.model.empty(), "give --preset NAME, --model NAME with --target or --trajectory, or a --list option");
+  if (!parsed.scenarioPath.empty()) return runScenarioFile(parsed);
+  require(!parsed.model.empty(),
+          "give --preset NAME, --scenario FILE, --model NAME with --target or --trajectory, or a --list option");
   const KinematicChain chain = makeKinematicModel(parsed.model);
   require(parsed.target.empty() != parsed.trajectory.empty(), "give exactly one of --target and --trajectory");
   return parsed.target.empty() ? runTrajectoryIk(parsed, chain) : runPointIk(parsed, chain);
