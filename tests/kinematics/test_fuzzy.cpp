@@ -1,7 +1,10 @@
-// The Mamdani engine of the PD-like fuzzy IK (thesis §3.2, C4, E7).
+// The Mamdani engine of the PD-like fuzzy IK (thesis §3.2, C4, E7) and its interval type-2 extension (issue 15).
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <random>
 
 #include "armlab/ik/fuzzy.hpp"
 #include "armlab/util/error.hpp"
@@ -67,6 +70,108 @@ TEST(FuzzyPdInference, RejectsMalformedRuleBases) {
   EXPECT_THROW(FuzzyPdInference(sets, sets, {-1, 0, 1}, {{0, 1, 2}, {0, 1, 2}, {0, 1, 3}}), InputError);
   EXPECT_THROW(FuzzyPdInference({}, sets, {-1, 0, 1}, {}), InputError);
   EXPECT_NO_THROW(FuzzyPdInference(sets, sets, {-1, 0, 1}, {{0, 0, 1}, {0, 1, 2}, {1, 2, 2}}));
+}
+
+}  // namespace
+}  // namespace armlab
+
+namespace armlab {
+namespace {
+
+// Issue 15 item 3: the interval type-2 extension of the engine.
+
+TEST(IntervalType2Membership, BracketsTheTypeOneSetAndCollapsesAtZeroFootprint) {
+  const FuzzyPdInference typeOne = FuzzyPdInference::thesisTable31();
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> input(-1.5, 1.5), footprint(0.0, 0.249);
+  for (int trial = 0; trial < 2000; ++trial) {
+    const double x = input(random), delta = footprint(random);
+    for (const TriangularMembership& set : typeOne.input1Sets()) {
+      const double mu = membershipDegree(set, x);
+      const IntervalMembership blurred = intervalMembershipDegree(set, delta, x);
+      EXPECT_LE(blurred.lower, mu);
+      EXPECT_GE(blurred.upper, mu);
+      const IntervalMembership exact = intervalMembershipDegree(set, 0.0, x);
+      EXPECT_EQ(exact.lower, mu);
+      EXPECT_EQ(exact.upper, mu);
+    }
+  }
+}
+
+TEST(IntervalType2FuzzyPd, ZeroFootprintIsTypeOneBitForBit) {
+  // With δ = 0 the lower and upper strengths are the type-1 ones summed in the same order, every KM switch point
+  // gives the one centre average Σ F c / Σ F, and (y + y)/2 = y exactly: equality, not a tolerance.
+  const FuzzyPdInference typeOne = FuzzyPdInference::thesisTable31();
+  const IntervalType2FuzzyPd typeTwo(typeOne, 0.0);
+  long compared = 0;
+  for (double e = -1.2; e <= 1.2; e += 0.0125) {
+    for (double ed = -1.2; ed <= 1.2; ed += 0.0125, ++compared) {
+      ASSERT_EQ(typeTwo.evaluate(e, ed), typeOne.evaluate(e, ed)) << "e = " << e << ", ė = " << ed;
+    }
+  }
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> input(-1.0, 1.0);
+  for (int trial = 0; trial < 20000; ++trial, ++compared) {
+    const double e = input(random), ed = input(random);
+    ASSERT_EQ(typeTwo.evaluate(e, ed), typeOne.evaluate(e, ed)) << "e = " << e << ", ė = " << ed;
+  }
+  EXPECT_GT(compared, 40000);
+}
+
+TEST(IntervalType2FuzzyPd, IntervalContainsTypeOneAndIsOddSymmetric) {
+  const FuzzyPdInference typeOne = FuzzyPdInference::thesisTable31();
+  std::mt19937_64 random(13);
+  std::uniform_real_distribution<double> input(-1.2, 1.2);
+  for (double delta : {0.05, 0.1, 0.2, 0.249}) {
+    const IntervalType2FuzzyPd typeTwo(typeOne, delta);
+    for (int trial = 0; trial < 3000; ++trial) {
+      const double e = input(random), ed = input(random);
+      const TypeReducedInterval interval = typeTwo.evaluateInterval(e, ed);
+      // The type-1 strengths lie inside every interval [f̲, f̄], so their average lies inside [y_l, y_r].
+      EXPECT_LE(interval.left, typeOne.evaluate(e, ed) + 1e-12);
+      EXPECT_GE(interval.right, typeOne.evaluate(e, ed) - 1e-12);
+      EXPECT_NEAR(typeTwo.evaluate(e, ed), -typeTwo.evaluate(-e, -ed), 1e-12);
+      EXPECT_LE(std::abs(typeTwo.evaluate(e, ed)), 1.0 + 1e-12);
+    }
+  }
+}
+
+TEST(KarnikMendel, MatchesBruteForceEnumerationOfSwitchPoints) {
+  std::mt19937_64 random(20261220);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int count = 1 + static_cast<int>(random() % FuzzyPdInference::kMaxSets);
+    std::array<double, FuzzyPdInference::kMaxSets> centres{}, lower{}, upper{};
+    double centre = -2.0 + unit(random);
+    for (int k = 0; k < count; ++k) {
+      centres[static_cast<std::size_t>(k)] = centre;
+      centre += 0.01 + unit(random);  // strictly increasing
+      // Many zeros on purpose: rules that do not fire, and lower strengths that vanish where upper ones do not.
+      const double a = unit(random) < 0.3 ? 0.0 : unit(random);
+      const double b = unit(random) < 0.5 ? 0.0 : a * unit(random);
+      upper[static_cast<std::size_t>(k)] = a;
+      lower[static_cast<std::size_t>(k)] = b;
+    }
+    const TypeReducedInterval km = karnikMendel(lower.data(), upper.data(), centres.data(), count);
+    const TypeReducedInterval exact = typeReduceByEnumeration(lower.data(), upper.data(), centres.data(), count);
+    ASSERT_TRUE(std::isfinite(km.left) && std::isfinite(km.right)) << "trial " << trial;
+    ASSERT_NEAR(km.left, exact.left, 1e-12) << "trial " << trial;
+    ASSERT_NEAR(km.right, exact.right, 1e-12) << "trial " << trial;
+    ASSERT_LE(km.left, km.right + 1e-12);
+    ASSERT_LE(km.iterations, 2 * (count + 2));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 20000);
+}
+
+TEST(IntervalType2FuzzyPd, RejectsFootprintsOutsideTheirRange) {
+  const FuzzyPdInference typeOne = FuzzyPdInference::thesisTable31();
+  EXPECT_DOUBLE_EQ(IntervalType2FuzzyPd::footprintLimit(typeOne), 0.25);
+  EXPECT_THROW(IntervalType2FuzzyPd(typeOne, -0.01), InputError);
+  EXPECT_THROW(IntervalType2FuzzyPd(typeOne, 0.25), InputError);
+  EXPECT_THROW(IntervalType2FuzzyPd(typeOne, std::nan("")), InputError);
+  EXPECT_NO_THROW(IntervalType2FuzzyPd(typeOne, 0.2499));
 }
 
 }  // namespace

@@ -105,15 +105,30 @@ TypeReducedInterval karnikMendel(const double* lowerStrengths, const double* upp
   if (!anyPositive(upperStrengths, count)) return result;
   std::array<double, FuzzyPdInference::kMaxSets> weights{};
   for (int k = 0; k < count; ++k) weights[static_cast<std::size_t>(k)] = 0.5 * (lowerStrengths[k] + upperStrengths[k]);
+  // The switch point is found for y clamped to the centres whose upper strength is positive. Exactly, a weighted
+  // average lies there anyway; the clamp keeps a rounded one (an ulp past a lone firing centre) from putting every
+  // positive strength on the f̲ side, which made the denominator 0 (found by the enumeration test).
+  double lowestFiring = 0, highestFiring = 0;
+  bool found = false;
+  for (int k = 0; k < count; ++k) {
+    if (upperStrengths[k] <= 0) continue;
+    if (!found) lowestFiring = centres[k];
+    highestFiring = centres[k];
+    found = true;
+  }
+  const auto clampToFiring = [&](double y) { return std::clamp(y, lowestFiring, highestFiring); };
   const double start = centreAverage(weights.data(), centres, count);
   // y_l: upper strengths on the centres at or below y, lower above (KM step 3); the switch point is the last
-  // centre ≤ y. Each pass keeps a centre with positive weight on the side that gets f̄, so no denominator is 0.
-  const auto lastAtOrBelow = [&](double y) {
+  // centre ≤ y, so the lowest firing centre always gets its f̄ > 0 and no denominator is 0.
+  const auto lastAtOrBelow = [&](double unclamped) {
+    const double y = clampToFiring(unclamped);
     int last = -1;
     while (last + 1 < count && centres[last + 1] <= y) ++last;
     return last;
   };
-  const auto lastBelow = [&](double y) {
+  // y_r: the mirror image; the highest firing centre is never "below" y and keeps its f̄.
+  const auto lastBelow = [&](double unclamped) {
+    const double y = clampToFiring(unclamped);
     int last = -1;
     while (last + 1 < count && centres[last + 1] < y) ++last;
     return last;
