@@ -30,8 +30,9 @@ QList<QPointF> toPoints(const std::vector<double>& time, const std::vector<doubl
 
 QString figureName(const std::string& key, const KinematicChain& chain) {
   // "<run>.<figure>[_<axis or joint>]" (appendRunFigures) as words with units: x, y, z in m, yaw in rad; a joint's
-  // rate in rad/s or m/s by its type.
-  const std::size_t dot = key.find('.');
+  // rate in rad/s or m/s by its type. The run label may itself hold dots ("singular_pass.dls_fuzzy",
+  // "noisy.type2_fou0.1"); figure names never do, so the split is at the last one.
+  const std::size_t dot = key.rfind('.');
   const QString run = QString::fromStdString(dot == std::string::npos ? std::string() : key.substr(0, dot));
   const std::string figure = dot == std::string::npos ? key : key.substr(dot + 1);
   const auto axisUnit = [](const std::string& axis) { return axis == "yaw" ? QStringLiteral("rad") : QStringLiteral("m"); };
@@ -56,6 +57,12 @@ QString figureName(const std::string& key, const KinematicChain& chain) {
     text = QObject::tr("completed (1 yes, 0 no)");
   } else if (figure == "training_rms_joint") {
     text = QObject::tr("training RMS error of the joints [rad]");
+  } else if (figure == "min_damping" || figure == "max_damping") {
+    text = figure == "min_damping" ? QObject::tr("DLS damping λ, min over the run") : QObject::tr("DLS damping λ, max over the run");
+  } else if (starts("rms_error_after_")) {
+    text = QObject::tr("RMS of ‖e‖ after %1").arg(QString::fromStdString(after("rms_error_after_")));
+  } else if (starts("rms_joint_rate_after_")) {
+    text = QObject::tr("RMS of ‖q̇‖ after %1").arg(QString::fromStdString(after("rms_joint_rate_after_")));
   } else if (starts("validation_rms_")) {
     text = QObject::tr("validation RMS of %1 [%2]").arg(QString::fromStdString(after("validation_rms_")), axisUnit(after("validation_rms_")));
   } else {

@@ -431,6 +431,12 @@ TEST(WorkbenchWindow, IkDragSpeedFollowsTheRobotsReachAndFiguresHaveUnits) {
   EXPECT_EQ(armlab::gui::figureName("dls.max_abs_rate_d3", scara), "dls: max |q̇| of d3 [m/s]");
   EXPECT_EQ(armlab::gui::figureName("dls.max_abs_rate_theta1", scara), "dls: max |q̇| of theta1 [rad/s]");
   EXPECT_EQ(armlab::gui::figureName("dls.time_to_converge_s", scara), "dls: time to converge [s]");
+  // Issue 15's run labels hold dots; the figure is what follows the last one.
+  EXPECT_EQ(armlab::gui::figureName("singular_pass.dls_fuzzy.max_abs_rate_d3", scara),
+            "singular_pass.dls_fuzzy: max |q̇| of d3 [m/s]");
+  EXPECT_EQ(armlab::gui::figureName("noisy.type2_fou0.1.iae_x", scara), "noisy.type2_fou0.1: IAE of x [m·s]");
+  EXPECT_EQ(armlab::gui::figureName("near_reach.dls_nakamura.max_damping", scara),
+            "near_reach.dls_nakamura: DLS damping λ, max over the run");
 }
 
 // Issue 11, item 3 of Build: signals beyond q, e, τ, chosen per chart. An error chart switched to ė draws the

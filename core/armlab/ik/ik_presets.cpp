@@ -182,7 +182,8 @@ IkPresetResult dampingComparison(const std::string& model, const KinematicChain&
                   "w = √det(J Jᵀ) of the task Jacobian; w0 = " + threshold.str() +
                       " (10 % of the largest w over 2000 configurations in the limits).",
                   "Line trajectories: one pass out to the far point and back in 4 s, then held for 2 s; 'near' ends "
-                  "at 0.99 of the reach, 'beyond' at 1.02 (outside the workspace: the error there is unavoidable)."};
+                  "at 0.99 of the reach, 'grazing' at 0.999 (added after the first run: on 'near' w never fell "
+                  "below w0), 'beyond' at 1.02 (outside the workspace: the error there is unavoidable)."};
   return result;
 }
 
@@ -212,10 +213,12 @@ IkPresetResult scaraAdaptiveDamping() {
   const Vector from = taskValue(chain, axes, q0);
   const double reach = ScaraParameters{}.l11 + ScaraParameters{}.l2;
   std::shared_ptr<CartesianTrajectory> near = makeCartesianLine(axes, from, radialPoint(from, 2, reach, 0.99), 4.0);
+  std::shared_ptr<CartesianTrajectory> grazing = makeCartesianLine(axes, from, radialPoint(from, 2, reach, 0.999), 4.0);
   std::shared_ptr<CartesianTrajectory> beyond = makeCartesianLine(axes, from, radialPoint(from, 2, reach, 1.02), 4.0);
   return dampingComparison("scara", chain,
                            {{"singular_pass", singular, *singular->referenceJoints(0.0), 10.0},
                             {"near_reach", near, q0, 6.0},
+                            {"grazing_reach", grazing, q0, 6.0},
                             {"beyond_reach", beyond, q0, 6.0}});
 }
 
@@ -229,8 +232,11 @@ IkPresetResult pumaAdaptiveDamping() {
   const double a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318;
   const double reach = std::hypot(a2 + std::hypot(a3, d4), d3);
   std::shared_ptr<CartesianTrajectory> near = makeCartesianLine(axes, from, radialPoint(from, 3, reach, 0.99), 4.0);
+  std::shared_ptr<CartesianTrajectory> grazing = makeCartesianLine(axes, from, radialPoint(from, 3, reach, 0.999), 4.0);
   std::shared_ptr<CartesianTrajectory> beyond = makeCartesianLine(axes, from, radialPoint(from, 3, reach, 1.02), 4.0);
-  return dampingComparison("puma560", chain, {{"near_reach", near, q0, 6.0}, {"beyond_reach", beyond, q0, 6.0}});
+  return dampingComparison("puma560", chain,
+                           {{"near_reach", near, q0, 6.0}, {"grazing_reach", grazing, q0, 6.0},
+                            {"beyond_reach", beyond, q0, 6.0}});
 }
 
 /// Issue 15 item 3: the §3.2.1 loop (C4, C5) with type-1 and interval type-2 sets under uniform noise of 0.01 m on
