@@ -1,5 +1,6 @@
 #include "armlab/ik/ik_presets.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -248,15 +249,18 @@ IkPresetResult twoLinkType2Noise() {
   const auto reference = makeCartesianSetpoint({TaskAxis::x, TaskAxis::y}, (Vector(2) << -0.5, 0.8).finished());
   Vector q0(2);
   q0 << 0.5, 0.5;
-  const auto addRun = [&](const std::string& label, ClosedLoopMethod method, double footprint, bool noisy) {
+  const auto runOnce = [&](ClosedLoopMethod method, double footprint, bool noisy, std::uint64_t seed) {
     ClosedLoopOptions options = twoLinkOptions(method);
     options.footprint = footprint;
     if (noisy) {
       options.targetNoise = 0.01;
       options.jointNoise = 0.01;
-      options.noiseSeed = 1;
+      options.noiseSeed = seed;
     }
-    const ClosedLoopRun run = runClosedLoopIk(chain, *reference, q0, options);
+    return runClosedLoopIk(chain, *reference, q0, options);
+  };
+  const auto addRun = [&](const std::string& label, ClosedLoopMethod method, double footprint, bool noisy) {
+    const ClosedLoopRun run = runOnce(method, footprint, noisy, 1);
     appendRunFigures(label, run, chain, result.figures);
     appendSteadyStateFigures(label, run, 8.0, result.figures);
     result.runs.push_back({label, run});
@@ -269,6 +273,25 @@ IkPresetResult twoLinkType2Noise() {
     label << "noisy.type2_fou" << footprint;
     addRun(label.str(), ClosedLoopMethod::fuzzy_pd_t2, footprint, true);
   }
+  // The primary comparison (δ = 0.1) again over seeds 1..10: the ratio type-2 / type-1 of each steady-state RMS,
+  // its smallest, mean and largest value (the verdict rule reads seed 1; these show how far it moves with the draw).
+  std::vector<double> errorRatios, rateRatios;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    std::vector<std::pair<std::string, double>> one, two;
+    appendSteadyStateFigures("", runOnce(ClosedLoopMethod::fuzzy_pd, 0.0, true, seed), 8.0, one);
+    appendSteadyStateFigures("", runOnce(ClosedLoopMethod::fuzzy_pd_t2, 0.1, true, seed), 8.0, two);
+    errorRatios.push_back(two[0].second / one[0].second);
+    rateRatios.push_back(two[1].second / one[1].second);
+  }
+  const auto summarise = [&](const std::string& name, const std::vector<double>& ratios) {
+    double sum = 0;
+    for (double r : ratios) sum += r;
+    result.figures.emplace_back("seeds_1_10." + name + "_ratio_min", *std::min_element(ratios.begin(), ratios.end()));
+    result.figures.emplace_back("seeds_1_10." + name + "_ratio_mean", sum / static_cast<double>(ratios.size()));
+    result.figures.emplace_back("seeds_1_10." + name + "_ratio_max", *std::max_element(ratios.begin(), ratios.end()));
+  };
+  summarise("type2_fou0.1_over_type1_rms_error_after_8s", errorRatios);
+  summarise("type2_fou0.1_over_type1_rms_joint_rate_after_8s", rateRatios);
   result.notes = {"fuzzy_pd: C4/C5 as in two_link_fuzzy_vs_dls; fuzzy_pd_t2: the same rule base with each input "
                   "triangle's sloped feet moved out (upper MF) and in (lower MF) by the footprint δ, interval firing, "
                   "Karnik–Mendel reduction, output (y_l + y_r)/2.",
