@@ -1,6 +1,5 @@
 // armlab-cli ik: point and trajectory inverse kinematics and the chapter-3 presets (issue 4).
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -13,6 +12,7 @@
 #include "armlab/ik/ik_scenario.hpp"
 #include "armlab/ik/ik_solver.hpp"
 #include "armlab/kinematics/models.hpp"
+#include "armlab/scenario/scenario.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "cli_command.hpp"
@@ -271,11 +271,8 @@ int runTrajectoryIk(const IkArguments& parsed, const KinematicChain& chain) {
 }
 
 int runScenarioFile(const IkArguments& parsed) {
-  std::ifstream file(parsed.scenarioPath);
-  require(file.good(), "cannot read IK scenario " + quoteInput(parsed.scenarioPath));
-  std::ostringstream content;
-  content << file.rdbuf();
-  const IkScenario scenario = parseIkScenario(content.str());
+  // The scenario reader's checks: a folder, a missing file or one over 16 MiB (/dev/zero) is refused by name.
+  const IkScenario scenario = parseIkScenario(readScenarioText(parsed.scenarioPath));
   const KinematicChain chain = makeKinematicModel(scenario.model);
   return runIkScenario(scenario, chain, parsed);
 }

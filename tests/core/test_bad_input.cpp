@@ -130,6 +130,13 @@ INSTANTIATE_TEST_SUITE_P(
                      2, {"--gain"}},
         BadInputCase{"ik_iterations_nan", {}, "CLI ik --model planar_2link --target 1,1,0 --max-iterations nan", 2,
                      {"--max-iterations"}},
+        // IK scenario files (issue 15): strict keys, ranges named by key path, the scenario reader's file checks.
+        BadInputCase{"ik_scenario_unknown_key", {{"ik.json", R"({"model": "scara", "damping": {"lamda": 0.1}})"}},
+                     "CLI ik --scenario ik.json --csv out.csv", 2, {"damping.lamda"}},
+        BadInputCase{"ik_scenario_footprint_too_wide",
+                     {{"ik.json", R"({"model": "planar_2link", "method": "fuzzy_pd_t2", "fuzzy": {"footprint": 0.3}})"}},
+                     "CLI ik --scenario ik.json", 2, {"fuzzy.footprint"}},
+        BadInputCase{"ik_scenario_is_dev_zero", {}, "CLI ik --scenario /dev/zero", 2, {"/dev/zero", "MiB"}},
         BadInputCase{"lmi_huge_gains", {}, "CLI lmi analyze --kp 1e300 --kv 1e300", 2, {"--kp"}},
         BadInputCase{"lmi_dof_huge", {}, "CLI lmi synthesize --dof 1e10", 2, {"--dof"}},
         BadInputCase{"lmi_unknown_mode_one_line", {}, "CLI lmi nosuch", 2, {"nosuch", "--help"}},
