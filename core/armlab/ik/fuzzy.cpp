@@ -133,23 +133,23 @@ TypeReducedInterval karnikMendel(const double* lowerStrengths, const double* upp
     while (last + 1 < count && centres[last + 1] < y) ++last;
     return last;
   };
-  int switchPoint = lastAtOrBelow(start);
-  for (int pass = 0; pass <= count + 1; ++pass) {
-    result.left = switchedAverage(upperStrengths, lowerStrengths, centres, count, switchPoint, weights.data());
-    ++result.iterations;
-    const int next = lastAtOrBelow(result.left);
-    if (next == switchPoint) break;
-    switchPoint = next;
-  }
+  // One KM end point: average with `first` up to the switch point and `second` after it, move the switch point to
+  // where the new average falls, stop when it stays (KM steps 2–5).
+  const auto endPoint = [&](const double* first, const double* second, const auto& switchPointOf) {
+    int switchPoint = switchPointOf(start);
+    double y = start;
+    for (int pass = 0; pass <= count + 1; ++pass) {
+      y = switchedAverage(first, second, centres, count, switchPoint, weights.data());
+      ++result.iterations;
+      const int next = switchPointOf(y);
+      if (next == switchPoint) break;
+      switchPoint = next;
+    }
+    return y;
+  };
+  result.left = endPoint(upperStrengths, lowerStrengths, lastAtOrBelow);
   // y_r: lower strengths on the centres below y, upper at or above.
-  switchPoint = lastBelow(start);
-  for (int pass = 0; pass <= count + 1; ++pass) {
-    result.right = switchedAverage(lowerStrengths, upperStrengths, centres, count, switchPoint, weights.data());
-    ++result.iterations;
-    const int next = lastBelow(result.right);
-    if (next == switchPoint) break;
-    switchPoint = next;
-  }
+  result.right = endPoint(lowerStrengths, upperStrengths, lastBelow);
   return result;
 }
 
