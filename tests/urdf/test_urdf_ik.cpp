@@ -150,7 +150,8 @@ TEST_P(UrdfClosedLoopIk, ReachesAPositionSetpointThatKdlConfirms) {
   const auto reference = makeCartesianSetpoint(axes, Vector(point));
   ClosedLoopOptions options;
   options.method = closedLoopMethodFromString(methodName);
-  options.duration = methodName == "fuzzy_pd" ? 10.0 : 3.0;
+  // The fuzzy PD loops (type-1 and its interval type-2 version, issue 15) are the slow ones (see below).
+  options.duration = methodName == "fuzzy_pd" || methodName == "fuzzy_pd_t2" ? 10.0 : 3.0;
   options.recordInterval = 1e-2;
   const bool secondOrder = options.method == ClosedLoopMethod::smc_pd || options.method == ClosedLoopMethod::novakovic;
   // First-order loops are not stiff at these gains; the SMC+PD loop's H/φ is (C6), hence the Rosenbrock step.
