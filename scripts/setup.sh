@@ -13,6 +13,7 @@ PACKAGES=(
   libtbb-dev libopenmpi-dev openmpi-bin libnlopt-cxx-dev
   octave python3-scipy poppler-utils librsvg2-bin
   clang libclang-rt-14-dev
+  libmujoco-dev  # bench/mujoco only (armlab_bench_mujoco); the build skips it without MuJoCo
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
