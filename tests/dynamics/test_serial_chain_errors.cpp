@@ -7,6 +7,7 @@
 #include <new>
 
 #include "armlab/kinematics/models.hpp"
+#include "armlab/model/uncertainty.hpp"
 #include "armlab/util/error.hpp"
 #include "chain_test_models.hpp"
 
@@ -145,6 +146,12 @@ TEST(SerialChainErrors, IntegratorCallsDoNotAllocate) {
     const Vector q = 0.5 * (m.chain().lowerLimits() + m.chain().upperLimits());
     const Vector qd = Vector::LinSpaced(n, -0.5, 0.7), torque = Vector::LinSpaced(n, 1.0, -2.0);
     Vector out(n);
+    // A plant 10 % heavier at the same (q, q̇) and the nominal model at another q: the shared kinematic pass reuses
+    // part of the previous model's pass or none of it (issue 16), on storage sized once.
+    ModelUncertainty plus10;
+    plus10.massPercent = 10.0;
+    const auto plant = m.perturbed(plus10);
+    const Vector otherQ = q.array() + 0.1;
     m.forwardDynamics(q, qd, torque, data);  // sizes this thread's workspace
     const long before = allocationCount.load();
     for (int i = 0; i < 10; ++i) {
@@ -152,6 +159,8 @@ TEST(SerialChainErrors, IntegratorCallsDoNotAllocate) {
       m.forwardDynamics(q, qd, torque, data);
       m.inverseDynamics(q, qd, data.acceleration, data, out);
       m.referenceTorque(q, qd, torque, data.acceleration, data, out);  // the sliding-mode law's recursion
+      plant->forwardDynamics(q, qd, torque, data);
+      m.inverseDynamics(otherQ, qd, data.acceleration, data, out);
     }
     EXPECT_EQ(allocationCount.load() - before, 0) << m.name();
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <string>
 
@@ -74,46 +75,104 @@ SerialChainData& threadWorkspace(const SerialChainDynamics& model) {
   return *data;
 }
 
+// Whether `key` holds the bits of `values` (n doubles); if not, copies them in. Bits, not ==: −0.0 == 0.0, but
+// sin(−0.0) is −0.0, and a reused result must be the one the operations would give.
+bool sameBitsElseStore(double* key, const double* values, std::size_t n) {
+  if (std::memcmp(key, values, n * sizeof(double)) == 0) return true;
+  std::memcpy(key, values, n * sizeof(double));
+  return false;
+}
+
+// The DH table as computeFrames reads it (dhStep: type, offsets, a, α) against the key's; stored where different.
+bool sameDhTable(std::vector<double>& key, const KinematicChain& chain) {
+  bool same = true;
+  for (int j = 0; j < chain.dof(); ++j) {
+    const DhJoint& joint = chain.joint(j);
+    const double values[5] = {joint.type == JointType::revolute ? 0.0 : 1.0, joint.thetaOffset, joint.dOffset, joint.a,
+                              joint.alpha};
+    same = sameBitsElseStore(key.data() + 5 * j, values, 5) && same;
+  }
+  return same;
+}
+
+// The links' mass, centre of mass and inertia against the key's; stored where different.
+bool sameLinkInertias(std::vector<double>& key, const std::vector<LinkInertia>& links) {
+  bool same = true;
+  for (std::size_t j = 0; j < links.size(); ++j) {
+    double* slot = key.data() + 13 * j;
+    same = sameBitsElseStore(slot, &links[j].mass, 1) && same;
+    same = sameBitsElseStore(slot + 1, links[j].centreOfMass.data(), 3) && same;
+    same = sameBitsElseStore(slot + 4, links[j].inertia.data(), 9) && same;
+  }
+  return same;
+}
+
 // Frames, joint motion axes S_j and spatial inertias Y_j (about the base origin), and with `withVelocity` the body
-// velocities v_j and axis rates Ṡ_j for joint rates qd.
+// velocities v_j and axis rates Ṡ_j for joint rates qd. Each of the three parts is skipped when `data` already holds
+// it for the same bits of its inputs (SerialChainData::MotionKey): the plant after the nominal model at the same
+// (q, q̇) finds the frames, axes and velocities, and with equal links the inertias.
 void computeChainMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                         ConstVectorRef qd, bool withVelocity) {
   const KinematicChain& chain = model.chain();
   const int n = chain.dof();
-  computeFrames(chain, q, data.frames);  // eq. (3.12) with thesis E8
+  const auto count = static_cast<std::size_t>(n);
+  SerialChainData::MotionKey& key = data.motionKey;
   const std::vector<Eigen::Matrix3d>& rotations = data.frames.rotations;
   const std::vector<Eigen::Vector3d>& origins = data.frames.origins;
+
+  // Both comparisons run (and store) whatever the other finds, so the key is complete afterwards.
+  const bool sameChain = sameDhTable(key.chain, chain);
+  const bool sameQ = sameBitsElseStore(key.q.data(), q.data(), count);
+  if (!(key.geometry && sameChain && sameQ)) {
+    key.inertias = key.velocity = false;
+    computeFrames(chain, q, data.frames);  // eq. (3.12) with thesis E8
+    for (int j = 0; j < n; ++j) {
+      const auto index = static_cast<std::size_t>(j);
+      // Joint j turns or slides about z_j through o_j (frame j precedes joint j + 1 in DH numbering, (3.25)).
+      const Eigen::Vector3d axis = rotations[index].col(2);
+      SpatialVector& s = data.axes[index];
+      if (chain.joint(j).type == JointType::revolute) {
+        s.head<3>() = axis;
+        s.tail<3>() = origins[index].cross(axis);  // velocity of the point at the base origin: o × ω
+      } else {
+        s.head<3>().setZero();
+        s.tail<3>() = axis;
+      }
+    }
+    key.geometry = true;
+  }
+
+  const std::vector<LinkInertia>& links = model.parameters().links;
+  const bool sameLinks = sameLinkInertias(key.links, links);
+  if (!(key.inertias && sameLinks)) {
+    for (int j = 0; j < n; ++j) {
+      const auto index = static_cast<std::size_t>(j);
+      // Body j in the base frame: Y = [[Ic + m c×c×ᵀ, m c×], [m c×ᵀ, m 1]] about the base origin.
+      const LinkInertia& link = links[index];
+      const Eigen::Matrix3d& rotation = rotations[index + 1];
+      const Eigen::Vector3d centre = origins[index + 1] + rotation * link.centreOfMass;
+      const Eigen::Matrix3d centreCross = skew(centre);
+      SpatialMatrix& inertia = data.inertias[index];
+      inertia.topLeftCorner<3, 3>().noalias() = rotation * link.inertia * rotation.transpose();
+      inertia.topLeftCorner<3, 3>().noalias() -= link.mass * centreCross * centreCross;
+      inertia.topRightCorner<3, 3>() = link.mass * centreCross;
+      inertia.bottomLeftCorner<3, 3>() = -link.mass * centreCross;
+      inertia.bottomRightCorner<3, 3>() = link.mass * Eigen::Matrix3d::Identity();
+    }
+    key.inertias = true;
+  }
+
+  if (!withVelocity) return;
+  const bool sameQd = sameBitsElseStore(key.qd.data(), qd.data(), count);
+  if (key.velocity && sameQd) return;
   SpatialVector velocity = SpatialVector::Zero();
   for (int j = 0; j < n; ++j) {
     const auto index = static_cast<std::size_t>(j);
-    // Joint j turns or slides about z_j through o_j (frame j precedes joint j + 1 in DH numbering, (3.25)).
-    const Eigen::Vector3d axis = rotations[index].col(2);
-    SpatialVector& s = data.axes[index];
-    if (chain.joint(j).type == JointType::revolute) {
-      s.head<3>() = axis;
-      s.tail<3>() = origins[index].cross(axis);  // velocity of the point at the base origin: o × ω
-    } else {
-      s.head<3>().setZero();
-      s.tail<3>() = axis;
-    }
-    // Body j in the base frame: Y = [[Ic + m c×c×ᵀ, m c×], [m c×ᵀ, m 1]] about the base origin.
-    const LinkInertia& link = model.parameters().links[index];
-    const Eigen::Matrix3d& rotation = rotations[index + 1];
-    const Eigen::Vector3d centre = origins[index + 1] + rotation * link.centreOfMass;
-    const Eigen::Matrix3d centreCross = skew(centre);
-    SpatialMatrix& inertia = data.inertias[index];
-    inertia.topLeftCorner<3, 3>().noalias() = rotation * link.inertia * rotation.transpose();
-    inertia.topLeftCorner<3, 3>().noalias() -= link.mass * centreCross * centreCross;
-    inertia.topRightCorner<3, 3>() = link.mass * centreCross;
-    inertia.bottomLeftCorner<3, 3>() = -link.mass * centreCross;
-    inertia.bottomRightCorner<3, 3>() = link.mass * Eigen::Matrix3d::Identity();
-
-    if (withVelocity) {
-      velocity += s * qd[j];
-      data.velocities[index] = velocity;
-      data.axisRates[index] = motionCrossProduct(velocity, s);  // Ṡ_j = v_j × S_j (S_j moves with body j)
-    }
+    velocity += data.axes[index] * qd[j];
+    data.velocities[index] = velocity;
+    data.axisRates[index] = motionCrossProduct(velocity, data.axes[index]);  // Ṡ_j = v_j × S_j (S_j moves with body j)
   }
+  key.velocity = true;
 }
 
 // Yc_j = Σ_{i ≥ j} Y_i and Yc_j S_j; with `withCoriolis` also Bc_j = Σ_{i ≥ j} B_i.
@@ -255,6 +314,10 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   compositeCoriolis.resize(n, SpatialMatrix::Zero());
   compositeAxes.resize(n, SpatialVector::Zero());
   factorStorage.resize(std::max(n * n, 2 * n), 0.0);  // the Cholesky factor, or the ABA's D and u
+  motionKey.chain.resize(5 * n);
+  motionKey.q.resize(n);
+  motionKey.qd.resize(n);
+  motionKey.links.resize(13 * n);
 }
 
 LinkInertia combineInertias(const LinkInertia& a, const LinkInertia& b) {

@@ -74,6 +74,20 @@ struct SerialChainData {
   std::vector<SpatialMatrix> compositeCoriolis; ///< Bc_j = Σ_{i ≥ j} B_i
   std::vector<SpatialVector> compositeAxes;     ///< Yc_j S_j
   std::vector<double> factorStorage;            ///< n×n storage for the Cholesky factor of M (forward dynamics)
+  /// The bits the motion fields (frames, axes; inertias; velocities, axisRates) were last computed from, so that
+  /// the shared pass computeChainMotion skips what a second model on the same chain at the same (q, q̇) would
+  /// compute again: a run's nominal model and its plant, called one after the other in every integrator stage,
+  /// share the frames, axes and velocities, and the inertias too when their links are equal (issue 16). A reused
+  /// field is the result of the same operations on the same bits, so no result changes in any bit. Code that writes
+  /// a motion field itself must clear `geometry`.
+  struct MotionKey {
+    bool geometry = false;        ///< frames and axes hold chainKey at q
+    bool inertias = false;        ///< inertias hold linkKey at that q
+    bool velocity = false;        ///< velocities and axis rates hold qd at that q
+    std::vector<double> chain;    ///< per joint: type, θ offset, d offset, a, α (5 n)
+    std::vector<double> q, qd;    ///< n each
+    std::vector<double> links;    ///< per link: mass, centre of mass (3), inertia (9) (13 n)
+  } motionKey;
 };
 
 class SerialChainDynamics final : public DynamicsModel {
