@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -77,10 +78,19 @@ SerialChainData& threadWorkspace(const SerialChainDynamics& model) {
 
 // Whether `key` holds the bits of `values` (n doubles); if not, copies them in. Bits, not ==: −0.0 == 0.0, but
 // sin(−0.0) is −0.0, and a reused result must be the one the operations would give.
+// A plain loop: a few to 13 entries, where a call to libc's memcmp cost more than the comparison (callgrind).
 bool sameBitsElseStore(double* key, const double* values, std::size_t n) {
-  if (std::memcmp(key, values, n * sizeof(double)) == 0) return true;
-  std::memcpy(key, values, n * sizeof(double));
-  return false;
+  bool same = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t stored, given;
+    std::memcpy(&stored, key + i, sizeof stored);
+    std::memcpy(&given, values + i, sizeof given);
+    if (stored != given) {
+      same = false;
+      key[i] = values[i];
+    }
+  }
+  return same;
 }
 
 // The DH table as computeFrames reads it (dhStep: type, offsets, a, α) against the key's; stored where different.
