@@ -540,20 +540,25 @@ int main(int argc, char** argv) {
     const auto ratio = [&](int a, int b, bool wall) {
       return wall ? median(cases[a].wall) / median(cases[b].wall) : median(cases[a].cpu) / median(cases[b].cpu);
     };
-    std::printf("\nratios (wall, CPU) and the issue-16 targets (judged on wall medians)\n");
-    const double puma1 = ratio(0, 2, true), panda1 = ratio(3, 5, true), twoLinkFull = ratio(6, 7, true);
-    const double twoLinkBare = ratio(8, 9, true), sampled = ratio(6, 10, true);
-    std::printf("PUMA ArmLab/MuJoCo        %.2f, %.2f (1 row in 1000: %.2f, %.2f)  target <= 0.67: %s\n", puma1,
-                ratio(0, 2, false), ratio(1, 2, true), ratio(1, 2, false), verdict(puma1 <= 0.67));
-    std::printf("Panda ArmLab/MuJoCo       %.2f, %.2f (1 row in 1000: %.2f, %.2f)  target <= 0.67: %s\n", panda1,
-                ratio(3, 5, false), ratio(4, 5, true), ratio(4, 5, false), verdict(panda1 <= 0.67));
-    std::printf("2-link ArmLab/hand-written recorded %.2f, %.2f; unrecorded %.2f, %.2f  target <= 1.2: %s\n",
-                twoLinkFull, ratio(6, 7, false), twoLinkBare, ratio(8, 9, false),
-                verdict(twoLinkFull <= 1.2 && twoLinkBare <= 1.2));
-    std::printf("2-link ArmLab wall RTF %.0fx  target >= 6000x: %s\n", kDuration / median(cases[6].wall),
-                verdict(kDuration / median(cases[6].wall) >= 6000.0));
-    std::printf("2-link every-stage/sampled %.2f, %.2f  target >= 1.5: %s\n", sampled, ratio(6, 10, false),
-                verdict(sampled >= 1.5));
+    // The rule, fixed before the figures: a ratio target is met when the ratio of the wall medians and that of the
+    // CPU medians both meet it (on this shared machine wall time also counts waiting for a core); the real-time
+    // factor is the issue's wall figure.
+    std::printf("\nratios (wall, CPU); a target is met when both meet it\n");
+    const auto both = [&](int a, int b, double limit) {
+      return ratio(a, b, true) <= limit && ratio(a, b, false) <= limit;
+    };
+    std::printf("PUMA ArmLab/MuJoCo          %.2f, %.2f (1 row in 1000: %.2f, %.2f)  target <= 0.67: %s\n",
+                ratio(0, 2, true), ratio(0, 2, false), ratio(1, 2, true), ratio(1, 2, false), verdict(both(0, 2, 0.67)));
+    std::printf("Panda ArmLab/MuJoCo         %.2f, %.2f (1 row in 1000: %.2f, %.2f)  target <= 0.67: %s\n",
+                ratio(3, 5, true), ratio(3, 5, false), ratio(4, 5, true), ratio(4, 5, false), verdict(both(3, 5, 0.67)));
+    std::printf("2-link ArmLab/hand-written  recorded %.2f, %.2f; unrecorded %.2f, %.2f  target <= 1.2: %s\n",
+                ratio(6, 7, true), ratio(6, 7, false), ratio(8, 9, true), ratio(8, 9, false),
+                verdict(both(6, 7, 1.2) && both(8, 9, 1.2)));
+    const double realTime = kDuration / median(cases[6].wall);
+    std::printf("2-link ArmLab wall RTF      %.0fx  target >= 6000x: %s\n", realTime, verdict(realTime >= 6000.0));
+    // Sampled cheaper by 1.5x: sampled / every-stage <= 1 / 1.5.
+    std::printf("2-link every-stage/sampled  %.2f, %.2f  target >= 1.5: %s\n", 1.0 / ratio(10, 6, true),
+                1.0 / ratio(10, 6, false), verdict(both(10, 6, 1.0 / 1.5)));
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "armlab_bench_mujoco: " << e.what() << "\n";
