@@ -507,21 +507,17 @@ int main(int argc, char** argv) {
     }
 
     // ---- interleaved rounds
-    const armlab::Scenario twoLinkSparse = twoLinkScenario(false, 1000);
+    const auto sparse = [](armlab::Scenario s) {
+      s.simulation.recordEvery = 1000;
+      return s;
+    };
+    const armlab::Scenario twoLinkSparse = sparse(twoLink), pumaSparse = sparse(puma), pandaSparse = sparse(panda);
     std::vector<Case> cases;
     cases.push_back({"PUMA 560: ArmLab (full recording, as the CLI)", [&] { runArmLab(puma); }});
-    cases.push_back({"PUMA 560: ArmLab (1 row in 1000)", [&] {
-                       armlab::Scenario s = puma;
-                       s.simulation.recordEvery = 1000;
-                       runArmLab(s);
-                     }});
+    cases.push_back({"PUMA 560: ArmLab (1 row in 1000)", [&] { runArmLab(pumaSparse); }});
     cases.push_back({"PUMA 560: MuJoCo", [&] { pumaMujoco.run(pumaSetup.initialPosition); }});
     cases.push_back({"Panda-like: ArmLab (full recording)", [&] { runArmLab(panda); }});
-    cases.push_back({"Panda-like: ArmLab (1 row in 1000)", [&] {
-                       armlab::Scenario s = panda;
-                       s.simulation.recordEvery = 1000;
-                       runArmLab(s);
-                     }});
+    cases.push_back({"Panda-like: ArmLab (1 row in 1000)", [&] { runArmLab(pandaSparse); }});
     cases.push_back({"Panda-like: MuJoCo", [&] { pandaMujoco.run(pandaSetup.initialPosition); }});
     cases.push_back({"2-link: ArmLab (full recording)", [&] { runArmLab(twoLink); }, 10});
     cases.push_back({"2-link: hand-written (17 columns recorded)", [&] { loop.run(true); }, 10});

@@ -55,6 +55,13 @@ inline std::vector<SerialChainDynamics> allTestModels(bool gravity = true) {
           makePuma560Dynamics(gravity, true), makePuma560Dynamics(gravity, false), makeMixedChain(gravity)};
 }
 
+/// allTestModels() and every shipped URDF robot, imported (the named DH robots and the embedded files).
+inline std::vector<SerialChainDynamics> allTestModelsAndShippedRobots() {
+  std::vector<SerialChainDynamics> chains = allTestModels();
+  for (const auto& kind : shippedUrdfRobotNames()) chains.push_back(importShippedUrdfRobot(kind).dynamics);
+  return chains;
+}
+
 /// Model names for gtest parameters (index into allTestModels()).
 inline std::string modelLabel(int index) {
   static const char* labels[] = {"planar_2link_chain", "scara", "puma560", "puma560_links_only", "mixed_chain"};

@@ -20,11 +20,7 @@
 namespace armlab {
 namespace {
 
-std::vector<SerialChainDynamics> everyChain() {
-  std::vector<SerialChainDynamics> chains = testing::allTestModels();
-  for (const auto& kind : shippedUrdfRobotNames()) chains.push_back(importShippedUrdfRobot(kind).dynamics);
-  return chains;
-}
+std::vector<SerialChainDynamics> everyChain() { return testing::allTestModelsAndShippedRobots(); }
 
 struct RandomState {
   Vector q, qd, a, b;  // a, b: an acceleration and a second rate (q̈ or v, q̇_r)

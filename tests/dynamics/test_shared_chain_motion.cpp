@@ -17,11 +17,7 @@
 namespace armlab {
 namespace {
 
-std::vector<SerialChainDynamics> everyChain() {
-  std::vector<SerialChainDynamics> chains = testing::allTestModels();
-  for (const auto& kind : shippedUrdfRobotNames()) chains.push_back(importShippedUrdfRobot(kind).dynamics);
-  return chains;
-}
+std::vector<SerialChainDynamics> everyChain() { return testing::allTestModelsAndShippedRobots(); }
 
 bool sameBits(const Vector& x, const Vector& y) {
   return x.size() == y.size() && std::memcmp(x.data(), y.data(), sizeof(double) * x.size()) == 0;
