@@ -17,6 +17,7 @@ add_library(armlab_gui STATIC
   ik_tab.cpp
   lmi_tab.cpp
   robustness_tab.cpp
+  tune_tab.cpp
   urdf_robot.cpp
   window_exports.cpp)
 set_target_properties(armlab_gui PROPERTIES AUTOMOC ON)

@@ -21,6 +21,7 @@
 #include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
+#include "tune_tab.hpp"
 #include "main_window.hpp"
 
 namespace {
@@ -44,6 +45,7 @@ struct CommandLine {
   QCommandLineOption ikPreset{"ik", "open the inverse-kinematics tab and run this chapter-3 experiment", "name"};
   QCommandLineOption ikDrag{"ik-drag", "open the inverse-kinematics tab with a target to drag in the 3D view"};
   QCommandLineOption lmi{"lmi", "open the LMI tab and synthesize gains"};
+  QCommandLineOption tune{"tune", "open the Tune tab and tune the last controller's first two gains (100 runs)"};
   QCommandLineOption no3d{"no-3d", "no embedded 3D view (machines without OpenGL)"};
   QCommandLineOption speed{"speed", "real-time factor (0: as fast as possible)", "factor"};
   QCommandLineOption bench{"bench", "timing mode: run this many seconds of wall time, then report and quit", "seconds"};
@@ -55,7 +57,7 @@ struct CommandLine {
     parser.setApplicationDescription("ArmLab: robotic arm control workbench");
     parser.addHelpOption();
     parser.addPositionalArgument("scenario", "scenario JSON file to open");
-    parser.addOptions({ikPreset, ikDrag, lmi, preset, robot, controllers, disturbance, duration, run, no3d, speed, bench,
+    parser.addOptions({ikPreset, ikDrag, lmi, tune, preset, robot, controllers, disturbance, duration, run, no3d, speed, bench,
                        benchReport, benchRepaint});
   }
 };
@@ -95,7 +97,7 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   options.addTo(parser);
   parser.process(app);
-  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, no3d, speed, bench,
+  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, no3d, speed, bench,
                benchReport, benchRepaint] = options;
 
   // Every option is checked before the window opens: a bad value is one line on stderr and exit 2 (a negative
@@ -194,6 +196,10 @@ int main(int argc, char** argv) {
   } else if (parser.isSet(lmi)) {
     window.showTab(2);
     window.lmiTab()->compute();
+  } else if (parser.isSet(tune)) {
+    window.showTab(4);
+    window.tuneTab()->selectController(static_cast<int>(window.scenario().controllers.size()) - 1);
+    window.tuneTab()->run();
   }
   return app.exec();
 }

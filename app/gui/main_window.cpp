@@ -1,5 +1,6 @@
 #include "main_window.hpp"
 #include "urdf_robot.hpp"
+#include "tune_tab.hpp"
 #include "armlab/scenes/urdf_visuals.hpp"
 
 #include <QApplication>
@@ -193,6 +194,7 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     }
   });
   addRobustnessTab(middleTabs_);
+  addTuneTab(middleTabs_);
   middleLayout->addWidget(middleTabs_, 1);
   splitter->addWidget(middle);
 
@@ -817,6 +819,20 @@ void MainWindow::addRobustnessTab(QTabWidget* tabs) {
   });
   connect(robustness, &RobustnessTab::failed, this, [this](const QString& message) { showError(tr("Robustness: %1").arg(message)); });
   connect(robustness, &RobustnessTab::openDraw, this, [this](const Scenario& scenario) {
+    if (!setScenario(scenario)) return;
+    showTab(0);
+    play();
+  });
+}
+
+void MainWindow::addTuneTab(QTabWidget* tabs) {
+  // Issue 15, item 4: armlab-cli tune from the window, on the current scenario; Apply runs the tuned gains.
+  auto* tune = new TuneTab;
+  tuneTab_ = tune;
+  tabs->addTab(scrollable(tune), tr("Tune gains"));
+  connect(tabs, &QTabWidget::currentChanged, tune, [this, tune] { tune->setScenario(scenario_); });
+  connect(tune, &TuneTab::failed, this, [this](const QString& message) { showError(tr("Tune: %1").arg(message)); });
+  connect(tune, &TuneTab::applyScenario, this, [this](const Scenario& scenario) {
     if (!setScenario(scenario)) return;
     showTab(0);
     play();

@@ -47,6 +47,7 @@ class OsgViewWidget;
 class FrameProfiler;
 class IkTab;
 class LmiTab;
+class TuneTab;
 class RunControls;
 class ScenarioEditor;
 
@@ -138,6 +139,7 @@ class MainWindow : public QMainWindow {
   widgets::MetricsPanel* metricsPanel() const { return metrics_; }
   IkTab* ikTab() const { return ikTab_; }
   LmiTab* lmiTab() const { return lmiTab_; }
+  TuneTab* tuneTab() const { return tuneTab_; }
   /// Sets kp (and kv where the controller has it) of every P-SMC / hybrid controller of the scenario, then resets
   /// (E15: the LMI gains are those of ë + kv ė + kp e = 0). Returns the number of controllers changed.
   int applyLmiGains(const std::vector<double>& kp, const std::vector<double>& kv);
@@ -177,6 +179,8 @@ class MainWindow : public QMainWindow {
   QWidget* buildScenarioPanel();
   void addRobustnessTab(QTabWidget* tabs);
   class RobustnessTab* robustnessTab_ = nullptr;
+  TuneTab* tuneTab_ = nullptr;
+  void addTuneTab(QTabWidget* tabs);
   void scheduleRedraw();
   void redraw();
   void updateScene();

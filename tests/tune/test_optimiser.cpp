@@ -101,6 +101,29 @@ TEST(Optimiser, TheBudgetIsNeverExceeded) {
   EXPECT_EQ(minimise(pdCost, pdSettings("LN_BOBYQA", 1)).evaluations.size(), 1u);
 }
 
+// The workbench's Stop and live plot: a stop asked for after the 5th evaluation ends the run there, with the best
+// of those 5 and the reason "STOPPED"; every evaluation is reported once, in order, as it is recorded.
+TEST(Optimiser, AStopRequestEndsTheRunWithTheBestSoFarAndEveryEvaluationIsReported) {
+  for (const char* algorithm : {"LN_BOBYQA", "GN_CRS2_LM"}) {
+    OptimiserSettings settings = pdSettings(algorithm, 200);
+    std::vector<armlab::tune::Evaluation> reported;
+    settings.onEvaluation = [&](const armlab::tune::Evaluation& e) { reported.push_back(e); };
+    settings.stopRequested = [&] { return reported.size() >= 5; };
+    const armlab::tune::OptimiserResult result = minimise(pdCost, settings);
+    EXPECT_EQ(result.stopReason, "STOPPED") << algorithm;
+    ASSERT_EQ(result.evaluations.size(), 5u) << algorithm;
+    ASSERT_EQ(reported.size(), 5u) << algorithm;
+    double best = reported[0].cost;
+    for (std::size_t i = 0; i < 5; ++i) {
+      EXPECT_EQ(reported[i].iteration, static_cast<int>(i) + 1);
+      EXPECT_EQ(reported[i].parameters, result.evaluations[i].parameters);
+      EXPECT_EQ(reported[i].cost, pdCost(reported[i].parameters));
+      best = std::min(best, reported[i].cost);
+    }
+    EXPECT_EQ(result.bestCost, best) << algorithm;
+  }
+}
+
 TEST(Optimiser, BadSettingsAreRejectedNamingTheProblem) {
   auto message = [](OptimiserSettings s) {
     try {

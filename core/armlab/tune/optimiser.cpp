@@ -86,6 +86,7 @@ OptimiserResult minimise(const std::function<double(const std::vector<double>&)>
     if (!std::isfinite(value)) throw std::logic_error("tune: the cost returned a non-finite value");
     result.evaluations.push_back({static_cast<int>(result.evaluations.size()) + 1, x, value});
     if (value < result.bestCost) result.bestCost = value, result.best = x;
+    if (settings.onEvaluation) settings.onEvaluation(result.evaluations.back());
     return value;
   };
   record(settings.start);
@@ -112,14 +113,21 @@ OptimiserResult minimise(const std::function<double(const std::vector<double>&)>
     nlopt::opt* optimiser;
     const std::vector<Evaluation>* evaluations;
     int budget;
-    bool exhausted = false;
+    const std::function<bool()>* stopRequested;
+    bool exhausted = false, stopped = false;
     std::exception_ptr error;  ///< NLopt's C++ wrapper would turn an exception in the cost into "nlopt failure"
-  } context{&record, &optimiser, &result.evaluations, settings.maxEvaluations, false, nullptr};
+  } context{&record, &optimiser, &result.evaluations, settings.maxEvaluations, &settings.stopRequested, false, false,
+            nullptr};
   optimiser.set_min_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         auto& c = *static_cast<Context*>(data);
         if (static_cast<int>(c.evaluations->size()) >= c.budget) {
           c.exhausted = true;
+          c.optimiser->force_stop();
+          return std::numeric_limits<double>::max();
+        }
+        if (*c.stopRequested && (*c.stopRequested)()) {
+          c.stopped = true;
           c.optimiser->force_stop();
           return std::numeric_limits<double>::max();
         }
@@ -139,8 +147,8 @@ OptimiserResult minimise(const std::function<double(const std::vector<double>&)>
     result.stopReason = resultName(optimiser.optimize(x, minimum));
   } catch (const nlopt::forced_stop&) {
     if (context.error) std::rethrow_exception(context.error);
-    if (!context.exhausted) throw;
-    result.stopReason = "MAXEVAL_REACHED";
+    if (!context.exhausted && !context.stopped) throw;
+    result.stopReason = context.stopped ? "STOPPED" : "MAXEVAL_REACHED";
   } catch (const nlopt::roundoff_limited&) {
     // Progress stopped at floating-point resolution: the best point seen so far stands.
     result.stopReason = "ROUNDOFF_LIMITED";

@@ -10,6 +10,12 @@
 
 namespace armlab::tune {
 
+struct Evaluation {
+  int iteration = 0;  ///< 1-based call number
+  std::vector<double> parameters;
+  double cost = 0;
+};
+
 struct OptimiserSettings {
   std::string algorithm = "LN_BOBYQA";  ///< one of optimiserAlgorithms()
   std::vector<double> lower, upper;     ///< bounds per parameter (finite, lower < upper)
@@ -18,12 +24,11 @@ struct OptimiserSettings {
   std::uint64_t seed = 1;
   /// Relative tolerance on the parameters at which a local method stops before the budget (0: budget only).
   double relativeTolerance = 1e-6;
-};
-
-struct Evaluation {
-  int iteration = 0;  ///< 1-based call number
-  std::vector<double> parameters;
-  double cost = 0;
+  /// Asked before every cost call after the first: true ends the run there, with stopReason "STOPPED" and the best
+  /// point seen so far (the workbench's Stop button). Called on the optimising thread; empty: never stop.
+  std::function<bool()> stopRequested;
+  /// Told of every evaluation as it is recorded (a live convergence plot). Called on the optimising thread.
+  std::function<void(const Evaluation&)> onEvaluation;
 };
 
 struct OptimiserResult {

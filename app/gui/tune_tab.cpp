@@ -1,0 +1,404 @@
+#include "tune_tab.hpp"
+
+#include <QChart>
+#include <QChartView>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLegend>
+#include <QLineSeries>
+#include <QLogValueAxis>
+#include <QPushButton>
+#include <QScatterSeries>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "armlab/tune/optimiser.hpp"
+#include "armlab/util/error.hpp"
+
+namespace armlab::gui {
+
+namespace {
+
+enum Column { kTuned, kGroup, kUnit, kCurrent, kMinimum, kMaximum, kColumns };
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+QString shortNumber(double value) { return QString::number(value, 'g', 4); }
+
+}  // namespace
+
+TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* intro = new QLabel(tr("Tunes one controller's gains: cost = Σ IAE (4.102) + w_τ Σ RMS τ + w_c Σ chattering, "
+                              "as <code>armlab-cli tune</code> does (docs/tuning.md). Each evaluation is one run of "
+                              "the scenario with that controller only."));
+  intro->setWordWrap(true);
+  layout->addWidget(intro);
+
+  auto* form = new QFormLayout;
+  controllerChoice_ = new QComboBox;
+  controllerChoice_->setObjectName("tuneController");
+  form->addRow(tr("Controller"), controllerChoice_);
+  algorithmChoice_ = new QComboBox;
+  algorithmChoice_->setObjectName("tuneAlgorithm");
+  for (const auto& [name, description] : tune::optimiserAlgorithms()) {
+    algorithmChoice_->addItem(QString::fromStdString(name));
+    algorithmChoice_->setItemData(algorithmChoice_->count() - 1, QString::fromStdString(description), Qt::ToolTipRole);
+  }
+  form->addRow(tr("Method (NLopt)"), algorithmChoice_);
+  auto* budget = new QHBoxLayout;
+  evaluations_ = new QSpinBox;
+  evaluations_->setObjectName("tuneEvaluations");
+  evaluations_->setRange(1, 100000);
+  evaluations_->setValue(100);
+  evaluations_->setToolTip(tr("Budget: the number of runs (the start counts as the first)"));
+  budget->addWidget(evaluations_);
+  budget->addWidget(new QLabel(tr("seed")));
+  seed_ = new QSpinBox;
+  seed_->setRange(0, 1 << 30);
+  seed_->setValue(1);
+  seed_->setToolTip(tr("Seed of the stochastic methods: the same seed gives the same evaluations"));
+  budget->addWidget(seed_);
+  budget->addStretch(1);
+  form->addRow(tr("Evaluations"), budget);
+  torqueWeight_ = new QDoubleSpinBox;
+  chatteringWeight_ = new QDoubleSpinBox;
+  for (QDoubleSpinBox* weight : {torqueWeight_, chatteringWeight_}) {
+    weight->setRange(0, 1e6);
+    weight->setDecimals(4);
+    weight->setValue(0);
+  }
+  torqueWeight_->setToolTip(tr("Cost per N·m of RMS torque, summed over joints"));
+  chatteringWeight_->setToolTip(tr("Cost per N·m of chattering (RMS of the torque's step-to-step change), summed over joints"));
+  // One row per weight (a one-line formula made the tab wider than the window at 1280×720); the formula is the
+  // intro's and the tooltips'.
+  form->addRow(tr("Torque weight w_τ"), torqueWeight_);
+  form->addRow(tr("Chattering weight w_c"), chatteringWeight_);
+  layout->addLayout(form);
+
+  parameterTable_ = new QTableWidget(0, kColumns);
+  parameterTable_->setObjectName("tuneParameters");
+  parameterTable_->setHorizontalHeaderLabels({tr("Tune"), tr("Gain (every joint)"), tr("Unit"), tr("Now"), tr("Min"), tr("Max")});
+  parameterTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  parameterTable_->horizontalHeader()->setStretchLastSection(true);
+  parameterTable_->verticalHeader()->hide();
+  parameterTable_->setMinimumHeight(150);
+  layout->addWidget(parameterTable_);
+
+  auto* buttons = new QHBoxLayout;
+  runButton_ = new QPushButton(tr("Tune"));
+  runButton_->setObjectName("tuneRun");
+  stopButton_ = new QPushButton(tr("Stop"));
+  stopButton_->setEnabled(false);
+  applyButton_ = new QPushButton(tr("Apply tuned gains"));
+  applyButton_->setToolTip(tr("Runs the window's scenario with the tuned controller at its best gains (the others unchanged)"));
+  applyButton_->setEnabled(false);
+  saveButton_ = new QPushButton(tr("Save tuned scenario…"));
+  saveButton_->setToolTip(tr("The tuned controller alone at its best gains: armlab-cli run reproduces the best cost"));
+  saveButton_->setEnabled(false);
+  for (QPushButton* button : {runButton_, stopButton_, applyButton_, saveButton_}) buttons->addWidget(button);
+  buttons->addStretch(1);
+  layout->addLayout(buttons);
+  status_ = new QLabel(tr("Pick a controller and the gains to tune."));
+  status_->setObjectName("tuneStatus");
+  status_->setWordWrap(true);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  layout->addWidget(status_);
+
+  auto* chart = new QChart;
+  chart->setTitle(tr("Convergence: cost of each evaluation and the best so far"));
+  costSeries_ = new QScatterSeries;
+  costSeries_->setName(tr("evaluation"));
+  costSeries_->setMarkerSize(6);
+  bestSeries_ = new QLineSeries;
+  bestSeries_->setName(tr("best so far"));
+  chart->addSeries(costSeries_);
+  chart->addSeries(bestSeries_);
+  evaluationAxis_ = new QValueAxis;
+  evaluationAxis_->setTitleText(tr("evaluation"));
+  evaluationAxis_->setLabelFormat("%d");
+  costAxis_ = new QLogValueAxis;
+  costAxis_->setTitleText(tr("cost"));
+  costAxis_->setLabelFormat("%.3g");
+  chart->addAxis(evaluationAxis_, Qt::AlignBottom);
+  chart->addAxis(costAxis_, Qt::AlignLeft);
+  for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{costSeries_, bestSeries_}) {
+    series->attachAxis(evaluationAxis_);
+    series->attachAxis(costAxis_);
+  }
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  chartView_ = new QChartView(chart);  // built with its chart (issue 18)
+  chartView_->setObjectName("tuneConvergence");
+  chartView_->setRenderHint(QPainter::Antialiasing);
+  chartView_->setMinimumHeight(260);
+  layout->addWidget(chartView_, 1);
+
+  pollTimer_ = new QTimer(this);
+  pollTimer_->setInterval(100);
+  connect(pollTimer_, &QTimer::timeout, this, &TuneTab::poll);
+  connect(controllerChoice_, &QComboBox::currentIndexChanged, this, [this] { fillParameters(); });
+  connect(runButton_, &QPushButton::clicked, this, [this] { run(); });
+  connect(stopButton_, &QPushButton::clicked, this, [this] { stop(); });
+  connect(applyButton_, &QPushButton::clicked, this, [this] {
+    if (tuned_) emit applyScenario(*tuned_);
+  });
+  connect(saveButton_, &QPushButton::clicked, this, &TuneTab::saveCandidate);
+}
+
+TuneTab::~TuneTab() {
+  stopRequested_ = true;
+  if (worker_.joinable()) worker_.join();
+}
+
+void TuneTab::setScenario(const Scenario& scenario) {
+  if (busy()) return;
+  scenario_ = scenario;
+  const int previous = controllerChoice_->currentIndex();
+  const QSignalBlocker block(controllerChoice_);
+  controllerChoice_->clear();
+  for (const ControllerSpec& c : scenario_.controllers)
+    controllerChoice_->addItem(QString::fromStdString(c.label.empty() ? c.kind : c.label + " (" + c.kind + ")"));
+  controllerChoice_->setCurrentIndex(std::clamp(previous, 0, controllerChoice_->count() - 1));
+  fillParameters();
+}
+
+void TuneTab::fillParameters() {
+  parameterTable_->setRowCount(0);
+  const int index = controllerChoice_->currentIndex();
+  if (index < 0) return;
+  std::unique_ptr<Controller> controller;
+  try {
+    controller = std::move(buildSimulation(scenario_, index).controller);
+  } catch (const std::exception& error) {
+    status_->setText(tr("Cannot build the scenario: %1").arg(QString::fromUtf8(error.what())));
+    return;
+  }
+  const ParameterSet& parameters = controller->parameters();
+  std::set<std::string> seen;
+  for (const ParameterSpec& spec : parameters.specs()) {
+    if (!seen.insert(spec.group).second) continue;
+    // One value for every joint (the group), starting from joint 1's: the CLI's "kp" rather than "kp1".
+    const double now = parameters.value(spec.name);
+    double low = spec.minimum, high = spec.maximum;
+    if (now > 0) low = std::max(spec.minimum, now / 10.0), high = std::min(spec.maximum, now * 10.0);
+    else high = std::min(spec.maximum, std::max(spec.minimum + 1.0, 100.0));
+    if (!(low < high)) low = spec.minimum, high = spec.maximum;
+    const int row = parameterTable_->rowCount();
+    parameterTable_->insertRow(row);
+    auto* tuned = new QTableWidgetItem;
+    tuned->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled);
+    tuned->setCheckState(row < 2 ? Qt::Checked : Qt::Unchecked);  // e.g. kp and kd, c and k
+    parameterTable_->setItem(row, kTuned, tuned);
+    const auto fixed = [](const QString& text, const QString& tip) {
+      auto* item = new QTableWidgetItem(text);
+      item->setFlags(Qt::ItemIsEnabled);
+      item->setToolTip(tip);
+      return item;
+    };
+    const QString description = QString::fromStdString(spec.description);
+    parameterTable_->setItem(row, kGroup, fixed(QString::fromStdString(spec.group), description));
+    parameterTable_->setItem(row, kUnit, fixed(QString::fromStdString(spec.unit), description));
+    parameterTable_->setItem(row, kCurrent, fixed(shortNumber(now), tr("joint 1's value now: where the search starts")));
+    parameterTable_->setItem(row, kMinimum, new QTableWidgetItem(shortNumber(low)));
+    parameterTable_->setItem(row, kMaximum, new QTableWidgetItem(shortNumber(high)));
+    parameterTable_->item(row, kMinimum)->setToolTip(tr("allowed: %1 … %2").arg(shortNumber(spec.minimum), shortNumber(spec.maximum)));
+    parameterTable_->item(row, kMaximum)->setToolTip(parameterTable_->item(row, kMinimum)->toolTip());
+  }
+}
+
+int TuneTab::rowOf(const std::string& group) const {
+  for (int row = 0; row < parameterTable_->rowCount(); ++row)
+    if (parameterTable_->item(row, kGroup)->text().toStdString() == group) return row;
+  return -1;
+}
+
+void TuneTab::selectController(int index) { controllerChoice_->setCurrentIndex(index); }
+
+void TuneTab::setTuned(const std::string& group, bool tuned, double minimum, double maximum) {
+  const int row = rowOf(group);
+  if (row < 0) return;
+  parameterTable_->item(row, kTuned)->setCheckState(tuned ? Qt::Checked : Qt::Unchecked);
+  parameterTable_->item(row, kMinimum)->setText(QString::number(minimum, 'g', 17));
+  parameterTable_->item(row, kMaximum)->setText(QString::number(maximum, 'g', 17));
+}
+
+void TuneTab::setBudget(int evaluations, const std::string& algorithm) {
+  evaluations_->setValue(evaluations);
+  algorithmChoice_->setCurrentText(QString::fromStdString(algorithm));
+}
+
+void TuneTab::setChatteringWeight(double weight) { chatteringWeight_->setValue(weight); }
+
+std::string TuneTab::specJson() const {
+  // The CLI's own specification, so that the window and `armlab-cli tune` accept and refuse the same settings.
+  std::string parameters;
+  for (int row = 0; row < parameterTable_->rowCount(); ++row) {
+    if (parameterTable_->item(row, kTuned)->checkState() != Qt::Checked) continue;
+    const std::string group = parameterTable_->item(row, kGroup)->text().toStdString();
+    bool lowOk = false, highOk = false;
+    const double low = parameterTable_->item(row, kMinimum)->text().toDouble(&lowOk);
+    const double high = parameterTable_->item(row, kMaximum)->text().toDouble(&highOk);
+    require(lowOk && highOk && std::isfinite(low) && std::isfinite(high),
+            "tune: the range of " + group + " must be two numbers (min, max)");
+    parameters += (parameters.empty() ? "" : ",") + std::string("{\"name\":\"") + group + "\",\"min\":" + number(low) +
+                  ",\"max\":" + number(high) + "}";
+  }
+  require(!parameters.empty(), "tune: tick at least one gain to tune");
+  return "{\"name\":\"workbench\",\"base\":{\"scenario\":" + serializeScenario(scenario_) +
+         "},\"controller\":" + std::to_string(controllerChoice_->currentIndex()) + ",\"parameters\":[" + parameters +
+         "],\"cost\":{\"rms_torque_weight\":" + number(torqueWeight_->value()) +
+         ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":{\"algorithm\":\"" +
+         algorithmChoice_->currentText().toStdString() + "\",\"evaluations\":" + std::to_string(evaluations_->value()) +
+         ",\"seed\":" + std::to_string(seed_->value()) + "}}";
+}
+
+bool TuneTab::run() {
+  if (busy()) return false;
+  try {
+    spec_ = tune::parseTuneSpec(specJson());
+  } catch (const std::exception& error) {
+    status_->setText(QString::fromUtf8(error.what()));
+    emit failed(QString::fromUtf8(error.what()));
+    return false;
+  }
+  tune::TuneSpec spec = *spec_;
+  spec.optimiser.stopRequested = [this] { return stopRequested_.load(); };
+  spec.optimiser.onEvaluation = [this](const tune::Evaluation& evaluation) {
+    const std::lock_guard lock(mutex_);
+    recorded_.push_back(evaluation);
+  };
+  {
+    const std::lock_guard lock(mutex_);
+    recorded_.clear();
+    workerError_.clear();
+  }
+  costSeries_->clear();
+  bestSeries_->clear();
+  plotted_ = 0;
+  tuned_.reset();
+  bestCandidate_.reset();
+  bestCost_.reset();
+  stopReason_.clear();
+  stopRequested_ = false;
+  workerDone_ = false;
+  runButton_->setEnabled(false);
+  stopButton_->setEnabled(true);
+  applyButton_->setEnabled(false);
+  saveButton_->setEnabled(false);
+  controllerChoice_->setEnabled(false);
+  status_->setText(tr("Tuning…"));
+  worker_ = std::thread([this, spec = std::move(spec)] {
+    try {
+      result_ = tune::minimise([&](const std::vector<double>& values) { return tune::evaluateCost(spec, values); },
+                               spec.optimiser);
+    } catch (const std::exception& error) {
+      const std::lock_guard lock(mutex_);
+      workerError_ = error.what();
+    }
+    workerDone_ = true;
+  });
+  pollTimer_->start();
+  return true;
+}
+
+std::vector<tune::Evaluation> TuneTab::evaluations() const {
+  const std::lock_guard lock(mutex_);
+  return recorded_;
+}
+
+void TuneTab::poll() {
+  const bool done = workerDone_.load();  // read first: every evaluation recorded before it is then in the copy
+  std::vector<tune::Evaluation> fresh;
+  {
+    const std::lock_guard lock(mutex_);
+    fresh.assign(recorded_.begin() + static_cast<std::ptrdiff_t>(plotted_), recorded_.end());
+  }
+  for (const tune::Evaluation& e : fresh) {
+    // The log axis needs positive values; a cost of exactly 0 is drawn at the axis' floor.
+    const double shown = std::max(e.cost, 1e-12);
+    if (plotted_ == 0 || e.cost < plottedBest_) plottedBest_ = e.cost;
+    plottedLow_ = plotted_ == 0 ? shown : std::min(plottedLow_, shown);
+    plottedHigh_ = plotted_ == 0 ? shown : std::max(plottedHigh_, shown);
+    costSeries_->append(e.iteration, shown);
+    bestSeries_->append(e.iteration, std::max(plottedBest_, 1e-12));
+    ++plotted_;
+  }
+  if (!fresh.empty()) {
+    evaluationAxis_->setRange(0, std::max<double>(static_cast<double>(plotted_), 1.0) + 1.0);
+    costAxis_->setRange(plottedLow_ / 1.5, plottedHigh_ * 1.5);
+    status_->setText(tr("%1 of %2 evaluations, best cost %3").arg(plotted_).arg(evaluations_->value()).arg(shortNumber(plottedBest_)));
+  }
+  if (done) finish();
+}
+
+void TuneTab::finish() {
+  pollTimer_->stop();
+  worker_.join();
+  runButton_->setEnabled(true);
+  stopButton_->setEnabled(false);
+  controllerChoice_->setEnabled(true);
+  std::string error;
+  {
+    const std::lock_guard lock(mutex_);
+    error = workerError_;
+  }
+  if (!error.empty()) {
+    status_->setText(QString::fromStdString(error));
+    emit failed(QString::fromStdString(error));
+    emit finished();
+    return;
+  }
+  bestCost_ = result_.bestCost;
+  stopReason_ = QString::fromStdString(result_.stopReason);
+  bestCandidate_ = tune::candidateScenario(*spec_, result_.best);
+  Scenario tuned = scenario_;
+  tuned.controllers[static_cast<std::size_t>(spec_->controllerIndex)] = bestCandidate_->controllers.front();
+  tuned_ = std::move(tuned);
+  QString gains;
+  for (std::size_t p = 0; p < spec_->parameters.size(); ++p)
+    gains += QStringLiteral("%1%2 = %3%4")
+                 .arg(gains.isEmpty() ? "" : ", ", QString::fromStdString(spec_->parameters[p].name),
+                      shortNumber(result_.best[p]),
+                      spec_->parameters[p].unit.empty() ? QString() : " " + QString::fromStdString(spec_->parameters[p].unit));
+  const double before = result_.evaluations.empty() ? 0.0 : result_.evaluations.front().cost;
+  status_->setText(tr("%1 after %2 evaluations (%3): cost %4 → %5 at %6.")
+                       .arg(result_.stopReason == "STOPPED" ? tr("Stopped") : tr("Done"))
+                       .arg(result_.evaluations.size())
+                       .arg(stopReason_, shortNumber(before), shortNumber(result_.bestCost), gains));
+  applyButton_->setEnabled(true);
+  saveButton_->setEnabled(true);
+  emit finished();
+}
+
+void TuneTab::saveCandidate() {
+  if (!bestCandidate_) return;
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save tuned scenario"), QStringLiteral("tuned.json"),
+                                                    tr("Scenario (*.json)"));
+  if (path.isEmpty()) return;
+  try {
+    saveScenario(*bestCandidate_, path.toStdString());  // atomic (scenario.hpp)
+    status_->setText(status_->text() + tr(" Saved to %1.").arg(path));
+  } catch (const std::exception& error) {
+    status_->setText(QString::fromUtf8(error.what()));
+    emit failed(QString::fromUtf8(error.what()));
+  }
+}
+
+}  // namespace armlab::gui

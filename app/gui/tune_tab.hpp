@@ -1,0 +1,107 @@
+#pragma once
+// The Tune tab (issue 15, item 4): `armlab-cli tune` from the window. One controller of the current scenario, the
+// parameter groups to search with their ranges (within the parameters' metadata, checked by the same spec parser
+// as the CLI: core/armlab/tune/tune_spec.hpp), an NLopt method, a budget and a seed, and a cost of Σ IAE plus
+// optional torque and chattering weights. The tuning runs on a worker thread; a live convergence plot shows each
+// evaluation's cost and the best so far. Stop ends it with the best point seen; the result can be applied to the
+// window (the other controllers stay) or saved as a scenario that `armlab-cli run` reproduces.
+#include <QWidget>
+#include <atomic>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/tune/tune_spec.hpp"
+
+class QChartView;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineSeries;
+class QLogValueAxis;
+class QPushButton;
+class QScatterSeries;
+class QSpinBox;
+class QTableWidget;
+class QTimer;
+class QValueAxis;
+
+namespace armlab::gui {
+
+class TuneTab : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TuneTab(QWidget* parent = nullptr);
+  ~TuneTab() override;
+  /// The scenario whose controllers are offered (the window's); ignored while a tuning runs.
+  void setScenario(const Scenario& scenario);
+  /// Starts tuning in the background; false (and failed()) when the settings are refused, with the parser's message.
+  bool run();
+  void stop() { stopRequested_ = true; }
+  bool busy() const { return worker_.joinable(); }
+  /// The evaluations recorded so far (copied under the lock).
+  std::vector<tune::Evaluation> evaluations() const;
+  /// After a finished tuning: the window's scenario with the tuned controller's parameters at the best point.
+  const std::optional<Scenario>& tunedScenario() const { return tuned_; }
+  /// After a finished tuning: the scenario `armlab-cli run` reproduces the best cost with (the tuned controller only).
+  const std::optional<Scenario>& bestCandidate() const { return bestCandidate_; }
+  std::optional<double> bestCost() const { return bestCost_; }
+  QString stopReason() const { return stopReason_; }
+  /// Test access: choose the controller and which groups to tune, with their ranges.
+  void selectController(int index);
+  void setTuned(const std::string& group, bool tuned, double minimum, double maximum);
+  void setBudget(int evaluations, const std::string& algorithm);
+  void setChatteringWeight(double weight);
+
+ signals:
+  /// "Apply": the window runs this scenario (every controller, the tuned one with its best gains).
+  void applyScenario(const armlab::Scenario& scenario);
+  void failed(const QString& message);
+  void finished();
+
+ private:
+  std::string specJson() const;
+  void fillParameters();
+  void poll();
+  void finish();
+  void saveCandidate();
+  int rowOf(const std::string& group) const;
+
+  Scenario scenario_;
+  QComboBox* controllerChoice_;
+  QTableWidget* parameterTable_;
+  QComboBox* algorithmChoice_;
+  QSpinBox* evaluations_;
+  QSpinBox* seed_;
+  QDoubleSpinBox* torqueWeight_;
+  QDoubleSpinBox* chatteringWeight_;
+  QPushButton* runButton_;
+  QPushButton* stopButton_;
+  QPushButton* applyButton_;
+  QPushButton* saveButton_;
+  QLabel* status_;
+  QChartView* chartView_;
+  QScatterSeries* costSeries_;
+  QLineSeries* bestSeries_;
+  QValueAxis* evaluationAxis_;
+  QLogValueAxis* costAxis_;
+  QTimer* pollTimer_;
+
+  std::thread worker_;
+  std::atomic<bool> stopRequested_{false}, workerDone_{false};
+  mutable std::mutex mutex_;
+  std::vector<tune::Evaluation> recorded_;     // guarded by mutex_
+  std::string workerError_;                    // guarded by mutex_
+  tune::OptimiserResult result_;               // written by the worker before workerDone_
+  std::optional<tune::TuneSpec> spec_;
+  std::size_t plotted_ = 0;
+  double plottedBest_ = 0, plottedLow_ = 0, plottedHigh_ = 0;
+  std::optional<Scenario> tuned_, bestCandidate_;
+  std::optional<double> bestCost_;
+  QString stopReason_;
+};
+
+}  // namespace armlab::gui
