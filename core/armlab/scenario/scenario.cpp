@@ -250,6 +250,44 @@ PerturbationSpec parsePerturbations(const Json& json) {
   return spec;
 }
 
+EstimatorSpec parseEstimator(const Json& json) {
+  ObjectReader reader(json, "estimator");
+  EstimatorSpec spec;
+  spec.kind = reader.text("kind", "none", {estimatorKinds().begin(), estimatorKinds().end()});
+  // A key of another kind is refused by name: a Kalman setting on the observer would otherwise do nothing.
+  auto onlyFor = [&](const std::string& key, const std::set<std::string>& kinds, const std::string& which) {
+    if (reader.has(key) && !kinds.count(spec.kind))
+      throw InputError("scenario: estimator." + key + " applies to " + which + " only (kind is " +
+                       quoteInput(spec.kind) + ")");
+  };
+  onlyFor("model", {"kalman"}, "kind \"kalman\"");
+  for (const char* key : {"measurement_std", "process_noise"}) onlyFor(key, {"kalman", "ekf"}, "kinds \"kalman\" and \"ekf\"");
+  onlyFor("initial_std", {"kalman", "ekf"}, "kinds \"kalman\" and \"ekf\"");
+  for (const char* key : {"epsilon", "alpha"}) onlyFor(key, {"high_gain"}, "kind \"high_gain\"");
+  spec.model = reader.text("model", spec.model, {"constant_velocity", "constant_acceleration"});
+  spec.measurementStd = reader.number("measurement_std", spec.measurementStd, 0.0, 10.0, true);
+  spec.processNoise = reader.number("process_noise", spec.processNoise, 0.0, 1e12);
+  if (reader.has("initial_std")) {
+    ObjectReader initial(reader.get("initial_std"), "estimator.initial_std");
+    spec.initialPositionStd = initial.number("position", spec.initialPositionStd, 0.0, 1e3);
+    spec.initialVelocityStd = initial.number("velocity", spec.initialVelocityStd, 0.0, 1e4);
+    spec.initialAccelerationStd = initial.number("acceleration", spec.initialAccelerationStd, 0.0, 1e6);
+    require(spec.model == "constant_acceleration" || !initial.has("acceleration"),
+            "scenario: estimator.initial_std.acceleration applies to model \"constant_acceleration\" only");
+    initial.rejectUnknown();
+  }
+  spec.epsilon = reader.number("epsilon", spec.epsilon, 0.0, 100.0, true);
+  if (reader.has("alpha")) {
+    const std::vector<double> alpha = reader.numbers("alpha");
+    require(alpha.size() == 2 && alpha[0] > 0.0 && alpha[1] > 0.0,
+            "scenario: estimator.alpha must be two positive numbers [α₁, α₂] (s² + α₁ s + α₂ Hurwitz)");
+    spec.alpha1 = alpha[0];
+    spec.alpha2 = alpha[1];
+  }
+  reader.rejectUnknown();
+  return spec;
+}
+
 SimulatorConfig parseSimulation(const Json& json) {
   ObjectReader reader(json, "simulation");
   SimulatorConfig config;
@@ -499,6 +537,7 @@ Scenario parseScenario(const std::string& jsonText, const std::string& baseDirec
     initial.rejectUnknown();
   }
   if (reader.has("simulation")) scenario.simulation = parseSimulation(reader.get("simulation"));
+  if (reader.has("estimator")) scenario.estimator = parseEstimator(reader.get("estimator"));
   if (reader.has("metrics")) {
     ObjectReader metrics(reader.get("metrics"), "metrics");
     scenario.metrics.settlingTime = metrics.number("settling_time", scenario.metrics.settlingTime, 0.0);
@@ -614,6 +653,23 @@ std::string serializeScenario(const Scenario& s) {
       {"state_bound", c.stateBound},
       {"record_every", c.recordEvery}};
   json["metrics"] = {{"settling_time", s.metrics.settlingTime}, {"error_tolerance", s.metrics.errorTolerance}};
+  const EstimatorSpec& e = s.estimator;
+  if (e.kind != "none") {
+    OrderedJson estimator = {{"kind", e.kind}};
+    if (e.kind == "kalman") estimator["model"] = e.model;
+    if (e.kind == "kalman" || e.kind == "ekf") {
+      estimator["measurement_std"] = e.measurementStd;
+      estimator["process_noise"] = e.processNoise;
+      estimator["initial_std"] = {{"position", e.initialPositionStd}, {"velocity", e.initialVelocityStd}};
+      if (e.kind == "kalman" && e.model == "constant_acceleration")
+        estimator["initial_std"]["acceleration"] = e.initialAccelerationStd;
+    }
+    if (e.kind == "high_gain") {
+      estimator["epsilon"] = e.epsilon;
+      estimator["alpha"] = {e.alpha1, e.alpha2};
+    }
+    json["estimator"] = estimator;
+  }
   json["seed"] = s.seed;
   return json.dump(2) + "\n";
 }
@@ -671,6 +727,15 @@ SimulationSetup buildSimulation(const Scenario& scenario, int controllerIndex) {
     for (const auto& [name, values] : controllerSpec.parameters) setup.controller->parameters().setGroup(name, values);
   }
   setup.config = scenario.simulation;
+  setup.estimator = makeStateEstimator(scenario.estimator, n);
+  if (setup.estimator) {
+    // Reset here as well as in the Simulator, so that settings that cannot work at the control period fail when the
+    // scenario is read, naming their key.
+    require(p.velocityNoise == 0.0,
+            "scenario: perturbations.noise.velocity must be 0 with an estimator (it measures joint positions only)");
+    const SimulatorConfig& c = setup.config;
+    setup.estimator->reset(*setup.nominal, c.controllerMode == ControllerMode::Sampled ? c.controlPeriod : c.step);
+  }
   return setup;
 }
 
@@ -680,7 +745,8 @@ std::uint64_t recordingBytes(const SimulationSetup& setup) {
   const SimulatorConfig& config = setup.config;
   const double rows = std::floor(config.duration / config.step / config.recordEvery) + 2.0;
   const double columns = 1.0 + Recording::kPerJoint * setup.nominal->dof() +
-                         static_cast<double>(setup.controller->internalNames().size());
+                         static_cast<double>(setup.controller->internalNames().size()) +
+                         (setup.estimator ? static_cast<double>(setup.estimator->recordedNames().size()) : 0.0);
   return static_cast<std::uint64_t>(std::min(rows * columns * sizeof(double), 1.8e19));
 }
 

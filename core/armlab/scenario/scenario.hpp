@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "armlab/estimation/state_estimator.hpp"
 #include "armlab/metrics/metrics.hpp"
 #include "armlab/model/uncertainty.hpp"
 #include "armlab/model/urdf_import.hpp"
@@ -72,6 +73,8 @@ struct Scenario {
   InitialConditionSpec initialCondition;
   SimulatorConfig simulation;
   MetricsOptions metrics;
+  /// Between the measured joints and every controller of the scenario (issue 15); kind "none" by default.
+  EstimatorSpec estimator;
   std::uint64_t seed = 1;
 };
 

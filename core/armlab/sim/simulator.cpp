@@ -110,8 +110,19 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   adaptiveStep_ = config.step;
   stagePlant_ = setup_.plant.get();
 
-  const auto internalNames = setup_.controller->internalNames();
+  auto internalNames = setup_.controller->internalNames();
   internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
+  if (setup_.estimator) {
+    // Encoders measure position: the estimator reads q only, so velocity noise would silently do nothing.
+    require(setup_.velocityNoise.amplitude() == 0.0,
+            "scenario: perturbations.noise.velocity must be 0 with an estimator (it measures joint positions only)");
+    const double period = config.controllerMode == ControllerMode::Sampled ? config.controlPeriod : config.step;
+    setup_.estimator->reset(*setup_.nominal, period);
+    // Its columns follow the controller's internals, so the charts' pickers and the CSV offer them unchanged.
+    const auto estimatorNames = setup_.estimator->recordedNames();
+    estimatorColumns_ = static_cast<int>(estimatorNames.size());
+    internalNames.insert(internalNames.end(), estimatorNames.begin(), estimatorNames.end());
+  }
   std::vector<bool> prismatic(static_cast<std::size_t>(n_), false);
   if (const auto* chain = dynamic_cast<const SerialChainDynamics*>(setup_.plant.get()))
     for (int j = 0; j < n_ && j < chain->dof(); ++j) prismatic[static_cast<std::size_t>(j)] = chain->chain().joint(j).type == JointType::prismatic;
@@ -168,7 +179,11 @@ void Simulator::sampleDesired(double t, std::int64_t halfStep) {
 void Simulator::evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
                                    Vector& controllerDerivative) {
   desiredAt(t, halfStep);
-  if (noisyFeedback_) {
+  if (setup_.estimator) {
+    // The estimate of the last control instant, held over the integrator's stages like a noise sample.
+    const ControlInput input{t, setup_.estimator->position(), setup_.estimator->velocity(), desired_, x.tail(nc_)};
+    setup_.controller->compute(input, torque, controllerDerivative);
+  } else if (noisyFeedback_) {
     measure(x);
     const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
     setup_.controller->compute(input, torque, controllerDerivative);
@@ -292,6 +307,27 @@ bool Simulator::integrateDormandPrince(double t0, double t1) {
   return true;
 }
 
+void Simulator::sampleNoise(std::uint64_t k) {
+  const bool continuous = setup_.config.controllerMode == ControllerMode::Continuous;
+  const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
+  for (int j = 0; j < n_; ++j) {
+    noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
+    noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
+  }
+}
+
+void Simulator::updateEstimator() {
+  // y_k = q(t_k) + v_k (C12's sample of this control step); the input is the torque applied since the last update
+  // (recorded at its start; held over the period in sampled mode).
+  for (int j = 0; j < n_; ++j) measuredQ_[j] = x_[j] + noiseQ_[j];
+  if (!estimatorStarted_) {
+    setup_.estimator->initialize(measuredQ_);
+    estimatorStarted_ = true;
+  } else {
+    setup_.estimator->update(measuredQ_, torqueRecorded_);
+  }
+}
+
 void Simulator::recordRow(double t) {
   const Recording& r = recording_;
   row_[Recording::kTime] = t;
@@ -308,8 +344,10 @@ void Simulator::recordRow(double t) {
   }
   if (internals_.size() > 0) {
     setup_.controller->internals(internals_);
-    row_.tail(internals_.size()) = internals_;
+    row_.segment(r.firstInternalColumn(), internals_.size()) = internals_;
   }
+  if (estimatorColumns_ > 0)
+    setup_.estimator->recorded(x_.head(n_), x_.segment(n_, n_), row_.data() + row_.size() - estimatorColumns_);
   recording_.append(row_.data());
 }
 
@@ -352,13 +390,8 @@ SimulationStatus Simulator::step() {
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
 
   // One noise sample per control step (C12).
-  if (noisyFeedback_) {
-    const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
-    for (int j = 0; j < n_; ++j) {
-      noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
-      noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
-    }
-  }
+  if (noisyFeedback_) sampleNoise(k);
+  if (setup_.estimator && (continuous || stepIndex_ % stepsPerControl_ == 0)) updateEstimator();
   if (!continuous && stepIndex_ % stepsPerControl_ == 0) {
     // Sampled controller: evaluate, hold the torque for the period, update its state by forward Euler (a discrete
     // integrator at the control period).
@@ -409,6 +442,10 @@ SimulationStatus Simulator::step() {
   if (stepIndex_ >= totalSteps_) {
     // Final row at t_N, with the control law evaluated there.
     stagePlant_ = &activePlant(t1);
+    if (setup_.estimator && (continuous || stepIndex_ % stepsPerControl_ == 0)) {
+      if (noisyFeedback_) sampleNoise(static_cast<std::uint64_t>(stepIndex_));
+      updateEstimator();
+    }
     if (continuous) {
       evaluateController(t1, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
     } else {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "armlab/control/controller.hpp"
+#include "armlab/estimation/state_estimator.hpp"
 #include "armlab/model/dynamics_model.hpp"
 #include "armlab/perturbation/disturbance.hpp"
 #include "armlab/sim/recording.hpp"
@@ -45,6 +46,9 @@ struct SimulationSetup {
   std::unique_ptr<Disturbance> disturbance;          ///< optional
   UniformNoise positionNoise;                        ///< C12: on measured q, one sample per control step
   UniformNoise velocityNoise;                        ///< off by default
+  /// optional: between the measured q and the controller, updated once per control period (issue 15); the
+  /// controller then reads its (q̂, q̂̇). nullptr: the controller reads the measurement, at no cost.
+  std::unique_ptr<StateEstimator> estimator;
   Vector initialPosition;                            ///< q(0), n
   Vector initialVelocity;                            ///< q̇(0), n
   SimulatorConfig config;
@@ -98,6 +102,9 @@ class Simulator {
   void evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
                           Vector& controllerDerivative);
   void recordRow(double t);
+  // One control period of the estimator: y_k = q(t_k) + v_k, the torque held over the period before.
+  void updateEstimator();
+  void sampleNoise(std::uint64_t k);
   bool checkDivergence(double t, bool stateAlreadyChecked = false);
   void integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady);
   bool integrateDormandPrince(double t0, double t1);
@@ -125,6 +132,8 @@ class Simulator {
   // activePlant(t) at the step's start, fixed over its stages: the payload switches at step boundaries.
   const DynamicsModel* stagePlant_ = nullptr;
   Vector row_, internals_;
+  int estimatorColumns_ = 0;
+  bool estimatorStarted_ = false;
   struct CachedSample {
     bool valid = false;
     double time = 0.0;

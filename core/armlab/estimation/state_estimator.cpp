@@ -1,0 +1,416 @@
+#include "armlab/estimation/state_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "armlab/model/two_link_arm.hpp"
+#include "armlab/util/error.hpp"
+
+namespace armlab {
+
+namespace {
+
+std::string formatNumber(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+/// Column names per joint j (1-based) for an estimator with `order` estimated derivatives (2: q, q̇; 3: q, q̇, q̈)
+/// and, if `covariance`, the diagonal of P.
+std::vector<std::string> columnNames(int dof, int order, bool covariance) {
+  static const char* estimate[] = {"q%_hat [rad]", "dq%_hat [rad/s]", "ddq%_hat [rad/s²]"};
+  static const char* variance[] = {"P_q% [rad²]", "P_dq% [rad²/s²]", "P_ddq% [rad²/s⁴]"};
+  static const char* error[] = {"q%_est_error [rad]", "dq%_est_error [rad/s]"};
+  std::vector<std::string> names;
+  auto add = [&](const char* pattern, int j) {
+    std::string name = pattern;
+    name.replace(name.find('%'), 1, std::to_string(j + 1));
+    names.push_back(name);
+  };
+  for (int j = 0; j < dof; ++j) {
+    for (int i = 0; i < order; ++i) add(estimate[i], j);
+    if (covariance)
+      for (int i = 0; i < order; ++i) add(variance[i], j);
+    for (const char* e : error) add(e, j);
+  }
+  return names;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Kalman filter per joint on a kinematic model of order M (2: constant velocity, 3: constant acceleration).
+// Every joint has the same F, Q, H = [1 0 …] and R, so the covariance and the gain are the same for all joints and
+// are propagated once; only the states differ (Bar-Shalom et al. §6.2–6.3).
+template <int M>
+class JointKalmanFilter final : public StateEstimator {
+ public:
+  using Square = Eigen::Matrix<double, M, M>;
+  using Column = Eigen::Matrix<double, M, 1>;
+
+  JointKalmanFilter(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
+  std::string kind() const override { return "kalman"; }
+
+  void reset(const DynamicsModel&, double period) override {
+    const double T = period, q = spec_.processNoise;
+    // Discrete white-noise models: x_{k+1} = F x_k + w_k, E[w wᵀ] = Q (white acceleration / jerk of spectral
+    // density q over the period; Bar-Shalom (6.2.2-12) and (6.2.3-8)).
+    if constexpr (M == 2) {
+      transition_ << 1, T, 0, 1;
+      processCovariance_ << T * T * T / 3, T * T / 2, T * T / 2, T;
+    } else {
+      transition_ << 1, T, T * T / 2, 0, 1, T, 0, 0, 1;
+      const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
+      processCovariance_ << T5 / 20, T4 / 8, T3 / 6, T4 / 8, T3 / 3, T2 / 2, T3 / 6, T2 / 2, T;
+    }
+    processCovariance_ *= q;
+    measurementVariance_ = spec_.measurementStd * spec_.measurementStd;
+    states_.setZero(M, dof_);
+    position_.setZero(dof_);
+    velocity_.setZero(dof_);
+  }
+
+  void initialize(ConstVectorRef y) override {
+    states_.setZero();
+    states_.row(0) = y.transpose();
+    covariance_.setZero();
+    covariance_(0, 0) = spec_.initialPositionStd * spec_.initialPositionStd;
+    covariance_(1, 1) = spec_.initialVelocityStd * spec_.initialVelocityStd;
+    if constexpr (M == 3) covariance_(2, 2) = spec_.initialAccelerationStd * spec_.initialAccelerationStd;
+    publish();
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef) override {
+    // Predict: P⁻ = F P Fᵀ + Q. Correct: S = P⁻₀₀ + R, K = P⁻ Hᵀ / S, P = (I − K H) P⁻.
+    const Square predicted = transition_ * covariance_ * transition_.transpose() + processCovariance_;
+    const double innovationVariance = predicted(0, 0) + measurementVariance_;
+    const Column gain = predicted.col(0) / innovationVariance;
+    covariance_ = predicted - gain * predicted.row(0);
+    covariance_ = 0.5 * (covariance_ + covariance_.transpose()).eval();
+    for (int j = 0; j < dof_; ++j) {
+      const Column prior = transition_ * states_.col(j);
+      states_.col(j) = prior + gain * (y[j] - prior[0]);
+    }
+    publish();
+  }
+
+  std::vector<std::string> recordedNames() const override { return columnNames(dof_, M, true); }
+
+  void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
+    for (int j = 0; j < dof_; ++j) {
+      for (int i = 0; i < M; ++i) *out++ = states_(i, j);
+      for (int i = 0; i < M; ++i) *out++ = covariance_(i, i);
+      *out++ = trueQ[j] - states_(0, j);
+      *out++ = trueQd[j] - states_(1, j);
+    }
+  }
+
+  const Square& covariance() const { return covariance_; }
+
+ private:
+  void publish() {
+    for (int j = 0; j < dof_; ++j) {
+      position_[j] = states_(0, j);
+      velocity_[j] = states_(1, j);
+    }
+  }
+
+  EstimatorSpec spec_;
+  int dof_;
+  Square transition_ = Square::Identity(), processCovariance_ = Square::Zero(), covariance_ = Square::Zero();
+  double measurementVariance_ = 0.0;
+  Eigen::Matrix<double, M, Eigen::Dynamic> states_;
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+// Extended Kalman filter on x = [q; q̇] with the nominal dynamics q̈ = f(q, q̇, τ) of (2.20), τ the applied torque.
+// Over one period the acceleration is held (x⁺ = [q + T q̇ + ½T² q̈; q̇ + T q̈]), so the discrete Jacobian is
+//   F = [[I + ½T² A_q, T I + ½T² A_q̇], [T A_q, I + T A_q̇]],  A_q = ∂q̈/∂q, A_q̇ = ∂q̈/∂q̇,
+// and the process noise is a white acceleration of spectral density q per joint, as the constant-velocity filter's.
+class ExtendedKalmanFilter final : public StateEstimator {
+ public:
+  ExtendedKalmanFilter(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
+  std::string kind() const override { return "ekf"; }
+
+  void reset(const DynamicsModel& nominal, double period) override {
+    require(nominal.dof() == dof_, "estimator: the nominal model has a different joint count");
+    period_ = period;
+    const int n = dof_, m = 2 * n;
+    jacobian_.reset(nominal);
+    position_.setZero(n);
+    velocity_.setZero(n);
+    transition_.setZero(m, m);
+    covariance_.setZero(m, m);
+    scratch_.setZero(m, m);
+    processCovariance_.setZero(m, m);
+    const double T = period, q = spec_.processNoise;
+    for (int j = 0; j < n; ++j) {
+      processCovariance_(j, j) = q * T * T * T / 3;
+      processCovariance_(j, n + j) = processCovariance_(n + j, j) = q * T * T / 2;
+      processCovariance_(n + j, n + j) = q * T;
+    }
+    innovationCovariance_.setZero(n, n);
+    gainTransposed_.setZero(n, m);
+    innovation_.setZero(n);
+    innovationFactor_ = Eigen::LLT<Matrix>(n);
+  }
+
+  void initialize(ConstVectorRef y) override {
+    position_ = y;
+    velocity_.setZero();
+    covariance_.setZero();
+    const int n = dof_;
+    for (int j = 0; j < n; ++j) {
+      covariance_(j, j) = spec_.initialPositionStd * spec_.initialPositionStd;
+      covariance_(n + j, n + j) = spec_.initialVelocityStd * spec_.initialVelocityStd;
+    }
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef torque) override {
+    const int n = dof_;
+    const double T = period_;
+    jacobian_.evaluate(position_, velocity_, torque);
+    discreteJacobian(jacobian_.byPosition(), jacobian_.byVelocity(), T, transition_);
+    const Vector& a = jacobian_.acceleration();
+    for (int j = 0; j < n; ++j) {
+      position_[j] += T * velocity_[j] + 0.5 * T * T * a[j];
+      velocity_[j] += T * a[j];
+    }
+    // P⁻ = F P Fᵀ + Q (coefficient-wise products: at 2n ≤ 12 they beat Eigen's blocked kernel and never allocate).
+    scratch_.noalias() = transition_.lazyProduct(covariance_);
+    covariance_.noalias() = scratch_.lazyProduct(transition_.transpose());
+    covariance_ += processCovariance_;
+    // H = [I 0]: S = P⁻_qq + R, Kᵀ = S⁻¹ P⁻_{q·} (P symmetric), x += K (y − q̂⁻), P = P⁻ − K P⁻_{q·}.
+    innovationCovariance_ = covariance_.topLeftCorner(n, n);
+    innovationCovariance_.diagonal().array() += spec_.measurementStd * spec_.measurementStd;
+    innovationFactor_.compute(innovationCovariance_);
+    gainTransposed_ = covariance_.topRows(n);
+    innovationFactor_.solveInPlace(gainTransposed_);
+    for (int j = 0; j < n; ++j) innovation_[j] = y[j] - position_[j];
+    for (int i = 0; i < n; ++i) {
+      double dq = 0.0, dqd = 0.0;
+      for (int j = 0; j < n; ++j) {
+        dq += gainTransposed_(j, i) * innovation_[j];
+        dqd += gainTransposed_(j, n + i) * innovation_[j];
+      }
+      position_[i] += dq;
+      velocity_[i] += dqd;
+    }
+    scratch_.noalias() = gainTransposed_.transpose().lazyProduct(covariance_.topRows(n));
+    covariance_ -= scratch_;
+    // Symmetrise: the subtraction leaves rounding asymmetry that would grow over 10⁴ updates.
+    for (int r = 0; r < 2 * n; ++r)
+      for (int c = r + 1; c < 2 * n; ++c) covariance_(r, c) = covariance_(c, r) = 0.5 * (covariance_(r, c) + covariance_(c, r));
+  }
+
+  /// F of the held-acceleration step from the continuous Jacobians (above), into `out` (2n×2n).
+  static void discreteJacobian(const Matrix& byPosition, const Matrix& byVelocity, double T, Matrix& out) {
+    const Eigen::Index n = byPosition.rows();
+    const double halfT2 = 0.5 * T * T;
+    for (Eigen::Index r = 0; r < n; ++r)
+      for (Eigen::Index c = 0; c < n; ++c) {
+        const double identity = r == c ? 1.0 : 0.0;
+        out(r, c) = identity + halfT2 * byPosition(r, c);
+        out(r, n + c) = T * identity + halfT2 * byVelocity(r, c);
+        out(n + r, c) = T * byPosition(r, c);
+        out(n + r, n + c) = identity + T * byVelocity(r, c);
+      }
+  }
+
+  std::vector<std::string> recordedNames() const override { return columnNames(dof_, 2, true); }
+
+  void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
+    const int n = dof_;
+    for (int j = 0; j < n; ++j) {
+      *out++ = position_[j];
+      *out++ = velocity_[j];
+      *out++ = covariance_(j, j);
+      *out++ = covariance_(n + j, n + j);
+      *out++ = trueQ[j] - position_[j];
+      *out++ = trueQd[j] - velocity_[j];
+    }
+  }
+
+  const Matrix& covariance() const { return covariance_; }
+
+ private:
+  EstimatorSpec spec_;
+  int dof_;
+  double period_ = 0.0;
+  ForwardDynamicsJacobian jacobian_;
+  Matrix transition_, covariance_, scratch_, processCovariance_, innovationCovariance_, gainTransposed_;
+  Vector innovation_;
+  Eigen::LLT<Matrix> innovationFactor_;
+};
+
+// ---------------------------------------------------------------------------------------------------------------
+// Khalil's high-gain observer per joint (Nonlinear Systems, 3rd ed., §14.5), model-free:
+//   x̂̇₁ = x̂₂ + (α₁/ε)(y − x̂₁),  x̂̇₂ = (α₂/ε²)(y − x̂₁),
+// discretised at the period T as predict x̂⁻ = [x̂₁ + T x̂₂, x̂₂], correct with e = y − x̂₁⁻: x̂₁ = x̂₁⁻ + a e,
+// x̂₂ = x̂₂⁻ + (b/T) e, a = α₁T/ε, b = α₂T²/ε² — an α–β filter, stable for 0 < a < 2, 0 < b < 4 − 2a (Jury).
+class HighGainObserver final : public StateEstimator {
+ public:
+  HighGainObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
+  std::string kind() const override { return "high_gain"; }
+
+  void reset(const DynamicsModel&, double period) override {
+    period_ = period;
+    positionGain_ = spec_.alpha1 * period / spec_.epsilon;
+    velocityGain_ = spec_.alpha2 * period * period / (spec_.epsilon * spec_.epsilon);
+    require(positionGain_ < 2.0 && velocityGain_ < 4.0 - 2.0 * positionGain_,
+            "scenario: estimator.epsilon = " + formatNumber(spec_.epsilon) +
+                " s is too small for the update period " + formatNumber(period) +
+                " s: the discretised observer would be unstable (needs α₁T/ε < 2 and α₂T²/ε² < 4 − 2α₁T/ε)");
+    position_.setZero(dof_);
+    velocity_.setZero(dof_);
+  }
+
+  void initialize(ConstVectorRef y) override {
+    position_ = y;
+    velocity_.setZero();
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef) override {
+    for (int j = 0; j < dof_; ++j) {
+      const double prior = position_[j] + period_ * velocity_[j];
+      const double innovation = y[j] - prior;
+      position_[j] = prior + positionGain_ * innovation;
+      velocity_[j] += velocityGain_ / period_ * innovation;
+    }
+  }
+
+  std::vector<std::string> recordedNames() const override { return columnNames(dof_, 2, false); }
+
+  void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
+    for (int j = 0; j < dof_; ++j) {
+      *out++ = position_[j];
+      *out++ = velocity_[j];
+      *out++ = trueQ[j] - position_[j];
+      *out++ = trueQd[j] - velocity_[j];
+    }
+  }
+
+ private:
+  EstimatorSpec spec_;
+  int dof_;
+  double period_ = 0.0, positionGain_ = 0.0, velocityGain_ = 0.0;
+};
+
+}  // namespace
+
+const std::vector<std::string>& estimatorKinds() {
+  static const std::vector<std::string> kinds{"none", "kalman", "ekf", "high_gain"};
+  return kinds;
+}
+
+std::unique_ptr<StateEstimator> makeStateEstimator(const EstimatorSpec& spec, int dof) {
+  require(dof >= 1, "estimator: the robot has no joints");
+  if (spec.kind == "none") return nullptr;
+  require(std::isfinite(spec.measurementStd) && spec.measurementStd > 0.0,
+          "scenario: estimator.measurement_std must be > 0");
+  require(std::isfinite(spec.processNoise) && spec.processNoise >= 0.0,
+          "scenario: estimator.process_noise must be >= 0");
+  if (spec.kind == "kalman") {
+    if (spec.model == "constant_velocity") return std::make_unique<JointKalmanFilter<2>>(spec, dof);
+    if (spec.model == "constant_acceleration") return std::make_unique<JointKalmanFilter<3>>(spec, dof);
+    throw InputError("scenario: estimator.model = " + quoteInput(spec.model) +
+                     " is not one of: constant_acceleration, constant_velocity");
+  }
+  if (spec.kind == "ekf") return std::make_unique<ExtendedKalmanFilter>(spec, dof);
+  if (spec.kind == "high_gain") {
+    require(spec.epsilon > 0.0 && spec.alpha1 > 0.0 && spec.alpha2 > 0.0,
+            "scenario: estimator.epsilon, alpha must be > 0");
+    return std::make_unique<HighGainObserver>(spec, dof);
+  }
+  throw InputError("scenario: estimator.kind = " + quoteInput(spec.kind) +
+                   " is not one of: ekf, high_gain, kalman, none");
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+
+void ForwardDynamicsJacobian::reset(const DynamicsModel& model) {
+  model_ = &model;
+  const int n = model.dof();
+  twoLink_ = dynamic_cast<const TwoLinkArm*>(&model) != nullptr;
+  data_.resize(n);
+  for (Matrix* m : {&byPosition_, &byVelocity_, &inverseMass_, &idByPosition_}) m->setZero(n, n);
+  for (Vector* v : {&acceleration_, &viscousSlope_, &shifted_, &baseTorque_, &shiftedTorque_}) v->setZero(n);
+  massFactor_ = Eigen::LLT<Matrix>(n);
+  // F(q̇) = v q̇ + p sgn q̇ (thesis C2): at q̇ = 2 and q̇ = 1 on every joint the Coulomb part is the same, so the
+  // difference is the viscous slope v.
+  Vector two = Vector::Constant(n, 2.0), one = Vector::Ones(n), f2(n), f1(n);
+  model.friction(two, f2);
+  model.friction(one, f1);
+  viscousSlope_ = f2 - f1;
+}
+
+void ForwardDynamicsJacobian::evaluateTwoLink(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque) {
+  // (2.30) differentiated: q̈ = M⁻¹(τ − h), h = N q̇ + G + F, so ∂q̈/∂x = −M⁻¹(∂M/∂x q̈ + ∂h/∂x) with
+  //   h₀ = −ε s₂ (2 q̇₁q̇₂ + q̇₂²) + g(e₁ c₁₂ + e₂ c₁) + F₀,  h₁ = ε s₂ q̇₁² + g e₁ c₁₂ + F₁,
+  //   ∂M/∂q₂ = −ε s₂ [[2, 1], [1, 0]], M independent of q₁.
+  const auto& arm = static_cast<const TwoLinkArm&>(*model_);
+  const TwoLinkLumpedParameters& p = arm.lumped();
+  const double g = arm.gravityOn() ? p.g : 0.0;
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]), s2 = std::sin(q[1]), c2 = std::cos(q[1]);
+  const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+  const double m00 = p.alpha + 2.0 * p.epsilon * c2, m01 = p.beta + p.epsilon * c2, m11 = p.beta;
+  const double b = p.epsilon * s2, db = p.epsilon * c2;
+  const double h0 = -b * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) + g * (p.e1 * c12 + p.e2 * c1) +
+                    p.viscous[0] * qd[0] + p.coulomb[0] * signum(qd[0]);
+  const double h1 = b * qd[0] * qd[0] + g * p.e1 * c12 + p.viscous[1] * qd[1] + p.coulomb[1] * signum(qd[1]);
+  const double inverseDet = 1.0 / (m00 * m11 - m01 * m01);
+  const double i00 = m11 * inverseDet, i01 = -m01 * inverseDet, i11 = m00 * inverseDet;
+  const double r0 = torque[0] - h0, r1 = torque[1] - h1;
+  const double a0 = i00 * r0 + i01 * r1, a1 = i01 * r0 + i11 * r1;
+  acceleration_[0] = a0;
+  acceleration_[1] = a1;
+  // ∂(M q̈ + h)/∂q: columns for q₁ and q₂.
+  const double d0q1 = -g * (p.e1 * s12 + p.e2 * s1), d1q1 = -g * p.e1 * s12;
+  const double d0q2 = -p.epsilon * s2 * (2.0 * a0 + a1) - db * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]) - g * p.e1 * s12;
+  const double d1q2 = -p.epsilon * s2 * a0 + db * qd[0] * qd[0] - g * p.e1 * s12;
+  // ∂h/∂q̇ = 2N + V.
+  const double d0v1 = -2.0 * b * qd[1] + p.viscous[0], d0v2 = -2.0 * b * (qd[0] + qd[1]);
+  const double d1v1 = 2.0 * b * qd[0], d1v2 = p.viscous[1];
+  byPosition_(0, 0) = -(i00 * d0q1 + i01 * d1q1);
+  byPosition_(1, 0) = -(i01 * d0q1 + i11 * d1q1);
+  byPosition_(0, 1) = -(i00 * d0q2 + i01 * d1q2);
+  byPosition_(1, 1) = -(i01 * d0q2 + i11 * d1q2);
+  byVelocity_(0, 0) = -(i00 * d0v1 + i01 * d1v1);
+  byVelocity_(1, 0) = -(i01 * d0v1 + i11 * d1v1);
+  byVelocity_(0, 1) = -(i00 * d0v2 + i01 * d1v2);
+  byVelocity_(1, 1) = -(i01 * d0v2 + i11 * d1v2);
+}
+
+void ForwardDynamicsJacobian::evaluate(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque) {
+  if (twoLink_) {
+    evaluateTwoLink(q, qd, torque);
+    return;
+  }
+  const int n = model_->dof();
+  model_->computeTerms(q, qd, data_);
+  massFactor_.compute(data_.mass);
+  inverseMass_.setIdentity();
+  massFactor_.solveInPlace(inverseMass_);
+  for (int j = 0; j < n; ++j) baseTorque_[j] = torque[j] - data_.bias[j];
+  acceleration_.noalias() = inverseMass_.lazyProduct(baseTorque_);
+  // ∂(N q̇)/∂q̇ = 2N for the Christoffel N (dynamics_model.hpp), so ∂q̈/∂q̇ = −M⁻¹(2N + V).
+  idByPosition_ = 2.0 * data_.coriolis;
+  idByPosition_.diagonal() += viscousSlope_;
+  byVelocity_.noalias() = -inverseMass_.lazyProduct(idByPosition_);
+  // ∂q̈/∂q = −M⁻¹ ∂τ_ID(q, q̇, q̈)/∂q at the q̈ above, τ_ID by forward differences (step √ε_mach·max(1, |q_j|)).
+  DynamicsData& scratch = data_;
+  model_->inverseDynamics(q, qd, acceleration_, scratch, baseTorque_);
+  shifted_ = q;
+  for (int j = 0; j < n; ++j) {
+    const double h = std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(q[j]));
+    shifted_[j] = q[j] + h;
+    model_->inverseDynamics(shifted_, qd, acceleration_, scratch, shiftedTorque_);
+    shifted_[j] = q[j];
+    const double step = (q[j] + h) - q[j];
+    for (int r = 0; r < n; ++r) idByPosition_(r, j) = (shiftedTorque_[r] - baseTorque_[r]) / step;
+  }
+  byPosition_.noalias() = -inverseMass_.lazyProduct(idByPosition_);
+}
+
+}  // namespace armlab
