@@ -125,7 +125,10 @@ class JointKalmanFilter final : public StateEstimator {
 
 // ---------------------------------------------------------------------------------------------------------------
 // Extended Kalman filter on x = [q; q̇] with the nominal dynamics q̈ = f(q, q̇, τ) of (2.20), τ the applied torque.
-// Over one period the acceleration is held (x⁺ = [q + T q̇ + ½T² q̈; q̇ + T q̈]), so the discrete Jacobian is
+// The mean is propagated over the period by one RK4 step of the nominal dynamics with the torque held (the plant's
+// own integrator: in sampled mode with control_period = step the prediction is the plant's step). A held-
+// acceleration step x⁺ = [q + T q̇ + ½T² q̈; q̇ + T q̈] was first-order: on the 2-link arm tracking 1 rad/s sines it
+// left a velocity error of 2e-3 rad/s proportional to q̇ and to T. The covariance uses that step's Jacobian,
 //   F = [[I + ½T² A_q, T I + ½T² A_q̇], [T A_q, I + T A_q̇]],  A_q = ∂q̈/∂q, A_q̇ = ∂q̈/∂q̇,
 // and the process noise is a white acceleration of spectral density q per joint, as the constant-velocity filter's.
 class ExtendedKalmanFilter final : public StateEstimator {
@@ -138,6 +141,9 @@ class ExtendedKalmanFilter final : public StateEstimator {
     period_ = period;
     const int n = dof_, m = 2 * n;
     jacobian_.reset(nominal);
+    nominal_ = &nominal;
+    stageData_.resize(n);
+    for (Vector* v : {&stagePosition_, &stageVelocity_, &sumPosition_, &sumVelocity_}) v->setZero(n);
     position_.setZero(n);
     velocity_.setZero(n);
     transition_.setZero(m, m);
@@ -172,11 +178,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
     const double T = period_;
     jacobian_.evaluate(position_, velocity_, torque);
     discreteJacobian(jacobian_.byPosition(), jacobian_.byVelocity(), T, transition_);
-    const Vector& a = jacobian_.acceleration();
-    for (int j = 0; j < n; ++j) {
-      position_[j] += T * velocity_[j] + 0.5 * T * T * a[j];
-      velocity_[j] += T * a[j];
-    }
+    predictMean(torque);
     // P⁻ = F P Fᵀ + Q (coefficient-wise products: at 2n ≤ 12 they beat Eigen's blocked kernel and never allocate).
     scratch_.noalias() = transition_.lazyProduct(covariance_);
     covariance_.noalias() = scratch_.lazyProduct(transition_.transpose());
@@ -202,6 +204,37 @@ class ExtendedKalmanFilter final : public StateEstimator {
     // Symmetrise: the subtraction leaves rounding asymmetry that would grow over 10⁴ updates.
     for (int r = 0; r < 2 * n; ++r)
       for (int c = r + 1; c < 2 * n; ++c) covariance_(r, c) = covariance_(c, r) = 0.5 * (covariance_(r, c) + covariance_(c, r));
+  }
+
+  /// x̂ ← RK4 step of (q̇, q̈ = f(q, q̇, τ)) over the period, τ held.
+  void predictMean(ConstVectorRef torque) {
+    const int n = dof_;
+    const double T = period_;
+    const Vector& a = stageData_.acceleration;
+    // Stage k's (q, q̇) in stagePosition_/stageVelocity_, its slope added into sumPosition_/sumVelocity_ with RK4's
+    // weights 1, 2, 2, 1.
+    nominal_->forwardDynamics(position_, velocity_, torque, stageData_);
+    for (int j = 0; j < n; ++j) {
+      sumPosition_[j] = velocity_[j];
+      sumVelocity_[j] = a[j];
+      stagePosition_[j] = position_[j] + 0.5 * T * velocity_[j];
+      stageVelocity_[j] = velocity_[j] + 0.5 * T * a[j];
+    }
+    for (const double fraction : {0.5, 1.0}) {
+      nominal_->forwardDynamics(stagePosition_, stageVelocity_, torque, stageData_);
+      for (int j = 0; j < n; ++j) {
+        const double v = stageVelocity_[j];
+        sumPosition_[j] += 2.0 * v;
+        sumVelocity_[j] += 2.0 * a[j];
+        stagePosition_[j] = position_[j] + fraction * T * v;
+        stageVelocity_[j] = velocity_[j] + fraction * T * a[j];
+      }
+    }
+    nominal_->forwardDynamics(stagePosition_, stageVelocity_, torque, stageData_);
+    for (int j = 0; j < n; ++j) {
+      position_[j] += T / 6.0 * (sumPosition_[j] + stageVelocity_[j]);
+      velocity_[j] += T / 6.0 * (sumVelocity_[j] + a[j]);
+    }
   }
 
   /// F of the held-acceleration step from the continuous Jacobians (above), into `out` (2n×2n).
@@ -239,6 +272,9 @@ class ExtendedKalmanFilter final : public StateEstimator {
   int dof_;
   double period_ = 0.0;
   ForwardDynamicsJacobian jacobian_;
+  const DynamicsModel* nominal_ = nullptr;
+  DynamicsData stageData_;
+  Vector stagePosition_, stageVelocity_, sumPosition_, sumVelocity_;
   Matrix transition_, covariance_, scratch_, processCovariance_, innovationCovariance_, gainTransposed_;
   Vector innovation_;
   Eigen::LLT<Matrix> innovationFactor_;
@@ -398,17 +434,21 @@ void ForwardDynamicsJacobian::evaluate(ConstVectorRef q, ConstVectorRef qd, Cons
   idByPosition_ = 2.0 * data_.coriolis;
   idByPosition_.diagonal() += viscousSlope_;
   byVelocity_.noalias() = -inverseMass_.lazyProduct(idByPosition_);
-  // ∂q̈/∂q = −M⁻¹ ∂τ_ID(q, q̇, q̈)/∂q at the q̈ above, τ_ID by forward differences (step √ε_mach·max(1, |q_j|)).
+  // ∂q̈/∂q = −M⁻¹ ∂τ_ID(q, q̇, q̈)/∂q at the q̈ above, τ_ID by central differences (step ∛ε_mach·max(1, |q_j|):
+  // truncation and rounding both ~1e-11 relative). Forward differences were cheaper by n recursions but lost 3
+  // digits on the SCARA, whose light wrist (M₄₄ = 1.65e-3 kg·m²) amplifies rounding in the other joints' torques.
   DynamicsData& scratch = data_;
-  model_->inverseDynamics(q, qd, acceleration_, scratch, baseTorque_);
   shifted_ = q;
   for (int j = 0; j < n; ++j) {
-    const double h = std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(q[j]));
+    const double h = std::cbrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(q[j]));
     shifted_[j] = q[j] + h;
+    const double up = shifted_[j];
     model_->inverseDynamics(shifted_, qd, acceleration_, scratch, shiftedTorque_);
+    shifted_[j] = q[j] - h;
+    const double down = shifted_[j];
+    model_->inverseDynamics(shifted_, qd, acceleration_, scratch, baseTorque_);
     shifted_[j] = q[j];
-    const double step = (q[j] + h) - q[j];
-    for (int r = 0; r < n; ++r) idByPosition_(r, j) = (shiftedTorque_[r] - baseTorque_[r]) / step;
+    for (int r = 0; r < n; ++r) idByPosition_(r, j) = (shiftedTorque_[r] - baseTorque_[r]) / (up - down);
   }
   byPosition_.noalias() = -inverseMass_.lazyProduct(idByPosition_);
 }

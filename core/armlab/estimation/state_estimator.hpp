@@ -70,8 +70,8 @@ const std::vector<std::string>& estimatorKinds();
 
 /// ∂q̈/∂q and ∂q̈/∂q̇ of the forward dynamics q̈ = M⁻¹(τ − N q̇ − G − F) at (q, q̇, τ), and q̈ itself (the EKF's
 /// Jacobian). Exact for the 2-link arm (closed form of (2.30)); for any other model ∂q̈/∂q̇ = −M⁻¹(2N + V) (the
-/// Christoffel N makes ∂(N q̇)/∂q̇ = 2N; V the viscous slopes) and ∂q̈/∂q by forward differences of the inverse
-/// dynamics. Holds its own workspace so that repeated calls do not allocate.
+/// Christoffel N makes ∂(N q̇)/∂q̇ = 2N; V the viscous slopes) and ∂q̈/∂q by central differences of the inverse
+/// dynamics (2n recursions). Holds its own workspace so that repeated calls do not allocate.
 class ForwardDynamicsJacobian {
  public:
   void reset(const DynamicsModel& model);

@@ -101,6 +101,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   torque_.setZero(n_);
   heldTorque_.setZero(n_);
   torqueRecorded_.setZero(n_);
+  appliedTorque_.setZero(n_);
   heldControllerDerivative_.setZero(nc_);
   controllerDerivative_.setZero(nc_);
   disturbance_.setZero(n_);
@@ -241,12 +242,23 @@ void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vec
 void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady) {
   const bool continuous = setup_.config.controllerMode == ControllerMode::Continuous;
   if (!firstStageReady) derivative(t0, 2 * k, x_, k1_, continuous);
+  // With an estimator in continuous mode the law is evaluated at every stage, so the torque varies over the step:
+  // the estimator's input is RK4's weighted mean (τ₁ + 2τ₂ + 2τ₃ + τ₄)/6 (holding τ₁ left the EKF a velocity
+  // error of 1e-3 rad/s on 1 rad/s sines from kd·Δq̇_d alone).
+  const bool averageTorque = continuous && setup_.estimator;
+  if (averageTorque) copyEntries(torque_.data(), n_, appliedTorque_);
   addScaled(x_, 0.5 * dt, k1_, xStage_);
   derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k2_, continuous);
+  if (averageTorque) addScaled(appliedTorque_, 2.0, torque_, appliedTorque_);
   addScaled(x_, 0.5 * dt, k2_, xStage_);
   derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k3_, continuous);
+  if (averageTorque) addScaled(appliedTorque_, 2.0, torque_, appliedTorque_);
   addScaled(x_, dt, k3_, xStage_);
   derivative(t0 + dt, 2 * k + 2, xStage_, k4_, continuous);
+  if (averageTorque) {
+    addScaled(appliedTorque_, 1.0, torque_, appliedTorque_);
+    appliedTorque_ *= 1.0 / 6.0;
+  }
   const double sixth = dt / 6.0;
   double* x = x_.data();
   for (Eigen::Index i = 0, size = x_.size(); i < size; ++i)
@@ -317,14 +329,16 @@ void Simulator::sampleNoise(std::uint64_t k) {
 }
 
 void Simulator::updateEstimator() {
-  // y_k = q(t_k) + v_k (C12's sample of this control step); the input is the torque applied since the last update
-  // (recorded at its start; held over the period in sampled mode).
+  // y_k = q(t_k) + v_k (C12's sample of this control step); the input is the torque applied since the last update:
+  // RK4's stage mean in continuous RK4 mode, the held torque in sampled mode, the step's first with Dormand–Prince.
   for (int j = 0; j < n_; ++j) measuredQ_[j] = x_[j] + noiseQ_[j];
   if (!estimatorStarted_) {
     setup_.estimator->initialize(measuredQ_);
     estimatorStarted_ = true;
   } else {
-    setup_.estimator->update(measuredQ_, torqueRecorded_);
+    const bool rk4Average = setup_.config.controllerMode == ControllerMode::Continuous &&
+                            setup_.config.scheme == IntegratorScheme::RungeKutta4;
+    setup_.estimator->update(measuredQ_, rk4Average ? appliedTorque_ : torqueRecorded_);
   }
 }
 

@@ -126,6 +126,7 @@ class Simulator {
   TrajectorySample desired_, desiredNow_;
   Vector torque_, heldTorque_, heldControllerDerivative_, controllerDerivative_, disturbance_, netTorque_;
   Vector torqueRecorded_;
+  Vector appliedTorque_;  // the estimator's input in continuous RK4 mode: RK4's mean torque over the last step
   DynamicsData plantData_;
   Vector k1_, k2_, k3_, k4_, k5_, k6_, k7_, xStage_, xNew_, xError_;
   double adaptiveStep_ = 0.0;
