@@ -1,1 +1,2 @@
 armlab_add_bench(armlab_bench_simulator SOURCES bench_simulator.cpp)
+armlab_add_bench(armlab_bench_estimator SOURCES bench_estimator.cpp)

@@ -103,8 +103,13 @@ TEST(Estimators, EkfConvergesInTheLoopWithoutNoise) {
   // stage-mean torque: what remains is that RK4 with a varying torque is not RK4 with its mean (measured 1e-8 rad,
   // 3e-6 rad/s). The bounds, 1e-6 rad and 1e-4 rad/s after 1 s, are 10⁴ below the initial velocity error of
   // Aω = 1 rad/s — on the 2-link arm and the 6-joint PUMA (the generic Jacobian).
-  for (const char* robot : {"two_link", "puma560"}) {
-    const RunResult run = runScenario(noiseFreeScenario(robot, R"({"kind": "ekf", "process_noise": 0.012})"));
+  // Re-linearising every 10th update (the chain's cheaper setting) changes only P, so the same bounds hold.
+  const std::pair<const char*, const char*> cases[] = {
+      {"two_link", R"({"kind": "ekf", "process_noise": 0.012})"},
+      {"puma560", R"({"kind": "ekf", "process_noise": 0.012})"},
+      {"puma560", R"({"kind": "ekf", "process_noise": 0.012, "jacobian_every": 10})"}};
+  for (const auto& [robot, json] : cases) {
+    const RunResult run = runScenario(noiseFreeScenario(robot, json));
     ASSERT_EQ(run.status, SimulationStatus::Finished) << run.message;
     const int n = run.recording.dof();
     EXPECT_NEAR(maxColumnAfter(run.recording, "dq1_est_error", 0.0), 1.0, 1e-9) << robot;
@@ -405,6 +410,9 @@ TEST(Estimators, BadScenarioInputNamesTheKey) {
       {R"({"estimator": {"kind": "high_gain", "alpha": [2]}})", "estimator.alpha"},
       {R"({"estimator": {"kind": "high_gain", "alpha": [2, -1]}})", "estimator.alpha"},
       {R"({"estimator": "ekf"})", "estimator"},
+      {R"({"estimator": {"kind": "ekf", "jacobian_every": 0}})", "estimator.jacobian_every"},
+      {R"({"estimator": {"kind": "ekf", "jacobian_every": 2.5}})", "estimator.jacobian_every"},
+      {R"({"estimator": {"kind": "kalman", "jacobian_every": 2}})", "estimator.jacobian_every"},
       {R"({"estimator": {"kind": "ekf"}, "perturbations": {"noise": {"velocity": 0.1}}})",
        "perturbations.noise.velocity"},
   };

@@ -128,7 +128,9 @@ class JointKalmanFilter final : public StateEstimator {
 // The mean is propagated over the period by one RK4 step of the nominal dynamics with the torque held (the plant's
 // own integrator: in sampled mode with control_period = step the prediction is the plant's step). A held-
 // acceleration step x⁺ = [q + T q̇ + ½T² q̈; q̇ + T q̈] was first-order: on the 2-link arm tracking 1 rad/s sines it
-// left a velocity error of 2e-3 rad/s proportional to q̇ and to T. The covariance uses that step's Jacobian,
+// left a velocity error of 2e-3 rad/s proportional to q̇ and to T; the midpoint rule (two dynamics calls instead of
+// four) left 2e-4 rad/s there and 1e-2 rad/s on the PUMA 560, whose friction-to-inertia ratios make its fast modes
+// λT ~ 0.1 at 1 kHz. The covariance uses the held-acceleration step's Jacobian,
 //   F = [[I + ½T² A_q, T I + ½T² A_q̇], [T A_q, I + T A_q̇]],  A_q = ∂q̈/∂q, A_q̇ = ∂q̈/∂q̇,
 // and the process noise is a white acceleration of spectral density q per joint, as the constant-velocity filter's.
 class ExtendedKalmanFilter final : public StateEstimator {
@@ -166,6 +168,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
     position_ = y;
     velocity_.setZero();
     covariance_.setZero();
+    updatesSinceJacobian_ = 0;
     const int n = dof_;
     for (int j = 0; j < n; ++j) {
       covariance_(j, j) = spec_.initialPositionStd * spec_.initialPositionStd;
@@ -176,12 +179,18 @@ class ExtendedKalmanFilter final : public StateEstimator {
   void update(ConstVectorRef y, ConstVectorRef torque) override {
     const int n = dof_;
     const double T = period_;
-    jacobian_.evaluate(position_, velocity_, torque);
-    discreteJacobian(jacobian_.byPosition(), jacobian_.byVelocity(), T, transition_);
-    predictMean(torque);
-    // P⁻ = F P Fᵀ + Q (coefficient-wise products: at 2n ≤ 12 they beat Eigen's blocked kernel and never allocate).
-    scratch_.noalias() = transition_.lazyProduct(covariance_);
-    covariance_.noalias() = scratch_.lazyProduct(transition_.transpose());
+    // The Jacobian only propagates P; on a chain it costs 2n + 2 recursions, so `jacobian_every` > 1 re-linearises
+    // every that many updates and keeps F in between (the mean is propagated exactly every update).
+    const bool relinearise = updatesSinceJacobian_ == 0;
+    if (relinearise) {
+      jacobian_.evaluate(position_, velocity_, torque);
+      discreteJacobian(jacobian_.byPosition(), jacobian_.byVelocity(), T, transition_);
+    }
+    if (++updatesSinceJacobian_ >= spec_.jacobianEvery) updatesSinceJacobian_ = 0;
+    predictMean(torque, relinearise);
+    // P⁻ = F P Fᵀ + Q (Eigen picks coefficient-wise or blocked products by size; neither allocates: tests/estimation).
+    scratch_.noalias() = transition_ * covariance_;
+    covariance_.noalias() = scratch_ * transition_.transpose();
     covariance_ += processCovariance_;
     // H = [I 0]: S = P⁻_qq + R, Kᵀ = S⁻¹ P⁻_{q·} (P symmetric), x += K (y − q̂⁻), P = P⁻ − K P⁻_{q·}.
     innovationCovariance_ = covariance_.topLeftCorner(n, n);
@@ -199,7 +208,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
       position_[i] += dq;
       velocity_[i] += dqd;
     }
-    scratch_.noalias() = gainTransposed_.transpose().lazyProduct(covariance_.topRows(n));
+    scratch_.noalias() = gainTransposed_.transpose() * covariance_.topRows(n);
     covariance_ -= scratch_;
     // Symmetrise: the subtraction leaves rounding asymmetry that would grow over 10⁴ updates.
     for (int r = 0; r < 2 * n; ++r)
@@ -207,18 +216,20 @@ class ExtendedKalmanFilter final : public StateEstimator {
   }
 
   /// x̂ ← RK4 step of (q̇, q̈ = f(q, q̇, τ)) over the period, τ held.
-  void predictMean(ConstVectorRef torque) {
+  /// `firstStageKnown`: the Jacobian has just computed q̈ at x̂ (its first stage).
+  void predictMean(ConstVectorRef torque, bool firstStageKnown) {
     const int n = dof_;
     const double T = period_;
     const Vector& a = stageData_.acceleration;
     // Stage k's (q, q̇) in stagePosition_/stageVelocity_, its slope added into sumPosition_/sumVelocity_ with RK4's
     // weights 1, 2, 2, 1.
-    nominal_->forwardDynamics(position_, velocity_, torque, stageData_);
+    const Vector& first = firstStageKnown ? jacobian_.acceleration() : a;
+    if (!firstStageKnown) nominal_->forwardDynamics(position_, velocity_, torque, stageData_);
     for (int j = 0; j < n; ++j) {
       sumPosition_[j] = velocity_[j];
-      sumVelocity_[j] = a[j];
+      sumVelocity_[j] = first[j];
       stagePosition_[j] = position_[j] + 0.5 * T * velocity_[j];
-      stageVelocity_[j] = velocity_[j] + 0.5 * T * a[j];
+      stageVelocity_[j] = velocity_[j] + 0.5 * T * first[j];
     }
     for (const double fraction : {0.5, 1.0}) {
       nominal_->forwardDynamics(stagePosition_, stageVelocity_, torque, stageData_);
@@ -271,6 +282,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
   EstimatorSpec spec_;
   int dof_;
   double period_ = 0.0;
+  int updatesSinceJacobian_ = 0;
   ForwardDynamicsJacobian jacobian_;
   const DynamicsModel* nominal_ = nullptr;
   DynamicsData stageData_;

@@ -32,6 +32,8 @@ struct EstimatorSpec {
   double initialPositionStd = 0.01;         ///< √P₀ of q (rad); x̂(0) takes q from the first measurement
   double initialVelocityStd = 1.0;          ///< √P₀ of q̇ (rad/s); q̂̇(0) = 0
   double initialAccelerationStd = 10.0;     ///< √P₀ of q̈ (rad/s²), constant_acceleration only; q̂̈(0) = 0
+  /// ekf: re-linearise (∂q̈/∂x for the covariance) every this many updates; 1: every update, the textbook EKF.
+  int jacobianEvery = 1;
   double epsilon = 0.05;                    ///< high_gain: ε (s); the observer's poles are at −1/ε for α = (2, 1)
   double alpha1 = 2.0, alpha2 = 1.0;        ///< high_gain: s² + α₁ s + α₂ Hurwitz
 };

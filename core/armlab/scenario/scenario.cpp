@@ -263,6 +263,7 @@ EstimatorSpec parseEstimator(const Json& json) {
   onlyFor("model", {"kalman"}, "kind \"kalman\"");
   for (const char* key : {"measurement_std", "process_noise"}) onlyFor(key, {"kalman", "ekf"}, "kinds \"kalman\" and \"ekf\"");
   onlyFor("initial_std", {"kalman", "ekf"}, "kinds \"kalman\" and \"ekf\"");
+  onlyFor("jacobian_every", {"ekf"}, "kind \"ekf\"");
   for (const char* key : {"epsilon", "alpha"}) onlyFor(key, {"high_gain"}, "kind \"high_gain\"");
   spec.model = reader.text("model", spec.model, {"constant_velocity", "constant_acceleration"});
   spec.measurementStd = reader.number("measurement_std", spec.measurementStd, 0.0, 10.0, true);
@@ -276,6 +277,9 @@ EstimatorSpec parseEstimator(const Json& json) {
             "scenario: estimator.initial_std.acceleration applies to model \"constant_acceleration\" only");
     initial.rejectUnknown();
   }
+  const double jacobianEvery = reader.number("jacobian_every", spec.jacobianEvery, 1, 1e6);
+  require(jacobianEvery == std::floor(jacobianEvery), "scenario: estimator.jacobian_every must be a whole number");
+  spec.jacobianEvery = static_cast<int>(jacobianEvery);
   spec.epsilon = reader.number("epsilon", spec.epsilon, 0.0, 100.0, true);
   if (reader.has("alpha")) {
     const std::vector<double> alpha = reader.numbers("alpha");
@@ -663,6 +667,7 @@ std::string serializeScenario(const Scenario& s) {
       estimator["initial_std"] = {{"position", e.initialPositionStd}, {"velocity", e.initialVelocityStd}};
       if (e.kind == "kalman" && e.model == "constant_acceleration")
         estimator["initial_std"]["acceleration"] = e.initialAccelerationStd;
+      if (e.kind == "ekf" && e.jacobianEvery != 1) estimator["jacobian_every"] = e.jacobianEvery;
     }
     if (e.kind == "high_gain") {
       estimator["epsilon"] = e.epsilon;
