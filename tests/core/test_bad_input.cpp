@@ -111,6 +111,12 @@ INSTANTIATE_TEST_SUITE_P(
                      "CLI run s.json", 2, {"simulation.step", "simulation.duration"}},
         BadInputCase{"record_every_fraction", {{"s.json", R"({"simulation": {"record_every": 2.5}})"}},
                      "CLI run s.json", 2, {"simulation.record_every"}},
+        // State estimators (issue 15): a bad setting, and an observer that would be unstable at the control period.
+        BadInputCase{"estimator_negative_noise", {{"s.json", R"({"estimator": {"kind": "kalman", "measurement_std": -1}})"}},
+                     "CLI run s.json --csv out.csv", 2, {"estimator.measurement_std"}},
+        BadInputCase{"estimator_unstable_observer",
+                     {{"s.json", R"({"estimator": {"kind": "high_gain", "epsilon": 0.0001}})"}},
+                     "CLI run s.json --csv out.csv", 2, {"estimator.epsilon", "unstable"}},
         // Inputs without bounds.
         BadInputCase{"recording_too_large", {{"s.json", R"({"simulation": {"duration": 1000000}})"}},
                      "CLI run s.json --csv out.csv", 2, {"simulation.record_every"}},
