@@ -2,6 +2,8 @@
 // Small builders shared by the core tests.
 #include "armlab/control/registry.hpp"
 #include "armlab/model/two_link_arm.hpp"
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/util/error.hpp"
 #include "armlab/sim/simulator.hpp"
 
 namespace armlab::testing {
@@ -26,6 +28,16 @@ inline void startOnTrajectory(SimulationSetup& setup) {
   setup.trajectory->evaluate(0.0, start);
   setup.initialPosition = start.position;
   setup.initialVelocity = start.velocity;
+}
+
+/// The InputError message of parsing `json` as a scenario, or "" if it parses.
+inline std::string scenarioErrorOf(const std::string& json) {
+  try {
+    parseScenario(json);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
 }
 
 inline double maxAbsColumn(const Recording& recording, int column, double fromTime = 0.0) {

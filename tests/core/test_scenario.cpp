@@ -7,18 +7,12 @@
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/util/error.hpp"
+#include "support.hpp"
 
 namespace armlab {
 namespace {
 
-std::string errorOf(const std::string& json) {
-  try {
-    parseScenario(json);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string errorOf(const std::string& json) { return testing::scenarioErrorOf(json); }
 
 TEST(Scenario, RoundTripsThroughJson) {
   for (const auto& name : presetNames()) {

@@ -12,18 +12,12 @@
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/util/error.hpp"
+#include "../core/support.hpp"
 
 namespace armlab {
 namespace {
 
-std::string errorOf(const std::string& json) {
-  try {
-    parseScenario(json);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string errorOf(const std::string& json) { return testing::scenarioErrorOf(json); }
 
 EstimatorSpec spec(const std::string& kind, const std::string& model = "constant_velocity") {
   EstimatorSpec s;

@@ -148,10 +148,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
     for (Vector* v : {&stagePosition_, &stageVelocity_, &sumPosition_, &sumVelocity_}) v->setZero(n);
     position_.setZero(n);
     velocity_.setZero(n);
-    transition_.setZero(m, m);
-    covariance_.setZero(m, m);
-    scratch_.setZero(m, m);
-    processCovariance_.setZero(m, m);
+    for (Matrix* matrix : {&transition_, &covariance_, &scratch_, &processCovariance_}) matrix->setZero(m, m);
     const double T = period, q = spec_.processNoise;
     for (int j = 0; j < n; ++j) {
       processCovariance_(j, j) = q * T * T * T / 3;
