@@ -540,6 +540,9 @@ Scenario ScenarioEditor::edited(const Scenario& base) const {
   bool ok = false;
   s.seed = seed_->text().trimmed().toULongLong(&ok);
   if (!ok) throw InputError("seed: \"" + seed_->text().toStdString() + "\" is not a non-negative integer");
+  // The editor has no estimator fields (issue 15 keeps them in the scenario file): the base's passes through, so an
+  // edit of an estimator preset does not silently drop its estimator.
+  s.estimator = base.estimator;
   return s;
 }
 
