@@ -340,6 +340,22 @@ TEST(Estimators, RecordsEstimateCovarianceAndErrorAfterTheControllerInternals) {
             std::string::npos);
 }
 
+TEST(Estimators, PrismaticJointsAreRecordedInMetres) {
+  // The SCARA's joint 3 slides (issue 11: its columns said rad): its estimate, variance and error are in m.
+  const Scenario scenario = parseScenario(R"({"robot": {"kind": "scara"}, "trajectory": {"kind": "sines"},
+      "controllers": [{"kind": "ctc", "tuning": {"bandwidth": 5}}], "simulation": {"duration": 0.01},
+      "estimator": {"kind": "ekf"}})");
+  const RunResult run = runScenario(scenario);
+  ASSERT_EQ(run.status, SimulationStatus::Finished) << run.message;
+  const Recording& r = run.recording;
+  EXPECT_EQ(r.column(r.find("q3_hat")).unit, "m");
+  EXPECT_EQ(r.column(r.find("dq3_hat")).unit, "m/s");
+  EXPECT_EQ(r.column(r.find("P_dq3")).unit, "m²/s²");
+  EXPECT_EQ(r.column(r.find("q3_est_error")).unit, "m");
+  EXPECT_EQ(r.column(r.find("q2_hat")).unit, "rad");
+  EXPECT_EQ(r.column(r.find("dq4_est_error")).unit, "rad/s");
+}
+
 TEST(Estimators, NoneChangesNothing) {
   // "kind": "none" builds no estimator: the recording is the one without the key, bit for bit.
   Scenario with = loadPreset("s4_6_2_noise");

@@ -19,22 +19,20 @@ std::string formatNumber(double x) {
 }
 
 /// Column names per joint j (1-based) for an estimator with `order` estimated derivatives (2: q, q̇; 3: q, q̇, q̈)
-/// and, if `covariance`, the diagonal of P.
-std::vector<std::string> columnNames(int dof, int order, bool covariance) {
-  static const char* estimate[] = {"q%_hat [rad]", "dq%_hat [rad/s]", "ddq%_hat [rad/s²]"};
-  static const char* variance[] = {"P_q% [rad²]", "P_dq% [rad²/s²]", "P_ddq% [rad²/s⁴]"};
-  static const char* error[] = {"q%_est_error [rad]", "dq%_est_error [rad/s]"};
+/// and, if `covariance`, the diagonal of P. `prismatic[j]`: joint j slides, its columns in m (issue 11).
+std::vector<std::string> columnNames(int dof, int order, bool covariance, const std::vector<bool>& prismatic) {
+  static const char* rates[] = {"", "/s", "/s²"};
+  static const char* squaredRates[] = {"²", "²/s²", "²/s⁴"};
+  static const char* prefixes[] = {"q", "dq", "ddq"};
   std::vector<std::string> names;
-  auto add = [&](const char* pattern, int j) {
-    std::string name = pattern;
-    name.replace(name.find('%'), 1, std::to_string(j + 1));
-    names.push_back(name);
-  };
   for (int j = 0; j < dof; ++j) {
-    for (int i = 0; i < order; ++i) add(estimate[i], j);
+    const std::string i = std::to_string(j + 1);
+    const bool slides = static_cast<std::size_t>(j) < prismatic.size() && prismatic[static_cast<std::size_t>(j)];
+    const std::string length = slides ? "m" : "rad";
+    for (int k = 0; k < order; ++k) names.push_back(prefixes[k] + i + "_hat [" + length + rates[k] + "]");
     if (covariance)
-      for (int i = 0; i < order; ++i) add(variance[i], j);
-    for (const char* e : error) add(e, j);
+      for (int k = 0; k < order; ++k) names.push_back(std::string("P_") + prefixes[k] + i + " [" + length + squaredRates[k] + "]");
+    for (int k = 0; k < 2; ++k) names.push_back(prefixes[k] + i + "_est_error [" + length + rates[k] + "]");
   }
   return names;
 }
@@ -95,7 +93,9 @@ class JointKalmanFilter final : public StateEstimator {
     publish();
   }
 
-  std::vector<std::string> recordedNames() const override { return columnNames(dof_, M, true); }
+  std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
+    return columnNames(dof_, M, true, prismatic);
+  }
 
   void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
     for (int j = 0; j < dof_; ++j) {
@@ -259,7 +259,9 @@ class ExtendedKalmanFilter final : public StateEstimator {
       }
   }
 
-  std::vector<std::string> recordedNames() const override { return columnNames(dof_, 2, true); }
+  std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
+    return columnNames(dof_, 2, true, prismatic);
+  }
 
   void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
     const int n = dof_;
@@ -325,7 +327,9 @@ class HighGainObserver final : public StateEstimator {
     }
   }
 
-  std::vector<std::string> recordedNames() const override { return columnNames(dof_, 2, false); }
+  std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
+    return columnNames(dof_, 2, false, prismatic);
+  }
 
   void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
     for (int j = 0; j < dof_; ++j) {

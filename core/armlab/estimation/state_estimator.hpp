@@ -56,8 +56,8 @@ class StateEstimator {
   const Vector& velocity() const { return velocity_; }
 
   /// Recorded columns ("name [unit]"): the estimate, the covariance diagonal where there is one, and the estimation
-  /// errors q − q̂, q̇ − q̂̇.
-  virtual std::vector<std::string> recordedNames() const = 0;
+  /// errors q − q̂, q̇ − q̂̇. `prismatic[j]`: joint j slides (m instead of rad); missing entries are revolute.
+  virtual std::vector<std::string> recordedNames(const std::vector<bool>& prismatic = {}) const = 0;
   /// The values of recordedNames() for the true state (q, q̇), into `out` (recordedNames().size()).
   virtual void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const = 0;
 

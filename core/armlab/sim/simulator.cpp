@@ -113,6 +113,9 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
 
   auto internalNames = setup_.controller->internalNames();
   internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
+  std::vector<bool> prismatic(static_cast<std::size_t>(n_), false);
+  if (const auto* chain = dynamic_cast<const SerialChainDynamics*>(setup_.plant.get()))
+    for (int j = 0; j < n_ && j < chain->dof(); ++j) prismatic[static_cast<std::size_t>(j)] = chain->chain().joint(j).type == JointType::prismatic;
   if (setup_.estimator) {
     // Encoders measure position: the estimator reads q only, so velocity noise would silently do nothing.
     require(setup_.velocityNoise.amplitude() == 0.0,
@@ -120,13 +123,10 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     const double period = config.controllerMode == ControllerMode::Sampled ? config.controlPeriod : config.step;
     setup_.estimator->reset(*setup_.nominal, period);
     // Its columns follow the controller's internals, so the charts' pickers and the CSV offer them unchanged.
-    const auto estimatorNames = setup_.estimator->recordedNames();
+    const auto estimatorNames = setup_.estimator->recordedNames(prismatic);
     estimatorColumns_ = static_cast<int>(estimatorNames.size());
     internalNames.insert(internalNames.end(), estimatorNames.begin(), estimatorNames.end());
   }
-  std::vector<bool> prismatic(static_cast<std::size_t>(n_), false);
-  if (const auto* chain = dynamic_cast<const SerialChainDynamics*>(setup_.plant.get()))
-    for (int j = 0; j < n_ && j < chain->dof(); ++j) prismatic[static_cast<std::size_t>(j)] = chain->chain().joint(j).type == JointType::prismatic;
   recording_.configure(n_, internalNames, prismatic);
   row_.setZero(recording_.columnCount());
   // Reserve the whole run up to 2^20 rows (8 MiB a column); longer runs (the workbench allows 1e5 s) grow by
