@@ -101,6 +101,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   torque_.setZero(n_);
   heldTorque_.setZero(n_);
   torqueRecorded_.setZero(n_);
+  appliedTorque_.setZero(n_);
   heldControllerDerivative_.setZero(nc_);
   controllerDerivative_.setZero(nc_);
   disturbance_.setZero(n_);
@@ -110,11 +111,22 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   adaptiveStep_ = config.step;
   stagePlant_ = setup_.plant.get();
 
-  const auto internalNames = setup_.controller->internalNames();
+  auto internalNames = setup_.controller->internalNames();
   internals_.setZero(static_cast<Eigen::Index>(internalNames.size()));
   std::vector<bool> prismatic(static_cast<std::size_t>(n_), false);
   if (const auto* chain = dynamic_cast<const SerialChainDynamics*>(setup_.plant.get()))
     for (int j = 0; j < n_ && j < chain->dof(); ++j) prismatic[static_cast<std::size_t>(j)] = chain->chain().joint(j).type == JointType::prismatic;
+  if (setup_.estimator) {
+    // Encoders measure position: the estimator reads q only, so velocity noise would silently do nothing.
+    require(setup_.velocityNoise.amplitude() == 0.0,
+            "scenario: perturbations.noise.velocity must be 0 with an estimator (it measures joint positions only)");
+    const double period = config.controllerMode == ControllerMode::Sampled ? config.controlPeriod : config.step;
+    setup_.estimator->reset(*setup_.nominal, period);
+    // Its columns follow the controller's internals, so the charts' pickers and the CSV offer them unchanged.
+    const auto estimatorNames = setup_.estimator->recordedNames(prismatic);
+    estimatorColumns_ = static_cast<int>(estimatorNames.size());
+    internalNames.insert(internalNames.end(), estimatorNames.begin(), estimatorNames.end());
+  }
   recording_.configure(n_, internalNames, prismatic);
   row_.setZero(recording_.columnCount());
   // Reserve the whole run up to 2^20 rows (8 MiB a column); longer runs (the workbench allows 1e5 s) grow by
@@ -168,7 +180,11 @@ void Simulator::sampleDesired(double t, std::int64_t halfStep) {
 void Simulator::evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
                                    Vector& controllerDerivative) {
   desiredAt(t, halfStep);
-  if (noisyFeedback_) {
+  if (setup_.estimator) {
+    // The estimate of the last control instant, held over the integrator's stages like a noise sample.
+    const ControlInput input{t, setup_.estimator->position(), setup_.estimator->velocity(), desired_, x.tail(nc_)};
+    setup_.controller->compute(input, torque, controllerDerivative);
+  } else if (noisyFeedback_) {
     measure(x);
     const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
     setup_.controller->compute(input, torque, controllerDerivative);
@@ -226,12 +242,23 @@ void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vec
 void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady) {
   const bool continuous = setup_.config.controllerMode == ControllerMode::Continuous;
   if (!firstStageReady) derivative(t0, 2 * k, x_, k1_, continuous);
+  // With an estimator in continuous mode the law is evaluated at every stage, so the torque varies over the step:
+  // the estimator's input is RK4's weighted mean (τ₁ + 2τ₂ + 2τ₃ + τ₄)/6 (holding τ₁ left the EKF a velocity
+  // error of 1e-3 rad/s on 1 rad/s sines from kd·Δq̇_d alone).
+  const bool averageTorque = continuous && setup_.estimator;
+  if (averageTorque) copyEntries(torque_.data(), n_, appliedTorque_);
   addScaled(x_, 0.5 * dt, k1_, xStage_);
   derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k2_, continuous);
+  if (averageTorque) addScaled(appliedTorque_, 2.0, torque_, appliedTorque_);
   addScaled(x_, 0.5 * dt, k2_, xStage_);
   derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k3_, continuous);
+  if (averageTorque) addScaled(appliedTorque_, 2.0, torque_, appliedTorque_);
   addScaled(x_, dt, k3_, xStage_);
   derivative(t0 + dt, 2 * k + 2, xStage_, k4_, continuous);
+  if (averageTorque) {
+    addScaled(appliedTorque_, 1.0, torque_, appliedTorque_);
+    appliedTorque_ *= 1.0 / 6.0;
+  }
   const double sixth = dt / 6.0;
   double* x = x_.data();
   for (Eigen::Index i = 0, size = x_.size(); i < size; ++i)
@@ -292,6 +319,29 @@ bool Simulator::integrateDormandPrince(double t0, double t1) {
   return true;
 }
 
+void Simulator::sampleNoise(std::uint64_t k) {
+  const bool continuous = setup_.config.controllerMode == ControllerMode::Continuous;
+  const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
+  for (int j = 0; j < n_; ++j) {
+    noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
+    noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
+  }
+}
+
+void Simulator::updateEstimator() {
+  // y_k = q(t_k) + v_k (C12's sample of this control step); the input is the torque applied since the last update:
+  // RK4's stage mean in continuous RK4 mode, the held torque in sampled mode, the step's first with Dormand–Prince.
+  for (int j = 0; j < n_; ++j) measuredQ_[j] = x_[j] + noiseQ_[j];
+  if (!estimatorStarted_) {
+    setup_.estimator->initialize(measuredQ_);
+    estimatorStarted_ = true;
+  } else {
+    const bool rk4Average = setup_.config.controllerMode == ControllerMode::Continuous &&
+                            setup_.config.scheme == IntegratorScheme::RungeKutta4;
+    setup_.estimator->update(measuredQ_, rk4Average ? appliedTorque_ : torqueRecorded_);
+  }
+}
+
 void Simulator::recordRow(double t) {
   const Recording& r = recording_;
   row_[Recording::kTime] = t;
@@ -308,8 +358,10 @@ void Simulator::recordRow(double t) {
   }
   if (internals_.size() > 0) {
     setup_.controller->internals(internals_);
-    row_.tail(internals_.size()) = internals_;
+    row_.segment(r.firstInternalColumn(), internals_.size()) = internals_;
   }
+  if (estimatorColumns_ > 0)
+    setup_.estimator->recorded(x_.head(n_), x_.segment(n_, n_), row_.data() + row_.size() - estimatorColumns_);
   recording_.append(row_.data());
 }
 
@@ -352,13 +404,8 @@ SimulationStatus Simulator::step() {
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
 
   // One noise sample per control step (C12).
-  if (noisyFeedback_) {
-    const std::uint64_t sampleIndex = continuous ? k : k / static_cast<std::uint64_t>(stepsPerControl_);
-    for (int j = 0; j < n_; ++j) {
-      noiseQ_[j] = setup_.positionNoise.sample(sampleIndex, static_cast<std::uint64_t>(j));
-      noiseQd_[j] = setup_.velocityNoise.sample(sampleIndex, static_cast<std::uint64_t>(n_ + j));
-    }
-  }
+  if (noisyFeedback_) sampleNoise(k);
+  if (setup_.estimator && (continuous || stepIndex_ % stepsPerControl_ == 0)) updateEstimator();
   if (!continuous && stepIndex_ % stepsPerControl_ == 0) {
     // Sampled controller: evaluate, hold the torque for the period, update its state by forward Euler (a discrete
     // integrator at the control period).
@@ -409,6 +456,10 @@ SimulationStatus Simulator::step() {
   if (stepIndex_ >= totalSteps_) {
     // Final row at t_N, with the control law evaluated there.
     stagePlant_ = &activePlant(t1);
+    if (setup_.estimator && (continuous || stepIndex_ % stepsPerControl_ == 0)) {
+      if (noisyFeedback_) sampleNoise(static_cast<std::uint64_t>(stepIndex_));
+      updateEstimator();
+    }
     if (continuous) {
       evaluateController(t1, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
     } else {
