@@ -950,6 +950,9 @@ std::vector<ExportableChart> MainWindow::exportableCharts() const {
       out.push_back({views[i], tr("Robustness: %1").arg(views[i]->chart()->title()), QString::fromLatin1(stems[i]),
                      QStringLiteral("robustness")});
   }
+  if (tuneTab_)
+    out.push_back({tuneTab_->chartView(), tr("Tune: %1").arg(tuneTab_->chartView()->chart()->title()),
+                   QStringLiteral("tune_convergence"), QStringLiteral("tuning")});
   return out;
 }
 

@@ -49,6 +49,8 @@ class TuneTab : public QWidget {
   /// After a finished tuning: the scenario `armlab-cli run` reproduces the best cost with (the tuned controller only).
   const std::optional<Scenario>& bestCandidate() const { return bestCandidate_; }
   std::optional<double> bestCost() const { return bestCost_; }
+  /// The convergence plot, for the window's chart exports.
+  QChartView* chartView() const { return chartView_; }
   QString stopReason() const { return stopReason_; }
   /// Test access: choose the controller and which groups to tune, with their ranges.
   void selectController(int index);

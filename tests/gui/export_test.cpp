@@ -175,7 +175,8 @@ TEST(Exports, PngTakesTheChosenSizeAndResolution) {
 TEST(Exports, AllChartsAsOnePdfAndOneFigureIncludingIkAndLmi) {
   auto window = finishedComparison();
   const std::vector<armlab::gui::ExportableChart> charts = window->exportableCharts();
-  EXPECT_EQ(charts.size(), 6u + 2u + 1u + 3u);  // 3 quantities × 2 joints, IK joint and task-error, LMI γ, sweeps
+  // 3 quantities × 2 joints, IK joint and task-error, LMI γ, sweeps, tuning convergence
+  EXPECT_EQ(charts.size(), 6u + 2u + 1u + 3u + 1u);
   EXPECT_EQ(static_cast<int>(window->findChildren<QChartView*>().size()), static_cast<int>(charts.size()) + 1)
       << "a chart view besides the IAE bars is not exportable";
   ExportDir dir;
