@@ -118,7 +118,12 @@ std::uint64_t SimulationRunner::setParameter(int controller, const std::string& 
       error = "gain " + name + ": no controller " + std::to_string(controller + 1) + " in this run";
     } else {
       try {
-        runs_[static_cast<std::size_t>(controller)]->simulator->controller().parameters().set(name, value);
+        ParameterSet& parameters = runs_[static_cast<std::size_t>(controller)]->simulator->controller().parameters();
+        const int index = parameters.find(name);
+        // A structural parameter sizes the controller state the simulator integrates: never changed mid-run.
+        require(index < 0 || !parameters.specs()[static_cast<std::size_t>(index)].structural,
+                "gain " + name + " fixes the controller's state size: set it in the scenario");
+        parameters.set(name, value);
         applied.simulatedTime = runs_[static_cast<std::size_t>(controller)]->simulator->time();
       } catch (const std::exception& e) {
         error = e.what();

@@ -50,7 +50,7 @@ TEST(GaussianLayer, MatchesTheFormula) {
     const double d2 = std::pow(0.1 - c, 2) + std::pow(-0.2 - c, 2) + std::pow(0.3 - c, 2) + std::pow(0.05 - c, 2);
     EXPECT_NEAR(h[j], std::exp(-d2 / 0.5), 1e-13 * std::exp(-d2 / 0.5) + 1e-300);
   }
-  Vector wrong(3);
+  Vector wrong(1);  // one node has no spacing: the layer needs at least two
   EXPECT_THROW(gaussianRbfLayer(x, 1.5, 10.0, wrong), InputError);
 }
 
@@ -129,6 +129,65 @@ TEST(RbfController, WeightLawMakesTheLyapunovFunctionDecrease) {
   }
   vdot += sample.weights.dot(weightRate) / gammaW;
   EXPECT_NEAR(vdot, -0.5 * q * (e.squaredNorm() + de.squaredNorm()), 1e-9);
+}
+
+// Issue 14 item 4: include_friction = 1 adds the nominal F0(q̇) to τ and nothing else: at the same state, reference
+// and weights the two torques differ by exactly the friction model's F(q̇) (with friction, unlike the arm above).
+TEST(RbfController, IncludeFrictionAddsExactlyTheNominalFriction) {
+  const TwoLinkArm arm;  // the thesis arm with viscous and Coulomb friction (C2)
+  const Sample sample;
+  const ControlInput input{0.0, sample.q, sample.qd, sample.desired, sample.weights};
+  RbfCompensatedCtcController without(2), with(2);
+  EXPECT_DOUBLE_EQ(without.parameters().value("include_friction"), 0.0);  // default: Table 4.1, no F0
+  with.parameters().set("include_friction", 1.0);
+  without.reset(arm);
+  with.reset(arm);
+  Vector torqueWithout(2), torqueWith(2), rateWithout(without.stateSize()), rateWith(with.stateSize());
+  without.compute(input, torqueWithout, rateWithout);
+  with.compute(input, torqueWith, rateWith);
+  Vector friction(2);
+  arm.friction(sample.qd, friction);
+  ASSERT_GT(friction.cwiseAbs().minCoeff(), 1e-3);  // the check below means something
+  for (int i = 0; i < 2; ++i) EXPECT_NEAR(torqueWith[i] - torqueWithout[i], friction[i], 1e-12) << i;
+  EXPECT_EQ(rateWith, rateWithout);  // the weight law does not see the switch
+}
+
+// Issue 14 item 4: `nodes` sizes W (N×n) and the layer, and the torque's network term is −Wᵀh with the N-node h.
+TEST(RbfController, NodeCountSizesTheWeightsAndChangesTheTorque) {
+  const TwoLinkArm arm = frictionlessArm();
+  const Sample sample;
+  const auto torqueAt = [&](int nodes, const Vector& weights) {
+    RbfCompensatedCtcController controller(2);
+    controller.parameters().set("nodes", nodes);
+    controller.reset(arm);
+    EXPECT_EQ(controller.stateSize(), nodes * 2);
+    EXPECT_EQ(weights.size(), controller.stateSize());
+    Vector torque(2), rate(controller.stateSize());
+    controller.compute(ControlInput{0.0, sample.q, sample.qd, sample.desired, weights}, torque, rate);
+    return torque;
+  };
+  const auto weightsFor = [](int nodes) {
+    Vector w(nodes * 2);
+    for (int k = 0; k < w.size(); ++k) w[k] = 0.3 * std::sin(1.7 * k + 0.2);
+    return w;
+  };
+  const Vector seven = torqueAt(kNeuralNodes, weightsFor(kNeuralNodes));
+  EXPECT_TRUE(seven.isApprox(torqueAt(kNeuralNodes, sample.weights), 0.0));  // the default is the 7-node network
+  for (const int nodes : {3, 11}) {
+    const Vector weights = weightsFor(nodes);
+    const Vector torque = torqueAt(nodes, weights);
+    EXPECT_GT((torque - seven).norm(), 1e-6) << nodes;
+    // Independently: τ(W) − τ(0) = −Wᵀh, h from the layer with N entries on x = [e; ė].
+    Vector x(4), h(nodes);
+    x << sample.q - sample.desired.position, sample.qd - sample.desired.velocity;
+    gaussianRbfLayer(x, 1.5, 10.0, h);
+    const Vector network = torque - torqueAt(nodes, Vector::Zero(2 * nodes));
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(network[i], -weights.segment(i * nodes, nodes).dot(h), 1e-12) << nodes;
+  }
+  RbfCompensatedCtcController controller(2);
+  EXPECT_THROW(controller.parameters().set("nodes", 7.5), InputError);  // a whole number
+  EXPECT_THROW(controller.parameters().set("nodes", 1.0), InputError);  // at least 2
+  EXPECT_TRUE(controller.parameters().specs()[static_cast<std::size_t>(controller.parameters().find("nodes"))].structural);
 }
 
 TEST(HjiController, PrintedWeightLawKeepsTheNetworkSilent) {

@@ -18,7 +18,8 @@ void appendPerJointNames(std::vector<std::string>& names, const std::string& pre
 }  // namespace
 
 void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) {
-  require(h.size() == kNeuralNodes, "rbf layer: h must have 7 entries");
+  require(h.size() >= 2, "rbf layer: h must have at least 2 entries (one per node)");
+  const auto nodes = static_cast<int>(h.size());
   require(width > 0.0, "rbf layer: the width must be positive");
   // Every centre is c_j·(1, …, 1), so ‖x − c_j 1‖² = Σx² − 2 c_j Σx + m c_j²: two sums instead of seven passes over x
   // (the layer runs at every RK4 stage). The rounding is ε·(Σx² + m c_j²), far below what exp(−d/2b²) resolves.
@@ -31,7 +32,7 @@ void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) 
   }
   const double md = static_cast<double>(m);
   const double scale = -1.0 / (2.0 * width * width);
-  const double spacing = 2.0 * span / (kNeuralNodes - 1);
+  const double spacing = 2.0 * span / (nodes - 1);
   auto exponent = [&](int j) {
     const double centre = -span + spacing * j;
     // max(d, 0) with d first keeps a NaN distance NaN (max(0, NaN) would return 0, i.e. h = 1).
@@ -44,18 +45,18 @@ void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) 
   // Relative error: a few ulp per node on top of the sums' rounding (test GaussianLayer.RecurrenceMatchesTheFormula…).
   if (m == 0 || !std::isfinite(sum + sumSquares) || !(spacing > 0.0)) {
     // No input, NaN/inf in x, or a single centre: node by node.
-    for (int j = 0; j < kNeuralNodes; ++j) h[j] = std::exp(exponent(j));
+    for (int j = 0; j < nodes; ++j) h[j] = std::exp(exponent(j));
     return;
   }
   // The nearest centre to x is the one nearest to the mean of x (the minimiser of Σx² − 2cΣx + mc²).
-  const double nearestPosition = std::clamp((sum / md + span) / spacing, 0.0, kNeuralNodes - 1.0);
+  const double nearestPosition = std::clamp((sum / md + span) / spacing, 0.0, nodes - 1.0);
   const int nearest = static_cast<int>(nearestPosition + 0.5);  // round half up; ≥ 0 (lround was a libm call)
   const double peak = exponent(nearest);
   const double curvatureFactor = std::exp(2.0 * scale * md * spacing * spacing);
   h[nearest] = std::exp(peak);
-  if (nearest + 1 < kNeuralNodes) {
+  if (nearest + 1 < nodes) {
     double ratio = std::exp(exponent(nearest + 1) - peak);  // h_{j*+1}/h_{j*}
-    for (int j = nearest + 1; j < kNeuralNodes; ++j, ratio *= curvatureFactor) h[j] = h[j - 1] * ratio;
+    for (int j = nearest + 1; j < nodes; ++j, ratio *= curvatureFactor) h[j] = h[j - 1] * ratio;
   }
   if (nearest > 0) {
     double ratio = std::exp(exponent(nearest - 1) - peak);  // h_{j*−1}/h_{j*}
@@ -75,8 +76,12 @@ JointLyapunov jointLyapunov(double kp, double kv, double q) {
 // ------------------------------------------------------------------------------------- shared Gaussian network
 GaussianNetworkController::GaussianNetworkController(int dof)
     : Controller(dof), x_(Vector::Zero(2 * dof)), h_(Vector::Zero(kNeuralNodes)), output_(Vector::Zero(dof)) {
+  // C10: 7 nodes. Structural: N fixes the size of W, the integrated state, so it is set before a run.
+  nodes_ = parameters_.addStructural("nodes", kNeuralNodes, 2, 64,
+                                     "node count N of the Gaussian layer (W is N×n; set in the scenario); C10: 7");
   width_ = parameters_.addScalar("width", "", 10.0, 1e-3, 1e3, "Gaussian width b of h_j = exp(−‖x − c_j‖²/(2b²)); C10");
-  span_ = parameters_.addScalar("centre_span", "", 1.5, 1e-3, 1e3, "centres c_j evenly on [−span, span], 7 nodes; C10");
+  span_ = parameters_.addScalar("centre_span", "", 1.5, 1e-3, 1e3,
+                                "centres c_j evenly on [−span, span], one per node; C10");
   leakage_ = parameters_.addScalar("leakage", "1/s", 0.0, 0.0, 1e3,
                                    "σ-modification ν: adds −rate·ν·W to the weight law (0: the law as derived)");
   initialWeight_ =
@@ -93,11 +98,13 @@ void GaussianNetworkController::evaluateNetwork(const ControlInput& in) {
     x_[j] = in.position[j] - in.desired.position[j];      // e = q − q_d (4.67)
     x_[n + j] = in.velocity[j] - in.desired.velocity[j];  // ė
   }
+  const int nodeCount = nodes();
+  if (h_.size() != nodeCount) h_.setZero(nodeCount);  // only when `nodes` was set since the last evaluation
   gaussianRbfLayer(x_, parameters_.value(span_), parameters_.value(width_), h_);
   double sumSquares = 0.0;
   for (int i = 0; i < n; ++i) {
     double output = 0.0;
-    for (int j = 0; j < kNeuralNodes; ++j) {
+    for (int j = 0; j < nodeCount; ++j) {
       const double w = weight(in.state, j, i);
       output += w * h_[j];
       sumSquares += w * w;
@@ -119,6 +126,8 @@ RbfCompensatedCtcController::RbfCompensatedCtcController(int dof)
   learningRate_ = parameters_.addScalar("gamma_w", "", 20.0, 0.0, 1e6, "weight learning rate γ_w; C10");
   lyapunovQ_ = parameters_.addScalar("lyapunov_q", "", 50.0, 1e-6, 1e6,
                                      "Q = q·I in AᵀP + PA = −Q of the weight law; not in the thesis (our choice)");
+  includeFriction_ = parameters_.addScalar("include_friction", "", 0.0, 0.0, 1.0,
+                                           "0: no F0 in τ, as Table 4.1 (f̂ learns the friction); 1: τ adds F0(q̇)");
 }
 
 void RbfCompensatedCtcController::compute(const ControlInput& in, VectorRef torque, VectorRef stateDerivative) {
@@ -129,9 +138,11 @@ void RbfCompensatedCtcController::compute(const ControlInput& in, VectorRef torq
     servo_[j] = in.desired.acceleration[j] - parameters_.value(kv_ + j) * x_[n + j] -
                 parameters_.value(kp_ + j) * x_[j];
   }
-  // Table 4.1: τ = M0(q̈_d − kv ė − kp e) + C0 q̇ + G0 − f̂ (no F0: friction is part of what f̂ learns).
+  // Table 4.1: τ = M0(q̈_d − kv ė − kp e) + C0 q̇ + G0 − f̂ (no F0: friction is part of what f̂ learns);
+  // include_friction = 1 adds the nominal F0(q̇), as the CTC of (4.75) has it.
   velocity_ = in.velocity;
   torque = nominalData_.gravity - output_;
+  if (parameters_.value(includeFriction_) >= 0.5) torque += nominalData_.friction;
   multiplyAddInto(nominalData_.coriolis, velocity_, torque);
   multiplyAddInto(nominalData_.mass, servo_, torque);
 
@@ -144,9 +155,10 @@ void RbfCompensatedCtcController::compute(const ControlInput& in, VectorRef torq
   solveSymmetricPositiveInPlace(nominalData_.mass, massFactor_, rate_);  // (xᵀPB M0⁻¹)ᵀ = M0⁻¹ BᵀP x, M0 symmetric
   const double learningRate = parameters_.value(learningRate_);
   const double leakage = parameters_.value(leakage_);
+  const int nodeCount = nodes();
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < kNeuralNodes; ++j) {
-      stateDerivative[i * kNeuralNodes + j] = learningRate * (h_[j] * rate_[i] - leakage * weight(in.state, j, i));
+    for (int j = 0; j < nodeCount; ++j) {
+      stateDerivative[i * nodeCount + j] = learningRate * (h_[j] * rate_[i] - leakage * weight(in.state, j, i));
     }
   }
 }
@@ -165,7 +177,8 @@ void RbfCompensatedCtcController::internals(VectorRef values) const {
 
 std::string RbfCompensatedCtcController::note() const {
   return "The thesis prints no RBF weight law; this is the Lyapunov-consistent law of thesis-notes C10 with Q = q·I "
-         "(q = lyapunov_q, our choice). Weights start at initial_weight (0) and are learned online.";
+         "(q = lyapunov_q, our choice). Weights start at initial_weight (0) and are learned online. As Table 4.1, the "
+         "law has no nominal friction F0: friction is part of what f̂ learns (include_friction = 1 adds F0(q̇)).";
 }
 
 // -------------------------------------------------------------------------------- HJI neural controller (C9)
@@ -209,12 +222,13 @@ void HjiNeuralController::compute(const ControlInput& in, VectorRef torque, Vect
 
   const bool lyapunovLaw = parameters_.value(weightLaw_) >= 0.5;
   const double leakage = parameters_.value(leakage_);
+  const int nodeCount = nodes();
   for (int i = 0; i < n; ++i) {
     const double rate = parameters_.value(learningRate_ + i);
-    for (int j = 0; j < kNeuralNodes; ++j) {
+    for (int j = 0; j < nodeCount; ++j) {
       const double w = weight(in.state, j, i);
       // Printed: Ẇ = −L W. Lyapunov: Ẇ = −L (σ sᵀ + ν W), which cancels sᵀW̃ᵀσ in V̇.
-      stateDerivative[i * kNeuralNodes + j] = lyapunovLaw ? -rate * (h_[j] * surface_[i] + leakage * w) : -rate * w;
+      stateDerivative[i * nodeCount + j] = lyapunovLaw ? -rate * (h_[j] * surface_[i] + leakage * w) : -rate * w;
     }
   }
 }

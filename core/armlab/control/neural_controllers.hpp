@@ -1,19 +1,22 @@
 #pragma once
 // The neural-network baselines of Table 4.1: RBF-compensated CTC (C10) and the HJI neural controller (C9).
 //
-// Both use the error e = q − q_d of (4.67) and a Gaussian RBF layer on x = [e; ė] (2n inputs): N = 7 nodes whose
-// centres put every input at the same value c_j ∈ [−span, span], h_j = exp(−‖x − c_j·1‖² / (2b²)) (C10). The weight
-// matrix W (N×n) is the controller state the simulator integrates, stored column by column (joint by joint).
+// Both use the error e = q − q_d of (4.67) and a Gaussian RBF layer on x = [e; ė] (2n inputs): N nodes (parameter
+// `nodes`, C10: 7) whose centres put every input at the same value c_j = −span + 2·span·j/(N − 1), j = 0 … N − 1
+// (parameter `centre_span`), h_j = exp(−‖x − c_j·1‖² / (2b²)) (parameter `width` = b) (C10). The weight matrix
+// W (N×n) is the controller state the simulator integrates, stored column by column (joint by joint); N is therefore
+// a structural parameter (ParameterSpec::structural), set before a run.
 #include <vector>
 
 #include "armlab/control/registry.hpp"
 
 namespace armlab {
 
-/// Number of Gaussian nodes of both networks (C10: 7 centres).
+/// Default number of Gaussian nodes of both networks (C10: 7 centres); parameter `nodes` changes it.
 inline constexpr int kNeuralNodes = 7;
 
-/// h (nodes) of the Gaussian layer at input x; centres evenly spaced on [−span, span], width b.
+/// h (one entry per node, h.size() ≥ 2 nodes) of the Gaussian layer at input x; centres evenly spaced on
+/// [−span, span], width b.
 void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h);
 
 /// Solves AᵀP + PA = −q·I for one joint's A = [[0, 1], [−kp, −kv]] (kp, kv > 0) in closed form:
@@ -25,7 +28,9 @@ JointLyapunov jointLyapunov(double kp, double kv, double q);
 /// state, W(0) = initial_weight, and the network output Wᵀh.
 class GaussianNetworkController : public Controller {
  public:
-  int stateSize() const override { return kNeuralNodes * dof_; }
+  int stateSize() const override { return nodes() * dof_; }
+  /// N, the node count (parameter `nodes`).
+  int nodes() const { return static_cast<int>(parameters_.value(nodes_)); }
   void initialState(VectorRef state) const override;
 
  protected:
@@ -33,17 +38,20 @@ class GaussianNetworkController : public Controller {
   /// Fills x_ = [e; ė], h_ = h(x_), output_ = Wᵀh_ and weightNorm_ from the input.
   void evaluateNetwork(const ControlInput& input);
   /// W entry (node, joint) of the state vector.
-  static double weight(ConstVectorRef state, int node, int joint) { return state[joint * kNeuralNodes + node]; }
+  double weight(ConstVectorRef state, int node, int joint) const { return state[joint * nodes() + node]; }
 
-  int width_, span_, leakage_, initialWeight_;
+  int nodes_, width_, span_, leakage_, initialWeight_;
   Vector x_, h_, output_;
   double weightNorm_ = 0.0;
 };
 
 /// RBF-network compensated CTC (Table 4.1 "RBF [21]", thesis C10):
-///   τ = M0(q̈_d − kv ė − kp e) + C0 q̇ + G0 − f̂,  f̂ = Wᵀh(x),  Ẇ = γ_w h xᵀ P B M0⁻¹ (− γ_w ν W, optional leakage)
+///   τ = M0(q̈_d − kv ė − kp e) + C0 q̇ + G0 [+ F0(q̇)] − f̂,  f̂ = Wᵀh(x),
+///   Ẇ = γ_w h xᵀ P B M0⁻¹ (− γ_w ν W, optional leakage)
 /// with AᵀP + PA = −Q, Q = q·I, B = [0; I]. The thesis prints no update law; this one makes
-/// V = ½xᵀPx + tr(W̃ᵀW̃)/(2γ_w) non-increasing up to the approximation error.
+/// V = ½xᵀPx + tr(W̃ᵀW̃)/(2γ_w) non-increasing up to the approximation error. Table 4.1's law has no F0 term:
+/// by default (include_friction = 0) the nominal friction is left out and is part of what f̂ learns;
+/// include_friction = 1 adds the nominal model's F0(q̇) to τ, so f̂ learns only the rest.
 class RbfCompensatedCtcController final : public GaussianNetworkController {
  public:
   explicit RbfCompensatedCtcController(int dof);
@@ -56,7 +64,7 @@ class RbfCompensatedCtcController final : public GaussianNetworkController {
   std::string note() const override;
 
  private:
-  int kp_, kv_, learningRate_, lyapunovQ_;
+  int kp_, kv_, learningRate_, lyapunovQ_, includeFriction_;
   Vector servo_, rate_, velocity_;
   Eigen::LLT<Matrix> massFactor_;
 };

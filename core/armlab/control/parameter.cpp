@@ -24,6 +24,13 @@ int ParameterSet::addScalar(const std::string& name, const std::string& unit, do
   return size() - 1;
 }
 
+int ParameterSet::addStructural(const std::string& name, int defaultValue, int minimum, int maximum,
+                                const std::string& description) {
+  const int index = addScalar(name, "", defaultValue, minimum, maximum, description);
+  specs_[static_cast<std::size_t>(index)].structural = true;
+  return index;
+}
+
 int ParameterSet::find(const std::string& name) const {
   for (int i = 0; i < size(); ++i)
     if (specs_[i].name == name) return i;
@@ -43,6 +50,11 @@ void ParameterSet::set(int index, double value) {
     std::ostringstream message;
     message << "parameter " << spec.name << " = " << value << " is outside its range [" << spec.minimum << ", "
             << spec.maximum << "]" << (spec.unit.empty() ? "" : " " + spec.unit);
+    throw InputError(message.str());
+  }
+  if (spec.structural && value != std::round(value)) {
+    std::ostringstream message;
+    message << "parameter " << spec.name << " = " << value << " must be a whole number";
     throw InputError(message.str());
   }
   values_[index] = value;

@@ -15,6 +15,9 @@ struct ParameterSpec {
   double minimum = 0;       ///< inclusive lower bound accepted from a user
   double maximum = 0;       ///< inclusive upper bound accepted from a user
   std::string description;  ///< one line for tooltips, citing the thesis equation
+  /// A whole number that fixes the controller's state size (the RBF node count): set before a run (scenario file,
+  /// scenario editor), never while one runs — the gain panel shows it read-only and a running simulation refuses it.
+  bool structural = false;
 };
 
 /// Holds the specs and the current values of a controller's parameters; validates every change.
@@ -27,13 +30,17 @@ class ParameterSet {
   int addScalar(const std::string& name, const std::string& unit, double defaultValue, double minimum, double maximum,
                 const std::string& description);
 
+  /// Adds a structural scalar (ParameterSpec::structural): a whole number in [minimum, maximum], no unit.
+  int addStructural(const std::string& name, int defaultValue, int minimum, int maximum, const std::string& description);
+
   const std::vector<ParameterSpec>& specs() const { return specs_; }
   int size() const { return static_cast<int>(specs_.size()); }
   /// Index of `name`, or −1.
   int find(const std::string& name) const;
   double value(int index) const { return values_[index]; }
   double value(const std::string& name) const;
-  /// Sets a value; throws InputError naming the parameter and its range if `value` is NaN or out of range.
+  /// Sets a value; throws InputError naming the parameter and its range if `value` is NaN or out of range, or not a
+  /// whole number for a structural parameter.
   void set(int index, double value);
   void set(const std::string& name, double value);
   /// Sets every parameter of a per-joint group (or a scalar) to `value`.

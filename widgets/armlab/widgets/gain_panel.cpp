@@ -159,6 +159,15 @@ void GainPanel::setControllers(const std::vector<ControllerParameters>& controll
       spin->setKeyboardTracking(false);
       spin->setMinimumWidth(84);
       spin->setToolTip(tip);
+      if (spec.structural) {
+        // A structural parameter (the RBF node count) sizes the controller's state: shown, not changed mid-run.
+        const QString fixed = tr("%1 fixes the controller's state size: set it in the scenario (editor or file)\n")
+                                  .arg(name);
+        label->setToolTip(fixed + tip);
+        slider->setEnabled(false);
+        spin->setEnabled(false);
+        spin->setToolTip(fixed + tip);
+      }
       grid->addWidget(label, row, 0);
       grid->addWidget(slider, row, 1);
       grid->addWidget(spin, row, 2);
@@ -263,7 +272,7 @@ void GainPanel::setValue(int controller, const QString& name, double value) {
 
 void GainPanel::restoreDefaults(int controller) {
   for (Row& row : rows_) {
-    if (row.controller != controller) continue;
+    if (row.controller != controller || row.spec.structural) continue;
     const double before = row.spin->value();
     row.span = spanAround(row.spec, row.defaultValue);
     show(row, row.defaultValue);
