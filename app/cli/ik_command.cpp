@@ -50,13 +50,17 @@ const char* const kIkUsage = R"(usage:
   armlab-cli ik --preset NAME [--csv FILE] [--json]
   armlab-cli ik --scenario FILE.json [--csv FILE] [--json]
   armlab-cli ik --model NAME --target X,Y,Z[,ROLL,PITCH,YAW] [--position-only] [--solver NAME]
-                [--q0 Q1,...] [--tolerance T] [--max-iterations N] [--time-budget S] [--seed N] [--json] [--csv FILE]
+                [--q0 Q1,...] [--tolerance T] [--max-iterations N] [--time-budget S] [--seed N] [--damping L]
+                [--full-steps] [--json] [--csv FILE]
   armlab-cli ik --model NAME --trajectory scara_3_49|scara_3_56|point [--point V1,...] --method NAME
                 [--duration S] [--start S] [--step S] [--integrator rk4|rosenbrock2] [--gain K] [--q0 Q1,...]
                 [--json] [--csv FILE]
 
 Point IK solves FK(q) = target (full pose, or position only) and reports status, joints, residual and iterations;
-without ROLL,PITCH,YAW the target is position-only. Trajectory IK integrates a closed-loop method of chapter 3
+without ROLL,PITCH,YAW the target is position-only. --damping L: lambda of the dls solver (2.17), default 0.1.
+--full-steps: the jacobian_transpose, pseudo_inverse and dls solvers take the full steps of (2.10), (2.13), (2.17)
+instead of halving each until the residual decreases (the default line search); the best iterate is reported.
+Trajectory IK integrates a closed-loop method of chapter 3
 along a Cartesian reference (--gain: K of the dls / pseudo_inverse / dls_nakamura / dls_fuzzy loops); 'point' holds --point (task axes: planar x,y; scara x,y,z,yaw; others x,y,z).
 Closed-loop methods: fuzzy_pd (Table 3.1 PD-fuzzy), fuzzy_pd_t2 (its interval type-2 version, Karnik-Mendel),
 dls (fixed lambda), dls_nakamura (lambda from the manipulability, Nakamura's rule), dls_fuzzy (lambda from fuzzy
@@ -65,9 +69,17 @@ rules on the manipulability and the error norm), pseudo_inverse, smc_pd, novakov
   {"model": "scara", "method": "dls_fuzzy", "q0": [0, 1.5708, 1, 0], "duration": 6, "step": 1e-4, "gain": 10,
    "trajectory": {"kind": "line", "from": [..], "to": [..], "period": 4},   (or scara_3_49, scara_3_56, point)
    "damping": {"lambda": 0.1, "lambda_min": 0, "lambda_max": 0.1, "manipulability_threshold": 0.1, "error_scale": 0.05},
-   "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1},
+   "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1, "mapping": "dls"},   (mapping dls or transpose)
+   "smc": {"kp": 500, "kd": 10, "switching_gain": 500, "boundary_layer": 0.01, "beta": 50},   (smc_pd, C6)
+   "novakovic": {"alpha": 50, "delta": 10, "denominator": "burton_zinober", "epsilon": 0.01},   (or "spong")
+   "initial_velocity": [0, 0, 0, 0],   (start joint rate of smc_pd / novakovic; default at rest)
    "noise": {"target": 0.01, "joints": 0.01, "seed": 1},
    "start": 0, "record_interval": 1e-3, "integrator": "rk4", "convergence_tolerance": 1e-3}
+  The SCARA kinds take "trajectory": {"kind": "scara_3_56", "constants": {"link1_offset": 1.0472,
+   "absolute_offset": 1.5708, "amplitude": 0.1, "frequency": 7, "cosine_amplitude": -0.5236, "z_start": 1,
+   "z_rate": 1.1}}: theta1 = link1_offset + amplitude sin(frequency t), theta1 + theta2 = absolute_offset +
+   amplitude sin(frequency t) + cosine_amplitude cos t, z = z_start + z_rate t; any key left out keeps the
+   kind's value ((3.49): cosine_amplitude 0.1, z_rate 0.1; (3.56): -pi/6, 1.1).
   (manipulability_threshold defaults to 10 % of the model's largest manipulability; docs/kinematics.md.)
 The CSV (written atomically) holds the sampled run(s) in long format; --json prints a JSON summary.
 Exit status: 0 converged / run completed, 3 not converged / run stopped, 2 bad input.)";
@@ -76,7 +88,8 @@ struct IkArguments {
   bool listModels = false, listSolvers = false, listMethods = false, listPresets = false;
   std::string preset, model, solver = "lm_restarts", trajectory, method = "smc_pd", integrator = "rk4";
   std::vector<double> target, q0, point;
-  bool positionOnly = false, json = false;
+  bool positionOnly = false, json = false, fullSteps = false;
+  double damping = 0.1;
   std::string csvPath, scenarioPath;
   double tolerance = 1e-6, timeBudget = 0.05, duration = 10.0, start = 0.0, step = -1.0, gain = 1.0;
   int maxIterations = 200;
@@ -103,6 +116,8 @@ IkArguments parseIkArguments(const std::vector<std::string>& args) {
     else if (a == "--q0") parsed.q0 = parseNumberList(value(), a);
     else if (a == "--point") parsed.point = parseNumberList(value(), a);
     else if (a == "--position-only") parsed.positionOnly = true;
+    else if (a == "--full-steps") parsed.fullSteps = true;
+    else if (a == "--damping") parsed.damping = parseNumber(value(), a, 1e-9, 10.0);
     else if (a == "--tolerance") parsed.tolerance = parseNumber(value(), a, 1e-15, 1.0);
     else if (a == "--max-iterations") parsed.maxIterations = static_cast<int>(parseInteger(value(), a, 1, 1'000'000));
     else if (a == "--time-budget") parsed.timeBudget = parseNumber(value(), a, 1e-6, 3600.0);
@@ -171,6 +186,13 @@ int runPointIk(const IkArguments& parsed, const KinematicChain& chain) {
   options.maxIterations = parsed.maxIterations;
   options.timeBudget = parsed.timeBudget;
   options.seed = parsed.seed;
+  options.damping = parsed.damping;
+  options.lineSearch = !parsed.fullSteps;
+  // The lm solvers accept only steps that lower the residual: there is no full-step variant to switch to.
+  require(!parsed.fullSteps || parsed.solver == "jacobian_transpose" || parsed.solver == "pseudo_inverse" ||
+              parsed.solver == "dls",
+          "--full-steps applies to the solvers jacobian_transpose, pseudo_inverse and dls, not " +
+              quoteInput(parsed.solver));
   const bool positionOnly = parsed.positionOnly || parsed.target.size() == 3;
   // A position target on the planar arm constrains (x, y) only (its natural task); otherwise the position rows.
   options.weights = TaskWeights::Ones();

@@ -39,22 +39,23 @@ class SetpointTrajectory final : public CartesianTrajectory {
 
 class ScaraThesisTrajectory final : public CartesianTrajectory {
  public:
-  ScaraThesisTrajectory(const ScaraParameters& parameters, double cosineAmplitude, double zSlope, std::string text)
-      : parameters_(parameters), cosineAmplitude_(cosineAmplitude), zSlope_(zSlope), text_(std::move(text)) {}
+  ScaraThesisTrajectory(const ScaraParameters& parameters, const ScaraTrajectoryConstants& constants, std::string text)
+      : parameters_(parameters), k_(constants), text_(std::move(text)) {}
   std::vector<TaskAxis> axes() const override { return {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw}; }
   std::string description() const override { return text_; }
 
   void evaluate(double t, VectorRef position, VectorRef velocity, VectorRef acceleration) const override {
     // a = θ1_d (link-1 angle), b = θ1_d + θ2_d (link-2 absolute angle), with exact derivatives.
-    const double a = std::numbers::pi / 3 + 0.1 * std::sin(7 * t);
-    const double da = 0.7 * std::cos(7 * t);
-    const double dda = -4.9 * std::sin(7 * t);
-    const double b = std::numbers::pi / 2 + 0.1 * std::sin(7 * t) + cosineAmplitude_ * std::cos(t);
-    const double db = 0.7 * std::cos(7 * t) - cosineAmplitude_ * std::sin(t);
-    const double ddb = -4.9 * std::sin(7 * t) - cosineAmplitude_ * std::cos(t);
+    const double w = k_.frequency, A = k_.amplitude, c = k_.cosineAmplitude;
+    const double a = k_.link1Offset + A * std::sin(w * t);
+    const double da = A * w * std::cos(w * t);
+    const double dda = -A * w * w * std::sin(w * t);
+    const double b = k_.absoluteOffset + A * std::sin(w * t) + c * std::cos(t);
+    const double db = da - c * std::sin(t);
+    const double ddb = dda - c * std::cos(t);
     const double l1 = parameters_.l11, l2 = parameters_.l2;
-    position << l1 * std::cos(a) + l2 * std::cos(b), l1 * std::sin(a) + l2 * std::sin(b), 1.0 + zSlope_ * t, b;
-    velocity << -l1 * std::sin(a) * da - l2 * std::sin(b) * db, l1 * std::cos(a) * da + l2 * std::cos(b) * db, zSlope_,
+    position << l1 * std::cos(a) + l2 * std::cos(b), l1 * std::sin(a) + l2 * std::sin(b), k_.zStart + k_.zRate * t, b;
+    velocity << -l1 * std::sin(a) * da - l2 * std::sin(b) * db, l1 * std::cos(a) * da + l2 * std::cos(b) * db, k_.zRate,
         db;
     acceleration << -l1 * (std::cos(a) * da * da + std::sin(a) * dda) - l2 * (std::cos(b) * db * db + std::sin(b) * ddb),
         l1 * (-std::sin(a) * da * da + std::cos(a) * dda) + l2 * (-std::sin(b) * db * db + std::cos(b) * ddb), 0.0,
@@ -62,11 +63,11 @@ class ScaraThesisTrajectory final : public CartesianTrajectory {
   }
 
   std::optional<Vector> referenceJoints(double t) const override {
-    const double a = std::numbers::pi / 3 + 0.1 * std::sin(7 * t);
-    const double b = std::numbers::pi / 2 + 0.1 * std::sin(7 * t) + cosineAmplitude_ * std::cos(t);
+    const double a = k_.link1Offset + k_.amplitude * std::sin(k_.frequency * t);
+    const double b = k_.absoluteOffset + k_.amplitude * std::sin(k_.frequency * t) + k_.cosineAmplitude * std::cos(t);
     Vector q(4);
     // thesis E10: Z = L12 + d3 − L4, so d3 = z − L12 + L4.
-    q << a, b - a, 1.0 + zSlope_ * t - parameters_.l12 + parameters_.l4, 0.0;
+    q << a, b - a, k_.zStart + k_.zRate * t - parameters_.l12 + parameters_.l4, 0.0;
     return q;
   }
 
@@ -76,8 +77,7 @@ class ScaraThesisTrajectory final : public CartesianTrajectory {
 
  private:
   ScaraParameters parameters_;
-  double cosineAmplitude_;
-  double zSlope_;
+  ScaraTrajectoryConstants k_;
   std::string text_;
 };
 
@@ -135,13 +135,30 @@ std::unique_ptr<CartesianTrajectory> makeCartesianSetpoint(const std::vector<Tas
   return std::make_unique<SetpointTrajectory>(axes, point);
 }
 
+ScaraTrajectoryConstants scaraConstants349() { return {}; }
+
+ScaraTrajectoryConstants scaraConstants356() {
+  ScaraTrajectoryConstants constants;
+  constants.cosineAmplitude = -std::numbers::pi / 6;  // (3.57): θ2_d = (π/6)(1 − cos t), zero at t = 2kπ (E12)
+  constants.zRate = 1.1;                              // (3.58)
+  return constants;
+}
+
+std::unique_ptr<CartesianTrajectory> makeScaraTrajectory(const ScaraTrajectoryConstants& constants,
+                                                         const std::string& label, const ScaraParameters& parameters) {
+  for (double value : {constants.link1Offset, constants.absoluteOffset, constants.amplitude, constants.frequency,
+                       constants.cosineAmplitude, constants.zStart, constants.zRate})
+    require(std::isfinite(value), "SCARA trajectory: every constant must be finite");
+  return std::make_unique<ScaraThesisTrajectory>(parameters, constants, label);
+}
+
 std::unique_ptr<CartesianTrajectory> makeScaraTrajectory349(const ScaraParameters& parameters) {
-  return std::make_unique<ScaraThesisTrajectory>(parameters, 0.1, 0.1, "SCARA nonsingular, thesis (3.49)-(3.51)");
+  return makeScaraTrajectory(scaraConstants349(), "SCARA nonsingular, thesis (3.49)-(3.51)", parameters);
 }
 
 std::unique_ptr<CartesianTrajectory> makeScaraTrajectory356(const ScaraParameters& parameters) {
-  return std::make_unique<ScaraThesisTrajectory>(parameters, -std::numbers::pi / 6, 1.1,
-                                                 "SCARA singular pass, thesis (3.56)-(3.58) (E12: t = 2k pi)");
+  return makeScaraTrajectory(scaraConstants356(), "SCARA singular pass, thesis (3.56)-(3.58) (E12: t = 2k pi)",
+                             parameters);
 }
 
 }  // namespace armlab

@@ -2,6 +2,7 @@
 // Task-space references for the closed-loop IK methods of thesis chapter 3: a pure function of time with
 // position, velocity and acceleration in task coordinates (KDL trajectory Pos/Vel/Acc, style.md §3).
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -50,5 +51,26 @@ std::unique_ptr<CartesianTrajectory> makeCartesianLine(const std::vector<TaskAxi
 /// printed formulas; for (3.56) θ2_d = (π/6)(1 − cos t) vanishes at t = 2kπ (E12). Axes (x, y, z, yaw).
 std::unique_ptr<CartesianTrajectory> makeScaraTrajectory349(const ScaraParameters& parameters = {});
 std::unique_ptr<CartesianTrajectory> makeScaraTrajectory356(const ScaraParameters& parameters = {});
+
+/// The constants of those references, in general form:
+///   θ1_d = a0 + A sin ωt,  θ1_d + θ2_d = b0 + A sin ωt + c cos t,  z_d = z0 + v t.
+/// (3.49): a0 = π/3, b0 = π/2, A = 0.1, ω = 7, c = 0.1, z0 = 1, v = 0.1; (3.56): the same with c = −π/6, v = 1.1.
+struct ScaraTrajectoryConstants {
+  double link1Offset = std::numbers::pi / 3;     ///< a0 (rad)
+  double absoluteOffset = std::numbers::pi / 2;  ///< b0 (rad)
+  double amplitude = 0.1;                        ///< A (rad)
+  double frequency = 7.0;                        ///< ω (rad/s)
+  double cosineAmplitude = 0.1;                  ///< c (rad)
+  double zStart = 1.0;                           ///< z0 (m)
+  double zRate = 0.1;                            ///< v (m/s)
+};
+/// The constants of (3.49)–(3.51) and of (3.56)–(3.58).
+ScaraTrajectoryConstants scaraConstants349();
+ScaraTrajectoryConstants scaraConstants356();
+/// The SCARA reference with any constants (`label` names it in the description). Throws InputError on a
+/// non-finite constant.
+std::unique_ptr<CartesianTrajectory> makeScaraTrajectory(const ScaraTrajectoryConstants& constants,
+                                                         const std::string& label,
+                                                         const ScaraParameters& parameters = {});
 
 }  // namespace armlab

@@ -155,7 +155,8 @@ class ClosedLoopSystem {
       dampingRule_.emplace(options.dampingMin, options.dampingMax, options.manipulabilityThreshold,
                            options.dampingErrorScale);
     }
-    damping_ = usesDlsMap(options.method) ? options.dlsDamping : std::numeric_limits<double>::quiet_NaN();
+    const bool transposeMap = isFuzzyPd(options.method) && options.fuzzyMapping == FuzzyMapping::transpose;
+    damping_ = usesDlsMap(options.method) && !transposeMap ? options.dlsDamping : std::numeric_limits<double>::quiet_NaN();
     targetOffset_ = Vector::Zero(reference.dimension());
     jointOffset_ = Vector::Zero(chain.dof());
     xTrue_.resize(m_);
@@ -270,7 +271,11 @@ class ClosedLoopSystem {
   }
 
   void fuzzyRates() {
-    updateDampedInverse();
+    if (options_.fuzzyMapping == FuzzyMapping::transpose) {
+      dampedInverse_ = jacobian_.transpose();  // q̇ = Jᵀ U, the map of (2.10)
+    } else {
+      updateDampedInverse();  // C5: q̇ = J_DLS⁺ U
+    }
     loopMatrix_.noalias() = jacobian_ * dampedInverse_;  // P: ẋ = P U
     // thesis C5: ė = ẋ_d − J q̇ = ẋ_d − P U(e, ė) is an algebraic loop (kF kd = 6 > 1, so a delayed ė limit-cycles).
     // Solve g(ė) = ė − ẋ_d + P U(e, ė) = 0 by damped Newton; U is monotone in ė, so g has one root when P ≈ I.
@@ -298,7 +303,7 @@ class ClosedLoopSystem {
     }
     for (int i = 0; i < m_; ++i) command_[i] = fuzzyOutput(i, errorDot[i]);
     errorDot_ = errorDot;
-    qDot_.noalias() = dampedInverse_ * command_;  // C5: q̇ = DLS(λ)·U
+    qDot_.noalias() = dampedInverse_ * command_;  // C5: q̇ = DLS(λ)·U (or Jᵀ U)
   }
 
   void dlsRates() {

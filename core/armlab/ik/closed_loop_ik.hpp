@@ -2,7 +2,7 @@
 // Closed-loop IK of thesis chapter 3: the IK problem restated as tracking control of a fictitious joint-space
 // system, integrated through time along a Cartesian reference.
 //
-//   fuzzy_pd  (§3.2, C4, C5)  q̇ = J_DLS⁺ U,  U_i = kF · fuzzy(ke e_i, kd ė_i),  ė = ẋ_d − J q̇ (algebraic loop,
+//   fuzzy_pd  (§3.2, C4, C5)  q̇ = J_DLS⁺ U (or Jᵀ U: fuzzyMapping),  U_i = kF · fuzzy(ke e_i, kd ė_i),  ė = ẋ_d − J q̇ (algebraic loop,
 //                             solved within each evaluation), J_DLS⁺ = (JᵀJ + λ² I)⁻¹ Jᵀ, λ = 0.1.
 //   dls       (2.17)           q̇ = J_DLS⁺ (ẋ_d + K e): the DLS comparator of §3.2.1, continuous-time, gain K.
 //   pseudo_inverse (2.13, E5)  q̇ = J⁺ (ẋ_d + K e): the method whose joint rates blow up at singularities.
@@ -40,6 +40,10 @@ const char* toString(ClosedLoopIntegrator integrator);
 
 enum class NovakovicDenominator { burton_zinober, spong };
 
+/// The map from the fuzzy command U to joint rates in fuzzy_pd / fuzzy_pd_t2: dls, q̇ = J_DLS⁺ U (thesis C5, the
+/// default), or transpose, q̇ = Jᵀ U (the Jacobian-transpose map of (2.10), no inverse and no λ).
+enum class FuzzyMapping { dls, transpose };
+
 struct ClosedLoopOptions {
   ClosedLoopMethod method = ClosedLoopMethod::smc_pd;
   ClosedLoopIntegrator integrator = ClosedLoopIntegrator::rk4;
@@ -51,6 +55,7 @@ struct ClosedLoopOptions {
 
   // fuzzy_pd (thesis C4, C5; §3.2.1 gains)
   double fuzzyKe = 0.3, fuzzyKd = 0.2, fuzzyKf = 30.0;
+  FuzzyMapping fuzzyMapping = FuzzyMapping::dls;
   double dlsDamping = 0.1;  ///< λ of J_DLS⁺ for fuzzy_pd and dls
   // dls / pseudo_inverse comparators
   double clikGain = 1.0;    ///< K (1/s)
@@ -71,7 +76,7 @@ struct ClosedLoopOptions {
   double targetNoise = 0.0;  ///< amplitude of the uniform noise on x_d (task units)
   double jointNoise = 0.0;   ///< amplitude of the uniform noise on the measured joints (rad or m)
   std::uint64_t noiseSeed = 1;
-  /// Initial joint velocity for the second-order methods (empty: at rest).
+  /// Initial joint velocity (start joint rate) for the second-order methods smc_pd, novakovic (empty: at rest).
   Vector initialVelocity;
 };
 

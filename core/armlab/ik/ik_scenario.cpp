@@ -87,7 +87,8 @@ IkScenario parseIkScenario(const std::string& content) {
   require(root.is_object(), kOwner + ": the top level must be an object");
   rejectUnknownKeys(root,
                     {"model", "method", "trajectory", "q0", "start", "duration", "step", "record_interval",
-                     "integrator", "convergence_tolerance", "gain", "damping", "fuzzy", "noise"},
+                     "integrator", "convergence_tolerance", "gain", "damping", "fuzzy", "smc", "novakovic",
+                     "initial_velocity", "noise"},
                     "", kOwner);
   IkScenario scenario;
   require(root.contains("model") && root.at("model").is_string(), kOwner + ": model (a string) is required");
@@ -108,10 +109,35 @@ IkScenario parseIkScenario(const std::string& content) {
   // A negative or zero gain turns the correction around: the error grows instead of converging.
   options.clikGain = number(root, "", "gain", options.clikGain, 0.0, 1e6, true);
   scenario.q0 = numbers(root, "", "q0");
+  // The start joint rate θ̇(0) of the second-order loops (C6 starts at rest); its size is checked against the model.
+  const std::vector<double> initialVelocity = numbers(root, "", "initial_velocity");
+  if (!initialVelocity.empty()) {
+    require(stiff, kOwner + ": initial_velocity applies to the second-order methods smc_pd and novakovic only");
+    options.initialVelocity = Eigen::Map<const Vector>(initialVelocity.data(), static_cast<Eigen::Index>(initialVelocity.size()));
+  }
 
   if (root.contains("trajectory")) {
-    const Json& trajectory = section(root, "trajectory", {"kind", "point", "from", "to", "period"});
+    const Json& trajectory = section(root, "trajectory", {"kind", "point", "from", "to", "period", "constants"});
     scenario.trajectory = text(trajectory, "trajectory", "kind", "point", {"scara_3_49", "scara_3_56", "point", "line"});
+    if (trajectory.contains("constants")) {
+      require(scenario.trajectory == "scara_3_49" || scenario.trajectory == "scara_3_56",
+              kOwner + ": trajectory.constants applies to the kinds scara_3_49 and scara_3_56 only");
+      const Json& given = trajectory.at("constants");
+      const std::string path = "trajectory.constants";
+      require(given.is_object(), kOwner + ": " + path + " must be an object");
+      rejectUnknownKeys(given, {"link1_offset", "absolute_offset", "amplitude", "frequency", "cosine_amplitude",
+                                "z_start", "z_rate"}, path, kOwner);
+      ScaraTrajectoryConstants& k = scenario.constants.emplace(
+          scenario.trajectory == "scara_3_56" ? scaraConstants356() : scaraConstants349());
+      // θ1_d = a0 + A sin ωt, θ1_d + θ2_d = b0 + A sin ωt + c cos t, z_d = z0 + v t ((3.49)–(3.51), (3.56)–(3.58)).
+      k.link1Offset = number(given, path, "link1_offset", k.link1Offset, -10.0, 10.0);
+      k.absoluteOffset = number(given, path, "absolute_offset", k.absoluteOffset, -10.0, 10.0);
+      k.amplitude = number(given, path, "amplitude", k.amplitude, -10.0, 10.0);
+      k.frequency = number(given, path, "frequency", k.frequency, 0.0, 1e3);
+      k.cosineAmplitude = number(given, path, "cosine_amplitude", k.cosineAmplitude, -10.0, 10.0);
+      k.zStart = number(given, path, "z_start", k.zStart, -100.0, 100.0);
+      k.zRate = number(given, path, "z_rate", k.zRate, -100.0, 100.0);
+    }
     scenario.point = numbers(trajectory, "trajectory", "point");
     scenario.from = numbers(trajectory, "trajectory", "from");
     scenario.to = numbers(trajectory, "trajectory", "to");
@@ -130,7 +156,9 @@ IkScenario parseIkScenario(const std::string& content) {
     options.dampingErrorScale = number(damping, "damping", "error_scale", options.dampingErrorScale, 0.0, 1e6, true);
   }
   if (root.contains("fuzzy")) {
-    const Json& fuzzy = section(root, "fuzzy", {"ke", "kd", "kf", "footprint"});
+    const Json& fuzzy = section(root, "fuzzy", {"ke", "kd", "kf", "footprint", "mapping"});
+    options.fuzzyMapping = text(fuzzy, "fuzzy", "mapping", "dls", {"dls", "transpose"}) == "dls" ? FuzzyMapping::dls
+                                                                                              : FuzzyMapping::transpose;
     options.fuzzyKe = number(fuzzy, "fuzzy", "ke", options.fuzzyKe, 0.0, 1e6, true);
     options.fuzzyKd = number(fuzzy, "fuzzy", "kd", options.fuzzyKd, 0.0, 1e6);
     options.fuzzyKf = number(fuzzy, "fuzzy", "kf", options.fuzzyKf, 0.0, 1e6, true);
@@ -139,6 +167,28 @@ IkScenario parseIkScenario(const std::string& content) {
     options.footprint = number(fuzzy, "fuzzy", "footprint", options.footprint, 0.0, limit);
     require(options.footprint < limit, kOwner + ": fuzzy.footprint = " + formatNumber(options.footprint) +
                                            " is outside [0, " + formatNumber(limit) + ")");
+  }
+  if (root.contains("smc")) {
+    // §3.3.5 gains and the C6 slope β of s = β e + ė, (3.29)–(3.34).
+    const Json& smc = section(root, "smc", {"kp", "kd", "switching_gain", "boundary_layer", "beta"});
+    options.kp = number(smc, "smc", "kp", options.kp, 0.0, 1e9);
+    options.kd = number(smc, "smc", "kd", options.kd, 0.0, 1e9);
+    options.switchingGain = number(smc, "smc", "switching_gain", options.switchingGain, 0.0, 1e9);
+    options.boundaryLayer = number(smc, "smc", "boundary_layer", options.boundaryLayer, 0.0, 1e3, true);
+    options.slope = number(smc, "smc", "beta", options.slope, 0.0, 1e6, true);
+  }
+  if (root.contains("novakovic")) {
+    // (3.41)–(3.48): S = α e + ė (α shares the slope field with the SMC's β), δ of (3.42), ε of (3.46) or μ of (3.48).
+    const Json& novakovic = section(root, "novakovic", {"alpha", "delta", "denominator", "epsilon"});
+    require(!(novakovic.contains("alpha") && root.contains("smc") && root.at("smc").contains("beta")),
+            kOwner + ": novakovic.alpha and smc.beta set the same slope; give one");
+    options.slope = number(novakovic, "novakovic", "alpha", options.slope, 0.0, 1e6, true);
+    options.novakovicDelta = number(novakovic, "novakovic", "delta", options.novakovicDelta, 0.0, 1e9);
+    options.denominator = text(novakovic, "novakovic", "denominator", "burton_zinober", {"burton_zinober", "spong"}) ==
+                                  "burton_zinober"
+                              ? NovakovicDenominator::burton_zinober
+                              : NovakovicDenominator::spong;
+    options.denominatorEpsilon = number(novakovic, "novakovic", "epsilon", options.denominatorEpsilon, 0.0, 1e3, true);
   }
   if (root.contains("noise")) {
     const Json& noise = section(root, "noise", {"target", "joints", "seed"});
@@ -165,6 +215,10 @@ IkRunSetup resolveIkScenario(const IkScenario& scenario, const KinematicChain& c
   if (scenario.trajectory == "scara_3_49" || scenario.trajectory == "scara_3_56") {
     require(chain.name() == "scara", kOwner + ": trajectory " + scenario.trajectory + " needs model scara");
     setup.reference = scenario.trajectory == "scara_3_49" ? makeScaraTrajectory349() : makeScaraTrajectory356();
+    if (scenario.constants) {
+      setup.reference = makeScaraTrajectory(*scenario.constants,
+                                            setup.reference->description() + " with the scenario's constants");
+    }
   } else if (scenario.trajectory == "point") {
     setup.reference = makeCartesianSetpoint(defaultTaskAxes(chain), toVector(scenario.point));
   } else {
@@ -179,6 +233,10 @@ IkRunSetup resolveIkScenario(const IkScenario& scenario, const KinematicChain& c
     setup.q0 = *onTrajectory;
   }
   setup.options = scenario.options;
+  const Eigen::Index startRates = scenario.options.initialVelocity.size();
+  require(startRates == 0 || startRates == chain.dof(),
+          kOwner + ": initial_velocity has " + std::to_string(startRates) + " entries; model " + chain.name() +
+              " has " + std::to_string(chain.dof()) + " joints");
   if (!scenario.manipulabilityThresholdGiven) {
     setup.options.manipulabilityThreshold = defaultManipulabilityThreshold(chain, setup.reference->axes());
   }

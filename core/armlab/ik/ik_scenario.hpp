@@ -11,8 +11,13 @@
 //    "convergence_tolerance": 1e-3, "gain": 10,
 //    "damping": {"lambda": 0.1, "lambda_min": 0, "lambda_max": 0.1, "manipulability_threshold": 0.1,
 //                "error_scale": 0.05},
-//    "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1},
+//    "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1, "mapping": "dls" | "transpose"},
+//    "smc": {"kp": 500, "kd": 10, "switching_gain": 500, "boundary_layer": 0.01, "beta": 50},
+//    "novakovic": {"alpha": 50, "delta": 10, "denominator": "burton_zinober" | "spong", "epsilon": 0.01},
+//    "initial_velocity": [..],
 //    "noise": {"target": 0, "joints": 0, "seed": 1}}
+// with, for the SCARA kinds, "trajectory": {"constants": {"link1_offset", "absolute_offset", "amplitude",
+// "frequency", "cosine_amplitude", "z_start", "z_rate"}} over the kind's own (cartesian_trajectory.hpp).
 #include <memory>
 #include <optional>
 #include <string>
@@ -27,6 +32,8 @@ struct IkScenario {
   std::string trajectory = "point";  ///< scara_3_49, scara_3_56, point, line
   std::vector<double> point, from, to;
   double period = 4.0;  ///< s, for "line"
+  /// scara_3_49 / scara_3_56: the kind's constants with the file's overrides; empty: the kind's own.
+  std::optional<ScaraTrajectoryConstants> constants;
   std::vector<double> q0;  ///< empty: the reference's own joints at `start` (the SCARA trajectories)
   ClosedLoopOptions options;
   bool manipulabilityThresholdGiven = false;  ///< false: defaultManipulabilityThreshold of the model

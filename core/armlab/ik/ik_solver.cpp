@@ -212,6 +212,30 @@ void IkSolver::descend(const Eigen::Isometry3d& target, IkResult& result, const 
   Vector step(chain_.dof()), trial(chain_.dof());
   double residual = evaluate(target, q, data_, true);
   int iteration = 0;
+  if (!options_.lineSearch) {
+    // Full steps q ← q + Δq (the printed iterations (2.10), (2.13), (2.17)); they may overshoot and oscillate, so
+    // the best iterate is kept and reported (a failed solve never returns a worse point than it passed).
+    Vector best = q;
+    double bestResidual = residual;
+    for (; iteration < options_.maxIterations && residual > options_.tolerance; ++iteration) {
+      if (timeExceeded() || !direction(step) || !step.allFinite()) break;
+      q += step;
+      clampToLimits(q);
+      residual = evaluate(target, q, data_, true);
+      if (!std::isfinite(residual)) break;
+      if (residual < bestResidual) {
+        best = q;
+        bestResidual = residual;
+      }
+    }
+    if (!(residual <= bestResidual)) {
+      q = best;
+      residual = evaluate(target, q, data_, true);  // the scratch at the reported point, for finish()
+    }
+    result.iterations += iteration;
+    finish(target, result, residual <= options_.tolerance);
+    return;
+  }
   for (; iteration < options_.maxIterations && residual > options_.tolerance; ++iteration) {
     if (timeExceeded() || !direction(step)) break;
     const double next = backtrack(target, q, step, residual, trial);

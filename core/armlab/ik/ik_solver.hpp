@@ -33,6 +33,10 @@ struct IkOptions {
   TaskWeights weights = TaskWeights::Ones();
   bool enforceLimits = true;   ///< clamp prismatic joints, wrap revolute ones by whole turns; else status joint_limit
   double damping = 0.1;        ///< λ of fixed-damping DLS (2.17)
+  /// Jacobian-transpose, pseudo-inverse and fixed-DLS solvers: true halves each step until ‖e_w‖ decreases
+  /// (IkSolver::backtrack); false takes the full steps of (2.10), (2.13), (2.17) (the result is then the best
+  /// iterate seen). The lm solvers accept only decreasing steps by construction and ignore it.
+  bool lineSearch = true;
   double singularThreshold = 1e-6;  ///< σ_min(diag(w) J) below this counts as singular
   int maxAttempts = 100;       ///< restarts: attempts including the first one from the initial guess
   std::uint64_t seed = 1;      ///< restarts: seed of the random initial guesses
@@ -111,7 +115,8 @@ std::unique_ptr<IkSolver> makeIkSolver(const std::string& name, const KinematicC
                                        const IkOptions& options = {});
 
 /// The Jacobian-transpose, pseudo-inverse and fixed-DLS solvers keep their direction and halve the step until
-/// ‖e_w‖ decreases (IkSolver::backtrack), so they stop at the closest point when a target is out of reach.
+/// ‖e_w‖ decreases (IkSolver::backtrack), so they stop at the closest point when a target is out of reach; with
+/// options.lineSearch = false they take full steps instead.
 
 /// Δq = α Jᵀ e (2.10 with thesis E6: +α), α = ⟨e, J Jᵀ e⟩ / ‖J Jᵀ e‖² (the step that minimises the linearised
 /// error along Jᵀe).
@@ -137,7 +142,7 @@ class PseudoInverseSolver final : public IkSolver {
   void solveFrom(const Eigen::Isometry3d& target, IkResult& result) override;
 };
 
-/// Δq = (JᵀJ + λ² I)⁻¹ Jᵀ e, eq. (2.17), fixed λ = options.damping, full steps.
+/// Δq = (JᵀJ + λ² I)⁻¹ Jᵀ e, eq. (2.17), fixed λ = options.damping.
 class DampedLeastSquaresSolver final : public IkSolver {
  public:
   using IkSolver::IkSolver;
