@@ -153,7 +153,7 @@ void GainPanel::setControllers(const std::vector<ControllerParameters>& controll
       slider->setToolTip(tip);
       auto* spin = new QDoubleSpinBox;
       spin->setObjectName(QStringLiteral("gain-spin:%1:%2").arg(c).arg(name));
-      spin->setDecimals(decimalsFor(spec));
+      spin->setDecimals(spec.structural ? 0 : decimalsFor(spec));  // a structural parameter is a whole number
       spin->setRange(spec.minimum, spec.maximum);
       spin->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
       spin->setKeyboardTracking(false);
