@@ -347,6 +347,14 @@ QWidget* MainWindow::buildScenarioPanel() {
     if (controller >= 0 && controller < static_cast<int>(scenario_.controllers.size()))
       scenario_.controllers[static_cast<std::size_t>(controller)].parameters[name.toStdString()] = {value};
   });
+  connect(gains_, &widgets::GainPanel::structuralParameterChanged, this,
+          [this](int controller, const QString& name, double value) {
+            if (controller < 0 || controller >= static_cast<int>(scenario_.controllers.size())) return;
+            Scenario changed = scenario_;
+            changed.controllers[static_cast<std::size_t>(controller)].parameters[name.toStdString()] = {value};
+            // Queued: setScenario rebuilds the gain panel, whose spin box is still emitting this signal.
+            QMetaObject::invokeMethod(this, [this, changed] { setScenario(changed); }, Qt::QueuedConnection);
+          });
   layout->addWidget(gainBox, 1);
 
   auto* scroll = new QScrollArea;

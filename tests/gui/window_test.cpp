@@ -281,8 +281,8 @@ TEST(WorkbenchWindow, TenPixelSliderDragChangesTheGainByAFewPerCentAndRestoreDef
 // Issue 11, item 3: a diverging gain survived Reset silently. Reset keeps tuned gains (stated in the window), and
 // after a diverged run it says which gains differ from their defaults.
 // Issue 14 item 4: the RBF controller's new parameters reach the gain panel from its ParameterSpecs; the node count
-// (structural: it sizes W) is shown read-only with the scenario's value and Restore defaults leaves it alone.
-TEST(WorkbenchWindow, GainPanelShowsTheRbfNodeCountReadOnlyAndTheFrictionSwitch) {
+// (structural: it sizes W) has no slider, Restore defaults leaves it alone, and typing it rebuilds the run with it.
+TEST(WorkbenchWindow, GainPanelShowsTheRbfNodeCountAndTheFrictionSwitch) {
   auto window = makeWindow();
   ASSERT_TRUE(window->setScenario(armlab::parseScenario(
       R"({"controller": {"kind": "rbf_ctc", "parameters": {"nodes": 9}}, "simulation": {"duration": 1}})")))
@@ -294,13 +294,18 @@ TEST(WorkbenchWindow, GainPanelShowsTheRbfNodeCountReadOnlyAndTheFrictionSwitch)
   ASSERT_NE(nodes, nullptr);
   ASSERT_NE(friction, nullptr);
   EXPECT_EQ(nodes->value(), 9.0);
-  EXPECT_FALSE(nodes->isEnabled());
   EXPECT_FALSE(gains->slider(0, "nodes")->isEnabled());
   EXPECT_TRUE(friction->isEnabled());
   EXPECT_EQ(friction->value(), 0.0);  // default: no F0, as Table 4.1
   gains->restoreButton(0)->click();
   EXPECT_EQ(nodes->value(), 9.0);
   EXPECT_EQ(window->scenario().controllers[0].parameters.at("nodes").front(), 9.0);
+  nodes->setValue(11.0);  // the run is rebuilt (queued) with 11 nodes
+  QCoreApplication::processEvents();
+  EXPECT_TRUE(window->lastError().isEmpty()) << window->lastError().toStdString();
+  EXPECT_EQ(window->scenario().controllers[0].parameters.at("nodes").front(), 11.0);
+  ASSERT_NE(gains->spinBox(0, "nodes"), nullptr);
+  EXPECT_EQ(gains->spinBox(0, "nodes")->value(), 11.0);
 }
 
 TEST(WorkbenchWindow, ResetAfterADivergedRunNamesTheTunedGains) {

@@ -105,7 +105,7 @@ void GaussianNetworkController::evaluateNetwork(const ControlInput& in) {
   for (int i = 0; i < n; ++i) {
     double output = 0.0;
     for (int j = 0; j < nodeCount; ++j) {
-      const double w = weight(in.state, j, i);
+      const double w = in.state[i * nodeCount + j];
       output += w * h_[j];
       sumSquares += w * w;
     }
@@ -158,7 +158,7 @@ void RbfCompensatedCtcController::compute(const ControlInput& in, VectorRef torq
   const int nodeCount = nodes();
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < nodeCount; ++j) {
-      stateDerivative[i * nodeCount + j] = learningRate * (h_[j] * rate_[i] - leakage * weight(in.state, j, i));
+      stateDerivative[i * nodeCount + j] = learningRate * (h_[j] * rate_[i] - leakage * in.state[i * nodeCount + j]);
     }
   }
 }
@@ -226,7 +226,7 @@ void HjiNeuralController::compute(const ControlInput& in, VectorRef torque, Vect
   for (int i = 0; i < n; ++i) {
     const double rate = parameters_.value(learningRate_ + i);
     for (int j = 0; j < nodeCount; ++j) {
-      const double w = weight(in.state, j, i);
+      const double w = in.state[i * nodeCount + j];
       // Printed: Ẇ = −L W. Lyapunov: Ẇ = −L (σ sᵀ + ν W), which cancels sᵀW̃ᵀσ in V̇.
       stateDerivative[i * nodeCount + j] = lyapunovLaw ? -rate * (h_[j] * surface_[i] + leakage * w) : -rate * w;
     }

@@ -37,8 +37,7 @@ class GaussianNetworkController : public Controller {
   explicit GaussianNetworkController(int dof);
   /// Fills x_ = [e; ė], h_ = h(x_), output_ = Wᵀh_ and weightNorm_ from the input.
   void evaluateNetwork(const ControlInput& input);
-  /// W entry (node, joint) of the state vector.
-  double weight(ConstVectorRef state, int node, int joint) const { return state[joint * nodes() + node]; }
+  // W entry (node j, joint i) is state[i·N + j] (column by column).
 
   int nodes_, width_, span_, leakage_, initialWeight_;
   Vector x_, h_, output_;

@@ -15,8 +15,8 @@ struct ParameterSpec {
   double minimum = 0;       ///< inclusive lower bound accepted from a user
   double maximum = 0;       ///< inclusive upper bound accepted from a user
   std::string description;  ///< one line for tooltips, citing the thesis equation
-  /// A whole number that fixes the controller's state size (the RBF node count): set before a run (scenario file,
-  /// scenario editor), never while one runs — the gain panel shows it read-only and a running simulation refuses it.
+  /// A whole number that fixes the controller's state size (the RBF node count): set before a run, never while one
+  /// runs — a running simulation refuses it, and the gain panel rebuilds the run to change it.
   bool structural = false;
 };
 

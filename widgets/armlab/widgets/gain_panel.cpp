@@ -160,12 +160,12 @@ void GainPanel::setControllers(const std::vector<ControllerParameters>& controll
       spin->setMinimumWidth(84);
       spin->setToolTip(tip);
       if (spec.structural) {
-        // A structural parameter (the RBF node count) sizes the controller's state: shown, not changed mid-run.
-        const QString fixed = tr("%1 fixes the controller's state size: set it in the scenario (editor or file)\n")
+        // A structural parameter (the RBF node count) sizes the controller's state: it cannot change a running
+        // simulation, so typing it rebuilds the run from t = 0 (structuralParameterChanged); no slider.
+        const QString fixed = tr("%1 fixes the controller's state size: a new value restarts the run from t = 0\n")
                                   .arg(name);
         label->setToolTip(fixed + tip);
         slider->setEnabled(false);
-        spin->setEnabled(false);
         spin->setToolTip(fixed + tip);
       }
       grid->addWidget(label, row, 0);
@@ -196,7 +196,8 @@ void GainPanel::setControllers(const std::vector<ControllerParameters>& controll
         Row& r = rows_[index];
         if (v < r.span.low || v > r.span.high) r.span = spanAround(r.spec, v);
         show(r, v);
-        emit parameterChanged(r.controller, QString::fromStdString(r.spec.name), v);
+        if (r.spec.structural) emit structuralParameterChanged(r.controller, QString::fromStdString(r.spec.name), v);
+        else emit parameterChanged(r.controller, QString::fromStdString(r.spec.name), v);
       });
     }
     if (controller.specs.empty()) grid->addWidget(new QLabel(tr("This controller has no tunable parameters.")), row++, 0, 1, 3);

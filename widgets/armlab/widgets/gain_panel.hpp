@@ -90,6 +90,9 @@ class GainPanel : public QTabWidget {
 
  signals:
   void parameterChanged(int controller, const QString& name, double value);
+  /// A structural parameter (ParameterSpec::structural, e.g. the RBF node count) was typed: it cannot change a
+  /// running simulation, so the receiver rebuilds the run with it.
+  void structuralParameterChanged(int controller, const QString& name, double value);
 
  private:
   struct Row {
