@@ -153,12 +153,21 @@ void GainPanel::setControllers(const std::vector<ControllerParameters>& controll
       slider->setToolTip(tip);
       auto* spin = new QDoubleSpinBox;
       spin->setObjectName(QStringLiteral("gain-spin:%1:%2").arg(c).arg(name));
-      spin->setDecimals(decimalsFor(spec));
+      spin->setDecimals(spec.structural ? 0 : decimalsFor(spec));  // a structural parameter is a whole number
       spin->setRange(spec.minimum, spec.maximum);
       spin->setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
       spin->setKeyboardTracking(false);
       spin->setMinimumWidth(84);
       spin->setToolTip(tip);
+      if (spec.structural) {
+        // A structural parameter (the RBF node count) sizes the controller's state: it cannot change a running
+        // simulation, so typing it rebuilds the run from t = 0 (structuralParameterChanged); no slider.
+        const QString fixed = tr("%1 fixes the controller's state size: a new value restarts the run from t = 0\n")
+                                  .arg(name);
+        label->setToolTip(fixed + tip);
+        slider->setEnabled(false);
+        spin->setToolTip(fixed + tip);
+      }
       grid->addWidget(label, row, 0);
       grid->addWidget(slider, row, 1);
       grid->addWidget(spin, row, 2);
@@ -187,7 +196,8 @@ void GainPanel::setControllers(const std::vector<ControllerParameters>& controll
         Row& r = rows_[index];
         if (v < r.span.low || v > r.span.high) r.span = spanAround(r.spec, v);
         show(r, v);
-        emit parameterChanged(r.controller, QString::fromStdString(r.spec.name), v);
+        if (r.spec.structural) emit structuralParameterChanged(r.controller, QString::fromStdString(r.spec.name), v);
+        else emit parameterChanged(r.controller, QString::fromStdString(r.spec.name), v);
       });
     }
     if (controller.specs.empty()) grid->addWidget(new QLabel(tr("This controller has no tunable parameters.")), row++, 0, 1, 3);
@@ -263,7 +273,7 @@ void GainPanel::setValue(int controller, const QString& name, double value) {
 
 void GainPanel::restoreDefaults(int controller) {
   for (Row& row : rows_) {
-    if (row.controller != controller) continue;
+    if (row.controller != controller || row.spec.structural) continue;
     const double before = row.spin->value();
     row.span = spanAround(row.spec, row.defaultValue);
     show(row, row.defaultValue);
