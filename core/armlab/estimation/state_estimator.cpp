@@ -158,7 +158,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
     innovationCovariance_.setZero(n, n);
     gainTransposed_.setZero(n, m);
     innovation_.setZero(n);
-    innovationFactor_ = Eigen::LLT<Matrix>(n);
+    innovationFactor_.compute(Matrix::Identity(n, n));  // sized and flagged (see ForwardDynamicsJacobian::reset)
   }
 
   void initialize(ConstVectorRef y) override {
@@ -385,7 +385,9 @@ void ForwardDynamicsJacobian::reset(const DynamicsModel& model) {
   data_.resize(n);
   for (Matrix* m : {&byPosition_, &byVelocity_, &inverseMass_, &idByPosition_}) m->setZero(n, n);
   for (Vector* v : {&acceleration_, &viscousSlope_, &shifted_, &baseTorque_, &shiftedTorque_}) v->setZero(n);
-  massFactor_ = Eigen::LLT<Matrix>(n);
+  // Sized by factoring I rather than by assigning LLT(n): Eigen 3.4's LLT(Index) leaves its info flag unset, and
+  // moving that object reads it (UBSan: "load of value …, not a valid value for type ComputationInfo").
+  massFactor_.compute(Matrix::Identity(n, n));
   // F(q̇) = v q̇ + p sgn q̇ (thesis C2): at q̇ = 2 and q̇ = 1 on every joint the Coulomb part is the same, so the
   // difference is the viscous slope v.
   Vector two = Vector::Constant(n, 2.0), one = Vector::Ones(n), f2(n), f1(n);
