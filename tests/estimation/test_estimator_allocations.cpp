@@ -11,20 +11,30 @@
 #include "armlab/scenario/scenario.hpp"
 
 // Every heap allocation of this test binary, Eigen's included (Eigen calls malloc, not operator new), counted by
-// interposing glibc's malloc.
-extern "C" void* __libc_malloc(std::size_t size);
+// interposing glibc's malloc. Not under AddressSanitizer, which replaces malloc itself: a block from glibc's
+// __libc_malloc then reaches ASan's free, and the executable crashed before its first test (scripts/sanitize with
+// every suite); there the counting tests are skipped.
 namespace {
 std::atomic<long> mallocCount{0};
 }
+#if defined(__SANITIZE_ADDRESS__)
+#define ARMLAB_COUNTS_MALLOC 0
+#else
+#define ARMLAB_COUNTS_MALLOC 1
+extern "C" void* __libc_malloc(std::size_t size);
 extern "C" void* malloc(std::size_t size) {
   mallocCount.fetch_add(1, std::memory_order_relaxed);
   return __libc_malloc(size);
 }
+#endif
+#define ARMLAB_SKIP_WITHOUT_COUNTER() \
+  if (!ARMLAB_COUNTS_MALLOC) GTEST_SKIP() << "AddressSanitizer replaces malloc: allocations are not counted"
 
 namespace armlab {
 namespace {
 
 TEST(EstimatorAllocations, TheCounterSeesEigenAllocations) {
+  ARMLAB_SKIP_WITHOUT_COUNTER();
   const long before = mallocCount.load();
   Vector v(static_cast<Eigen::Index>(1000 + before % 7));
   v.setZero();
@@ -32,6 +42,7 @@ TEST(EstimatorAllocations, TheCounterSeesEigenAllocations) {
 }
 
 TEST(EstimatorAllocations, SimulatorStepsDoNotAllocateWithOrWithoutAnEstimator) {
+  ARMLAB_SKIP_WITHOUT_COUNTER();
   for (const char* name : {"s4_6_2_noise", "s4_6_2_noise_kalman", "s4_6_2_noise_kalman_ca", "s4_6_2_noise_ekf",
                            "s4_6_2_noise_high_gain"}) {
     for (int controller = 0; controller < 3; ++controller) {
@@ -45,6 +56,7 @@ TEST(EstimatorAllocations, SimulatorStepsDoNotAllocateWithOrWithoutAnEstimator) 
 }
 
 TEST(EstimatorAllocations, EkfOnASixJointChainDoesNotAllocate) {
+  ARMLAB_SKIP_WITHOUT_COUNTER();
   const auto puma = makeDynamicRobot("puma560", true);
   EstimatorSpec spec;
   spec.kind = "ekf";
