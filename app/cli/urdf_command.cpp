@@ -15,7 +15,8 @@ namespace {
 const char* kUsage =
     "armlab-cli urdf info FILE [--tip LINK]\n"
     "  the serial chain read from FILE (root to LINK, or the file's single chain): joints, limits, friction,\n"
-    "  the equivalent DH table, each moving body's mass, and warnings (e.g. the triangle inequality)\n"
+    "  armature (rotor inertia from <transmission>), the equivalent DH table, each moving body's mass, and\n"
+    "  warnings (e.g. the triangle inequality)\n"
     "armlab-cli urdf export ROBOT FILE [--drop-armature]\n"
     "  writes the DH-coded robot ROBOT (planar_2link_chain, scara, puma560) as URDF, atomically; a rotor inertia\n"
     "  (armature) goes on the joint's <transmission> as Drake's <drake:rotor_inertia> (read back by the importer),\n"
@@ -44,7 +45,7 @@ int runInfo(const std::vector<std::string>& args) {
             << robot.tipLink << "'\n";
   std::cout << std::left << std::setw(16) << "joint" << std::setw(10) << "type" << std::setw(22) << "limits"
             << std::setw(16) << "moves link" << std::setw(11) << "mass [kg]" << std::setw(9) << "v" << std::setw(9)
-            << "p" << "DH (theta0 d a alpha)\n";
+            << "p" << std::setw(11) << "armature" << "DH (theta0 d a alpha)\n";
   for (int j = 0; j < model.dof(); ++j) {
     const DhJoint& joint = model.chain().joint(j);
     const auto index = static_cast<std::size_t>(j);
@@ -55,7 +56,7 @@ int runInfo(const std::vector<std::string>& args) {
               << (joint.type == JointType::revolute ? "revolute" : "prismatic") << std::setw(22) << limits.str()
               << std::setw(16) << robot.bodyLinks[index] << std::setw(11) << model.parameters().links[index].mass
               << std::setw(9) << model.parameters().viscous[j] << std::setw(9) << model.parameters().coulomb[j]
-              << dh.str() << "\n";
+              << std::setw(11) << model.parameters().armature[j] << dh.str() << "\n";
   }
   for (const std::string& locked : robot.lockedJoints)
     std::cout << "locked at 0 (off the chain, its mass counted): " << locked << "\n";

@@ -230,8 +230,7 @@ TEST(WindowView, DrawsAUrdfRobotFromItsOwnVisuals) {
   });
   ASSERT_TRUE(view->waitForFrame());
   const armlab::UrdfRobot robot = armlab::importShippedUrdfRobot("ur5e");
-  armlab::Scenario probe = moving;
-  const armlab::SimulationSetup setup = armlab::buildSimulation(probe);
+  const armlab::SimulationSetup setup = armlab::buildSimulation(moving);
   armlab::TrajectorySample end(robot.dynamics.dof());
   setup.trajectory->evaluate(0.5, end);
   ASSERT_EQ(shown.size(), end.position.size());
