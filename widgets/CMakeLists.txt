@@ -9,6 +9,7 @@ add_library(armlab_widgets STATIC
   armlab/widgets/time_series_chart.cpp
   armlab/widgets/phase_plot_chart.cpp
   armlab/widgets/chart_export.cpp
+  armlab/widgets/legend_strip.cpp
   armlab/widgets/chart_style.cpp
   armlab/widgets/gain_panel.cpp
   armlab/widgets/metrics_panel.cpp

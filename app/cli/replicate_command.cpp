@@ -602,14 +602,28 @@ int runReplicate(const std::vector<std::string>& args) {
     });
     if (!options.figures) continue;
     const fs::path folder = out / "figures" / experiment.name;
+    // One panel per joint or task axis, stacked with one legend of the runs (the thesis draws each joint's rate and
+    // each axis' error in a figure of its own, Figures 3.10–3.16 and 3.19–3.24), each with its own unit.
+    const auto jointPanels = [&](const std::string& prefix, const std::string& quantity, const char* rateSuffix) {
+      ordered_json panels = ordered_json::array();
+      for (const DhJoint& joint : chain.joints()) {
+        const std::string unit = std::string(joint.type == JointType::prismatic ? "m" : "rad") + rateSuffix;
+        panels.push_back({{"column", prefix + joint.name}, {"title", joint.name}, {"y_label", joint.name + quantity + " [" + unit + "]"}});
+      }
+      return panels;
+    };
+    ordered_json errorPanels = ordered_json::array();
+    for (TaskAxis axis : result.runs.front().run.axes)
+      errorPanels.push_back({{"column", std::string("e_") + toString(axis)}, {"title", toString(axis)},
+                             {"y_label", std::string("e ") + toString(axis) + (axis == TaskAxis::yaw ? " [rad]" : " [m]")}});
     manifest["jobs"].push_back(
         {{"kind", "series"},
          {"csv", csvPath.string()},
          {"out", folder.string()},
          {"charts",
-          {{{"stem", "ik_error"}, {"prefix", "e_"}, {"title", "Task error e = x_d − x, " + experiment.name}, {"y_label", "e [m, rad]"}},
-           {{"stem", "ik_rates"}, {"prefix", "qdot_"}, {"title", "Joint rates, " + experiment.name}, {"y_label", "q̇ [rad/s, m/s]"}},
-           {{"stem", "ik_joints"}, {"prefix", "q_"}, {"title", "Joint values, " + experiment.name}, {"y_label", "q [rad, m]"}}}}});
+          {{{"stem", "ik_error"}, {"prefix", "e_"}, {"title", "Task error e = x_d − x, " + experiment.name}, {"panels", errorPanels}},
+           {{"stem", "ik_rates"}, {"prefix", "qdot_"}, {"title", "Joint rates, " + experiment.name}, {"panels", jointPanels("qdot_", " rate", "/s")}},
+           {{"stem", "ik_joints"}, {"prefix", "q_"}, {"title", "Joint values, " + experiment.name}, {"panels", jointPanels("q_", "", "")}}}}});
     for (const char* stem : {"ik_error", "ik_rates"})
       figures.push_back({"figures/" + experiment.name + "/" + stem,
                          std::string(stem == std::string("ik_error") ? "Task error" : "Joint rates") + " of every run of " +

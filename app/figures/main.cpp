@@ -21,6 +21,7 @@
 #include "armlab/widgets/chart_export.hpp"
 #include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/decimation.hpp"
+#include "armlab/widgets/legend_strip.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 #include "figures.hpp"
 
@@ -133,6 +134,7 @@ int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, 
   for (const auto& r : runs)
     if (r.recording.rowCount() > 0) tEnd = std::max(tEnd, r.recording.column(armlab::Recording::kTime).values.back());
   std::vector<std::unique_ptr<armlab::widgets::TimeSeriesChart>> charts;
+  std::vector<armlab::widgets::SeriesStyle> legendEntries;  // every run and the desired: the stacked figures' legend
   QStringList stems;
   for (const Quantity& quantity : kQuantities)
     for (int j = 0; j < first.dof(); ++j) {
@@ -145,11 +147,15 @@ int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, 
       std::map<std::string, int> seen;
       for (std::size_t c = 0; c < runs.size(); ++c) {
         const std::string& kind = scenario.controllers[c].kind;
-        styles.push_back({QString::fromStdString(runs[c].label), armlab::widgets::controllerColour(kind, seen[kind]++), false, true});
+        // A kind's second (fourth…) run is dashed as well as darker: two shades of one hue alone were hard to tell
+        // apart in print (the two hybrids of §4.14).
+        const int occurrence = seen[kind]++;
+        styles.push_back({QString::fromStdString(runs[c].label), armlab::widgets::controllerColour(kind, occurrence), occurrence % 2 == 1, true});
       }
       const bool withDesired = quantity.column == &armlab::Recording::positionColumn;
       if (withDesired) styles.push_back({QStringLiteral("desired"), armlab::widgets::desiredColour(), true, true});
       chart->setSeries(styles);
+      if (withDesired) legendEntries = styles;
       chart->setFollowing(false);
       chart->setTimeRange(0.0, std::max(tEnd, 1e-3));
       const int columns = std::max(64, size.width());
@@ -169,14 +175,18 @@ int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, 
     }
   }
   // The thesis's layout: one figure per link with its position, error and torque stacked (e.g. Figure 4.1, link 1).
+  // The three charts share one legend above them, wrapped so every label is whole (Qt Charts elides one line).
   const int dof = first.dof();
+  armlab::widgets::LegendStrip legend(legendEntries);
   for (int j = 0; j < std::min(dof, static_cast<int>(thesisFigures.size())); ++j) {
     const QList<QWidget*> link{views[j], views[dof + j], views[2 * dof + j]};
+    for (QWidget* view : link) static_cast<armlab::widgets::TimeSeriesChart*>(view)->chart()->legend()->hide();
     for (const QString& format : formats) {
       const QString path = out.filePath(QStringLiteral("figure_%1.%2").arg(QString(thesisFigures[j]).replace('.', '_'), format));
-      armlab::widgets::exportGrid(link, 1, QSize(size.width(), size.height() * 4 / 5), path, format == "png" ? dpi : 96.0);
+      armlab::widgets::exportGrid(link, 1, QSize(size.width(), size.height() * 4 / 5), path, format == "png" ? dpi : 96.0, &legend);
       std::cout << "wrote " << path.toStdString() << '\n';
     }
+    for (QWidget* view : link) static_cast<armlab::widgets::TimeSeriesChart*>(view)->chart()->legend()->show();
   }
   if (allPagesPdf) {
     armlab::widgets::exportPdfPages(views, out.filePath("charts.pdf"), {QSize(800, 500), 96.0});

@@ -6,7 +6,9 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <algorithm>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -17,6 +19,7 @@
 #include "armlab/widgets/chart_export.hpp"
 #include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/decimation.hpp"
+#include "armlab/widgets/legend_strip.hpp"
 #include "armlab/widgets/report_pdf.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
 #include "figures.hpp"
@@ -68,7 +71,65 @@ QColor seriesColour(std::size_t index) {
   return palette[index % (sizeof palette / sizeof palette[0])];
 }
 
-/// One chart per entry of "charts": every column starting with its "prefix", for every run, against t.
+QList<QPointF> decimated(const std::vector<double>& t, const std::vector<double>& v, int width) {
+  const widgets::SampleView samples{t.data(), v.data(), v.data(), std::min(t.size(), v.size())};
+  return widgets::decimateMinMax(samples, t.empty() ? 0.0 : t.front(), t.empty() ? 1.0 : t.back(), std::max(64, width));
+}
+
+double endTime(const LongCsv& csv) {
+  double tEnd = 1e-3;
+  for (const std::string& run : csv.runOrder)
+    if (const auto& t = csv.runs.at(run)[0]; !t.empty()) tEnd = std::max(tEnd, t.back());
+  return tEnd;
+}
+
+void writeFormats(const QStringList& formats, const QDir& out, const QString& stem, const std::function<void(const QString&)>& write) {
+  for (const QString& format : formats) {
+    const QString path = out.filePath(stem + "." + format);
+    write(path);
+    std::cout << "wrote " << path.toStdString() << '\n';
+  }
+}
+
+/// A figure of stacked panels, one per entry of the spec's "panels" ({column, title, y_label}): every run's curve of
+/// that column, coloured by run, under one legend of the runs.
+void drawPanels(const LongCsv& csv, const QJsonObject& spec, const QDir& out, const QStringList& formats, QSize size) {
+  const QJsonArray panels = spec.value("panels").toArray();
+  require(!panels.isEmpty(), "armlab-figures: 'panels' needs at least one panel");
+  std::vector<widgets::SeriesStyle> styles;
+  for (std::size_t r = 0; r < csv.runOrder.size(); ++r)
+    styles.push_back({QString::fromStdString(csv.runOrder[r]), seriesColour(r), false, true});
+  const double tEnd = endTime(csv);
+  std::vector<std::unique_ptr<widgets::TimeSeriesChart>> charts;
+  QList<QWidget*> views;
+  for (const QJsonValue& value : panels) {
+    const QJsonObject panel = value.toObject();
+    const std::string column = field(panel, "column").toStdString();
+    const auto found = std::find(csv.columns.begin(), csv.columns.end(), column);
+    require(found != csv.columns.end(), "armlab-figures: no column " + column + " in " + field(spec, "stem").toStdString());
+    const std::size_t index = static_cast<std::size_t>(found - csv.columns.begin());
+    auto chart = std::make_unique<widgets::TimeSeriesChart>(field(spec, "title") + ": " + field(panel, "title"), field(panel, "y_label"));
+    chart->resize(size.width(), size.height() / 2);
+    chart->setSeries(styles);
+    chart->setFollowing(false);
+    chart->setTimeRange(0.0, tEnd);
+    for (std::size_t r = 0; r < csv.runOrder.size(); ++r) {
+      const auto& data = csv.runs.at(csv.runOrder[r]);
+      chart->setPoints(static_cast<int>(r), decimated(data[0], data[index], size.width()));
+    }
+    chart->fitValueAxisToVisible();
+    chart->chart()->legend()->hide();
+    views << chart.get();
+    charts.push_back(std::move(chart));
+  }
+  widgets::LegendStrip legend(styles);
+  writeFormats(formats, out, field(spec, "stem"), [&](const QString& path) {
+    widgets::exportGrid(views, 1, QSize(size.width(), size.height() / 2), path, 96.0, &legend);
+  });
+}
+
+/// One chart per entry of "charts": every column starting with its "prefix", for every run, against t; or, with
+/// "panels", one stacked figure of a panel per listed column.
 void drawSeries(const QJsonObject& job, const QStringList& formats, QSize size) {
   const LongCsv csv = readLongCsv(field(job, "csv").toStdString());
   const QDir out(field(job, "out"));
@@ -77,6 +138,10 @@ void drawSeries(const QJsonObject& job, const QStringList& formats, QSize size) 
   require(!charts.isEmpty(), "armlab-figures: a series job needs 'charts'");
   for (const QJsonValue& value : charts) {
     const QJsonObject spec = value.toObject();
+    if (spec.contains("panels")) {
+      drawPanels(csv, spec, out, formats, size);
+      continue;
+    }
     const std::string prefix = field(spec, "prefix").toStdString();
     std::vector<std::size_t> selected;
     for (std::size_t c = 1; c < csv.columns.size(); ++c)
@@ -86,30 +151,21 @@ void drawSeries(const QJsonObject& job, const QStringList& formats, QSize size) 
     chart.resize(size);
     std::vector<widgets::SeriesStyle> styles;
     std::vector<QList<QPointF>> points;
-    double tEnd = 1e-3;
     for (std::size_t r = 0; r < csv.runOrder.size(); ++r) {
       const auto& data = csv.runs.at(csv.runOrder[r]);
-      const std::vector<double>& t = data[0];
-      if (!t.empty()) tEnd = std::max(tEnd, t.back());
       for (std::size_t k = 0; k < selected.size(); ++k) {
-        const std::vector<double>& v = data[selected[k]];
         const QString name = QString::fromStdString(csv.runOrder[r] + " " + csv.columns[selected[k]].substr(prefix.size()));
         // Colour by column, dashes for the second run: the runs of one figure are told apart by the dash.
         styles.push_back({name, seriesColour(k).darker(100 + 30 * static_cast<int>(r)), r % 2 == 1, true});
-        const widgets::SampleView samples{t.data(), v.data(), v.data(), std::min(t.size(), v.size())};
-        points.push_back(widgets::decimateMinMax(samples, t.empty() ? 0.0 : t.front(), t.empty() ? 1.0 : t.back(), std::max(64, size.width())));
+        points.push_back(decimated(data[0], data[selected[k]], size.width()));
       }
     }
     chart.setSeries(styles);
     chart.setFollowing(false);
-    chart.setTimeRange(0.0, tEnd);
+    chart.setTimeRange(0.0, endTime(csv));
     for (std::size_t i = 0; i < points.size(); ++i) chart.setPoints(static_cast<int>(i), points[i]);
     chart.fitValueAxisToVisible();
-    for (const QString& format : formats) {
-      const QString path = out.filePath(field(spec, "stem") + "." + format);
-      widgets::exportWidget(&chart, path, {size, 96.0});
-      std::cout << "wrote " << path.toStdString() << '\n';
-    }
+    writeFormats(formats, out, field(spec, "stem"), [&](const QString& path) { widgets::exportWidget(&chart, path, {size, 96.0}); });
   }
 }
 

@@ -46,6 +46,26 @@ TEST(Metrics, ConvergenceTimeAndChattering) {
   EXPECT_NEAR(m.joints[0].chattering, 2.0, 1e-12);                   // ±1 alternating: every Δτ is 2
 }
 
+TEST(Metrics, RmsTorqueAfterSettlingLeavesTheTransientOut) {
+  // τ = 10 e^{-5t} + cos t on t ∈ [0, 10]: from t_s = 4 the transient is below 0.02, so the RMS over [4, 10] is
+  // that of cos t there plus a small cross term; computed in closed form below. The whole run's RMS is far larger.
+  const auto recording = syntheticRecording(
+      100001, 1e-4, [](double) { return 0.0; }, [](double t) { return 10.0 * std::exp(-5.0 * t) + std::cos(t); });
+  MetricsOptions options;
+  options.settlingTime = 4.0;
+  const JointMetrics m = computeMetrics(recording, options).joints[0];
+  const auto meanSquareIntegral = [](double t) {  // ∫ (10 e^{-5t} + cos t)² dt
+    return -10.0 * std::exp(-10.0 * t) + t / 2.0 + std::sin(2.0 * t) / 4.0 +
+           20.0 * std::exp(-5.0 * t) * (std::sin(t) - 5.0 * std::cos(t)) / 26.0;
+  };
+  const double expected = std::sqrt((meanSquareIntegral(10.0) - meanSquareIntegral(4.0)) / 6.0);
+  EXPECT_NEAR(m.rmsTorqueAfterSettling, expected, 1e-7);
+  EXPECT_GT(m.rmsTorque, 1.2 * m.rmsTorqueAfterSettling);
+  // A window past the end: the last sample's |τ|.
+  options.settlingTime = 20.0;
+  EXPECT_DOUBLE_EQ(computeMetrics(recording, options).joints[0].rmsTorqueAfterSettling, std::abs(std::cos(10.0) + 10.0 * std::exp(-50.0)));
+}
+
 TEST(Metrics, NeverConvergedIsNaN) {
   const auto recording = syntheticRecording(101, 0.01, [](double) { return 1.0; }, [](double) { return 0.0; });
   EXPECT_TRUE(std::isnan(computeMetrics(recording).joints[0].convergenceTime));

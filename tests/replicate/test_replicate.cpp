@@ -97,6 +97,53 @@ TEST_F(Replicate, EveryFigureTheReportShowsExistsAndIsNotEmpty) {
   EXPECT_EQ(readFile(root_ / "a" / "report.pdf").rfind("%PDF", 0), 0u);
 }
 
+// The thesis-layout figures name every run whole: their legend is one strip that wraps (Qt Charts' own legend elided
+// long labels, "HJI (Table 4.1, printe…"). Each figure_*.svg holds every controller label of its experiment's CSV,
+// and each IK figure has one panel per joint, titled with the joint and its unit.
+TEST_F(Replicate, StackedFiguresNameEveryRunWholeAndIkFiguresHaveAPanelPerJoint) {
+  const auto escaped = [](std::string text) {
+    std::string out;
+    for (char c : text) out += c == '&' ? std::string("&amp;") : c == '<' ? std::string("&lt;") : c == '>' ? std::string("&gt;") : std::string(1, c);
+    return out;
+  };
+  int figures = 0;
+  for (const auto& entry : fs::directory_iterator(root_ / "a" / "figures")) {
+    if (!entry.is_directory()) continue;
+    const fs::path csv = root_ / "a" / "data" / (entry.path().filename().string() + ".csv");
+    std::set<std::string> labels;
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    const bool dynamics = line.rfind("controller,joint", 0) == 0;
+    while (dynamics && std::getline(in, line)) {
+      // The label is the first field, quoted when it holds a comma.
+      labels.insert(line[0] == '"' ? line.substr(1, line.find('"', 1) - 1) : line.substr(0, line.find(',')));
+    }
+    for (const auto& file : fs::directory_iterator(entry.path())) {
+      const std::string name = file.path().filename().string();
+      if (!dynamics || name.rfind("figure_", 0) != 0 || file.path().extension() != ".svg") continue;
+      ++figures;
+      // The SVG's text nodes in order, joined: a label is split where a glyph comes from a fallback font (φ).
+      const std::string svg = readFile(file.path());
+      std::string text;
+      for (std::size_t open = svg.find('>'); open != std::string::npos; open = svg.find('>', open + 1)) {
+        const std::size_t close = svg.find('<', open);
+        if (close == std::string::npos) break;
+        std::string node = svg.substr(open + 1, close - open - 1);
+        if (node.find_first_not_of(" \n\t") != std::string::npos && node.find('\n') == std::string::npos) text += node;
+      }
+      for (const std::string& label : labels) EXPECT_NE(text.find(escaped(label)), std::string::npos) << name << " lacks " << label;
+      EXPECT_NE(text.find("desired"), std::string::npos) << name;
+    }
+  }
+  EXPECT_GE(figures, 12);
+  const std::string rates = readFile(root_ / "a" / "figures" / "scara_singular_pass_smc" / "ik_rates.svg");
+  for (const char* panel : {">theta1 rate [rad/s]<", ">theta2 rate [rad/s]<", ">d3 rate [m/s]<", ">theta4 rate [rad/s]<"})
+    EXPECT_NE(rates.find(panel), std::string::npos) << panel;
+  const std::string errors = readFile(root_ / "a" / "figures" / "two_link_fuzzy_vs_dls" / "ik_error.svg");
+  for (const char* panel : {">e x [m]<", ">e y [m]<", ">fuzzy_pd<", ">dls<"}) EXPECT_NE(errors.find(panel), std::string::npos) << panel;
+}
+
 TEST_F(Replicate, TwoRunsGiveByteIdenticalCsv) {
   int compared = 0;
   for (const auto& entry : fs::directory_iterator(root_ / "a" / "data")) {

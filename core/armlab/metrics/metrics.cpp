@@ -20,7 +20,7 @@ RunMetrics computeMetrics(const Recording& recording, const MetricsOptions& opti
     const auto& e = recording.column(recording.errorColumn(j)).values;
     const auto& tau = recording.column(recording.torqueColumn(j)).values;
     JointMetrics m;
-    double torqueSquaresTime = 0.0, changeSquares = 0.0;
+    double torqueSquaresTime = 0.0, changeSquares = 0.0, settledSquaresTime = 0.0, settledTime = 0.0;
     for (std::size_t r = 0; r < rows; ++r) {
       m.peakTorque = std::max(m.peakTorque, std::abs(tau[r]));
       if (t[r] >= options.settlingTime) m.maxErrorAfterSettling = std::max(m.maxErrorAfterSettling, std::abs(e[r]));
@@ -29,11 +29,14 @@ RunMetrics computeMetrics(const Recording& recording, const MetricsOptions& opti
       // Trapezoidal integrals over the recorded samples: (4.102) IAE and ISE.
       m.iae += 0.5 * dt * (std::abs(e[r]) + std::abs(e[r - 1]));
       m.ise += 0.5 * dt * (e[r] * e[r] + e[r - 1] * e[r - 1]);
-      torqueSquaresTime += 0.5 * dt * (tau[r] * tau[r] + tau[r - 1] * tau[r - 1]);
+      const double squaresTime = 0.5 * dt * (tau[r] * tau[r] + tau[r - 1] * tau[r - 1]);
+      torqueSquaresTime += squaresTime;
+      if (t[r - 1] >= options.settlingTime) settledSquaresTime += squaresTime, settledTime += dt;
       const double change = tau[r] - tau[r - 1];
       changeSquares += change * change;
     }
     m.rmsTorque = result.duration > 0.0 ? std::sqrt(torqueSquaresTime / result.duration) : std::abs(tau[0]);
+    m.rmsTorqueAfterSettling = settledTime > 0.0 ? std::sqrt(settledSquaresTime / settledTime) : std::abs(tau.back());
     m.chattering = rows > 1 ? std::sqrt(changeSquares / static_cast<double>(rows - 1)) : 0.0;
     // Convergence: the first time after which |e| stays below the tolerance until the end.
     m.convergenceTime = std::numeric_limits<double>::quiet_NaN();
@@ -58,6 +61,7 @@ const std::vector<MetricDescriptor>& metricDescriptors() {
       {"ise", "ISE", "rad²·s", &JointMetrics::ise},
       {"max_error_after_settling", "max |e| (t ≥ t_s)", "rad", &JointMetrics::maxErrorAfterSettling},
       {"rms_torque", "RMS τ", "N·m", &JointMetrics::rmsTorque},
+      {"rms_torque_after_settling", "RMS τ (t ≥ t_s)", "N·m", &JointMetrics::rmsTorqueAfterSettling},
       {"peak_torque", "peak |τ|", "N·m", &JointMetrics::peakTorque},
       {"chattering", "chattering (RMS Δτ)", "N·m", &JointMetrics::chattering},
       {"convergence_time", "converged after", "s", &JointMetrics::convergenceTime},

@@ -17,6 +17,9 @@ struct JointMetrics {
   double ise = 0;              ///< ∫e² dt (rad²·s)
   double maxErrorAfterSettling = 0;  ///< max |e| for t ≥ settlingTime (rad)
   double rmsTorque = 0;        ///< N·m
+  /// RMS τ over t ≥ settlingTime (N·m): the effort once the start's transient is over, e.g. §4.14's "efforts almost
+  /// equal except a short duration of time at the beginning". |τ| of the last sample if no interval lies there.
+  double rmsTorqueAfterSettling = 0;
   double peakTorque = 0;       ///< max |τ| (N·m)
   double chattering = 0;       ///< RMS of τ(t_k+1) − τ(t_k) (N·m)
   double convergenceTime = 0;  ///< first time after which |e| < tolerance to the end (s); NaN if never

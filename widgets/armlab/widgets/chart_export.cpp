@@ -206,20 +206,24 @@ void exportPdfPages(const QList<QWidget*>& views, const QString& path, const Exp
   if (!file.commit()) fail(path, file.errorString());
 }
 
-void exportGrid(const QList<QWidget*>& views, int columns, QSize cell, const QString& path, double dpi) {
+void exportGrid(const QList<QWidget*>& views, int columns, QSize cell, const QString& path, double dpi, QWidget* header) {
   const QString format = formatOf(path);
   if (views.isEmpty()) fail(path, "there is no chart to export");
   if (columns < 1) fail(path, "a grid needs at least one column");
   if (cell.width() < 16 || cell.height() < 16) fail(path, "the grid's cells are too small");
   const int rows = (static_cast<int>(views.size()) + columns - 1) / columns;
-  const QSize logical(cell.width() * std::min(columns, static_cast<int>(views.size())), cell.height() * rows);
+  const int width = cell.width() * std::min(columns, static_cast<int>(views.size()));
+  // The header (a figure's shared legend) spans the grid's width at the height it needs there.
+  const int headerHeight = header ? std::max(0, header->hasHeightForWidth() ? header->heightForWidth(width) : header->sizeHint().height()) : 0;
+  const QSize logical(width, headerHeight + cell.height() * rows);
   const double scale = format == "png" ? dpi / 96.0 : 1.0;
   const QSize pixels(qRound(logical.width() * scale), qRound(logical.height() * scale));
   if (pixels.width() > kMaxSide || pixels.height() > kMaxSide)
     fail(path, QStringLiteral("the grid would be %1×%2 pixels (at most %3)").arg(pixels.width()).arg(pixels.height()).arg(kMaxSide));
   writeFile(path, pixels, format == "png" ? dpi : 96.0, [&](QPainter& painter, QSizeF) {
+    if (headerHeight > 0) drawView(header, QSize(width, headerHeight), painter, {});
     for (int i = 0; i < views.size(); ++i)
-      drawView(views[i], cell, painter, QPointF((i % columns) * cell.width(), (i / columns) * cell.height()));
+      drawView(views[i], cell, painter, QPointF((i % columns) * cell.width(), headerHeight + (i / columns) * cell.height()));
   }, QStringLiteral("ArmLab charts"));
 }
 

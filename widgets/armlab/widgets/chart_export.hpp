@@ -35,7 +35,9 @@ void exportWidget(QWidget* view, const QString& path, const ExportOptions& optio
 void exportPdfPages(const QList<QWidget*>& views, const QString& path, const ExportOptions& options = {});
 
 /// The views as one figure: a grid of `columns` columns (row-major), each cell `cell` (1/96 in) and drawn at
-/// `dpi`, written as PNG, SVG or PDF by the suffix.
-void exportGrid(const QList<QWidget*>& views, int columns, QSize cell, const QString& path, double dpi = 96.0);
+/// `dpi`, written as PNG, SVG or PDF by the suffix. A `header` (e.g. a LegendStrip shared by the charts) is drawn
+/// above the grid across its width, at its height for that width.
+void exportGrid(const QList<QWidget*>& views, int columns, QSize cell, const QString& path, double dpi = 96.0,
+                QWidget* header = nullptr);
 
 }  // namespace armlab::widgets
