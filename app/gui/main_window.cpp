@@ -353,7 +353,10 @@ QWidget* MainWindow::buildScenarioPanel() {
           [this](int controller, const QString& name, double value) {
             if (controller < 0 || controller >= static_cast<int>(scenario_.controllers.size())) return;
             Scenario changed = scenario_;
-            changed.controllers[static_cast<std::size_t>(controller)].parameters[name.toStdString()] = {value};
+            auto& parameters = changed.controllers[static_cast<std::size_t>(controller)].parameters;
+            parameters[name.toStdString()] = {value};
+            // A new node count replaces a scenario's free centres by evenly spaced ones (neural_controllers.hpp).
+            if (name == QLatin1String("nodes")) parameters.erase("centres");
             // Queued: setScenario rebuilds the gain panel, whose spin box is still emitting this signal.
             QMetaObject::invokeMethod(this, [this, changed] { setScenario(changed); }, Qt::QueuedConnection);
           });

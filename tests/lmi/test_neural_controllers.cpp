@@ -190,6 +190,53 @@ TEST(RbfController, NodeCountSizesTheWeightsAndChangesTheTorque) {
   EXPECT_TRUE(controller.parameters().specs()[static_cast<std::size_t>(controller.parameters().find("nodes"))].structural);
 }
 
+// Issue 14 item 4: a free list of centres. The evenly spaced centres given as a list reproduce the default network
+// (to the layer's rounding); other centres change the torque by exactly −Wᵀh with h at those centres; the list sets
+// the node count; bad lists are refused by name; a later `nodes` change spaces the layer evenly again.
+TEST(RbfController, FreeCentresSetTheLayerAndTheNodeCount) {
+  const TwoLinkArm arm = frictionlessArm();
+  const Sample sample;
+  Vector x(4);
+  x << sample.q - sample.desired.position, sample.qd - sample.desired.velocity;
+  const auto torqueWith = [&](RbfCompensatedCtcController& controller, const Vector& weights) {
+    controller.reset(arm);
+    Vector torque(2), rate(controller.stateSize());
+    controller.compute(ControlInput{0.0, sample.q, sample.qd, sample.desired, weights}, torque, rate);
+    return torque;
+  };
+  RbfCompensatedCtcController evenly(2), listed(2);
+  ASSERT_TRUE(listed.setListParameter("centres", {-1.5, -1.0, -0.5, 0.0, 0.5, 1.0, 1.5}));
+  EXPECT_TRUE(torqueWith(listed, sample.weights).isApprox(torqueWith(evenly, sample.weights), 1e-14));
+
+  RbfCompensatedCtcController uneven(2);
+  const std::vector<double> centres{-0.9, -0.1, 0.0, 0.2, 2.5};
+  ASSERT_TRUE(uneven.setListParameter("centres", centres));
+  EXPECT_EQ(uneven.nodes(), 5);
+  EXPECT_EQ(uneven.stateSize(), 10);
+  Vector weights(10);
+  for (int k = 0; k < weights.size(); ++k) weights[k] = 0.4 * std::cos(0.9 * k + 0.3);
+  const Vector network = torqueWith(uneven, weights) - torqueWith(uneven, Vector::Zero(10));
+  for (int i = 0; i < 2; ++i) {
+    double expected = 0.0;  // −Σ_j W_ji exp(−‖x − c_j 1‖²/(2b²)), the distance summed coordinate by coordinate
+    for (std::size_t j = 0; j < centres.size(); ++j) {
+      double d2 = 0.0;
+      for (int k = 0; k < 4; ++k) d2 += (x[k] - centres[j]) * (x[k] - centres[j]);
+      expected -= weights[i * 5 + static_cast<int>(j)] * std::exp(-d2 / 200.0);
+    }
+    EXPECT_NEAR(network[i], expected, 1e-13) << i;
+  }
+  RbfCompensatedCtcController bad(2);
+  EXPECT_FALSE(bad.setListParameter("kp", {1.0, 2.0}));  // not a list parameter: left to the ParameterSet
+  EXPECT_THROW(bad.setListParameter("centres", {0.5}), InputError);                  // one node
+  EXPECT_THROW(bad.setListParameter("centres", {0.0, 0.0, 1.0}), InputError);        // not increasing
+  EXPECT_THROW(bad.setListParameter("centres", {0.0, std::nan(""), 1.0}), InputError);
+  EXPECT_THROW(bad.setListParameter("centres", std::vector<double>(65, 0.0)), InputError);
+  EXPECT_EQ(bad.nodes(), kNeuralNodes);  // a refused list leaves the controller as it was
+  // `nodes` set again afterwards (the gain panel's box): evenly spaced on [−span, span] with that count.
+  uneven.parameters().set("nodes", 7.0);
+  EXPECT_TRUE(torqueWith(uneven, sample.weights).isApprox(torqueWith(evenly, sample.weights), 1e-14));
+}
+
 TEST(HjiController, PrintedWeightLawKeepsTheNetworkSilent) {
   const TwoLinkArm arm = frictionlessArm();
   HjiNeuralController controller(2);

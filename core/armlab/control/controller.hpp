@@ -58,6 +58,14 @@ class Controller {
   /// A note shown next to the controller in the UI and reports (e.g. "the printed weight law keeps W = 0", C9).
   virtual std::string note() const { return {}; }
 
+  /// A parameter that is a list of any length rather than one value per joint (the Gaussian networks' `centres`),
+  /// set from a scenario before a run. Returns false if the controller has no list parameter `name`; throws
+  /// InputError naming the problem for bad values.
+  virtual bool setListParameter(const std::string& name, const std::vector<double>& values) {
+    (void)name, (void)values;
+    return false;
+  }
+
  protected:
   const DynamicsModel* nominal_ = nullptr;
   DynamicsData nominalData_;

@@ -64,6 +64,20 @@ void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h) 
   }
 }
 
+void gaussianRbfLayer(ConstVectorRef x, const std::vector<double>& centres, double width, VectorRef h) {
+  require(h.size() == static_cast<Eigen::Index>(centres.size()) && h.size() >= 2,
+          "rbf layer: h must have one entry per centre, at least 2");
+  require(width > 0.0, "rbf layer: the width must be positive");
+  double sum = 0.0, sumSquares = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) sum += x[i], sumSquares += x[i] * x[i];
+  const double md = static_cast<double>(x.size()), scale = -1.0 / (2.0 * width * width);
+  // As the evenly spaced layer: ‖x − c·1‖² = Σx² − 2cΣx + mc² (max with the distance first keeps a NaN a NaN).
+  for (std::size_t j = 0; j < centres.size(); ++j) {
+    const double c = centres[j];
+    h[static_cast<Eigen::Index>(j)] = std::exp(std::max(sumSquares - 2.0 * c * sum + md * c * c, 0.0) * scale);
+  }
+}
+
 JointLyapunov jointLyapunov(double kp, double kv, double q) {
   require(kp > 0.0 && kv > 0.0, "lyapunov: kp and kv must be positive for A = [[0, 1], [−kp, −kv]] to be Hurwitz");
   JointLyapunov p{};
@@ -78,7 +92,7 @@ GaussianNetworkController::GaussianNetworkController(int dof)
     : Controller(dof), x_(Vector::Zero(2 * dof)), h_(Vector::Zero(kNeuralNodes)), output_(Vector::Zero(dof)) {
   // C10: 7 nodes. Structural: N fixes the size of W, the integrated state, so it is set before a run.
   nodes_ = parameters_.addStructural("nodes", kNeuralNodes, 2, 64,
-                                     "node count N of the Gaussian layer (W is N×n; set in the scenario); C10: 7");
+                                     "node count N of the Gaussian layer (W is N×n; set in the scenario, or by the list `centres`); C10: 7");
   width_ = parameters_.addScalar("width", "", 10.0, 1e-3, 1e3, "Gaussian width b of h_j = exp(−‖x − c_j‖²/(2b²)); C10");
   span_ = parameters_.addScalar("centre_span", "", 1.5, 1e-3, 1e3,
                                 "centres c_j evenly on [−span, span], one per node; C10");
@@ -86,6 +100,22 @@ GaussianNetworkController::GaussianNetworkController(int dof)
                                    "σ-modification ν: adds −rate·ν·W to the weight law (0: the law as derived)");
   initialWeight_ =
       parameters_.addScalar("initial_weight", "N·m", 0.0, -1e3, 1e3, "every entry of W(0) (0: W(0) = 0, §4.14)");
+}
+
+bool GaussianNetworkController::setListParameter(const std::string& name, const std::vector<double>& values) {
+  if (name != "centres") return false;
+  const ParameterSpec& nodes = parameters_.specs()[static_cast<std::size_t>(nodes_)];
+  require(values.size() >= static_cast<std::size_t>(nodes.minimum) && values.size() <= static_cast<std::size_t>(nodes.maximum),
+          "centres: give " + std::to_string(static_cast<int>(nodes.minimum)) + "–" + std::to_string(static_cast<int>(nodes.maximum)) +
+              " values (one node each), got " + std::to_string(values.size()));
+  for (std::size_t j = 0; j < values.size(); ++j) {
+    require(std::isfinite(values[j]), "centres: value " + std::to_string(j + 1) + " is not a finite number");
+    require(j == 0 || values[j] > values[j - 1], "centres: the values must be strictly increasing (value " +
+                                                     std::to_string(j + 1) + " is not above value " + std::to_string(j) + ")");
+  }
+  parameters_.set(nodes_, static_cast<double>(values.size()));
+  centres_ = values;
+  return true;
 }
 
 void GaussianNetworkController::initialState(VectorRef state) const {
@@ -100,7 +130,11 @@ void GaussianNetworkController::evaluateNetwork(const ControlInput& in) {
   }
   const int nodeCount = nodes();
   if (h_.size() != nodeCount) h_.setZero(nodeCount);  // only when `nodes` was set since the last evaluation
-  gaussianRbfLayer(x_, parameters_.value(span_), parameters_.value(width_), h_);
+  // Free centres while `nodes` still counts them; a later change of `nodes` (the gain panel) spaces them evenly.
+  if (!centres_.empty() && static_cast<int>(centres_.size()) == nodeCount)
+    gaussianRbfLayer(x_, centres_, parameters_.value(width_), h_);
+  else
+    gaussianRbfLayer(x_, parameters_.value(span_), parameters_.value(width_), h_);
   double sumSquares = 0.0;
   for (int i = 0; i < n; ++i) {
     double output = 0.0;

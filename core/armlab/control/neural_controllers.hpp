@@ -3,7 +3,8 @@
 //
 // Both use the error e = q − q_d of (4.67) and a Gaussian RBF layer on x = [e; ė] (2n inputs): N nodes (parameter
 // `nodes`, C10: 7) whose centres put every input at the same value c_j = −span + 2·span·j/(N − 1), j = 0 … N − 1
-// (parameter `centre_span`), h_j = exp(−‖x − c_j·1‖² / (2b²)) (parameter `width` = b) (C10). The weight matrix
+// (parameter `centre_span`), h_j = exp(−‖x − c_j·1‖² / (2b²)) (parameter `width` = b) (C10), or at the values of a
+// free list (list parameter `centres`, in a scenario: it replaces the even spacing and fixes N). The weight matrix
 // W (N×n) is the controller state the simulator integrates, stored column by column (joint by joint); N is therefore
 // a structural parameter (ParameterSpec::structural), set before a run.
 #include <vector>
@@ -18,6 +19,8 @@ inline constexpr int kNeuralNodes = 7;
 /// h (one entry per node, h.size() ≥ 2 nodes) of the Gaussian layer at input x; centres evenly spaced on
 /// [−span, span], width b.
 void gaussianRbfLayer(ConstVectorRef x, double span, double width, VectorRef h);
+/// The same layer with centre j at centres[j]·(1, …, 1) (h.size() == centres.size()), node by node.
+void gaussianRbfLayer(ConstVectorRef x, const std::vector<double>& centres, double width, VectorRef h);
 
 /// Solves AᵀP + PA = −q·I for one joint's A = [[0, 1], [−kp, −kv]] (kp, kv > 0) in closed form:
 /// p12 = q/(2kp), p22 = (p12 + q/2)/kv, p11 = kp·p22 + kv·p12. Returns {p11, p12, p22}.
@@ -32,6 +35,11 @@ class GaussianNetworkController : public Controller {
   /// N, the node count (parameter `nodes`).
   int nodes() const { return static_cast<int>(parameters_.value(nodes_)); }
   void initialState(VectorRef state) const override;
+  /// `centres`: 2–64 finite, strictly increasing values c_j, one node each (sets `nodes` to their count). Once
+  /// `nodes` is set to another count the layer is evenly spaced again.
+  bool setListParameter(const std::string& name, const std::vector<double>& values) override;
+  /// The free centres in use, empty when they are evenly spaced on [−span, span].
+  const std::vector<double>& centres() const { return centres_; }
 
  protected:
   explicit GaussianNetworkController(int dof);
@@ -40,6 +48,7 @@ class GaussianNetworkController : public Controller {
   // W entry (node j, joint i) is state[i·N + j] (column by column).
 
   int nodes_, width_, span_, leakage_, initialWeight_;
+  std::vector<double> centres_;
   Vector x_, h_, output_;
   double weightNorm_ = 0.0;
 };

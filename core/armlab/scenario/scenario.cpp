@@ -412,9 +412,12 @@ std::unique_ptr<Disturbance> makeDisturbance(const DisturbanceSpec& spec, int do
 
 std::unique_ptr<Controller> makeConfiguredController(const ControllerSpec& spec, int dof, const std::string& path) {
   auto controller = makeController(spec.kind, dof);
+  // A list parameter fixes what a scalar may also say (the RBF `centres` fix `nodes`): both at once is ambiguous.
+  require(!(spec.parameters.count("centres") && spec.parameters.count("nodes")),
+          "scenario: " + path + ".parameters: give 'nodes' or 'centres', not both (the centres fix the node count)");
   for (const auto& [name, values] : spec.parameters) {
     try {
-      controller->parameters().setGroup(name, values);
+      if (!controller->setListParameter(name, values)) controller->parameters().setGroup(name, values);
     } catch (const InputError& error) {
       throw InputError("scenario: " + path + ".parameters." + name + ": " + error.what());
     }
