@@ -10,6 +10,7 @@
 #include "armlab/ik/closed_loop_ik.hpp"
 #include "armlab/ik/ik_presets.hpp"
 #include "armlab/ik/ik_scenario.hpp"
+#include "armlab/ik/ik_scenario_text.hpp"
 #include "armlab/ik/ik_solver.hpp"
 #include "armlab/kinematics/models.hpp"
 #include "armlab/scenario/scenario.hpp"
@@ -237,17 +238,13 @@ int runPointIk(const IkArguments& parsed, const KinematicChain& chain) {
 
 /// Runs one closed-loop IK scenario (from --scenario FILE or from the trajectory options) and prints it.
 int runIkScenario(const IkScenario& scenario, const KinematicChain& chain, const IkArguments& parsed) {
-  const IkRunSetup setup = resolveIkScenario(scenario, chain);
+  const IkRunSetup setup = resolveIkScenario(scenario, chain);  // the reference's description and the options
   const ClosedLoopOptions& options = setup.options;
-  const ClosedLoopRun run = runClosedLoopIk(chain, *setup.reference, setup.q0, options);
-  const std::string method = toString(options.method);
-  std::vector<std::pair<std::string, double>> figures;
-  appendRunFigures(method, run, chain, figures);
-  if (std::isfinite(run.minDamping)) {
-    figures.emplace_back(method + ".min_damping", run.minDamping);
-    figures.emplace_back(method + ".max_damping", run.maxDamping);
-  }
-  if (!parsed.csvPath.empty()) writeRunsCsv(parsed.csvPath, chain, {{method, run}});
+  const IkPresetResult result = armlab::runIkScenario(scenario);  // the same run the workbench's IK tab makes
+  const ClosedLoopRun& run = result.runs.front().run;
+  const std::string method = result.runs.front().label;
+  const std::vector<std::pair<std::string, double>>& figures = result.figures;
+  if (!parsed.csvPath.empty()) writeRunsCsv(parsed.csvPath, chain, result.runs);
   if (parsed.json) {
     const nlohmann::json out = {{"model", chain.name()},
                                 {"trajectory", setup.reference->description()},

@@ -2,6 +2,9 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDialog>
+#include <QFileDialog>
+#include <QFontDatabase>
 #include <QElapsedTimer>
 #include <QGridLayout>
 #include <QHeaderView>
@@ -14,7 +17,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "armlab/ik/ik_scenario_text.hpp"
 #include "armlab/kinematics/models.hpp"
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/util/atomic_file.hpp"
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/widgets/decimation.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
@@ -97,6 +103,11 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   bar->addWidget(presets_, 1);
   runButton_ = new QPushButton(tr("Run"));
   bar->addWidget(runButton_);
+  scenarioButton_ = new QPushButton(tr("Scenario…"));
+  scenarioButton_->setObjectName("ikScenarioButton");
+  scenarioButton_->setToolTip(tr("Edit and run one closed-loop IK run with every constant of its method (an IK "
+                                 "scenario file, as armlab-cli ik --scenario reads)"));
+  bar->addWidget(scenarioButton_);
   bar->addWidget(new QLabel(tr("Solver")));
   runs_ = new QComboBox;
   runs_->setObjectName("ikRunSolver");
@@ -155,6 +166,12 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   layout->setRowStretch(4, 3);
   layout->setRowStretch(6, 2);
 
+  // The combo boxes size to a few words, not to their longest entry, so that the tab fits a 1280-pixel window without
+  // a horizontal scroll bar (the experiment names made the first row 1,000 px wide); each list still opens wide.
+  for (QComboBox* combo : {presets_, runs_, dragModel_, dragSolver_}) {
+    combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    combo->setMinimumContentsLength(combo == presets_ ? 10 : 6);
+  }
   connect(dragToggle_, &QCheckBox::toggled, this, &IkTab::setDragMode);
   // A new model or solver restarts drag mode with it.
   for (QComboBox* combo : {dragModel_, dragSolver_})
@@ -165,11 +182,17 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
     });
 
   connect(runButton_, &QPushButton::clicked, this, [this] { runPreset(presets_->currentData().toString()); });
+  connect(scenarioButton_, &QPushButton::clicked, this, [this] {
+    QDialog* editor = scenarioEditor();
+    editor->show();
+    editor->raise();
+  });
   connect(runs_, &QComboBox::currentIndexChanged, this, [this] { showResult(); });
   connect(replay_, &QSlider::valueChanged, this, &IkTab::showRunAt);
   connect(this, &IkTab::finished, this, [this] {
     if (worker_.joinable()) worker_.join();
     runButton_->setEnabled(true);
+    scenarioButton_->setEnabled(true);
     runs_->clear();
     runs_->setEnabled(result_.has_value() && !result_->runs.empty());
     if (!result_) return;
@@ -185,18 +208,149 @@ IkTab::~IkTab() {
 
 void IkTab::runPreset(const QString& name) {
   if (busy()) return;
-  if (worker_.joinable()) worker_.join();
   const int index = presets_->findData(name);
   if (index >= 0) presets_->setCurrentIndex(index);
+  startRun(name, [preset = name.toStdString()] { return runIkPreset(preset); });
+}
+
+bool IkTab::runScenarioText(const QString& json, QString* error) {
+  if (busy()) {
+    if (error) *error = tr("a run is still going");
+    return false;
+  }
+  IkScenario scenario;
+  try {
+    scenario = parseIkScenario(json.toStdString());
+    resolveIkScenario(scenario, makeKinematicModel(scenario.model));  // the trajectory must fit the model
+  } catch (const std::exception& e) {
+    if (error) *error = QString::fromUtf8(e.what());
+    status_->setText(tr("Scenario not run: %1").arg(QString::fromUtf8(e.what())));
+    return false;
+  }
+  startRun(tr("the scenario (%1 on %2)").arg(QString::fromUtf8(toString(scenario.options.method)), QString::fromStdString(scenario.model)),
+           [scenario] { return runIkScenario(scenario); });
+  return true;
+}
+
+QDialog* IkTab::scenarioEditor() {
+  if (scenarioEditor_) return scenarioEditor_;
+  auto* dialog = new QDialog(this);
+  dialog->setObjectName("ikScenarioEditor");
+  dialog->setWindowTitle(tr("IK scenario"));
+  dialog->resize(560, 620);
+  auto* layout = new QVBoxLayout(dialog);
+  auto* intro = new QLabel(tr("One closed-loop IK run with every constant of its method. Unknown keys and values out of "
+                              "range are refused by name. The same file runs headless: armlab-cli ik --scenario FILE."));
+  intro->setWordWrap(true);
+  layout->addWidget(intro);
+  auto* templateBar = new QHBoxLayout;
+  templateBar->addWidget(new QLabel(tr("Start from")));
+  auto* model = new QComboBox;
+  model->setObjectName("ikScenarioModel");
+  for (const std::string& name : kinematicModelNames()) model->addItem(QString::fromStdString(name), QString::fromStdString(name));
+  templateBar->addWidget(model, 1);
+  auto* method = new QComboBox;
+  method->setObjectName("ikScenarioMethod");
+  for (const std::string& name : closedLoopMethodNames()) method->addItem(QString::fromStdString(name), QString::fromStdString(name));
+  templateBar->addWidget(method, 1);
+  auto* fill = new QPushButton(tr("Template"));
+  fill->setToolTip(tr("Replace the text by the model's template with this method, every key at its default"));
+  templateBar->addWidget(fill);
+  layout->addLayout(templateBar);
+  auto* text = new QPlainTextEdit;
+  text->setObjectName("ikScenarioText");
+  text->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  text->setLineWrapMode(QPlainTextEdit::NoWrap);
+  layout->addWidget(text, 1);
+  auto* message = new QLabel;
+  message->setObjectName("ikScenarioMessage");
+  message->setWordWrap(true);
+  message->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  message->setStyleSheet("color: #b00020;");
+  layout->addWidget(message);
+  auto* buttons = new QHBoxLayout;
+  auto* open = new QPushButton(tr("Open…"));
+  auto* save = new QPushButton(tr("Save…"));
+  auto* run = new QPushButton(tr("Run"));
+  run->setObjectName("ikScenarioRun");
+  run->setDefault(true);
+  auto* close = new QPushButton(tr("Close"));
+  buttons->addWidget(open);
+  buttons->addWidget(save);
+  buttons->addStretch(1);
+  buttons->addWidget(run);
+  buttons->addWidget(close);
+  layout->addLayout(buttons);
+
+  const auto fillTemplate = [model, method, text, message] {
+    try {
+      IkScenario scenario = ikScenarioTemplate(model->currentData().toString().toStdString());
+      const ClosedLoopMethod chosen = closedLoopMethodFromString(method->currentData().toString().toStdString());
+      // The SMC-type loops are stiff (C6: RK4 at ≈ 5 µs); the first-order ones run at 1 ms.
+      const bool stiff = chosen == ClosedLoopMethod::smc_pd || chosen == ClosedLoopMethod::novakovic;
+      if (stiff != (scenario.options.method == ClosedLoopMethod::smc_pd || scenario.options.method == ClosedLoopMethod::novakovic)) {
+        scenario.options.step = stiff ? 5e-6 : 1e-3;
+        scenario.options.recordInterval = 1e-3;
+      }
+      scenario.options.method = chosen;
+      text->setPlainText(QString::fromStdString(serializeIkScenario(scenario)));
+      message->clear();
+    } catch (const std::exception& e) {
+      message->setText(QString::fromUtf8(e.what()));
+    }
+  };
+  // The 2-link arm's §3.2.1 loop to start with.
+  method->setCurrentIndex(std::max(0, method->findData("fuzzy_pd")));
+  fillTemplate();
+  connect(fill, &QPushButton::clicked, dialog, fillTemplate);
+  connect(run, &QPushButton::clicked, dialog, [this, text, message, dialog] {
+    QString error;
+    if (runScenarioText(text->toPlainText(), &error)) {
+      message->clear();
+      dialog->hide();
+    } else {
+      message->setText(error);
+    }
+  });
+  connect(close, &QPushButton::clicked, dialog, &QDialog::hide);
+  connect(open, &QPushButton::clicked, dialog, [dialog, text, message] {
+    const QString path = QFileDialog::getOpenFileName(dialog, tr("Open an IK scenario"), {}, tr("IK scenario (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      text->setPlainText(QString::fromStdString(readScenarioText(path.toStdString())));
+      message->clear();
+    } catch (const std::exception& e) {
+      message->setText(QString::fromUtf8(e.what()));
+    }
+  });
+  connect(save, &QPushButton::clicked, dialog, [dialog, text, message] {
+    QString path = QFileDialog::getSaveFileName(dialog, tr("Save the IK scenario"), QStringLiteral("ik_scenario.json"), tr("IK scenario (*.json)"));
+    if (path.isEmpty()) return;
+    try {
+      parseIkScenario(text->toPlainText().toStdString());  // a file that would not load again is not written
+      const std::string content = text->toPlainText().toStdString();
+      writeFileAtomically(path.toStdString(), [&](std::ostream& out) { out << content; });
+      message->clear();
+    } catch (const std::exception& e) {
+      message->setText(QString::fromUtf8(e.what()));
+    }
+  });
+  scenarioEditor_ = dialog;
+  return dialog;
+}
+
+void IkTab::startRun(const QString& what, std::function<IkPresetResult()> job) {
+  if (worker_.joinable()) worker_.join();
   runButton_->setEnabled(false);
-  status_->setText(tr("Running %1 …").arg(name));
+  scenarioButton_->setEnabled(false);
+  status_->setText(tr("Running %1 …").arg(what));
   finished_ = false;
-  worker_ = std::thread([this, preset = name.toStdString()] {
+  worker_ = std::thread([this, job = std::move(job)] {
     std::optional<IkPresetResult> result;
     std::optional<KinematicChain> chain;
     QString error;
     try {
-      result = runIkPreset(preset);
+      result = job();
       chain = makeKinematicModel(result->model);
     } catch (const std::exception& e) {
       error = QString::fromUtf8(e.what());

@@ -3,9 +3,12 @@
 // trajectory, ik_presets.hpp), run it off the GUI thread, then watch each solver's joint solution, task error,
 // status and figures; a time slider replays the run in the 3D scene. "Drag target": pick a model and a point
 // solver, then drag the target in the 3D view; the solver re-solves from the previous solution at every mouse move
-// and the tab shows the joints, the error, the status and the iterations.
+// and the tab shows the joints, the error, the status and the iterations. "Scenario…" edits one closed-loop run as an
+// IK scenario file (ik_scenario.hpp): every constant of every method, checked by the same parser as `armlab-cli ik
+// --scenario`, which runs the saved file to the same numbers (issue 14 item 4).
 #include <QWidget>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -18,6 +21,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QDialog;
 class QLabel;
 class QPushButton;
 class QSlider;
@@ -43,6 +47,11 @@ class IkTab : public QWidget {
   ~IkTab() override;
   /// Starts the named preset in the background (the Run button does the same).
   void runPreset(const QString& name);
+  /// Parses an IK scenario's JSON text and starts its run in the background. On bad text returns false with
+  /// `error` naming the key (nothing runs).
+  bool runScenarioText(const QString& json, QString* error = nullptr);
+  /// The scenario editor (created on first use): its text box is the QPlainTextEdit "ikScenarioText".
+  QDialog* scenarioEditor();
   bool busy() const { return worker_.joinable() && !finished_; }
   const std::optional<IkPresetResult>& result() const { return result_; }
 
@@ -71,10 +80,14 @@ class IkTab : public QWidget {
  private:
   void showResult();
   void showRunAt(int sliderPosition);
+  /// Runs `job` on the worker thread; `what` names it in the status line.
+  void startRun(const QString& what, std::function<IkPresetResult()> job);
   void solveDragTarget();
   QComboBox* presets_;
   QComboBox* runs_;
   QPushButton* runButton_;
+  QPushButton* scenarioButton_;
+  QDialog* scenarioEditor_ = nullptr;
   QLabel* status_;
   QSlider* replay_;
   widgets::TimeSeriesChart* jointChart_;

@@ -7,6 +7,8 @@
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDialog>
+#include <QPlainTextEdit>
 #include <QLogValueAxis>
 #include <QScrollBar>
 #include <QStatusBar>
@@ -34,6 +36,7 @@
 #include <cmath>
 #include <functional>
 
+#include "armlab/ik/ik_presets.hpp"
 #include "armlab/kinematics/models.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/scenario/robot_defaults.hpp"
@@ -792,6 +795,64 @@ TEST(WorkbenchWindow, InverseKinematicsTabRunsAThesisExperimentAndShowsItsSoluti
   tab->runPreset("no_such_experiment");
   ASSERT_TRUE(waitUntil([&] { return !tab->busy(); }, 10000));
   EXPECT_TRUE(window->lastError().contains("no_such_experiment")) << window->lastError().toStdString();
+}
+
+// Issue 14 item 4: the IK tab's scenario editor reaches every constant. It starts from the 2-link §3.2.1 template
+// (the preset's PD-fuzzy run, same numbers); a changed constant (ke) changes the run; an unknown key is refused by its
+// path and nothing runs; a SCARA SMC+PD template with another β runs that method there.
+TEST(WorkbenchWindow, IkScenarioEditorRunsAnyConstantAndRefusesBadKeysByName) {
+  auto window = makeWindow();
+  window->showTab(1);
+  armlab::gui::IkTab* tab = window->ikTab();
+  QDialog* editor = tab->scenarioEditor();
+  auto* text = editor->findChild<QPlainTextEdit*>("ikScenarioText");
+  auto* run = editor->findChild<QPushButton*>("ikScenarioRun");
+  auto* message = editor->findChild<QLabel*>("ikScenarioMessage");
+  ASSERT_TRUE(text && run && message);
+  const auto runAndWait = [&] {
+    run->click();
+    return waitUntil([&] { return !tab->busy() && tab->result().has_value(); }, 60000);
+  };
+  const auto figure = [&](const std::string& key) {
+    for (const auto& [name, value] : tab->result()->figures)
+      if (name == key) return value;
+    return std::nan("");
+  };
+  ASSERT_TRUE(text->toPlainText().contains("\"ke\": 0.3")) << text->toPlainText().toStdString();
+  ASSERT_TRUE(runAndWait()) << message->text().toStdString();
+  ASSERT_EQ(tab->result()->runs.size(), 1u);
+  EXPECT_EQ(tab->result()->runs.front().label, "fuzzy_pd");
+  const double defaultIae = figure("fuzzy_pd.iae_x");
+  bool compared = false;
+  for (const auto& [name, value] : armlab::runIkPreset("two_link_fuzzy_vs_dls").figures)
+    if (name == "fuzzy_pd.iae_x") {
+      EXPECT_EQ(defaultIae, value);
+      compared = true;
+    }
+  EXPECT_TRUE(compared);
+
+  text->setPlainText(text->toPlainText().replace("\"ke\": 0.3", "\"ke\": 0.45"));
+  ASSERT_TRUE(runAndWait()) << message->text().toStdString();
+  EXPECT_GT(std::abs(figure("fuzzy_pd.iae_x") - defaultIae), 1e-6);
+
+  text->setPlainText(text->toPlainText().replace("\"ke\":", "\"kee\":"));
+  run->click();
+  EXPECT_FALSE(tab->busy());
+  EXPECT_TRUE(message->text().contains("fuzzy.kee")) << message->text().toStdString();
+
+  auto* model = editor->findChild<QComboBox*>("ikScenarioModel");
+  auto* method = editor->findChild<QComboBox*>("ikScenarioMethod");
+  model->setCurrentIndex(model->findData("scara"));
+  method->setCurrentIndex(method->findData("smc_pd"));
+  for (QPushButton* button : editor->findChildren<QPushButton*>())
+    if (button->text() == "Template") button->click();
+  ASSERT_TRUE(text->toPlainText().contains("scara_3_56")) << text->toPlainText().toStdString();
+  text->setPlainText(text->toPlainText().replace("\"duration\": 10.0", "\"duration\": 0.5").replace("\"beta\": 50.0", "\"beta\": 20.0"));
+  ASSERT_TRUE(text->toPlainText().contains("\"beta\": 20.0")) << text->toPlainText().toStdString();
+  ASSERT_TRUE(runAndWait()) << message->text().toStdString();
+  EXPECT_EQ(tab->result()->model, "scara");
+  EXPECT_EQ(tab->result()->runs.front().label, "smc_pd");
+  EXPECT_NEAR(tab->result()->runs.front().run.time.back(), 0.5, 1e-9);
 }
 
 // Issue 3: in the IK tab's drag mode, a mouse drag in the 3D view moves the target on the plane through it and the
