@@ -2,7 +2,7 @@
 """The §4.6.2 noise case with and without each state estimator (docs/estimation.md, docs/results.md).
 
 Run from the repository root after building armlab-cli:  python3 scripts/estimation_table.py [build/app/armlab-cli]
-It runs `armlab-cli run --preset NAME --json` for s4_6_2_noise and its four estimator presets and prints, per
+It runs `armlab-cli run --preset NAME --json` for s4_6_2_noise and its five estimator presets and prints, per
 controller, IAE and chattering (both joints), max |e| after the settling time, and the verdict by the rule of
 docs/estimation.md, fixed before the table was made:
   - chattering reduced:  mean chattering over the joints <= 0.5 x the run without an estimator;
@@ -18,7 +18,8 @@ import sys
 import tempfile
 
 PRESETS = [("s4_6_2_noise", "none"), ("s4_6_2_noise_kalman", "kalman CV"), ("s4_6_2_noise_kalman_ca", "kalman CA"),
-           ("s4_6_2_noise_ekf", "ekf"), ("s4_6_2_noise_high_gain", "high_gain")]
+           ("s4_6_2_noise_ekf", "ekf"), ("s4_6_2_noise_high_gain", "high_gain"),
+           ("s4_6_2_noise_sliding_mode", "sliding_mode")]
 
 
 def run(cli, preset, extra=()):

@@ -69,7 +69,8 @@ rules on the manipulability and the error norm), pseudo_inverse, smc_pd, novakov
   {"model": "scara", "method": "dls_fuzzy", "q0": [0, 1.5708, 1, 0], "duration": 6, "step": 1e-4, "gain": 10,
    "trajectory": {"kind": "line", "from": [..], "to": [..], "period": 4},   (or scara_3_49, scara_3_56, point)
    "damping": {"lambda": 0.1, "lambda_min": 0, "lambda_max": 0.1, "manipulability_threshold": 0.1, "error_scale": 0.05},
-   "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1, "mapping": "dls"},   (mapping dls or transpose)
+   "fuzzy": {"ke": 0.3, "kd": 0.2, "kf": 30, "footprint": 0.1, "mapping": "dls",   (mapping dls or transpose)
+             "membership": {"error_peak": 0.5, "rate_peak": 0.5, "output_peak": 0.5}},   (sets at -1,-a,0,a,1)
    "smc": {"kp": 500, "kd": 10, "switching_gain": 500, "boundary_layer": 0.01, "beta": 50},   (smc_pd, C6)
    "novakovic": {"alpha": 50, "delta": 10, "denominator": "burton_zinober", "epsilon": 0.01},   (or "spong")
    "initial_velocity": [0, 0, 0, 0],   (start joint rate of smc_pd / novakovic; default at rest)

@@ -2,7 +2,10 @@
 // some of its parameters within their metadata ranges, an NLopt optimiser with a budget and a seed; the tuned
 // scenario (which 'armlab-cli run' accepts and which reproduces the reported cost) and the CSV of every evaluation
 // are written together or not at all.
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -12,6 +15,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 
+#include "armlab/tune/ik_tune_spec.hpp"
 #include "armlab/tune/tune_spec.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
@@ -64,9 +68,22 @@ std::string exact(double x) {
   return out.str();
 }
 
-void writeEvaluationsCsv(const TuneSpec& spec, const OptimiserResult& result, std::ostream& out) {
+/// What the command needs of a tuning problem, dynamics or IK: the parameters, the optimiser, the cost, and the
+/// text of the tuned scenario at a point. One run-and-report path serves both (no second optimiser loop).
+struct TuningProblem {
+  std::string name;
+  std::vector<TunedParameter> parameters;
+  OptimiserSettings optimiser;
+  std::function<double(const std::vector<double>&)> cost;
+  std::function<std::string(const OptimiserResult&)> tunedScenarioText;
+  bool robust = false;
+  std::uint64_t robustDraws = 0;
+  std::string kind;  ///< "scenario" or "ik" (the JSON summary's "kind")
+};
+
+void writeEvaluationsCsv(const TuningProblem& problem, const OptimiserResult& result, std::ostream& out) {
   out << "iteration";
-  for (const auto& parameter : spec.parameters) out << ',' << parameter.name;
+  for (const auto& parameter : problem.parameters) out << ',' << parameter.name;
   out << ",cost,diverged\n";
   for (const Evaluation& e : result.evaluations) {
     out << e.iteration;
@@ -75,8 +92,48 @@ void writeEvaluationsCsv(const TuneSpec& spec, const OptimiserResult& result, st
   }
 }
 
+TuningProblem dynamicsProblem(const std::string& specPath) {
+  auto spec = std::make_shared<const TuneSpec>(loadTuneSpec(specPath));
+  TuningProblem problem;
+  problem.name = spec->name;
+  problem.parameters = spec->parameters;
+  problem.optimiser = spec->optimiser;
+  problem.cost = [spec](const std::vector<double>& x) { return evaluateCost(*spec, x); };
+  problem.tunedScenarioText = [spec](const OptimiserResult& result) {
+    Scenario tuned = candidateScenario(*spec, result.best);
+    ControllerSpec& controller = tuned.controllers.front();
+    controller.label = (controller.label.empty() ? controller.kind : controller.label) + " (tuned)";
+    tuned.description = "Tuned by armlab-cli tune (" + spec->optimiser.algorithm + ", " +
+                        std::to_string(result.evaluations.size()) + " evaluations, seed " +
+                        std::to_string(spec->optimiser.seed) + ") from " + spec->baseDescription + ": " +
+                        spec->base.description;
+    return serializeScenario(tuned);
+  };
+  problem.robust = spec->robust;
+  problem.robustDraws = spec->robust ? spec->robustSweep.drawCount() : 0;
+  problem.kind = "scenario";
+  return problem;
+}
+
+TuningProblem ikProblem(const std::string& specPath) {
+  auto spec = std::make_shared<const IkTuneSpec>(loadIkTuneSpec(specPath));
+  TuningProblem problem;
+  problem.name = spec->name;
+  problem.parameters = spec->parameters;
+  problem.optimiser = spec->optimiser;
+  problem.cost = [spec](const std::vector<double>& x) { return evaluateIkCost(*spec, x); };
+  // An IK scenario has no description key (strict keys): the file is the base with the tuned keys set.
+  problem.tunedScenarioText = [spec](const OptimiserResult& result) {
+    return ikCandidateScenario(*spec, result.best) + "\n";
+  };
+  problem.kind = "ik";
+  return problem;
+}
+
 int runTune(const TuneOptions& o) {
-  const TuneSpec spec = loadTuneSpec(o.specPath);
+  // An "ik" key makes it a closed-loop IK tuning (ik_tune_spec.hpp); otherwise a dynamics scenario's controller.
+  const TuningProblem problem =
+      isIkTuneSpec(readScenarioText(o.specPath)) ? ikProblem(o.specPath) : dynamicsProblem(o.specPath);
   checkOutputTarget(o.scenarioPath);
   checkOutputTarget(o.csvPath);
   std::unique_ptr<tbb::global_control> threadLimit;
@@ -84,26 +141,20 @@ int runTune(const TuneOptions& o) {
     threadLimit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                         static_cast<std::size_t>(o.threads));
   const auto started = std::chrono::steady_clock::now();
-  const OptimiserResult result =
-      minimise([&](const std::vector<double>& x) { return evaluateCost(spec, x); }, spec.optimiser);
+  const OptimiserResult result = minimise(problem.cost, problem.optimiser);
   const double wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const double before = result.evaluations.front().cost;
 
-  Scenario tuned = candidateScenario(spec, result.best);
-  ControllerSpec& controller = tuned.controllers.front();
-  controller.label = (controller.label.empty() ? controller.kind : controller.label) + " (tuned)";
-  tuned.description = "Tuned by armlab-cli tune (" + spec.optimiser.algorithm + ", " +
-                      std::to_string(result.evaluations.size()) + " evaluations, seed " +
-                      std::to_string(spec.optimiser.seed) + ") from " + spec.baseDescription + ": " + spec.base.description;
   StagedFiles outputs;
-  const std::string scenarioText = serializeScenario(tuned);
+  const std::string scenarioText = problem.tunedScenarioText(result);
   outputs.stage(o.scenarioPath, [&](std::ostream& out) { out << scenarioText; });
-  outputs.stage(o.csvPath, [&](std::ostream& out) { writeEvaluationsCsv(spec, result, out); });
+  outputs.stage(o.csvPath, [&](std::ostream& out) { writeEvaluationsCsv(problem, result, out); });
 
   nlohmann::ordered_json summary;
-  summary["name"] = spec.name;
-  summary["algorithm"] = spec.optimiser.algorithm;
-  summary["robust"] = spec.robust;
+  summary["name"] = problem.name;
+  if (problem.kind == "ik") summary["kind"] = problem.kind;  // the dynamics summary keeps its keys as they were
+  summary["algorithm"] = problem.optimiser.algorithm;
+  summary["robust"] = problem.robust;
   summary["evaluations"] = result.evaluations.size();
   summary["stop_reason"] = result.stopReason;
   summary["wall_seconds"] = wallSeconds;
@@ -111,24 +162,27 @@ int runTune(const TuneOptions& o) {
   summary["cost_after"] = result.bestCost;
   summary["diverged_after"] = result.bestCost >= kDivergedCost;
   nlohmann::ordered_json gains = nlohmann::ordered_json::object();
-  for (std::size_t p = 0; p < spec.parameters.size(); ++p)
-    gains[spec.parameters[p].name] = {{"before", spec.parameters[p].start}, {"after", result.best[p]},
-                                      {"unit", spec.parameters[p].unit}};
+  for (std::size_t p = 0; p < problem.parameters.size(); ++p)
+    gains[problem.parameters[p].name] = {{"before", problem.parameters[p].start}, {"after", result.best[p]},
+                                         {"unit", problem.parameters[p].unit}};
   summary["parameters"] = gains;
   std::ostringstream text;
   if (o.json) {
     text << summary.dump(2) << '\n';
   } else {
-    text << "tune " << spec.name << ": " << spec.optimiser.algorithm << ", " << result.evaluations.size()
+    text << "tune " << problem.name << ": " << problem.optimiser.algorithm << ", " << result.evaluations.size()
          << " evaluations (" << result.stopReason << ") in " << std::fixed << std::setprecision(2) << wallSeconds
-         << " s" << (spec.robust ? ", robust over " + std::to_string(spec.robustSweep.drawCount()) + " draws" : "")
+         << " s" << (problem.robust ? ", robust over " + std::to_string(problem.robustDraws) + " draws" : "")
          << '\n';
     text.unsetf(std::ios::fixed);
     text << "  cost before " << std::setprecision(6) << before << "  after " << result.bestCost << '\n';
-    for (std::size_t p = 0; p < spec.parameters.size(); ++p)
-      text << "  " << std::left << std::setw(10) << spec.parameters[p].name << std::right << std::setw(12)
-           << spec.parameters[p].start << " -> " << std::setw(12) << result.best[p] << ' ' << spec.parameters[p].unit
-           << '\n';
+    // IK key paths are longer than gain names: the column is as wide as the longest name.
+    std::size_t width = 10;
+    for (const auto& parameter : problem.parameters) width = std::max(width, parameter.name.size() + 1);
+    for (std::size_t p = 0; p < problem.parameters.size(); ++p)
+      text << "  " << std::left << std::setw(static_cast<int>(width)) << problem.parameters[p].name << std::right
+           << std::setw(12) << problem.parameters[p].start << " -> " << std::setw(12) << result.best[p] << ' '
+           << problem.parameters[p].unit << '\n';
   }
   outputs.commit();
   writeStandardOutput(text.str());
@@ -141,8 +195,10 @@ const CommandRegistrar tuneCommand({
     "tune a controller's gains against IAE (+ torque or chattering penalty) with NLopt; saves the tuned scenario",
     "usage: armlab-cli tune SPEC.json --save-scenario FILE --csv FILE [--json] [--threads N]\n"
     "  SPEC.json           base scenario, controller, parameters and ranges, cost, optimiser, optional robust\n"
-    "                      sweep (docs/tuning.md)\n"
+    "                      sweep (docs/tuning.md); or, with an \"ik\" key, a closed-loop IK scenario whose keys\n"
+    "                      (fuzzy membership peaks, scalings, gains) are tuned against IAE + joint-rate penalties\n"
     "  --save-scenario F   the tuned scenario (the tuned controller alone); 'armlab-cli run F' reproduces the cost\n"
+    "                      (an IK spec: the tuned IK scenario, for 'armlab-cli ik --scenario F')\n"
     "  --csv F             every evaluation: iteration, the parameters, cost, diverged (0/1)\n"
     "  --json              the summary (costs before and after, gains, wall time) as JSON on stdout\n"
     "  --threads N         threads for a robust cost's draws (default: every core)\n"

@@ -18,8 +18,11 @@
 #include <charconv>
 #include <cmath>
 #include <functional>
+#include <initializer_list>
+#include <map>
 
 #include "armlab/control/registry.hpp"
+#include "armlab/estimation/state_estimator.hpp"
 #include "armlab/scenario/presets.hpp"
 #include "armlab/util/error.hpp"
 #include "armlab/util/expression.hpp"
@@ -176,6 +179,7 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
   tabs->addTab(scrolling(buildTrajectoryTab()), tr("Trajectory"));
   tabs->addTab(scrolling(buildPerturbationTab()), tr("Perturbations"));
   tabs->addTab(scrolling(buildSettingsTab()), tr("Settings"));
+  tabs->addTab(scrolling(buildEstimatorTab()), tr("Estimator"));
   // As tall as the Run tab's rows; the others scroll within it.
   tabs->setMinimumHeight(330);
   layout->addWidget(tabs);
@@ -202,6 +206,7 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
   connect(controllerList_, &QListWidget::itemChanged, this, &ScenarioEditor::validate);
   connect(gravity_, &QCheckBox::toggled, this, &ScenarioEditor::validate);
   connect(recordEvery_, &QSpinBox::valueChanged, this, &ScenarioEditor::validate);
+  connect(jacobianEvery_, &QSpinBox::valueChanged, this, &ScenarioEditor::validate);
 }
 
 QWidget* ScenarioEditor::buildRunTab() {
@@ -401,12 +406,87 @@ QWidget* ScenarioEditor::buildSettingsTab() {
   return page;
 }
 
+QWidget* ScenarioEditor::buildEstimatorTab() {
+  // Issue 15 item 1: the estimator between the noisy encoders and the controller, and its noise settings
+  // (docs/estimation.md). Each field is enabled for the kinds that read it, as the scenario parser accepts it.
+  QFormLayout* form = nullptr;
+  QWidget* page = formPage(form);
+  estimatorKind_ = new QComboBox;
+  estimatorKind_->setObjectName("estimatorKind");
+  const std::map<std::string, QString> described = {
+      {"none", tr("none (the controller sees the measurement)")},
+      {"kalman", tr("Kalman filter, joint-wise kinematic model")},
+      {"ekf", tr("extended Kalman filter, nominal dynamics")},
+      {"high_gain", tr("high-gain observer")},
+      {"sliding_mode", tr("sliding-mode observer")}};
+  for (const std::string& kind : estimatorKinds()) {
+    const auto text = described.find(kind);
+    estimatorKind_->addItem(text == described.end() ? QString::fromStdString(kind) : text->second,
+                            QString::fromStdString(kind));
+  }
+  estimatorKind_->setToolTip(tr("estimator.kind: what turns the measured (noisy) q into the q̂, q̂̇ the controller uses"));
+  connect(estimatorKind_, &QComboBox::currentIndexChanged, this, &ScenarioEditor::showKindPages);
+  form->addRow(tr("Estimator"), estimatorKind_);
+  estimatorModel_ = new QComboBox;
+  estimatorModel_->setObjectName("estimatorModel");
+  estimatorModel_->addItem(tr("constant velocity"), QStringLiteral("constant_velocity"));
+  estimatorModel_->addItem(tr("constant acceleration"), QStringLiteral("constant_acceleration"));
+  estimatorModel_->setToolTip(tr("estimator.model (kalman): the per-joint kinematic model"));
+  connect(estimatorModel_, &QComboBox::currentIndexChanged, this, &ScenarioEditor::showKindPages);
+  form->addRow(tr("Model"), estimatorModel_);
+  measurementStd_ = makeLine("measurementStd", "0.01",
+                             tr("estimator.measurement_std: σ_v of the position measurement, rad (R = σ_v² I); "
+                                "uniform noise of amplitude a has σ = a/√3"));
+  form->addRow(tr("Measurement σ_v"), measurementStd_);
+  processNoise_ = makeLine("processNoise", "1",
+                           tr("estimator.process_noise: spectral density of the white acceleration (kalman constant "
+                              "velocity, ekf; rad²/s³) or jerk (constant acceleration; rad²/s⁵) noise"));
+  form->addRow(tr("Process noise q"), processNoise_);
+  initialPositionStd_ = makeLine("initialPositionStd", "0.01", tr("estimator.initial_std.position: √P₀ of q, rad"));
+  form->addRow(tr("Initial σ of q"), initialPositionStd_);
+  initialVelocityStd_ = makeLine("initialVelocityStd", "1", tr("estimator.initial_std.velocity: √P₀ of q̇, rad/s"));
+  form->addRow(tr("Initial σ of q̇"), initialVelocityStd_);
+  initialAccelerationStd_ = makeLine("initialAccelerationStd", "10",
+                                     tr("estimator.initial_std.acceleration: √P₀ of q̈, rad/s² (constant acceleration)"));
+  form->addRow(tr("Initial σ of q̈"), initialAccelerationStd_);
+  jacobianEvery_ = new QSpinBox;
+  jacobianEvery_->setObjectName("jacobianEvery");
+  jacobianEvery_->setRange(1, 1000000);
+  jacobianEvery_->setToolTip(tr("estimator.jacobian_every (ekf): re-linearise every this many updates (1: every one)"));
+  form->addRow(tr("Jacobian every"), jacobianEvery_);
+  observerEpsilon_ = makeLine("observerEpsilon", "0.05",
+                              tr("estimator.epsilon (high_gain): ε in s; the observer's poles are at −1/ε for α = (2, 1)"));
+  form->addRow(tr("ε [s]"), observerEpsilon_);
+  observerAlpha_ = makeLine("observerAlpha", "2, 1", tr("estimator.alpha (high_gain): α₁, α₂ of s² + α₁ s + α₂, both > 0"));
+  form->addRow(tr("α₁, α₂"), observerAlpha_);
+  accelerationBound_ = makeLine("accelerationBound", "25",
+                                tr("estimator.acceleration_bound (sliding_mode): L ≥ |q̈| in rad/s², for which the "
+                                   "super-twisting observer is exact"));
+  form->addRow(tr("L [rad/s²]"), accelerationBound_);
+  slidingLambda_ = makeLine("slidingLambda", "1.5, 1.1",
+                            tr("estimator.lambda (sliding_mode): λ₁, λ₀ (gains λ₁√L and λ₀L; Levant's 1.5, 1.1)"));
+  form->addRow(tr("λ₁, λ₀"), slidingLambda_);
+  return page;
+}
+
 void ScenarioEditor::showKindPages() {
   const QString trajectory = trajectoryCombo_->currentData().toString();
   trajectoryPages_->setCurrentIndex(trajectory == "setpoint" ? 1 : trajectory == "sines" ? 2 : trajectory == "expression" ? 3 : 0);
   const QString disturbance = disturbanceCombo_->currentData().toString();
   disturbancePages_->setCurrentIndex(disturbance == "sine" ? 1 : disturbance == "expression" ? 2 : 0);
   initialPosition_->setEnabled(initialKind_->currentData().toString() == "rest");
+  // The estimator fields the chosen kind reads (the parser refuses the others by name).
+  const QString estimator = estimatorKind_->currentData().toString();
+  const bool kalman = estimator == "kalman", filter = kalman || estimator == "ekf";
+  estimatorModel_->setEnabled(kalman);
+  for (QWidget* field : std::initializer_list<QWidget*>{measurementStd_, processNoise_, initialPositionStd_, initialVelocityStd_})
+    field->setEnabled(filter);
+  initialAccelerationStd_->setEnabled(kalman && estimatorModel_->currentData().toString() == "constant_acceleration");
+  jacobianEvery_->setEnabled(estimator == "ekf");
+  observerEpsilon_->setEnabled(estimator == "high_gain");
+  observerAlpha_->setEnabled(estimator == "high_gain");
+  accelerationBound_->setEnabled(estimator == "sliding_mode");
+  slidingLambda_->setEnabled(estimator == "sliding_mode");
 }
 
 void ScenarioEditor::showScenario(const Scenario& s) {
@@ -467,6 +547,19 @@ void ScenarioEditor::showScenario(const Scenario& s) {
   for (const auto& [key, value] : s.robot.parameters) parameters << QStringLiteral("%1=%2").arg(QString::fromStdString(key), exact(value));
   robotParameters_->setText(parameters.join(", "));
   presetDescription_->setText(QString::fromStdString(s.description));
+  const EstimatorSpec& e = s.estimator;
+  selectKey(estimatorKind_, e.kind);
+  selectKey(estimatorModel_, e.model);
+  measurementStd_->setText(exact(e.measurementStd));
+  processNoise_->setText(exact(e.processNoise));
+  initialPositionStd_->setText(exact(e.initialPositionStd));
+  initialVelocityStd_->setText(exact(e.initialVelocityStd));
+  initialAccelerationStd_->setText(exact(e.initialAccelerationStd));
+  jacobianEvery_->setValue(e.jacobianEvery);
+  observerEpsilon_->setText(exact(e.epsilon));
+  observerAlpha_->setText(listText({e.alpha1, e.alpha2}));
+  accelerationBound_->setText(exact(e.accelerationBound));
+  slidingLambda_->setText(listText({e.lambda1, e.lambda0}));
   blocks.clear();
   showKindPages();
   validate();
@@ -540,9 +633,27 @@ Scenario ScenarioEditor::edited(const Scenario& base) const {
   bool ok = false;
   s.seed = seed_->text().trimmed().toULongLong(&ok);
   if (!ok) throw InputError("seed: \"" + seed_->text().toStdString() + "\" is not a non-negative integer");
-  // The editor has no estimator fields (issue 15 keeps them in the scenario file): the base's passes through, so an
-  // edit of an estimator preset does not silently drop its estimator.
-  s.estimator = base.estimator;
+  // Every field is read whatever the kind (a field of another kind keeps its value for when the kind comes back);
+  // the scenario writes and checks only the chosen kind's (serializeScenario, parseEstimator).
+  EstimatorSpec& e = s.estimator;
+  e.kind = estimatorKind_->currentData().toString().toStdString();
+  e.model = estimatorModel_->currentData().toString().toStdString();
+  e.measurementStd = number(measurementStd_, tr("estimator measurement σ_v"));
+  e.processNoise = number(processNoise_, tr("estimator process noise"));
+  e.initialPositionStd = number(initialPositionStd_, tr("estimator initial σ of q"));
+  e.initialVelocityStd = number(initialVelocityStd_, tr("estimator initial σ of q̇"));
+  e.initialAccelerationStd = number(initialAccelerationStd_, tr("estimator initial σ of q̈"));
+  e.jacobianEvery = jacobianEvery_->value();
+  e.epsilon = number(observerEpsilon_, tr("observer ε"));
+  const std::vector<double> alpha = numbers(observerAlpha_, tr("observer α"));
+  if (alpha.size() != 2) throw InputError("observer α: give two numbers α₁, α₂ (s² + α₁ s + α₂)");
+  e.alpha1 = alpha[0];
+  e.alpha2 = alpha[1];
+  e.accelerationBound = number(accelerationBound_, tr("observer L"));
+  const std::vector<double> lambda = numbers(slidingLambda_, tr("observer λ"));
+  if (lambda.size() != 2) throw InputError("observer λ: give two numbers λ₁, λ₀");
+  e.lambda1 = lambda[0];
+  e.lambda0 = lambda[1];
   return s;
 }
 
@@ -565,10 +676,17 @@ void ScenarioEditor::validate() {
   check(trajectoryExpressions_, [&] { expressions(trajectoryExpressions_, tr("trajectory expression")); });
   check(disturbanceExpressions_, [&] { expressions(disturbanceExpressions_, tr("disturbance expression")); });
   check(disturbanceTerms_, [&] { sineTerms(disturbanceTerms_); });
+  check(observerAlpha_, [&] {
+    if (numbers(observerAlpha_, tr("observer α")).size() != 2) throw InputError("observer α: give two numbers α₁, α₂");
+  });
+  check(slidingLambda_, [&] {
+    if (numbers(slidingLambda_, tr("observer λ")).size() != 2) throw InputError("observer λ: give two numbers λ₁, λ₀");
+  });
   for (QLineEdit* line : {setpoint_, sineOffset_, sineAmplitude_, sineFrequency_, sinePhase_, initialPosition_, linkMassPercent_})
     check(line, [&] { numbers(line, line->objectName()); });
   for (QLineEdit* line : {step_, controlPeriod_, relativeTolerance_, absoluteTolerance_, minimumStep_, stateBound_,
-                          settlingTime_, errorTolerance_})
+                          settlingTime_, errorTolerance_, measurementStd_, processNoise_, initialPositionStd_,
+                          initialVelocityStd_, initialAccelerationStd_, observerEpsilon_, accelerationBound_})
     check(line, [&] { number(line, line->objectName()); });
   if (problem.isEmpty()) {
     try {

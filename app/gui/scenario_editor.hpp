@@ -4,7 +4,7 @@
 // (thesis trajectories, set-point, joint sines, expressions; initial condition), Perturbations (disturbance: thesis,
 // sine terms, expressions; model uncertainty with per-link mass %; payload; position and velocity noise; gravity),
 // Settings (integrator and its tolerances, controller mode and period, state bound, recording, metrics, seed, name,
-// description, the 2-link arm's parameters). Every change is validated at once: a field that does not parse is
+// description, the 2-link arm's parameters), Estimator (issue 15: the kind and its noise settings). Every change is validated at once: a field that does not parse is
 // marked and the problem named under the editor (the scenario's own InputError, naming the key); Apply is enabled
 // only for a scenario that builds. The window applies it (Apply and reset), or loads the chosen preset.
 #include <QGroupBox>
@@ -50,6 +50,7 @@ class ScenarioEditor : public QGroupBox {
   QWidget* buildTrajectoryTab();
   QWidget* buildPerturbationTab();
   QWidget* buildSettingsTab();
+  QWidget* buildEstimatorTab();
   /// Checks the fields and the scenario they make; marks what does not parse and names the problem.
   void validate();
   void showKindPages();
@@ -106,6 +107,19 @@ class ScenarioEditor : public QGroupBox {
   QLineEdit* description_ = nullptr;
   QComboBox* parameterForm_ = nullptr;
   QLineEdit* robotParameters_ = nullptr;
+
+  QComboBox* estimatorKind_ = nullptr;
+  QComboBox* estimatorModel_ = nullptr;
+  QLineEdit* measurementStd_ = nullptr;
+  QLineEdit* processNoise_ = nullptr;
+  QLineEdit* initialPositionStd_ = nullptr;
+  QLineEdit* initialVelocityStd_ = nullptr;
+  QLineEdit* initialAccelerationStd_ = nullptr;
+  QSpinBox* jacobianEvery_ = nullptr;
+  QLineEdit* observerEpsilon_ = nullptr;
+  QLineEdit* observerAlpha_ = nullptr;
+  QLineEdit* accelerationBound_ = nullptr;
+  QLineEdit* slidingLambda_ = nullptr;
 };
 
 }  // namespace armlab::gui

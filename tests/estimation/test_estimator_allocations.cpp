@@ -44,7 +44,7 @@ TEST(EstimatorAllocations, TheCounterSeesEigenAllocations) {
 TEST(EstimatorAllocations, SimulatorStepsDoNotAllocateWithOrWithoutAnEstimator) {
   ARMLAB_SKIP_WITHOUT_COUNTER();
   for (const char* name : {"s4_6_2_noise", "s4_6_2_noise_kalman", "s4_6_2_noise_kalman_ca", "s4_6_2_noise_ekf",
-                           "s4_6_2_noise_high_gain"}) {
+                           "s4_6_2_noise_high_gain", "s4_6_2_noise_sliding_mode"}) {
     for (int controller = 0; controller < 3; ++controller) {
       Simulator simulator(buildSimulation(loadPreset(name), controller));
       for (int i = 0; i < 10; ++i) simulator.step();

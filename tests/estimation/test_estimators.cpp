@@ -2,7 +2,10 @@
 // empirical error on long seeded runs, the EKF's Jacobian against central differences, recording, and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <random>
 #include <sstream>
 
 #include "armlab/estimation/state_estimator.hpp"
@@ -69,6 +72,74 @@ TEST(Estimators, KinematicEstimatorsConvergeToZeroErrorOnTheirModelClass) {
     EXPECT_NEAR(initialError, 0.7, 1e-12) << c.kind << " " << c.model;
     EXPECT_LT(lastError, 1e-7) << c.kind << " " << c.model;  // 6 s = 120 time constants of the 20 rad/s filter
   }
+}
+
+// The super-twisting observer on q = 0.3 + 0.5 sin 2t (|q̈| ≤ 2 rad/s²), started with q̂̇ = 0 against q̇(0) = 1 rad/s.
+// Returns the largest position and velocity errors over t ∈ [from, 4 s]; `noise` > 0 adds uniform noise of that
+// amplitude to the measurement (fixed seed).
+struct ObserverErrors {
+  double position = 0, velocity = 0, velocityRms = 0;
+};
+ObserverErrors slidingModeErrors(double bound, double period, double noise, double from) {
+  EstimatorSpec s = spec("sliding_mode");
+  s.accelerationBound = bound;
+  const auto estimator = makeStateEstimator(s, 1);
+  TwoLinkArm arm;
+  estimator->reset(arm, period);
+  std::mt19937_64 generator(7);
+  std::uniform_real_distribution<double> uniform(-noise, noise);
+  Vector y(1), torque = Vector::Zero(1);
+  ObserverErrors errors;
+  double squares = 0;
+  long count = 0;
+  const long steps = std::lround(4.0 / period);
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * period;
+    y[0] = 0.3 + 0.5 * std::sin(2 * t) + (noise > 0 ? uniform(generator) : 0.0);
+    if (k == 0) estimator->initialize(y); else estimator->update(y, torque);
+    if (t < from) continue;
+    const double ep = std::abs(estimator->position()[0] - (0.3 + 0.5 * std::sin(2 * t)));
+    const double ev = estimator->velocity()[0] - std::cos(2 * t);
+    errors.position = std::max(errors.position, ep);
+    errors.velocity = std::max(errors.velocity, std::abs(ev));
+    squares += ev * ev;
+    ++count;
+  }
+  errors.velocityRms = std::sqrt(squares / static_cast<double>(count));
+  return errors;
+}
+
+TEST(Estimators, SlidingModeObserverConvergesInFiniteTimeToBandsOfOrderLTWithoutNoise) {
+  // L = 25 rad/s² ≥ |q̈| = 2: after the reaching phase (well under 0.5 s from a 1 rad/s error) the discrete observer
+  // stays in bands of order L T² and L T (stated factor 4; Levant's discrete accuracy), and they shrink with T.
+  const double L = 25;
+  const ObserverErrors coarse = slidingModeErrors(L, 1e-3, 0, 0.5);
+  const ObserverErrors fine = slidingModeErrors(L, 2.5e-4, 0, 0.5);
+  EXPECT_LT(coarse.position, 4 * L * 1e-3 * 1e-3);
+  EXPECT_LT(coarse.velocity, 4 * L * 1e-3);
+  EXPECT_LT(fine.velocity, 4 * L * 2.5e-4);
+  EXPECT_GT(coarse.velocity / fine.velocity, 2.0);  // O(T): a quarter of the step, well under half the band
+  // Below its acceleration bound (L = 0.5 < |q̈| = 2) it cannot follow: an O(1) velocity error that a smaller T
+  // does not remove — the condition the preset's L is chosen to meet.
+  const ObserverErrors tooLow = slidingModeErrors(0.5, 2.5e-4, 0, 0.5);
+  EXPECT_GT(tooLow.velocity, 0.2);
+}
+
+TEST(Estimators, SlidingModeObserverVelocityErrorUnderNoiseScalesAsTheRootOfLTimesTheNoise) {
+  // Fixed seed. Levant's bound for noise of amplitude η: |q̂̇ − q̇| ≤ μ √(L η). Measured over t ≥ 1 s: the RMS
+  // error lies within [0.1, 2] √(L η) at two noise levels, and quadrupling η about doubles it (ratio in [1.5, 2.7]).
+  const double L = 25, T = 1e-3;
+  const ObserverErrors low = slidingModeErrors(L, T, 0.005, 1.0);
+  const ObserverErrors high = slidingModeErrors(L, T, 0.02, 1.0);
+  std::cout << "sliding_mode: RMS velocity error " << low.velocityRms << " rad/s at eta 0.005, " << high.velocityRms
+            << " at 0.02; sqrt(L eta) " << std::sqrt(L * 0.005) << ", " << std::sqrt(L * 0.02) << "\n";
+  for (const auto& [errors, eta] : {std::pair{low, 0.005}, std::pair{high, 0.02}}) {
+    EXPECT_GT(errors.velocityRms, 0.1 * std::sqrt(L * eta)) << eta;
+    EXPECT_LT(errors.velocityRms, 2.0 * std::sqrt(L * eta)) << eta;
+    EXPECT_LT(errors.position, 2.0 * eta) << eta;  // the position estimate stays within the noise band
+  }
+  EXPECT_GT(high.velocityRms / low.velocityRms, 1.5);
+  EXPECT_LT(high.velocityRms / low.velocityRms, 2.7);
 }
 
 Scenario noiseFreeScenario(const std::string& robot, const std::string& estimatorJson) {
@@ -387,7 +458,7 @@ TEST(Estimators, SampledModeUpdatesAtTheControlPeriod) {
 
 TEST(Estimators, ScenarioRoundTripsTheSettings) {
   for (const char* name : {"s4_6_2_noise_kalman", "s4_6_2_noise_kalman_ca", "s4_6_2_noise_ekf",
-                           "s4_6_2_noise_high_gain"}) {
+                           "s4_6_2_noise_high_gain", "s4_6_2_noise_sliding_mode"}) {
     const Scenario a = loadPreset(name);
     const Scenario b = parseScenario(serializeScenario(a));
     EXPECT_EQ(b.estimator.kind, a.estimator.kind) << name;
@@ -395,6 +466,9 @@ TEST(Estimators, ScenarioRoundTripsTheSettings) {
     EXPECT_EQ(b.estimator.measurementStd, a.estimator.measurementStd) << name;
     EXPECT_EQ(b.estimator.processNoise, a.estimator.processNoise) << name;
     EXPECT_EQ(b.estimator.epsilon, a.estimator.epsilon) << name;
+    EXPECT_EQ(b.estimator.accelerationBound, a.estimator.accelerationBound) << name;
+    EXPECT_EQ(b.estimator.lambda1, a.estimator.lambda1) << name;
+    EXPECT_EQ(b.estimator.lambda0, a.estimator.lambda0) << name;
   }
 }
 
@@ -421,6 +495,11 @@ TEST(Estimators, BadScenarioInputNamesTheKey) {
       {R"({"estimator": {"kind": "high_gain", "alpha": [2, -1]}})", "estimator.alpha"},
       {R"({"estimator": "ekf"})", "estimator"},
       {R"({"estimator": {"kind": "ekf", "jacobian_every": 0}})", "estimator.jacobian_every"},
+      {R"({"estimator": {"kind": "sliding_mode", "acceleration_bound": 0}})", "estimator.acceleration_bound"},
+      {R"({"estimator": {"kind": "sliding_mode", "lambda": [1.5]}})", "estimator.lambda"},
+      {R"({"estimator": {"kind": "sliding_mode", "lambda": [1.5, -1]}})", "estimator.lambda"},
+      {R"({"estimator": {"kind": "sliding_mode", "epsilon": 0.05}})", "estimator.epsilon"},
+      {R"({"estimator": {"kind": "high_gain", "acceleration_bound": 10}})", "estimator.acceleration_bound"},
       {R"({"estimator": {"kind": "ekf", "jacobian_every": 2.5}})", "estimator.jacobian_every"},
       {R"({"estimator": {"kind": "kalman", "jacobian_every": 2}})", "estimator.jacobian_every"},
       {R"({"estimator": {"kind": "ekf"}, "perturbations": {"noise": {"velocity": 0.1}}})",

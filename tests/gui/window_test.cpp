@@ -20,6 +20,7 @@
 #include <QImage>
 #include <QLabel>
 #include <QSlider>
+#include <QSpinBox>
 #include <QSvgRenderer>
 #include <QTemporaryDir>
 #include <QTest>
@@ -399,6 +400,76 @@ TEST(ScenarioEditorTest, ExpressionThatDoesNotParseIsMarkedAtOnce) {
   EXPECT_EQ(window->scenario().trajectory.kind, "expression");
   ASSERT_EQ(window->scenario().trajectory.expressions.size(), 2u);
   EXPECT_EQ(window->scenario().trajectory.expressions[1], "0.1*cos(2*t)");
+}
+
+// Issue 15 item 1: the editor chooses the estimator and edits its noise settings (it used to pass the file's through).
+// Each kind enables the fields it reads; a value the scenario refuses is named by its key and blocks Apply; the
+// applied scenario carries the edited estimator.
+TEST(ScenarioEditorTest, EstimatorKindAndNoiseSettingsAreEditedInTheFields) {
+  auto window = makeWindow();
+  ASSERT_TRUE(window->setScenario(armlab::loadPreset("s4_6_2_noise")));
+  auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
+  auto* kind = editor->findChild<QComboBox*>("estimatorKind");
+  auto* sigma = editor->findChild<QLineEdit*>("measurementStd");
+  auto* process = editor->findChild<QLineEdit*>("processNoise");
+  auto* epsilon = editor->findChild<QLineEdit*>("observerEpsilon");
+  auto* alpha = editor->findChild<QLineEdit*>("observerAlpha");
+  auto* every = editor->findChild<QSpinBox*>("jacobianEvery");
+  auto* apply = editor->findChild<QPushButton*>("applyScenario");
+  ASSERT_TRUE(kind && sigma && process && epsilon && alpha && every && apply);
+  EXPECT_EQ(kind->currentData().toString(), "none");
+  EXPECT_FALSE(sigma->isEnabled());
+
+  kind->setCurrentIndex(kind->findData("ekf"));
+  EXPECT_TRUE(sigma->isEnabled());
+  EXPECT_TRUE(every->isEnabled());
+  EXPECT_FALSE(epsilon->isEnabled());
+  sigma->setText("0");  // R = 0: the parser's range (0, 10]
+  EXPECT_TRUE(editor->problem().contains("estimator.measurement_std")) << editor->problem().toStdString();
+  EXPECT_FALSE(apply->isEnabled());
+  sigma->setText("abc");
+  EXPECT_FALSE(sigma->property("problem").toString().isEmpty());
+  sigma->setText("0.0087");
+  process->setText("25");
+  every->setValue(10);
+  ASSERT_TRUE(editor->problem().isEmpty()) << editor->problem().toStdString();
+  apply->click();
+  const armlab::EstimatorSpec& ekf = window->scenario().estimator;
+  EXPECT_EQ(ekf.kind, "ekf");
+  EXPECT_EQ(ekf.measurementStd, 0.0087);
+  EXPECT_EQ(ekf.processNoise, 25.0);
+  EXPECT_EQ(ekf.jacobianEvery, 10);
+
+  kind->setCurrentIndex(kind->findData("high_gain"));
+  EXPECT_FALSE(sigma->isEnabled());
+  EXPECT_TRUE(epsilon->isEnabled());
+  alpha->setText("3");
+  EXPECT_TRUE(editor->problem().contains("observer α")) << editor->problem().toStdString();
+  alpha->setText("3, 2");
+  epsilon->setText("0.02");
+  ASSERT_TRUE(editor->problem().isEmpty()) << editor->problem().toStdString();
+  apply->click();
+  EXPECT_EQ(window->scenario().estimator.kind, "high_gain");
+  EXPECT_EQ(window->scenario().estimator.epsilon, 0.02);
+  EXPECT_EQ(window->scenario().estimator.alpha1, 3.0);
+  EXPECT_EQ(window->scenario().estimator.alpha2, 2.0);
+
+  kind->setCurrentIndex(kind->findData("sliding_mode"));
+  auto* bound = editor->findChild<QLineEdit*>("accelerationBound");
+  ASSERT_TRUE(bound);
+  EXPECT_TRUE(bound->isEnabled());
+  EXPECT_FALSE(epsilon->isEnabled());
+  bound->setText("-1");
+  EXPECT_TRUE(editor->problem().contains("estimator.acceleration_bound")) << editor->problem().toStdString();
+  bound->setText("24.6");
+  ASSERT_TRUE(editor->problem().isEmpty()) << editor->problem().toStdString();
+  apply->click();
+  EXPECT_EQ(window->scenario().estimator.kind, "sliding_mode");
+  EXPECT_EQ(window->scenario().estimator.accelerationBound, 24.6);
+
+  kind->setCurrentIndex(kind->findData("none"));
+  apply->click();
+  EXPECT_EQ(armlab::serializeScenario(window->scenario()), armlab::serializeScenario(armlab::loadPreset("s4_6_2_noise")));
 }
 
 // Issue 11, item 2: the presets are listed with their descriptions.

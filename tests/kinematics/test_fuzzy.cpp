@@ -64,6 +64,33 @@ TEST(FuzzyPdInference, OddSymmetricMonotoneAndBounded) {
   }
 }
 
+TEST(FuzzyPdInference, FivePartitionIsTable31AtOneHalfAndAnOrderedPartitionOfUnityElsewhere) {
+  const FuzzyPdInference thesis = FuzzyPdInference::thesisTable31();
+  const FuzzyPdInference half = FuzzyPdInference::fivePartition(0.5, 0.5, 0.5);
+  for (double e = -1.2; e <= 1.2; e += 0.01)
+    for (double d = -1.2; d <= 1.2; d += 0.01) ASSERT_EQ(half.evaluate(e, d), thesis.evaluate(e, d)) << e << " " << d;
+  for (double a : {0.05, 0.3, 0.77, 0.95}) {
+    const FuzzyPdInference tuned = FuzzyPdInference::fivePartition(a, 1 - a, a);
+    for (const auto* sets : {&tuned.input1Sets(), &tuned.input2Sets()}) {
+      for (std::size_t k = 1; k < sets->size(); ++k) EXPECT_LT((*sets)[k - 1].peak, (*sets)[k].peak) << a;
+      // Feet on the neighbours' peaks: the degrees sum to one everywhere in the universe (Ruspini partition).
+      for (double x = -1.0; x <= 1.0; x += 0.001) {
+        double sum = 0;
+        for (const auto& set : *sets) sum += membershipDegree(set, x);
+        ASSERT_NEAR(sum, 1.0, 1e-12) << a << " " << x;
+      }
+    }
+    // The rule centres give the table's outputs: at (peak_i, peak_j) only rule (i, j) fires.
+    for (std::size_t i = 0; i < 5; ++i)
+      for (std::size_t j = 0; j < 5; ++j)
+        EXPECT_EQ(tuned.evaluate(tuned.input1Sets()[i].peak, tuned.input2Sets()[j].peak),
+                  tuned.outputPeaks()[static_cast<std::size_t>(tuned.rule(i, j))]);
+    EXPECT_NEAR(tuned.evaluate(0.4, -0.2), -tuned.evaluate(-0.4, 0.2), 1e-15);  // odd symmetry kept
+  }
+  for (double bad : {0.0, 1.0, -0.2, std::nan("")})
+    EXPECT_THROW(FuzzyPdInference::fivePartition(bad, 0.5, 0.5), InputError) << bad;
+}
+
 TEST(FuzzyPdInference, RejectsMalformedRuleBases) {
   const std::vector<TriangularMembership> sets = {{-1, -1, 0}, {-1, 0, 1}, {0, 1, 1}};
   EXPECT_THROW(FuzzyPdInference(sets, sets, {-1, 0, 1}, {{0, 1, 2}, {0, 1, 2}}), InputError);

@@ -70,6 +70,40 @@ TEST(IkParameters, FuzzyGainsChangeThePath) {
   }
 }
 
+TEST(IkParameters, MembershipPeaksAtOneHalfAreTable31AndEachPeakChangesThePath) {
+  for (const std::string method : {"fuzzy_pd", "fuzzy_pd_t2"}) {
+    const ClosedLoopRun defaults = runScenarioText(planarScenario(method, ""));
+    const ClosedLoopRun same = runScenarioText(planarScenario(
+        method, R"("fuzzy": {"membership": {"error_peak": 0.5, "rate_peak": 0.5, "output_peak": 0.5}})"));
+    EXPECT_EQ(pathDistance(defaults, same), 0.0) << method;
+    for (const char* key : {"error_peak", "rate_peak", "output_peak"}) {
+      const ClosedLoopRun changed = runScenarioText(
+          planarScenario(method, std::string(R"("fuzzy": {"membership": {")") + key + R"(": 0.3}})"));
+      ASSERT_TRUE(changed.completed) << changed.message;
+      EXPECT_GT(pathDistance(defaults, changed), 1e-4) << method << " " << key;
+    }
+  }
+}
+
+TEST(IkParameters, MembershipPeaksOutsideTheUnitIntervalAndTooWideFootprintsAreRefused) {
+  const auto errorOf = [](const std::string& fuzzy) {
+    try {
+      (void)parseIkScenario(planarScenario("fuzzy_pd_t2", R"("fuzzy": )" + fuzzy));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(errorOf(R"({"membership": {"error_peak": 1}})").find("fuzzy.membership.error_peak = 1 is outside (0, 1)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(R"({"membership": {"rate_peak": 0}})").find("fuzzy.membership.rate_peak"), std::string::npos);
+  EXPECT_NE(errorOf(R"({"membership": {"width": 0.3}})").find("width"), std::string::npos);
+  // A narrower set halves the footprint limit: a = 0.3 leaves sides of 0.3 and 0.7, so δ < 0.15.
+  EXPECT_NE(errorOf(R"({"membership": {"error_peak": 0.3}, "footprint": 0.15})").find("fuzzy.footprint"),
+            std::string::npos);
+  EXPECT_EQ(errorOf(R"({"membership": {"error_peak": 0.3}, "footprint": 0.149})"), "no error");
+}
+
 // The SCARA nonsingular reference (3.49) with the SMC+PD loop of (3.29)–(3.34), short enough for a unit test.
 std::string scaraSmc(const std::string& extra) {
   return R"({"model": "scara", "method": "smc_pd", "duration": 0.05, "step": 5e-6,

@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "armlab/tune/ik_tune_spec.hpp"
 #include "armlab/tune/tune_spec.hpp"
 #include "armlab/util/error.hpp"
 
@@ -121,6 +124,10 @@ TEST(TuneSpec, TheShippedSpecsParseAndTuneTheirNamedControllerFromItsPrintedGain
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(ARMLAB_TUNING_DIR)) {
     if (entry.path().extension() != ".json") continue;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    if (isIkTuneSpec(text.str())) continue;  // an IK run's keys (test_ik_tune_spec.cpp)
     ++count;
     TuneSpec spec;
     ASSERT_NO_THROW(spec = loadTuneSpec(entry.path().string())) << entry.path();

@@ -346,10 +346,65 @@ class HighGainObserver final : public StateEstimator {
   double period_ = 0.0, positionGain_ = 0.0, velocityGain_ = 0.0;
 };
 
+/// Super-twisting sliding-mode observer per joint (Levant 1998, "Robust exact differentiation via sliding mode
+/// technique", Automatica 34(3); Davila, Fridman & Levant 2005, IEEE TAC 50(11), here without the model term):
+///   x̂̇₁ = x̂₂ + λ₁ √L |e|^½ sign e,   x̂̇₂ = λ₀ L sign e,   e = y − x̂₁,
+/// which reaches e = 0, x̂₂ = q̇ in finite time whenever |q̈| ≤ L (λ₁ = 1.5, λ₀ = 1.1 are Levant's). Discretised at T
+/// like the high-gain observer (predict x̂₁⁻ = x̂₁ + T x̂₂, correct with e = y − x̂₁⁻, explicit Euler on the
+/// corrections): the sign term then chatters, so on a noise-free plant the errors settle in bands of order L T²
+/// (position) and L T (velocity) rather than at zero — O(T), not the O(1) bias a too-low L leaves — and under
+/// noise of amplitude η the velocity error is of order √(L η) (Levant's accuracy bounds).
+class SlidingModeObserver final : public StateEstimator {
+ public:
+  SlidingModeObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
+  std::string kind() const override { return "sliding_mode"; }
+
+  void reset(const DynamicsModel&, double period) override {
+    period_ = period;
+    rootGain_ = spec_.lambda1 * std::sqrt(spec_.accelerationBound);
+    signGain_ = spec_.lambda0 * spec_.accelerationBound;
+    position_.setZero(dof_);
+    velocity_.setZero(dof_);
+  }
+
+  void initialize(ConstVectorRef y) override {
+    position_ = y;
+    velocity_.setZero();
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef) override {
+    for (int j = 0; j < dof_; ++j) {
+      const double prior = position_[j] + period_ * velocity_[j];
+      const double innovation = y[j] - prior;
+      const double sign = innovation > 0.0 ? 1.0 : (innovation < 0.0 ? -1.0 : 0.0);
+      position_[j] = prior + period_ * rootGain_ * std::sqrt(std::abs(innovation)) * sign;
+      velocity_[j] += period_ * signGain_ * sign;
+    }
+  }
+
+  std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
+    return columnNames(dof_, 2, false, prismatic);
+  }
+
+  void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
+    for (int j = 0; j < dof_; ++j) {
+      *out++ = position_[j];
+      *out++ = velocity_[j];
+      *out++ = trueQ[j] - position_[j];
+      *out++ = trueQd[j] - velocity_[j];
+    }
+  }
+
+ private:
+  EstimatorSpec spec_;
+  int dof_;
+  double period_ = 0.0, rootGain_ = 0.0, signGain_ = 0.0;
+};
+
 }  // namespace
 
 const std::vector<std::string>& estimatorKinds() {
-  static const std::vector<std::string> kinds{"none", "kalman", "ekf", "high_gain"};
+  static const std::vector<std::string> kinds{"none", "kalman", "ekf", "high_gain", "sliding_mode"};
   return kinds;
 }
 
@@ -372,8 +427,15 @@ std::unique_ptr<StateEstimator> makeStateEstimator(const EstimatorSpec& spec, in
             "scenario: estimator.epsilon, alpha must be > 0");
     return std::make_unique<HighGainObserver>(spec, dof);
   }
+  if (spec.kind == "sliding_mode") {
+    require(std::isfinite(spec.accelerationBound) && spec.accelerationBound > 0.0,
+            "scenario: estimator.acceleration_bound must be > 0");
+    require(std::isfinite(spec.lambda1) && std::isfinite(spec.lambda0) && spec.lambda1 > 0.0 && spec.lambda0 > 0.0,
+            "scenario: estimator.lambda must be two positive numbers [λ₁, λ₀]");
+    return std::make_unique<SlidingModeObserver>(spec, dof);
+  }
   throw InputError("scenario: estimator.kind = " + quoteInput(spec.kind) +
-                   " is not one of: ekf, high_gain, kalman, none");
+                   " is not one of: ekf, high_gain, kalman, none, sliding_mode");
 }
 
 // ---------------------------------------------------------------------------------------------------------------

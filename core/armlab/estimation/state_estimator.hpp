@@ -4,13 +4,16 @@
 // period T (every step in continuous mode, every control_period in sampled mode) together with the torque applied
 // over the period before; the controller then reads the estimate (q̂, q̂̇) instead of the measurement.
 //
-// Three estimators (docs/estimation.md has the equations):
+// Four estimators (docs/estimation.md has the equations):
 //  - "kalman": a linear Kalman filter per joint on a kinematic model, constant velocity (white acceleration noise)
 //    or constant acceleration (white jerk noise), position measured (Bar-Shalom, Li & Kirubarajan 2001, §6.2–6.3);
 //  - "ekf": an extended Kalman filter on the arm's nominal dynamics q̈ = M⁻¹(τ − N q̇ − G − F) of (2.20), the
 //    applied torque as its input, white acceleration noise for what the model does not know (τ_d, model errors);
 //  - "high_gain": Khalil's high-gain observer per joint, x̂̇₁ = x̂₂ + (α₁/ε)(y − x̂₁), x̂̇₂ = (α₂/ε²)(y − x̂₁), the
-//    model-free baseline.
+//    model-free baseline;
+//  - "sliding_mode": the super-twisting second-order sliding-mode observer per joint (Levant 1998; Davila, Fridman &
+//    Levant 2005), x̂̇₁ = x̂₂ + λ₁√L |e|^½ sign e, x̂̇₂ = λ₀ L sign e, e = y − x̂₁, L a bound on |q̈|: model-free
+//    like the high-gain observer, exact in finite time on a noise-free plant in continuous time.
 // update() allocates nothing: the workspaces are sized by reset().
 #include <memory>
 #include <string>
@@ -23,7 +26,7 @@ namespace armlab {
 
 /// The scenario's "estimator" object (scenario.cpp parses it with unknown-key checks).
 struct EstimatorSpec {
-  std::string kind = "none";                ///< none, kalman, ekf, high_gain
+  std::string kind = "none";                ///< none, kalman, ekf, high_gain, sliding_mode
   std::string model = "constant_velocity";  ///< kalman: constant_velocity or constant_acceleration
   double measurementStd = 0.01;             ///< σ_v of the position measurement (rad); R = σ_v² I
   /// kalman constant_velocity and ekf: spectral density of the white acceleration noise (rad²/s³);
@@ -36,6 +39,8 @@ struct EstimatorSpec {
   int jacobianEvery = 1;
   double epsilon = 0.05;                    ///< high_gain: ε (s); the observer's poles are at −1/ε for α = (2, 1)
   double alpha1 = 2.0, alpha2 = 1.0;        ///< high_gain: s² + α₁ s + α₂ Hurwitz
+  double accelerationBound = 25.0;          ///< sliding_mode: L ≥ |q̈| (rad/s²) for which the observer is exact
+  double lambda1 = 1.5, lambda0 = 1.1;      ///< sliding_mode: Levant's λ₁, λ₀ (x̂₁ gain λ₁√L, x̂₂ gain λ₀L)
 };
 
 class StateEstimator {

@@ -81,6 +81,9 @@ ClosedLoopRecorder::ClosedLoopRecorder(std::vector<TaskAxis> axes, int dof, doub
   run_.iae = Vector::Zero(m);
   run_.maxAbsError = Vector::Zero(m);
   run_.maxAbsJointRate = Vector::Zero(dof);
+  run_.jointRateChattering = Vector::Zero(dof);
+  previousJointRate_ = Vector::Zero(dof);
+  jointRateChangeSquares_ = Vector::Zero(dof);
   run_.minSmallestSingularValue = std::numeric_limits<double>::quiet_NaN();
   previousAbsError_ = Vector::Zero(m);
 }
@@ -93,6 +96,9 @@ void ClosedLoopRecorder::observe(long k, bool last, ConstVectorRef q, ConstVecto
   previousAbsError_ = absError;
   run_.maxAbsError = run_.maxAbsError.cwiseMax(absError);
   run_.maxAbsJointRate = run_.maxAbsJointRate.cwiseMax(qDot.cwiseAbs());
+  if (k > 0) jointRateChangeSquares_ += (qDot - previousJointRate_).cwiseAbs2();
+  previousJointRate_ = qDot;
+  observedSteps_ = k;
   if (error.norm() >= tolerance_) {
     lastViolation_ = t;
     violated_ = true;
@@ -114,6 +120,7 @@ void ClosedLoopRecorder::abort(const std::string& message) {
 }
 
 ClosedLoopRun ClosedLoopRecorder::finish() {
+  if (observedSteps_ > 0) run_.jointRateChattering = (jointRateChangeSquares_ / static_cast<double>(observedSteps_)).cwiseSqrt();
   if (!run_.completed || violatedAtEnd_) {
     run_.timeToConverge = std::numeric_limits<double>::quiet_NaN();
   } else {
@@ -148,7 +155,8 @@ class ClosedLoopSystem {
  public:
   ClosedLoopSystem(const KinematicChain& chain, const CartesianTrajectory& reference, const ClosedLoopOptions& options)
       : chain_(chain), reference_(reference), options_(options), axes_(reference.axes()), n_(chain.dof()),
-        m_(reference.dimension()), data_(chain), fuzzy_(FuzzyPdInference::thesisTable31()),
+        m_(reference.dimension()), data_(chain),
+        fuzzy_(FuzzyPdInference::fivePartition(options.fuzzyErrorPeak, options.fuzzyRatePeak, options.fuzzyOutputPeak)),
         targetNoise_(options.noiseSeed, options.targetNoise), jointNoise_(options.noiseSeed, options.jointNoise) {
     if (options.method == ClosedLoopMethod::fuzzy_pd_t2) type2_.emplace(fuzzy_, options.footprint);
     if (options.method == ClosedLoopMethod::dls_fuzzy) {

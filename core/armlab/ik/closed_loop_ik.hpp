@@ -55,6 +55,9 @@ struct ClosedLoopOptions {
 
   // fuzzy_pd (thesis C4, C5; §3.2.1 gains)
   double fuzzyKe = 0.3, fuzzyKd = 0.2, fuzzyKf = 30.0;
+  /// The inner peaks a of the five-set partitions (FuzzyPdInference::fivePartition): sets at −1, −a, 0, a, 1 for
+  /// the scaled error, the scaled error rate and the output. 0.5 each is C4's Table 3.1 sets (issue 15: tunable).
+  double fuzzyErrorPeak = 0.5, fuzzyRatePeak = 0.5, fuzzyOutputPeak = 0.5;
   FuzzyMapping fuzzyMapping = FuzzyMapping::dls;
   double dlsDamping = 0.1;  ///< λ of J_DLS⁺ for fuzzy_pd and dls
   // dls / pseudo_inverse comparators
@@ -89,6 +92,9 @@ struct ClosedLoopRun {
   std::string message;
   Vector iae;              ///< ∫|e_i| dt per task axis, eq. (3.52)–(3.55)
   Vector maxAbsJointRate;  ///< max |q̇_i| per joint
+  /// Joint-rate chattering per joint: the RMS over the run of q̇_i's change from one observed step to the next
+  /// (rad/s or m/s per step; the analogue of the torque chattering of core/armlab/metrics, issue 15 tuning).
+  Vector jointRateChattering;
   Vector maxAbsError;      ///< max |e_i| per task axis
   double timeToConverge = 0;  ///< s after startTime; NaN if ‖e‖ does not stay below the tolerance to the end
   double minSmallestSingularValue = 0;  ///< min over the run of σ_min of the task Jacobian
@@ -115,7 +121,8 @@ class ClosedLoopRecorder {
   double startTime_, step_;
   long recordEvery_;
   double tolerance_;
-  Vector previousAbsError_;
+  Vector previousAbsError_, previousJointRate_, jointRateChangeSquares_;
+  long observedSteps_ = 0;  ///< the last observed step index (changes counted in the chattering)
   double lastViolation_ = 0;
   bool violated_ = false, violatedAtEnd_ = false;
 };

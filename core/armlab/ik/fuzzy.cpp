@@ -42,9 +42,25 @@ FuzzyPdInference::FuzzyPdInference(std::vector<TriangularMembership> input1Sets,
 
 FuzzyPdInference FuzzyPdInference::thesisTable31() {
   // thesis C4: peaks −1, −0.5, 0, 0.5, 1, half-width 0.5, shoulders at the ends.
-  const std::vector<TriangularMembership> sets = {
-      {-1.0, -1.0, -0.5}, {-1.0, -0.5, 0.0}, {-0.5, 0.0, 0.5}, {0.0, 0.5, 1.0}, {0.5, 1.0, 1.0}};
-  return FuzzyPdInference(sets, sets, {-1.0, -0.5, 0.0, 0.5, 1.0}, thesisRuleTable31());
+  return fivePartition(0.5, 0.5, 0.5);
+}
+
+FuzzyPdInference FuzzyPdInference::fivePartition(double errorPeak, double ratePeak, double outputPeak) {
+  const auto check = [](double a, const char* which) {
+    std::ostringstream got;
+    got << a;
+    require(std::isfinite(a) && a > 0 && a < 1,
+            std::string("fuzzy inference: the ") + which + " inner peak must lie in (0, 1) (got " + got.str() + ")");
+  };
+  check(errorPeak, "error");
+  check(ratePeak, "error-rate");
+  check(outputPeak, "output");
+  // Feet on the neighbours' peaks: adjacent sets cross at μ = 0.5 and the degrees sum to 1 everywhere.
+  const auto partition = [](double a) {
+    return std::vector<TriangularMembership>{{-1.0, -1.0, -a}, {-1.0, -a, 0.0}, {-a, 0.0, a}, {0.0, a, 1.0}, {a, 1.0, 1.0}};
+  };
+  return FuzzyPdInference(partition(errorPeak), partition(ratePeak), {-1.0, -outputPeak, 0.0, outputPeak, 1.0},
+                          thesisRuleTable31());
 }
 
 double FuzzyPdInference::evaluate(double input1, double input2) const {

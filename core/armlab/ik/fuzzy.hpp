@@ -31,6 +31,13 @@ class FuzzyPdInference {
   /// ends) for both inputs and the output, and the rules of Table 3.1.
   static FuzzyPdInference thesisTable31();
 
+  /// Table 3.1's rules on a tunable five-set partition (issue 15 item 4, membership tuning): each universe has
+  /// peaks −1, −a, 0, a, 1 with 0 < a < 1 (`errorPeak` for input 1, `ratePeak` for input 2, `outputPeak` for the
+  /// output), every triangle's feet on its neighbours' peaks and shoulders at ±1. One number per universe keeps the
+  /// sets ordered, a partition of unity and odd-symmetric (a PD law that treats +e and −e alike) for every a in
+  /// (0, 1). fivePartition(0.5, 0.5, 0.5) is thesisTable31() bit for bit. Throws InputError outside (0, 1).
+  static FuzzyPdInference fivePartition(double errorPeak, double ratePeak, double outputPeak);
+
   /// Crisp output for crisp inputs (inputs outside the universe fire the shoulder sets). 0 if no rule fires.
   double evaluate(double input1, double input2) const;
 

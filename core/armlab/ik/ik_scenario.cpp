@@ -156,17 +156,38 @@ IkScenario parseIkScenario(const std::string& content) {
     options.dampingErrorScale = number(damping, "damping", "error_scale", options.dampingErrorScale, 0.0, 1e6, true);
   }
   if (root.contains("fuzzy")) {
-    const Json& fuzzy = section(root, "fuzzy", {"ke", "kd", "kf", "footprint", "mapping"});
+    const Json& fuzzy = section(root, "fuzzy", {"ke", "kd", "kf", "footprint", "mapping", "membership"});
     options.fuzzyMapping = text(fuzzy, "fuzzy", "mapping", "dls", {"dls", "transpose"}) == "dls" ? FuzzyMapping::dls
                                                                                               : FuzzyMapping::transpose;
     options.fuzzyKe = number(fuzzy, "fuzzy", "ke", options.fuzzyKe, 0.0, 1e6, true);
     options.fuzzyKd = number(fuzzy, "fuzzy", "kd", options.fuzzyKd, 0.0, 1e6);
     options.fuzzyKf = number(fuzzy, "fuzzy", "kf", options.fuzzyKf, 0.0, 1e6, true);
-    // Half the narrowest side of the C4 input sets (IntervalType2FuzzyPd::footprintLimit), exclusive.
-    const double limit = IntervalType2FuzzyPd::footprintLimit(FuzzyPdInference::thesisTable31());
-    options.footprint = number(fuzzy, "fuzzy", "footprint", options.footprint, 0.0, limit);
-    require(options.footprint < limit, kOwner + ": fuzzy.footprint = " + formatNumber(options.footprint) +
-                                           " is outside [0, " + formatNumber(limit) + ")");
+    if (fuzzy.contains("membership")) {
+      // The five-set partitions' inner peaks (FuzzyPdInference::fivePartition): sets at −1, −a, 0, a, 1, 0 < a < 1.
+      const std::string path = "fuzzy.membership";
+      const Json& membership = fuzzy.at("membership");
+      require(membership.is_object(), kOwner + ": " + path + " must be an object");
+      rejectUnknownKeys(membership, {"error_peak", "rate_peak", "output_peak"}, path, kOwner);
+      const auto innerPeak = [&](const std::string& key, double fallback) {
+        const double a = number(membership, path, key, fallback, 0.0, 1.0, true);
+        require(a < 1.0, kOwner + ": " + path + "." + key + " = " + formatNumber(a) + " is outside (0, 1)");
+        return a;
+      };
+      options.fuzzyErrorPeak = innerPeak("error_peak", options.fuzzyErrorPeak);
+      options.fuzzyRatePeak = innerPeak("rate_peak", options.fuzzyRatePeak);
+      options.fuzzyOutputPeak = innerPeak("output_peak", options.fuzzyOutputPeak);
+    }
+    // Half the narrowest side of the input sets in force (IntervalType2FuzzyPd::footprintLimit), exclusive: 0.25 for
+    // C4's, min(a, 1 − a)/2 over the two inputs' inner peaks a otherwise.
+    const double limit = IntervalType2FuzzyPd::footprintLimit(
+        FuzzyPdInference::fivePartition(options.fuzzyErrorPeak, options.fuzzyRatePeak, options.fuzzyOutputPeak));
+    // Checked where it is used (fuzzy_pd_t2) or given: the type-1 loop's narrow sets need no footprint.
+    if (options.method == ClosedLoopMethod::fuzzy_pd_t2 || fuzzy.contains("footprint")) {
+      options.footprint = number(fuzzy, "fuzzy", "footprint", options.footprint, 0.0, limit);
+      require(options.footprint < limit, kOwner + ": fuzzy.footprint = " + formatNumber(options.footprint) +
+                                             " is outside [0, " + formatNumber(limit) + ")" +
+                                             (fuzzy.contains("membership") ? " (half the narrowest input set's side)" : ""));
+    }
   }
   if (root.contains("smc")) {
     // §3.3.5 gains and the C6 slope β of s = β e + ė, (3.29)–(3.34).

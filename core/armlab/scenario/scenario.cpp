@@ -265,6 +265,7 @@ EstimatorSpec parseEstimator(const Json& json) {
   onlyFor("initial_std", {"kalman", "ekf"}, "kinds \"kalman\" and \"ekf\"");
   onlyFor("jacobian_every", {"ekf"}, "kind \"ekf\"");
   for (const char* key : {"epsilon", "alpha"}) onlyFor(key, {"high_gain"}, "kind \"high_gain\"");
+  for (const char* key : {"acceleration_bound", "lambda"}) onlyFor(key, {"sliding_mode"}, "kind \"sliding_mode\"");
   spec.model = reader.text("model", spec.model, {"constant_velocity", "constant_acceleration"});
   spec.measurementStd = reader.number("measurement_std", spec.measurementStd, 0.0, 10.0, true);
   spec.processNoise = reader.number("process_noise", spec.processNoise, 0.0, 1e12);
@@ -287,6 +288,15 @@ EstimatorSpec parseEstimator(const Json& json) {
             "scenario: estimator.alpha must be two positive numbers [α₁, α₂] (s² + α₁ s + α₂ Hurwitz)");
     spec.alpha1 = alpha[0];
     spec.alpha2 = alpha[1];
+  }
+  // The super-twisting observer's L ≥ |q̈| (rad/s²) and Levant's [λ₁, λ₀].
+  spec.accelerationBound = reader.number("acceleration_bound", spec.accelerationBound, 0.0, 1e9, true);
+  if (reader.has("lambda")) {
+    const std::vector<double> lambda = reader.numbers("lambda");
+    require(lambda.size() == 2 && lambda[0] > 0.0 && lambda[1] > 0.0,
+            "scenario: estimator.lambda must be two positive numbers [λ₁, λ₀] (Levant's 1.5, 1.1)");
+    spec.lambda1 = lambda[0];
+    spec.lambda0 = lambda[1];
   }
   reader.rejectUnknown();
   return spec;
@@ -672,6 +682,10 @@ std::string serializeScenario(const Scenario& s) {
     if (e.kind == "high_gain") {
       estimator["epsilon"] = e.epsilon;
       estimator["alpha"] = {e.alpha1, e.alpha2};
+    }
+    if (e.kind == "sliding_mode") {
+      estimator["acceleration_bound"] = e.accelerationBound;
+      estimator["lambda"] = {e.lambda1, e.lambda0};
     }
     json["estimator"] = estimator;
   }

@@ -11,6 +11,7 @@
 #include <tbb/parallel_for.h>
 
 #include "armlab/sweep/statistics.hpp"
+#include "armlab/tune/spec_reading.hpp"
 #include "armlab/util/error.hpp"
 #include "armlab/util/json_checks.hpp"
 
@@ -18,7 +19,7 @@ namespace armlab::tune {
 
 using Json = nlohmann::json;
 
-namespace {
+namespace detail {
 
 /// A finite number at `key` (JSON has no NaN; an overflowing literal such as 1e999 fails at parsing, above).
 double numberAt(const Json& object, const std::string& key, const std::string& path) {
@@ -28,6 +29,64 @@ double numberAt(const Json& object, const std::string& key, const std::string& p
   return value.get<double>();
 }
 
+namespace {
+std::uint64_t seedAt(const Json& object, const std::string& key, const std::string& path) {
+  const Json& seed = object.at(key);
+  require(seed.is_number_unsigned() || (seed.is_number_integer() && seed.get<std::int64_t>() >= 0),
+          "tune: " + path + "." + key + " must be a non-negative integer");
+  return seed.get<std::uint64_t>();
+}
+}  // namespace
+
+void readParameterRange(const Json& entry, const std::string& named, double metaMinimum, double metaMaximum,
+                        double current, TunedParameter& parameter) {
+  const std::string metaRange = "[" + formatNumber(metaMinimum) + ", " + formatNumber(metaMaximum) + "]";
+  parameter.minimum = entry.contains("min") ? numberAt(entry, "min", named) : metaMinimum;
+  parameter.maximum = entry.contains("max") ? numberAt(entry, "max", named) : metaMaximum;
+  require(parameter.minimum >= metaMinimum && parameter.maximum <= metaMaximum,
+          "tune: " + named + ": the range [" + formatNumber(parameter.minimum) + ", " +
+              formatNumber(parameter.maximum) + "] lies outside the parameter's metadata range " + metaRange);
+  require(parameter.minimum < parameter.maximum, "tune: " + named + ": min must be below max");
+  parameter.start = entry.contains("start") ? numberAt(entry, "start", named) : current;
+  require(parameter.start >= parameter.minimum && parameter.start <= parameter.maximum,
+          "tune: " + named + ": the start " + formatNumber(parameter.start) + " lies outside the range [" +
+              formatNumber(parameter.minimum) + ", " + formatNumber(parameter.maximum) + "]" +
+              (entry.contains("start") ? "" : " (it is the scenario's value; give \"start\")"));
+}
+
+void readOptimiser(const Json& root, const std::vector<TunedParameter>& parameters, OptimiserSettings& settings) {
+  const Json optimiser = root.contains("optimiser") ? root.at("optimiser") : Json::object();
+  require(optimiser.is_object(), "tune: optimiser must be an object");
+  rejectUnknownKeys(optimiser, {"algorithm", "evaluations", "seed", "relative_tolerance"}, "optimiser", "tune");
+  if (optimiser.contains("algorithm")) {
+    require(optimiser.at("algorithm").is_string(), "tune: optimiser.algorithm must be a string");
+    settings.algorithm = optimiser.at("algorithm").get<std::string>();
+  }
+  bool known = false;
+  for (const auto& [name, description] : optimiserAlgorithms()) known = known || name == settings.algorithm;
+  if (!known) {
+    std::string list;
+    for (const auto& [name, description] : optimiserAlgorithms()) list += (list.empty() ? "" : ", ") + name;
+    throw InputError("tune: optimiser.algorithm \"" + settings.algorithm + "\" is not one of: " + list);
+  }
+  if (optimiser.contains("evaluations")) {
+    const double budget = numberAt(optimiser, "evaluations", "optimiser");
+    require(budget >= 1 && budget <= 1e6 && budget == std::floor(budget),
+            "tune: optimiser.evaluations must be a whole number in [1, 1e6] (got " + formatNumber(budget) + ")");
+    settings.maxEvaluations = static_cast<int>(budget);
+  }
+  if (optimiser.contains("seed")) settings.seed = seedAt(optimiser, "seed", "optimiser");
+  if (optimiser.contains("relative_tolerance")) {
+    settings.relativeTolerance = numberAt(optimiser, "relative_tolerance", "optimiser");
+    require(settings.relativeTolerance >= 0, "tune: optimiser.relative_tolerance must be >= 0");
+  }
+  for (const auto& parameter : parameters) {
+    settings.lower.push_back(parameter.minimum);
+    settings.upper.push_back(parameter.maximum);
+    settings.start.push_back(parameter.start);
+  }
+}
+
 double nonNegativeWeight(const Json& cost, const std::string& key) {
   if (!cost.contains(key)) return 0.0;
   const double weight = numberAt(cost, key, "cost");
@@ -35,12 +94,12 @@ double nonNegativeWeight(const Json& cost, const std::string& key) {
   return weight;
 }
 
-std::uint64_t seedAt(const Json& object, const std::string& key, const std::string& path) {
-  const Json& seed = object.at(key);
-  require(seed.is_number_unsigned() || (seed.is_number_integer() && seed.get<std::int64_t>() >= 0),
-          "tune: " + path + "." + key + " must be a non-negative integer");
-  return seed.get<std::uint64_t>();
-}
+}  // namespace detail
+
+namespace {
+
+using detail::numberAt;
+using detail::nonNegativeWeight;
 
 /// The metadata of a parameter name or per-joint group of the controller: the intersection of the members'
 /// ranges, the first member's current value, the unit.
@@ -150,18 +209,7 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
     require(names.insert(parameter.name).second, "tune: " + named + " appears twice");
     const ParameterMetadata meta = metadataOf(parameterSet, parameter.name, where);
     parameter.unit = meta.unit;
-    const std::string metaRange = "[" + formatNumber(meta.minimum) + ", " + formatNumber(meta.maximum) + "]";
-    parameter.minimum = entry.contains("min") ? numberAt(entry, "min", named) : meta.minimum;
-    parameter.maximum = entry.contains("max") ? numberAt(entry, "max", named) : meta.maximum;
-    require(parameter.minimum >= meta.minimum && parameter.maximum <= meta.maximum,
-            "tune: " + named + ": the range [" + formatNumber(parameter.minimum) + ", " +
-                formatNumber(parameter.maximum) + "] lies outside the parameter's metadata range " + metaRange);
-    require(parameter.minimum < parameter.maximum, "tune: " + named + ": min must be below max");
-    parameter.start = entry.contains("start") ? numberAt(entry, "start", named) : meta.current;
-    require(parameter.start >= parameter.minimum && parameter.start <= parameter.maximum,
-            "tune: " + named + ": the start " + formatNumber(parameter.start) + " lies outside the range [" +
-                formatNumber(parameter.minimum) + ", " + formatNumber(parameter.maximum) + "]" +
-                (entry.contains("start") ? "" : " (it is the scenario's value; give \"start\")"));
+    detail::readParameterRange(entry, named, meta.minimum, meta.maximum, meta.current, parameter);
     spec.parameters.push_back(parameter);
   }
   // Per-joint names of one group and the group itself would overwrite each other.
@@ -179,36 +227,7 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
   spec.weights.rmsTorque = nonNegativeWeight(cost, "rms_torque_weight");
   spec.weights.chattering = nonNegativeWeight(cost, "chattering_weight");
 
-  const Json optimiser = json.contains("optimiser") ? json.at("optimiser") : Json::object();
-  require(optimiser.is_object(), "tune: optimiser must be an object");
-  rejectUnknownKeys(optimiser, {"algorithm", "evaluations", "seed", "relative_tolerance"}, "optimiser", "tune");
-  if (optimiser.contains("algorithm")) {
-    require(optimiser.at("algorithm").is_string(), "tune: optimiser.algorithm must be a string");
-    spec.optimiser.algorithm = optimiser.at("algorithm").get<std::string>();
-  }
-  bool known = false;
-  for (const auto& [name, description] : optimiserAlgorithms()) known = known || name == spec.optimiser.algorithm;
-  if (!known) {
-    std::string list;
-    for (const auto& [name, description] : optimiserAlgorithms()) list += (list.empty() ? "" : ", ") + name;
-    throw InputError("tune: optimiser.algorithm \"" + spec.optimiser.algorithm + "\" is not one of: " + list);
-  }
-  if (optimiser.contains("evaluations")) {
-    const double budget = numberAt(optimiser, "evaluations", "optimiser");
-    require(budget >= 1 && budget <= 1e6 && budget == std::floor(budget),
-            "tune: optimiser.evaluations must be a whole number in [1, 1e6] (got " + formatNumber(budget) + ")");
-    spec.optimiser.maxEvaluations = static_cast<int>(budget);
-  }
-  if (optimiser.contains("seed")) spec.optimiser.seed = seedAt(optimiser, "seed", "optimiser");
-  if (optimiser.contains("relative_tolerance")) {
-    spec.optimiser.relativeTolerance = numberAt(optimiser, "relative_tolerance", "optimiser");
-    require(spec.optimiser.relativeTolerance >= 0, "tune: optimiser.relative_tolerance must be >= 0");
-  }
-  for (const auto& parameter : spec.parameters) {
-    spec.optimiser.lower.push_back(parameter.minimum);
-    spec.optimiser.upper.push_back(parameter.maximum);
-    spec.optimiser.start.push_back(parameter.start);
-  }
+  detail::readOptimiser(json, spec.parameters, spec.optimiser);
 
   if (json.contains("robust")) {
     const Json& robust = json.at("robust");
