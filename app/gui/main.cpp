@@ -21,6 +21,7 @@
 #include "frame_profiler.hpp"
 #include "ik_tab.hpp"
 #include "lmi_tab.hpp"
+#include "scenario_editor.hpp"
 #include "tune_tab.hpp"
 #include "main_window.hpp"
 
@@ -46,6 +47,10 @@ struct CommandLine {
   QCommandLineOption ikDrag{"ik-drag", "open the inverse-kinematics tab with a target to drag in the 3D view"};
   QCommandLineOption lmi{"lmi", "open the LMI tab and synthesize gains"};
   QCommandLineOption tune{"tune", "open the Tune tab and tune the last controller's first two gains (100 runs)"};
+  QCommandLineOption scenarioTab{"scenario-tab",
+                                 "open the scenario editor on this tab (" +
+                                     armlab::gui::ScenarioEditor::tabNames().join(", ") + ")",
+                                 "name"};
   QCommandLineOption no3d{"no-3d", "no embedded 3D view (machines without OpenGL)"};
   QCommandLineOption speed{"speed", "real-time factor (0: as fast as possible)", "factor"};
   QCommandLineOption bench{"bench", "timing mode: run this many seconds of wall time, then report and quit", "seconds"};
@@ -57,8 +62,8 @@ struct CommandLine {
     parser.setApplicationDescription("ArmLab: robotic arm control workbench");
     parser.addHelpOption();
     parser.addPositionalArgument("scenario", "scenario JSON file to open");
-    parser.addOptions({ikPreset, ikDrag, lmi, tune, preset, robot, controllers, disturbance, duration, run, no3d, speed, bench,
-                       benchReport, benchRepaint});
+    parser.addOptions({ikPreset, ikDrag, lmi, tune, preset, robot, controllers, disturbance, duration, run, scenarioTab,
+                       no3d, speed, bench, benchReport, benchRepaint});
   }
 };
 
@@ -97,8 +102,8 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   options.addTo(parser);
   parser.process(app);
-  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, no3d, speed, bench,
-               benchReport, benchRepaint] = options;
+  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, scenarioTab, no3d,
+               speed, bench, benchReport, benchRepaint] = options;
 
   // Every option is checked before the window opens: a bad value is one line on stderr and exit 2 (a negative
   // --bench once became a negative timer interval that never fired).
@@ -118,6 +123,9 @@ int main(int argc, char** argv) {
   if (parser.isSet(bench)) number(bench, 0.1, 86400.0);
   if (parser.isSet(speed)) number(speed, 0.0, 1e6);
   if (parser.isSet(duration)) number(duration, 1e-6, 1e6);
+  if (parser.isSet(scenarioTab) && !armlab::gui::ScenarioEditor::tabNames().contains(parser.value(scenarioTab).toLower()))
+    fail("option --scenario-tab: " + armlab::quoteInput(parser.value(scenarioTab).toStdString()) + " is not one of: " +
+         armlab::gui::ScenarioEditor::tabNames().join(", ").toStdString());
   if (parser.isSet(benchRepaint) && parser.value(benchRepaint) != "natural" && parser.value(benchRepaint) != "full")
     fail("option --bench-repaint: " + armlab::quoteInput(parser.value(benchRepaint).toStdString()) +
          " is not 'natural' or 'full'");
@@ -187,6 +195,7 @@ int main(int argc, char** argv) {
   } else if (parser.isSet(run)) {
     QTimer::singleShot(0, &window, [&window] { window.play(); });
   }
+  if (parser.isSet(scenarioTab)) window.findChild<armlab::gui::ScenarioEditor*>()->showTab(parser.value(scenarioTab));
   if (parser.isSet(ikPreset)) {
     window.showTab(1);
     window.ikTab()->runPreset(parser.value(ikPreset));

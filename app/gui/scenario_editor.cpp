@@ -172,7 +172,7 @@ QWidget* scrolling(QWidget* page) {
 ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
-  auto* tabs = new QTabWidget;
+  auto* tabs = tabs_ = new QTabWidget;
   tabs->setObjectName("scenarioTabs");
   tabs->setDocumentMode(true);
   tabs->addTab(scrolling(buildRunTab()), tr("Run"));
@@ -404,6 +404,15 @@ QWidget* ScenarioEditor::buildSettingsTab() {
                                  "alpha, beta, epsilon, …; physical m1 m2 l1 l2 lc1 lc2 I1 I2 v1 v2 p1 p2 g"));
   form->addRow(tr("2-link parameters"), robotParameters_);
   return page;
+}
+
+QStringList ScenarioEditor::tabNames() { return {"run", "trajectory", "perturbations", "settings", "estimator"}; }
+
+bool ScenarioEditor::showTab(const QString& name) {
+  const qsizetype index = tabNames().indexOf(name.toLower());
+  if (index < 0 || index >= tabs_->count()) return false;
+  tabs_->setCurrentIndex(static_cast<int>(index));
+  return true;
 }
 
 QWidget* ScenarioEditor::buildEstimatorTab() {

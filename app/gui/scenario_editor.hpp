@@ -9,6 +9,7 @@
 // only for a scenario that builds. The window applies it (Apply and reset), or loads the chosen preset.
 #include <QGroupBox>
 #include <QString>
+#include <QStringList>
 
 #include "armlab/scenario/scenario.hpp"
 
@@ -21,6 +22,7 @@ class QListWidget;
 class QPushButton;
 class QSpinBox;
 class QStackedWidget;
+class QTabWidget;
 
 namespace armlab::gui {
 
@@ -36,6 +38,10 @@ class ScenarioEditor : public QGroupBox {
   Scenario edited(const Scenario& base) const;
   /// The problem with the fields as they are (empty: the scenario builds).
   QString problem() const { return problem_; }
+  /// The editor's tabs, lower case ("run", "trajectory", "perturbations", "settings", "estimator").
+  static QStringList tabNames();
+  /// Brings the tab of this name (tabNames()) to the front; false if there is none.
+  bool showTab(const QString& name);
 
  signals:
   /// The user picked the preset of this name.
@@ -55,6 +61,7 @@ class ScenarioEditor : public QGroupBox {
   void validate();
   void showKindPages();
 
+  QTabWidget* tabs_ = nullptr;
   Scenario shown_;  ///< the scenario last shown (its controllers' gains for validation)
   QString problem_;
   QLabel* problemLabel_ = nullptr;

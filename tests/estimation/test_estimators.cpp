@@ -125,21 +125,23 @@ TEST(Estimators, SlidingModeObserverConvergesInFiniteTimeToBandsOfOrderLTWithout
   EXPECT_GT(tooLow.velocity, 0.2);
 }
 
-TEST(Estimators, SlidingModeObserverVelocityErrorUnderNoiseScalesAsTheRootOfLTimesTheNoise) {
-  // Fixed seed. Levant's bound for noise of amplitude η: |q̂̇ − q̇| ≤ μ √(L η). Measured over t ≥ 1 s: the RMS
-  // error lies within [0.1, 2] √(L η) at two noise levels, and quadrupling η about doubles it (ratio in [1.5, 2.7]).
+TEST(Estimators, SlidingModeObserverStaysWithinLevantsNoiseBoundOnASeededNoisyRun) {
+  // Fixed seed. Levant's worst-case bound for measurement noise of amplitude η: |q̂̇ − q̇| ≤ μ √(L η) (stated μ = 2)
+  // and |q̂ − q| of order η (stated: 2η), over t ≥ 1 s; more noise gives a larger RMS error (at least 1.2× for 4×
+  // the noise; white noise is partly averaged out, so the RMS grows more slowly than the bound's √).
   const double L = 25, T = 1e-3;
   const ObserverErrors low = slidingModeErrors(L, T, 0.005, 1.0);
   const ObserverErrors high = slidingModeErrors(L, T, 0.02, 1.0);
-  std::cout << "sliding_mode: RMS velocity error " << low.velocityRms << " rad/s at eta 0.005, " << high.velocityRms
-            << " at 0.02; sqrt(L eta) " << std::sqrt(L * 0.005) << ", " << std::sqrt(L * 0.02) << "\n";
+  std::cout << "sliding_mode: velocity error RMS / max " << low.velocityRms << " / " << low.velocity
+            << " rad/s at eta 0.005, " << high.velocityRms << " / " << high.velocity << " at 0.02; sqrt(L eta) "
+            << std::sqrt(L * 0.005) << ", " << std::sqrt(L * 0.02) << "\n";
   for (const auto& [errors, eta] : {std::pair{low, 0.005}, std::pair{high, 0.02}}) {
-    EXPECT_GT(errors.velocityRms, 0.1 * std::sqrt(L * eta)) << eta;
-    EXPECT_LT(errors.velocityRms, 2.0 * std::sqrt(L * eta)) << eta;
-    EXPECT_LT(errors.position, 2.0 * eta) << eta;  // the position estimate stays within the noise band
+    EXPECT_LT(errors.velocity, 2.0 * std::sqrt(L * eta)) << eta;
+    EXPECT_LT(errors.position, 2.0 * eta) << eta;
   }
-  EXPECT_GT(high.velocityRms / low.velocityRms, 1.5);
-  EXPECT_LT(high.velocityRms / low.velocityRms, 2.7);
+  EXPECT_GT(high.velocityRms, 1.2 * low.velocityRms);
+  // Noise-free at the same step the largest error (the discretisation band, about 1.4 L T) is below the noisy RMS.
+  EXPECT_LT(slidingModeErrors(L, T, 0, 1.0).velocity, low.velocityRms);
 }
 
 Scenario noiseFreeScenario(const std::string& robot, const std::string& estimatorJson) {

@@ -219,6 +219,45 @@ TEST(FuzzyPdType2, ZeroFootprintLoopIsTheTypeOneLoopBitForBit) {
   EXPECT_NE(blurred.q.back(), twoLinkFuzzyRun(ClosedLoopMethod::fuzzy_pd, 0.0, 0.0, 3).q.back());
 }
 
+// The scara_fuzzy_t2_noise and puma560_fuzzy_t2_noise set-ups (4 task axes; 3 axes on 6 joints): δ = 0 is the
+// type-1 loop bit for bit with noise, and the δ = 0.1 loop reaches the set-point (‖e‖ < 1 mm) without noise.
+TEST(FuzzyPdType2, OnTheScaraAndThePumaZeroFootprintIsTypeOneAndTheBlurredLoopConverges) {
+  struct Case {
+    KinematicChain chain;
+    std::vector<TaskAxis> axes;
+    Vector q0, q1;
+  };
+  std::vector<Case> cases;
+  cases.push_back({makeScara(), {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw},
+                   (Vector(4) << 0.0, kPi / 2, 1.0, 0.0).finished(), (Vector(4) << 0.6, 1.1, 1.5, 0.4).finished()});
+  cases.push_back({makePuma560(), {TaskAxis::x, TaskAxis::y, TaskAxis::z}, Vector::Zero(6),
+                   (Vector(6) << 0.4, -0.3, 0.3, 0.0, 0.0, 0.0).finished()});
+  for (const Case& c : cases) {
+    KinematicData data(c.chain);
+    Vector target(static_cast<Eigen::Index>(c.axes.size()));
+    Matrix jacobian(target.size(), c.chain.dof());
+    taskCoordinates(c.chain, c.axes, c.q1, data, target, jacobian);
+    const auto reference = makeCartesianSetpoint(c.axes, target);
+    const auto run = [&](ClosedLoopMethod method, double footprint, double noise, double duration) {
+      ClosedLoopOptions options;
+      options.method = method;
+      options.duration = duration;
+      options.step = 1e-3;
+      options.footprint = footprint;
+      options.targetNoise = options.jointNoise = noise;
+      return runClosedLoopIk(c.chain, *reference, c.q0, options);
+    };
+    const ClosedLoopRun typeOne = run(ClosedLoopMethod::fuzzy_pd, 0.0, 0.01, 1.0);
+    const ClosedLoopRun typeTwo = run(ClosedLoopMethod::fuzzy_pd_t2, 0.0, 0.01, 1.0);
+    ASSERT_EQ(typeOne.q.size(), typeTwo.q.size());
+    for (std::size_t k = 0; k < typeOne.q.size(); ++k) ASSERT_EQ(typeOne.q[k], typeTwo.q[k]) << c.chain.name() << " " << k;
+    const ClosedLoopRun blurred = run(ClosedLoopMethod::fuzzy_pd_t2, 0.1, 0.0, 6.0);
+    ASSERT_TRUE(blurred.completed) << blurred.message;
+    EXPECT_LT(blurred.error.back().norm(), 1e-3) << c.chain.name();
+    EXPECT_GT(blurred.error.front().norm(), 0.1) << c.chain.name();  // a real move, not a start on the target
+  }
+}
+
 TEST(ClosedLoopNoise, SeededReproducibleAndMeasuredAgainstTheTruth) {
   const ClosedLoopRun clean = twoLinkFuzzyRun(ClosedLoopMethod::fuzzy_pd, 0.0, 0.0, 1);
   const ClosedLoopRun a = twoLinkFuzzyRun(ClosedLoopMethod::fuzzy_pd, 0.0, 0.01, 1);

@@ -240,15 +240,16 @@ IkPresetResult pumaAdaptiveDamping() {
                             {"beyond_reach", beyond, q0, 6.0}});
 }
 
-/// Issue 15 item 3: the §3.2.1 loop (C4, C5) with type-1 and interval type-2 sets under uniform noise of 0.01 m on
-/// the target and 0.01 rad on the measured joints (seed 1; the same noise for every run), and without noise.
-IkPresetResult twoLinkType2Noise() {
+/// Issue 15 item 3: the §3.2.1 loop (C4, C5) with type-1 and interval type-2 sets under uniform noise of 0.01 (m or
+/// rad) on the target and 0.01 (rad or m) on the measured joints (seed 1; the same noise for every run), and without
+/// noise, from q0 to a set-point; the primary footprint δ = 0.1 again over seeds 1..10. `typeOneNote` says where the
+/// type-1 loop's set-up comes from and when its clean run converges (the RMS window starts at 8 s after it).
+IkPresetResult type2NoiseComparison(const std::string& model, const KinematicChain& chain,
+                                    const std::vector<TaskAxis>& axes, const Vector& target, const Vector& q0,
+                                    const std::string& typeOneNote, const std::string& convergenceNote) {
   IkPresetResult result;
-  result.model = "planar_2link";
-  const KinematicChain chain = makePlanarTwoLink();
-  const auto reference = makeCartesianSetpoint({TaskAxis::x, TaskAxis::y}, (Vector(2) << -0.5, 0.8).finished());
-  Vector q0(2);
-  q0 << 0.5, 0.5;
+  result.model = model;
+  const auto reference = makeCartesianSetpoint(axes, target);
   const auto runOnce = [&](ClosedLoopMethod method, double footprint, bool noisy, std::uint64_t seed) {
     ClosedLoopOptions options = twoLinkOptions(method);
     options.footprint = footprint;
@@ -292,14 +293,50 @@ IkPresetResult twoLinkType2Noise() {
   };
   summarise("type2_fou0.1_over_type1_rms_error_after_8s", errorRatios);
   summarise("type2_fou0.1_over_type1_rms_joint_rate_after_8s", rateRatios);
-  result.notes = {"fuzzy_pd: C4/C5 as in two_link_fuzzy_vs_dls; fuzzy_pd_t2: the same rule base with each input "
+  result.notes = {typeOneNote + "; fuzzy_pd_t2: the same rule base with each input "
                   "triangle's sloped feet moved out (upper MF) and in (lower MF) by the footprint δ, interval firing, "
                   "Karnik–Mendel reduction, output (y_l + y_r)/2.",
                   "noise: uniform ±0.01 m on the target and ±0.01 rad on the measured joints, one sample per 1 ms "
                   "step, seed 1 (identical in every noisy run); errors and metrics are the true ones.",
-                  "rms_error_after_8s / rms_joint_rate_after_8s: RMS of ‖e‖ and ‖q̇‖ over the samples with t ≥ 8 s (the clean "
-                  "type-1 loop converges at 6.04 s)."};
+                  "rms_error_after_8s / rms_joint_rate_after_8s: RMS of ‖e‖ and ‖q̇‖ over the samples with t ≥ 8 s (" +
+                      convergenceNote + ")."};
   return result;
+}
+
+IkPresetResult twoLinkType2Noise() {
+  Vector q0(2);
+  q0 << 0.5, 0.5;
+  return type2NoiseComparison("planar_2link", makePlanarTwoLink(), {TaskAxis::x, TaskAxis::y},
+                              (Vector(2) << -0.5, 0.8).finished(), q0,
+                              "fuzzy_pd: C4/C5 as in two_link_fuzzy_vs_dls", "the clean type-1 loop converges at 6.04 s");
+}
+
+/// Issue 15 item 3 on the SCARA (x, y, z, yaw; Table 3.2) and the PUMA 560 (position task, 6 joints, redundant):
+/// the §3.2.1 loop unchanged (C4/C5 scalings, λ = 0.1, one fuzzy controller per task axis), from the poses the
+/// adaptive-damping presets start at to a set-point away from every singularity. Noise 0.01 on the target (m; rad
+/// on yaw) and on the joints (rad; m on the SCARA's d3).
+IkPresetResult scaraType2Noise() {
+  const KinematicChain chain = makeScara();
+  const std::vector<TaskAxis> axes = {TaskAxis::x, TaskAxis::y, TaskAxis::z, TaskAxis::yaw};
+  Vector q0(4), q1(4);
+  q0 << 0.0, kPi / 2, 1.0, 0.0;  // elbow at 90°, as scara_adaptive_damping
+  q1 << 0.6, 1.1, 1.5, 0.4;      // θ2 stays away from 0 and π on the way
+  return type2NoiseComparison("scara", chain, axes, taskValue(chain, axes, q1), q0,
+                              "fuzzy_pd: C4/C5 on the SCARA's four task axes, q0 = (0, π/2, 1, 0), set-point FK(0.6, "
+                              "1.1, 1.5, 0.4)",
+                              "the clean type-1 loop converges at 5.31 s");
+}
+
+IkPresetResult pumaType2Noise() {
+  const KinematicChain chain = makePuma560();
+  const std::vector<TaskAxis> axes = {TaskAxis::x, TaskAxis::y, TaskAxis::z};
+  const Vector q0 = Vector::Zero(6);  // Corke's qz, as puma560_adaptive_damping
+  Vector q1(6);
+  q1 << 0.4, -0.3, 0.3, 0.0, 0.0, 0.0;
+  return type2NoiseComparison("puma560", chain, axes, taskValue(chain, axes, q1), q0,
+                              "fuzzy_pd: C4/C5 on the PUMA 560's position task (3 axes, 6 joints), q0 = qz, "
+                              "set-point FK(0.4, -0.3, 0.3, 0, 0, 0)",
+                              "the clean type-1 loop converges at 4.26 s");
 }
 
 struct PresetEntry {
@@ -355,6 +392,11 @@ const std::vector<PresetEntry>& presetTable() {
        pumaAdaptiveDamping},
       {{"two_link_fuzzy_t2_noise", "§6.2: type-1 vs interval type-2 fuzzy PD IK under target and joint noise"},
        twoLinkType2Noise},
+      {{"scara_fuzzy_t2_noise", "§6.2: type-1 vs interval type-2 fuzzy PD IK on the SCARA under target and joint noise"},
+       scaraType2Noise},
+      {{"puma560_fuzzy_t2_noise",
+        "§6.2: type-1 vs interval type-2 fuzzy PD IK on the PUMA 560 (position, 6 joints) under target and joint noise"},
+       pumaType2Noise},
   };
   return table;
 }
