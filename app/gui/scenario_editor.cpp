@@ -452,12 +452,13 @@ QWidget* ScenarioEditor::buildEstimatorTab() {
                               "velocity, ekf; rad²/s³) or jerk (constant acceleration; rad²/s⁵) noise"));
   form->addRow(tr("Process noise q"), processNoise_);
   initialPositionStd_ = makeLine("initialPositionStd", "0.01", tr("estimator.initial_std.position: √P₀ of q, rad"));
-  form->addRow(tr("Initial σ of q"), initialPositionStd_);
+  // Words, not q̇ / q̈: the combining dots do not show in the form font (three rows read "Initial σ of q").
+  form->addRow(tr("Initial σ, position"), initialPositionStd_);
   initialVelocityStd_ = makeLine("initialVelocityStd", "1", tr("estimator.initial_std.velocity: √P₀ of q̇, rad/s"));
-  form->addRow(tr("Initial σ of q̇"), initialVelocityStd_);
+  form->addRow(tr("Initial σ, velocity"), initialVelocityStd_);
   initialAccelerationStd_ = makeLine("initialAccelerationStd", "10",
                                      tr("estimator.initial_std.acceleration: √P₀ of q̈, rad/s² (constant acceleration)"));
-  form->addRow(tr("Initial σ of q̈"), initialAccelerationStd_);
+  form->addRow(tr("Initial σ, acceleration"), initialAccelerationStd_);
   jacobianEvery_ = new QSpinBox;
   jacobianEvery_->setObjectName("jacobianEvery");
   jacobianEvery_->setRange(1, 1000000);

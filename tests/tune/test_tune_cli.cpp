@@ -120,6 +120,42 @@ TEST_F(TuneCli, EveryEvaluationDivergingExitsThreeWithFiniteCosts) {
   EXPECT_EQ(csv.find("nan"), std::string::npos);
 }
 
+// An "ik" spec: the membership peaks of the §3.2.1 PD-fuzzy loop (2 s, 12 evaluations). The saved file is an IK
+// scenario; 'armlab-cli ik --scenario' on it gives the figures whose Σ IAE + w Σ peak rate is the reported cost.
+TEST_F(TuneCli, AnIkSpecTunesTheMembershipPeaksAndTheSavedIkScenarioReproducesTheCost) {
+  write("ik.json", R"({"name": "mf", "ik": {"scenario": {"model": "planar_2link", "method": "fuzzy_pd",
+      "q0": [0.5, 0.5], "duration": 2, "step": 0.001, "trajectory": {"kind": "point", "point": [-0.5, 0.8]}}},
+      "parameters": [{"name": "fuzzy.membership.error_peak", "min": 0.2, "max": 0.8},
+                     {"name": "fuzzy.membership.output_peak", "min": 0.2, "max": 0.8}],
+      "cost": {"joint_rate_weight": 0.05}, "optimiser": {"algorithm": "LN_BOBYQA", "evaluations": 12}})");
+  const auto tuned = runCli("tune " + path("ik.json") + " --save-scenario " + path("tuned_ik.json") + " --csv " +
+                            path("ik.csv") + " --json");
+  ASSERT_EQ(tuned.exitCode, 0) << tuned.output;
+  const auto summary = nlohmann::json::parse(tuned.output);
+  EXPECT_EQ(summary["kind"], "ik");
+  EXPECT_LT(summary["cost_after"].get<double>(), summary["cost_before"].get<double>());
+  const auto rerun = runCli("ik --scenario " + path("tuned_ik.json") + " --json");
+  ASSERT_EQ(rerun.exitCode, 0) << rerun.output;
+  const auto figures = nlohmann::json::parse(rerun.output)["figures"];
+  const double cost = figures["fuzzy_pd.iae_x"].get<double>() + figures["fuzzy_pd.iae_y"].get<double>() +
+                      0.05 * (figures["fuzzy_pd.max_abs_rate_q1"].get<double>() +
+                              figures["fuzzy_pd.max_abs_rate_q2"].get<double>());
+  EXPECT_NEAR(cost, summary["cost_after"].get<double>(), 1e-12 * cost);  // the same run; only the sums' order differs
+  std::istringstream csv(readFile(path("ik.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "iteration,fuzzy.membership.error_peak,fuzzy.membership.output_peak,cost,diverged");
+  // A range that admits sets the type-2 footprint cannot have is refused before any run, naming the corner.
+  write("bad.json", R"({"ik": {"scenario": {"model": "planar_2link", "method": "fuzzy_pd_t2", "q0": [0.5, 0.5],
+      "trajectory": {"kind": "point", "point": [-0.5, 0.8]}}},
+      "parameters": [{"name": "fuzzy.membership.rate_peak", "min": 0.05, "max": 0.5}]})");
+  const auto bad = runCli("tune " + path("bad.json") + " --save-scenario " + path("never.json") + " --csv " +
+                          path("never.csv"));
+  EXPECT_EQ(bad.exitCode, 2) << bad.output;
+  EXPECT_NE(bad.output.find("corner fuzzy.membership.rate_peak = 0.05"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(path("never.json")));
+}
+
 TEST_F(TuneCli, AnswersHelp) {
   for (const std::string flag : {"--help", "-h"}) {
     const auto result = runCli("tune " + flag);

@@ -296,35 +296,15 @@ class ExtendedKalmanFilter final : public StateEstimator {
 //   x̂̇₁ = x̂₂ + (α₁/ε)(y − x̂₁),  x̂̇₂ = (α₂/ε²)(y − x̂₁),
 // discretised at the period T as predict x̂⁻ = [x̂₁ + T x̂₂, x̂₂], correct with e = y − x̂₁⁻: x̂₁ = x̂₁⁻ + a e,
 // x̂₂ = x̂₂⁻ + (b/T) e, a = α₁T/ε, b = α₂T²/ε² — an α–β filter, stable for 0 < a < 2, 0 < b < 4 − 2a (Jury).
-class HighGainObserver final : public StateEstimator {
+/// What the two model-free observers share: the state x̂ = [q̂, q̂̇] per joint started at [y₀, 0], no covariance,
+/// the recorded estimate and errors.
+class ModelFreeObserver : public StateEstimator {
  public:
-  HighGainObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
-  std::string kind() const override { return "high_gain"; }
-
-  void reset(const DynamicsModel&, double period) override {
-    period_ = period;
-    positionGain_ = spec_.alpha1 * period / spec_.epsilon;
-    velocityGain_ = spec_.alpha2 * period * period / (spec_.epsilon * spec_.epsilon);
-    require(positionGain_ < 2.0 && velocityGain_ < 4.0 - 2.0 * positionGain_,
-            "scenario: estimator.epsilon = " + formatNumber(spec_.epsilon) +
-                " s is too small for the update period " + formatNumber(period) +
-                " s: the discretised observer would be unstable (needs α₁T/ε < 2 and α₂T²/ε² < 4 − 2α₁T/ε)");
-    position_.setZero(dof_);
-    velocity_.setZero(dof_);
-  }
+  ModelFreeObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
 
   void initialize(ConstVectorRef y) override {
     position_ = y;
     velocity_.setZero();
-  }
-
-  void update(ConstVectorRef y, ConstVectorRef) override {
-    for (int j = 0; j < dof_; ++j) {
-      const double prior = position_[j] + period_ * velocity_[j];
-      const double innovation = y[j] - prior;
-      position_[j] = prior + positionGain_ * innovation;
-      velocity_[j] += velocityGain_ / period_ * innovation;
-    }
   }
 
   std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
@@ -340,10 +320,43 @@ class HighGainObserver final : public StateEstimator {
     }
   }
 
- private:
+ protected:
+  void resetState(double period) {
+    period_ = period;
+    position_.setZero(dof_);
+    velocity_.setZero(dof_);
+  }
   EstimatorSpec spec_;
   int dof_;
-  double period_ = 0.0, positionGain_ = 0.0, velocityGain_ = 0.0;
+  double period_ = 0.0;
+};
+
+class HighGainObserver final : public ModelFreeObserver {
+ public:
+  using ModelFreeObserver::ModelFreeObserver;
+  std::string kind() const override { return "high_gain"; }
+
+  void reset(const DynamicsModel&, double period) override {
+    positionGain_ = spec_.alpha1 * period / spec_.epsilon;
+    velocityGain_ = spec_.alpha2 * period * period / (spec_.epsilon * spec_.epsilon);
+    require(positionGain_ < 2.0 && velocityGain_ < 4.0 - 2.0 * positionGain_,
+            "scenario: estimator.epsilon = " + formatNumber(spec_.epsilon) +
+                " s is too small for the update period " + formatNumber(period) +
+                " s: the discretised observer would be unstable (needs α₁T/ε < 2 and α₂T²/ε² < 4 − 2α₁T/ε)");
+    resetState(period);
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef) override {
+    for (int j = 0; j < dof_; ++j) {
+      const double prior = position_[j] + period_ * velocity_[j];
+      const double innovation = y[j] - prior;
+      position_[j] = prior + positionGain_ * innovation;
+      velocity_[j] += velocityGain_ / period_ * innovation;
+    }
+  }
+
+ private:
+  double positionGain_ = 0.0, velocityGain_ = 0.0;
 };
 
 /// Super-twisting sliding-mode observer per joint (Levant 1998, "Robust exact differentiation via sliding mode
@@ -352,24 +365,17 @@ class HighGainObserver final : public StateEstimator {
 /// which reaches e = 0, x̂₂ = q̇ in finite time whenever |q̈| ≤ L (λ₁ = 1.5, λ₀ = 1.1 are Levant's). Discretised at T
 /// like the high-gain observer (predict x̂₁⁻ = x̂₁ + T x̂₂, correct with e = y − x̂₁⁻, explicit Euler on the
 /// corrections): the sign term then chatters, so on a noise-free plant the errors settle in bands of order L T²
-/// (position) and L T (velocity) rather than at zero — O(T), not the O(1) bias a too-low L leaves — and under
-/// noise of amplitude η the velocity error is of order √(L η) (Levant's accuracy bounds).
-class SlidingModeObserver final : public StateEstimator {
+/// (position) and L T (velocity) rather than at zero, and under noise of amplitude η the velocity error stays
+/// within Levant's worst-case bound of order √(L η).
+class SlidingModeObserver final : public ModelFreeObserver {
  public:
-  SlidingModeObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
+  using ModelFreeObserver::ModelFreeObserver;
   std::string kind() const override { return "sliding_mode"; }
 
   void reset(const DynamicsModel&, double period) override {
-    period_ = period;
     rootGain_ = spec_.lambda1 * std::sqrt(spec_.accelerationBound);
     signGain_ = spec_.lambda0 * spec_.accelerationBound;
-    position_.setZero(dof_);
-    velocity_.setZero(dof_);
-  }
-
-  void initialize(ConstVectorRef y) override {
-    position_ = y;
-    velocity_.setZero();
+    resetState(period);
   }
 
   void update(ConstVectorRef y, ConstVectorRef) override {
@@ -382,23 +388,8 @@ class SlidingModeObserver final : public StateEstimator {
     }
   }
 
-  std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
-    return columnNames(dof_, 2, false, prismatic);
-  }
-
-  void recorded(ConstVectorRef trueQ, ConstVectorRef trueQd, double* out) const override {
-    for (int j = 0; j < dof_; ++j) {
-      *out++ = position_[j];
-      *out++ = velocity_[j];
-      *out++ = trueQ[j] - position_[j];
-      *out++ = trueQd[j] - velocity_[j];
-    }
-  }
-
  private:
-  EstimatorSpec spec_;
-  int dof_;
-  double period_ = 0.0, rootGain_ = 0.0, signGain_ = 0.0;
+  double rootGain_ = 0.0, signGain_ = 0.0;
 };
 
 }  // namespace

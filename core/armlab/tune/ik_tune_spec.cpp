@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
-#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -129,26 +128,16 @@ IkTuneSpec parseIkTuneSpec(const std::string& jsonText, const std::string& baseF
     throw InputError(std::string("tune: ik: ") + error.what());
   }
 
-  require(json.contains("parameters") && json.at("parameters").is_array() && !json.at("parameters").empty(),
-          "tune: parameters must be a non-empty array of {\"name\": ..., \"min\": ..., \"max\": ...}");
-  std::set<std::string> names;
-  for (std::size_t p = 0; p < json.at("parameters").size(); ++p) {
-    const Json& entry = json.at("parameters")[p];
-    const std::string where = "parameters[" + std::to_string(p) + "]";
-    require(entry.is_object() && entry.contains("name") && entry.at("name").is_string(),
-            "tune: " + where + " must be an object with a name (an IK scenario key such as fuzzy.membership.error_peak)");
-    rejectUnknownKeys(entry, {"name", "min", "max", "start"}, where, "tune");
-    TunedParameter parameter;
-    parameter.name = entry.at("name").get<std::string>();
-    const std::string named = where + " (" + parameter.name + ")";
-    require(names.insert(parameter.name).second, "tune: " + named + " appears twice");
-    const TunableKey& key = tunableKey(parameter.name, where);
-    require(entry.contains("min") && entry.contains("max"), "tune: " + named + ": min and max are required for an IK key");
-    parameter.unit = key.description.unit;
-    detail::readParameterRange(entry, named, -std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
-                               key.current(base.options), parameter);
-    spec.parameters.push_back(parameter);
-  }
+  spec.parameters = detail::readParameters(
+      json, "an IK scenario key such as fuzzy.membership.error_peak",
+      [&](const Json& entry, const std::string& named, const std::string& where, TunedParameter& parameter) {
+        const TunableKey& key = tunableKey(parameter.name, where);
+        require(entry.contains("min") && entry.contains("max"),
+                "tune: " + named + ": min and max are required for an IK key");
+        parameter.unit = key.description.unit;
+        detail::readParameterRange(entry, named, -std::numeric_limits<double>::max(),
+                                   std::numeric_limits<double>::max(), key.current(base.options), parameter);
+      });
   require(spec.parameters.size() <= 12, "tune: at most 12 IK parameters (every corner of the box is checked)");
 
   const Json cost = json.contains("cost") ? json.at("cost") : Json::object();

@@ -54,6 +54,29 @@ void readParameterRange(const Json& entry, const std::string& named, double meta
               (entry.contains("start") ? "" : " (it is the scenario's value; give \"start\")"));
 }
 
+std::vector<TunedParameter> readParameters(
+    const Json& root, const std::string& nameHint,
+    const std::function<void(const Json&, const std::string&, const std::string&, TunedParameter&)>& describe) {
+  require(root.contains("parameters") && root.at("parameters").is_array() && !root.at("parameters").empty(),
+          "tune: parameters must be a non-empty array of {\"name\": ..., \"min\": ..., \"max\": ...}");
+  std::vector<TunedParameter> parameters;
+  std::set<std::string> names;
+  for (std::size_t p = 0; p < root.at("parameters").size(); ++p) {
+    const Json& entry = root.at("parameters")[p];
+    const std::string where = "parameters[" + std::to_string(p) + "]";
+    require(entry.is_object() && entry.contains("name") && entry.at("name").is_string(),
+            "tune: " + where + " must be an object with a name (" + nameHint + ")");
+    rejectUnknownKeys(entry, {"name", "min", "max", "start"}, where, "tune");
+    TunedParameter parameter;
+    parameter.name = entry.at("name").get<std::string>();
+    const std::string named = where + " (" + parameter.name + ")";
+    require(names.insert(parameter.name).second, "tune: " + named + " appears twice");
+    describe(entry, named, where, parameter);
+    parameters.push_back(parameter);
+  }
+  return parameters;
+}
+
 void readOptimiser(const Json& root, const std::vector<TunedParameter>& parameters, OptimiserSettings& settings) {
   const Json optimiser = root.contains("optimiser") ? root.at("optimiser") : Json::object();
   require(optimiser.is_object(), "tune: optimiser must be an object");
@@ -194,24 +217,13 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
   const SimulationSetup setup = buildSimulation(spec.base, spec.controllerIndex);
   const ParameterSet& parameterSet = setup.controller->parameters();
 
-  require(json.contains("parameters") && json.at("parameters").is_array() && !json.at("parameters").empty(),
-          "tune: parameters must be a non-empty array of {\"name\": ..., \"min\": ..., \"max\": ...}");
-  std::set<std::string> names;
-  for (std::size_t p = 0; p < json.at("parameters").size(); ++p) {
-    const Json& entry = json.at("parameters")[p];
-    const std::string where = "parameters[" + std::to_string(p) + "]";
-    require(entry.is_object() && entry.contains("name") && entry.at("name").is_string(),
-            "tune: " + where + " must be an object with a name (see 'armlab-cli controllers')");
-    rejectUnknownKeys(entry, {"name", "min", "max", "start"}, where, "tune");
-    TunedParameter parameter;
-    parameter.name = entry.at("name").get<std::string>();
-    const std::string named = where + " (" + parameter.name + ")";
-    require(names.insert(parameter.name).second, "tune: " + named + " appears twice");
-    const ParameterMetadata meta = metadataOf(parameterSet, parameter.name, where);
-    parameter.unit = meta.unit;
-    detail::readParameterRange(entry, named, meta.minimum, meta.maximum, meta.current, parameter);
-    spec.parameters.push_back(parameter);
-  }
+  spec.parameters = detail::readParameters(
+      json, "see 'armlab-cli controllers'",
+      [&](const Json& entry, const std::string& named, const std::string& where, TunedParameter& parameter) {
+        const ParameterMetadata meta = metadataOf(parameterSet, parameter.name, where);
+        parameter.unit = meta.unit;
+        detail::readParameterRange(entry, named, meta.minimum, meta.maximum, meta.current, parameter);
+      });
   // Per-joint names of one group and the group itself would overwrite each other.
   for (const auto& a : spec.parameters)
     for (const auto& b : spec.parameters)
