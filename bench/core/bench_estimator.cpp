@@ -48,7 +48,7 @@ void tenSecondRun(benchmark::State& state, const std::string& preset) {
 const int registered = [] {
   const std::pair<const char*, const char*> kinds[] = {
       {"ekf", "constant_velocity"}, {"kalman", "constant_velocity"}, {"kalman", "constant_acceleration"},
-      {"high_gain", "constant_velocity"}};
+      {"high_gain", "constant_velocity"}, {"sliding_mode", "constant_velocity"}};
   for (const char* robot : {"two_link", "scara", "puma560", "ur5e"}) {
     for (const auto& [kind, model] : kinds) {
       std::string name = std::string("EstimatorUpdate/") + robot + "/" + kind;
@@ -67,7 +67,7 @@ const int registered = [] {
     })->Unit(benchmark::kNanosecond);
   }
   for (const char* preset : {"s4_6_2_noise", "s4_6_2_noise_kalman", "s4_6_2_noise_kalman_ca", "s4_6_2_noise_ekf",
-                             "s4_6_2_noise_high_gain"})
+                             "s4_6_2_noise_high_gain", "s4_6_2_noise_sliding_mode"})
     benchmark::RegisterBenchmark((std::string("TenSecondRun/psmc/") + preset).c_str(),
                                  [preset = std::string(preset)](benchmark::State& s) { tenSecondRun(s, preset); })
         ->Unit(benchmark::kMillisecond);
