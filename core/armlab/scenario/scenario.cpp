@@ -282,22 +282,19 @@ EstimatorSpec parseEstimator(const Json& json) {
   require(jacobianEvery == std::floor(jacobianEvery), "scenario: estimator.jacobian_every must be a whole number");
   spec.jacobianEvery = static_cast<int>(jacobianEvery);
   spec.epsilon = reader.number("epsilon", spec.epsilon, 0.0, 100.0, true);
-  if (reader.has("alpha")) {
-    const std::vector<double> alpha = reader.numbers("alpha");
-    require(alpha.size() == 2 && alpha[0] > 0.0 && alpha[1] > 0.0,
-            "scenario: estimator.alpha must be two positive numbers [α₁, α₂] (s² + α₁ s + α₂ Hurwitz)");
-    spec.alpha1 = alpha[0];
-    spec.alpha2 = alpha[1];
-  }
+  // Two positive numbers at `key`, or the defaults: the high-gain observer's [α₁, α₂], the super-twisting [λ₁, λ₀].
+  const auto positivePair = [&](const std::string& key, double& first, double& second, const std::string& what) {
+    if (!reader.has(key)) return;
+    const std::vector<double> pair = reader.numbers(key);
+    require(pair.size() == 2 && pair[0] > 0.0 && pair[1] > 0.0,
+            "scenario: estimator." + key + " must be two positive numbers " + what);
+    first = pair[0];
+    second = pair[1];
+  };
+  positivePair("alpha", spec.alpha1, spec.alpha2, "[α₁, α₂] (s² + α₁ s + α₂ Hurwitz)");
   // The super-twisting observer's L ≥ |q̈| (rad/s²) and Levant's [λ₁, λ₀].
   spec.accelerationBound = reader.number("acceleration_bound", spec.accelerationBound, 0.0, 1e9, true);
-  if (reader.has("lambda")) {
-    const std::vector<double> lambda = reader.numbers("lambda");
-    require(lambda.size() == 2 && lambda[0] > 0.0 && lambda[1] > 0.0,
-            "scenario: estimator.lambda must be two positive numbers [λ₁, λ₀] (Levant's 1.5, 1.1)");
-    spec.lambda1 = lambda[0];
-    spec.lambda0 = lambda[1];
-  }
+  positivePair("lambda", spec.lambda1, spec.lambda0, "[λ₁, λ₀] (Levant's 1.5, 1.1)");
   reader.rejectUnknown();
   return spec;
 }
