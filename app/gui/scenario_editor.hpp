@@ -4,11 +4,12 @@
 // (thesis trajectories, set-point, joint sines, expressions; initial condition), Perturbations (disturbance: thesis,
 // sine terms, expressions; model uncertainty with per-link mass %; payload; position and velocity noise; gravity),
 // Settings (integrator and its tolerances, controller mode and period, state bound, recording, metrics, seed, name,
-// description, the 2-link arm's parameters). Every change is validated at once: a field that does not parse is
+// description, the 2-link arm's parameters), Estimator (issue 15: the kind and its noise settings). Every change is validated at once: a field that does not parse is
 // marked and the problem named under the editor (the scenario's own InputError, naming the key); Apply is enabled
 // only for a scenario that builds. The window applies it (Apply and reset), or loads the chosen preset.
 #include <QGroupBox>
 #include <QString>
+#include <QStringList>
 
 #include "armlab/scenario/scenario.hpp"
 
@@ -21,6 +22,7 @@ class QListWidget;
 class QPushButton;
 class QSpinBox;
 class QStackedWidget;
+class QTabWidget;
 
 namespace armlab::gui {
 
@@ -36,6 +38,10 @@ class ScenarioEditor : public QGroupBox {
   Scenario edited(const Scenario& base) const;
   /// The problem with the fields as they are (empty: the scenario builds).
   QString problem() const { return problem_; }
+  /// The editor's tabs, lower case ("run", "trajectory", "perturbations", "settings", "estimator").
+  static QStringList tabNames();
+  /// Brings the tab of this name (tabNames()) to the front; false if there is none.
+  bool showTab(const QString& name);
 
  signals:
   /// The user picked the preset of this name.
@@ -50,10 +56,12 @@ class ScenarioEditor : public QGroupBox {
   QWidget* buildTrajectoryTab();
   QWidget* buildPerturbationTab();
   QWidget* buildSettingsTab();
+  QWidget* buildEstimatorTab();
   /// Checks the fields and the scenario they make; marks what does not parse and names the problem.
   void validate();
   void showKindPages();
 
+  QTabWidget* tabs_ = nullptr;
   Scenario shown_;  ///< the scenario last shown (its controllers' gains for validation)
   QString problem_;
   QLabel* problemLabel_ = nullptr;
@@ -106,6 +114,19 @@ class ScenarioEditor : public QGroupBox {
   QLineEdit* description_ = nullptr;
   QComboBox* parameterForm_ = nullptr;
   QLineEdit* robotParameters_ = nullptr;
+
+  QComboBox* estimatorKind_ = nullptr;
+  QComboBox* estimatorModel_ = nullptr;
+  QLineEdit* measurementStd_ = nullptr;
+  QLineEdit* processNoise_ = nullptr;
+  QLineEdit* initialPositionStd_ = nullptr;
+  QLineEdit* initialVelocityStd_ = nullptr;
+  QLineEdit* initialAccelerationStd_ = nullptr;
+  QSpinBox* jacobianEvery_ = nullptr;
+  QLineEdit* observerEpsilon_ = nullptr;
+  QLineEdit* observerAlpha_ = nullptr;
+  QLineEdit* accelerationBound_ = nullptr;
+  QLineEdit* slidingLambda_ = nullptr;
 };
 
 }  // namespace armlab::gui

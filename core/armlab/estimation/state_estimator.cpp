@@ -296,35 +296,15 @@ class ExtendedKalmanFilter final : public StateEstimator {
 //   x̂̇₁ = x̂₂ + (α₁/ε)(y − x̂₁),  x̂̇₂ = (α₂/ε²)(y − x̂₁),
 // discretised at the period T as predict x̂⁻ = [x̂₁ + T x̂₂, x̂₂], correct with e = y − x̂₁⁻: x̂₁ = x̂₁⁻ + a e,
 // x̂₂ = x̂₂⁻ + (b/T) e, a = α₁T/ε, b = α₂T²/ε² — an α–β filter, stable for 0 < a < 2, 0 < b < 4 − 2a (Jury).
-class HighGainObserver final : public StateEstimator {
+/// What the two model-free observers share: the state x̂ = [q̂, q̂̇] per joint started at [y₀, 0], no covariance,
+/// the recorded estimate and errors.
+class ModelFreeObserver : public StateEstimator {
  public:
-  HighGainObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
-  std::string kind() const override { return "high_gain"; }
-
-  void reset(const DynamicsModel&, double period) override {
-    period_ = period;
-    positionGain_ = spec_.alpha1 * period / spec_.epsilon;
-    velocityGain_ = spec_.alpha2 * period * period / (spec_.epsilon * spec_.epsilon);
-    require(positionGain_ < 2.0 && velocityGain_ < 4.0 - 2.0 * positionGain_,
-            "scenario: estimator.epsilon = " + formatNumber(spec_.epsilon) +
-                " s is too small for the update period " + formatNumber(period) +
-                " s: the discretised observer would be unstable (needs α₁T/ε < 2 and α₂T²/ε² < 4 − 2α₁T/ε)");
-    position_.setZero(dof_);
-    velocity_.setZero(dof_);
-  }
+  ModelFreeObserver(const EstimatorSpec& spec, int dof) : spec_(spec), dof_(dof) {}
 
   void initialize(ConstVectorRef y) override {
     position_ = y;
     velocity_.setZero();
-  }
-
-  void update(ConstVectorRef y, ConstVectorRef) override {
-    for (int j = 0; j < dof_; ++j) {
-      const double prior = position_[j] + period_ * velocity_[j];
-      const double innovation = y[j] - prior;
-      position_[j] = prior + positionGain_ * innovation;
-      velocity_[j] += velocityGain_ / period_ * innovation;
-    }
   }
 
   std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
@@ -340,16 +320,82 @@ class HighGainObserver final : public StateEstimator {
     }
   }
 
- private:
+ protected:
+  void resetState(double period) {
+    period_ = period;
+    position_.setZero(dof_);
+    velocity_.setZero(dof_);
+  }
   EstimatorSpec spec_;
   int dof_;
-  double period_ = 0.0, positionGain_ = 0.0, velocityGain_ = 0.0;
+  double period_ = 0.0;
+};
+
+class HighGainObserver final : public ModelFreeObserver {
+ public:
+  using ModelFreeObserver::ModelFreeObserver;
+  std::string kind() const override { return "high_gain"; }
+
+  void reset(const DynamicsModel&, double period) override {
+    positionGain_ = spec_.alpha1 * period / spec_.epsilon;
+    velocityGain_ = spec_.alpha2 * period * period / (spec_.epsilon * spec_.epsilon);
+    require(positionGain_ < 2.0 && velocityGain_ < 4.0 - 2.0 * positionGain_,
+            "scenario: estimator.epsilon = " + formatNumber(spec_.epsilon) +
+                " s is too small for the update period " + formatNumber(period) +
+                " s: the discretised observer would be unstable (needs α₁T/ε < 2 and α₂T²/ε² < 4 − 2α₁T/ε)");
+    resetState(period);
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef) override {
+    for (int j = 0; j < dof_; ++j) {
+      const double prior = position_[j] + period_ * velocity_[j];
+      const double innovation = y[j] - prior;
+      position_[j] = prior + positionGain_ * innovation;
+      velocity_[j] += velocityGain_ / period_ * innovation;
+    }
+  }
+
+ private:
+  double positionGain_ = 0.0, velocityGain_ = 0.0;
+};
+
+/// Super-twisting sliding-mode observer per joint (Levant 1998, "Robust exact differentiation via sliding mode
+/// technique", Automatica 34(3); Davila, Fridman & Levant 2005, IEEE TAC 50(11), here without the model term):
+///   x̂̇₁ = x̂₂ + λ₁ √L |e|^½ sign e,   x̂̇₂ = λ₀ L sign e,   e = y − x̂₁,
+/// which reaches e = 0, x̂₂ = q̇ in finite time whenever |q̈| ≤ L (λ₁ = 1.5, λ₀ = 1.1 are Levant's). Discretised at T
+/// like the high-gain observer (predict x̂₁⁻ = x̂₁ + T x̂₂, correct with e = y − x̂₁⁻, explicit Euler on the
+/// corrections): the sign term then chatters, so on a noise-free plant the errors settle in bands of order L T²
+/// (position) and L T (velocity) rather than at zero, and under noise of amplitude η the velocity error stays
+/// within Levant's worst-case bound of order √(L η).
+class SlidingModeObserver final : public ModelFreeObserver {
+ public:
+  using ModelFreeObserver::ModelFreeObserver;
+  std::string kind() const override { return "sliding_mode"; }
+
+  void reset(const DynamicsModel&, double period) override {
+    rootGain_ = spec_.lambda1 * std::sqrt(spec_.accelerationBound);
+    signGain_ = spec_.lambda0 * spec_.accelerationBound;
+    resetState(period);
+  }
+
+  void update(ConstVectorRef y, ConstVectorRef) override {
+    for (int j = 0; j < dof_; ++j) {
+      const double prior = position_[j] + period_ * velocity_[j];
+      const double innovation = y[j] - prior;
+      const double sign = innovation > 0.0 ? 1.0 : (innovation < 0.0 ? -1.0 : 0.0);
+      position_[j] = prior + period_ * rootGain_ * std::sqrt(std::abs(innovation)) * sign;
+      velocity_[j] += period_ * signGain_ * sign;
+    }
+  }
+
+ private:
+  double rootGain_ = 0.0, signGain_ = 0.0;
 };
 
 }  // namespace
 
 const std::vector<std::string>& estimatorKinds() {
-  static const std::vector<std::string> kinds{"none", "kalman", "ekf", "high_gain"};
+  static const std::vector<std::string> kinds{"none", "kalman", "ekf", "high_gain", "sliding_mode"};
   return kinds;
 }
 
@@ -372,8 +418,15 @@ std::unique_ptr<StateEstimator> makeStateEstimator(const EstimatorSpec& spec, in
             "scenario: estimator.epsilon, alpha must be > 0");
     return std::make_unique<HighGainObserver>(spec, dof);
   }
+  if (spec.kind == "sliding_mode") {
+    require(std::isfinite(spec.accelerationBound) && spec.accelerationBound > 0.0,
+            "scenario: estimator.acceleration_bound must be > 0");
+    require(std::isfinite(spec.lambda1) && std::isfinite(spec.lambda0) && spec.lambda1 > 0.0 && spec.lambda0 > 0.0,
+            "scenario: estimator.lambda must be two positive numbers [λ₁, λ₀]");
+    return std::make_unique<SlidingModeObserver>(spec, dof);
+  }
   throw InputError("scenario: estimator.kind = " + quoteInput(spec.kind) +
-                   " is not one of: ekf, high_gain, kalman, none");
+                   " is not one of: ekf, high_gain, kalman, none, sliding_mode");
 }
 
 // ---------------------------------------------------------------------------------------------------------------

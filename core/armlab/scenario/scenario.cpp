@@ -265,6 +265,7 @@ EstimatorSpec parseEstimator(const Json& json) {
   onlyFor("initial_std", {"kalman", "ekf"}, "kinds \"kalman\" and \"ekf\"");
   onlyFor("jacobian_every", {"ekf"}, "kind \"ekf\"");
   for (const char* key : {"epsilon", "alpha"}) onlyFor(key, {"high_gain"}, "kind \"high_gain\"");
+  for (const char* key : {"acceleration_bound", "lambda"}) onlyFor(key, {"sliding_mode"}, "kind \"sliding_mode\"");
   spec.model = reader.text("model", spec.model, {"constant_velocity", "constant_acceleration"});
   spec.measurementStd = reader.number("measurement_std", spec.measurementStd, 0.0, 10.0, true);
   spec.processNoise = reader.number("process_noise", spec.processNoise, 0.0, 1e12);
@@ -281,13 +282,19 @@ EstimatorSpec parseEstimator(const Json& json) {
   require(jacobianEvery == std::floor(jacobianEvery), "scenario: estimator.jacobian_every must be a whole number");
   spec.jacobianEvery = static_cast<int>(jacobianEvery);
   spec.epsilon = reader.number("epsilon", spec.epsilon, 0.0, 100.0, true);
-  if (reader.has("alpha")) {
-    const std::vector<double> alpha = reader.numbers("alpha");
-    require(alpha.size() == 2 && alpha[0] > 0.0 && alpha[1] > 0.0,
-            "scenario: estimator.alpha must be two positive numbers [α₁, α₂] (s² + α₁ s + α₂ Hurwitz)");
-    spec.alpha1 = alpha[0];
-    spec.alpha2 = alpha[1];
-  }
+  // Two positive numbers at `key`, or the defaults: the high-gain observer's [α₁, α₂], the super-twisting [λ₁, λ₀].
+  const auto positivePair = [&](const std::string& key, double& first, double& second, const std::string& what) {
+    if (!reader.has(key)) return;
+    const std::vector<double> pair = reader.numbers(key);
+    require(pair.size() == 2 && pair[0] > 0.0 && pair[1] > 0.0,
+            "scenario: estimator." + key + " must be two positive numbers " + what);
+    first = pair[0];
+    second = pair[1];
+  };
+  positivePair("alpha", spec.alpha1, spec.alpha2, "[α₁, α₂] (s² + α₁ s + α₂ Hurwitz)");
+  // The super-twisting observer's L ≥ |q̈| (rad/s²) and Levant's [λ₁, λ₀].
+  spec.accelerationBound = reader.number("acceleration_bound", spec.accelerationBound, 0.0, 1e9, true);
+  positivePair("lambda", spec.lambda1, spec.lambda0, "[λ₁, λ₀] (Levant's 1.5, 1.1)");
   reader.rejectUnknown();
   return spec;
 }
@@ -675,6 +682,10 @@ std::string serializeScenario(const Scenario& s) {
     if (e.kind == "high_gain") {
       estimator["epsilon"] = e.epsilon;
       estimator["alpha"] = {e.alpha1, e.alpha2};
+    }
+    if (e.kind == "sliding_mode") {
+      estimator["acceleration_bound"] = e.accelerationBound;
+      estimator["lambda"] = {e.lambda1, e.lambda0};
     }
     json["estimator"] = estimator;
   }
