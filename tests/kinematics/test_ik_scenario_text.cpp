@@ -36,6 +36,7 @@ TEST(IkScenarioText, EveryConstantSurvivesTheRoundTrip) {
   o.manipulabilityThreshold = 0.03;
   s.manipulabilityThresholdGiven = true;
   o.fuzzyKe = 0.25, o.fuzzyKd = 0.15, o.fuzzyKf = 27, o.footprint = 0.05, o.fuzzyMapping = FuzzyMapping::transpose;
+  o.fuzzyErrorPeak = 0.4, o.fuzzyRatePeak = 0.6, o.fuzzyOutputPeak = 0.45;
   o.kp = 450, o.kd = 12, o.switchingGain = 420, o.boundaryLayer = 0.02, o.slope = 40;
   o.novakovicDelta = 8, o.denominator = NovakovicDenominator::spong, o.denominatorEpsilon = 0.02;
   o.targetNoise = 1e-3, o.jointNoise = 2e-3, o.noiseSeed = 7;
@@ -64,6 +65,9 @@ TEST(IkScenarioText, EveryConstantSurvivesTheRoundTrip) {
   EXPECT_EQ(b.fuzzyKf, 27);
   EXPECT_EQ(b.footprint, 0.05);
   EXPECT_EQ(b.fuzzyMapping, FuzzyMapping::transpose);
+  EXPECT_EQ(b.fuzzyErrorPeak, 0.4);
+  EXPECT_EQ(b.fuzzyRatePeak, 0.6);
+  EXPECT_EQ(b.fuzzyOutputPeak, 0.45);
   EXPECT_EQ(b.kp, 450);
   EXPECT_EQ(b.kd, 12);
   EXPECT_EQ(b.switchingGain, 420);

@@ -48,7 +48,8 @@ std::string serializeIkScenario(const IkScenario& scenario) {
   damping["error_scale"] = o.dampingErrorScale;
   json["damping"] = damping;
   json["fuzzy"] = {{"ke", o.fuzzyKe}, {"kd", o.fuzzyKd}, {"kf", o.fuzzyKf}, {"footprint", o.footprint},
-                   {"mapping", o.fuzzyMapping == FuzzyMapping::dls ? "dls" : "transpose"}};
+                   {"mapping", o.fuzzyMapping == FuzzyMapping::dls ? "dls" : "transpose"},
+                   {"membership", {{"error_peak", o.fuzzyErrorPeak}, {"rate_peak", o.fuzzyRatePeak}, {"output_peak", o.fuzzyOutputPeak}}}};
   // One slope field: β of the SMC+PD loop, α of Novakovic's (the parser refuses both at once).
   OrderedJson smc = {{"kp", o.kp}, {"kd", o.kd}, {"switching_gain", o.switchingGain}, {"boundary_layer", o.boundaryLayer}};
   OrderedJson novakovic = OrderedJson::object();
