@@ -105,6 +105,67 @@ TEST(Simulator, SampledControllerHoldsItsTorqueOverThePeriod) {
   EXPECT_LT(metrics.joints[0].maxErrorAfterSettling, 0.05);
 }
 
+// (4.103) evaluated afresh at every point, as the grid sampler did in sampled mode before it stepped over the
+// points it skips (Trajectory's default sampler: no rotation).
+class EvaluatedAtEveryPoint final : public Trajectory {
+ public:
+  EvaluatedAtEveryPoint() : inner_(makeThesisTrajectory4103()) {}
+  int dof() const override { return inner_->dof(); }
+  std::string description() const override { return inner_->description(); }
+  void evaluate(double t, TrajectorySample& sample) const override { inner_->evaluate(t, sample); }
+  std::unique_ptr<Trajectory> clone() const override { return std::make_unique<EvaluatedAtEveryPoint>(); }
+
+ private:
+  std::unique_ptr<Trajectory> inner_;
+};
+
+Recording sampledCtcRun(std::unique_ptr<Trajectory> trajectory, ControllerMode mode, double period) {
+  auto setup = twoLinkSetup("ctc", std::move(trajectory));
+  setup.config.controllerMode = mode;
+  setup.config.controlPeriod = period;
+  setup.config.duration = 10.0;
+  Simulator simulator(std::move(setup));
+  EXPECT_EQ(simulator.run(), SimulationStatus::Finished);
+  return std::move(simulator.recording());
+}
+
+TEST(Simulator, SampledModeSeesTheEveryStageRunsDesiredMotionBitForBit) {
+  // The sampled run asks the half-step grid for the step points only; it must get what the every-stage run does.
+  const Recording continuous = sampledCtcRun(makeThesisTrajectory4103(), ControllerMode::Continuous, 1e-3);
+  for (double period : {1e-3, 4e-3}) {
+    const Recording sampled = sampledCtcRun(makeThesisTrajectory4103(), ControllerMode::Sampled, period);
+    ASSERT_EQ(sampled.rowCount(), continuous.rowCount());
+    for (int j = 0; j < 2; ++j)
+      for (int column : {sampled.desiredPositionColumn(j), sampled.desiredVelocityColumn(j)})
+        EXPECT_EQ(sampled.column(column).values, continuous.column(column).values) << sampled.column(column).name;
+  }
+}
+
+TEST(Simulator, SampledModeMovesOnlyByTheRotatedSamplesRounding) {
+  // Sampled mode used to evaluate (4.103) afresh at each step point (the grid sampler treated a step of two
+  // half-steps as a jump); it now rotates the phases as the every-stage run does. The two differ by the rotation's
+  // rounding, a few ulps of the angle (TrajectoryGridSampler tests), and the closed loop carries that through:
+  // every recorded column within 1e-12 of its own largest value, over 10 s.
+  for (double period : {1e-3, 4e-3}) {
+    const Recording rotated = sampledCtcRun(makeThesisTrajectory4103(), ControllerMode::Sampled, period);
+    const Recording evaluated = sampledCtcRun(std::make_unique<EvaluatedAtEveryPoint>(), ControllerMode::Sampled, period);
+    ASSERT_EQ(rotated.rowCount(), evaluated.rowCount());
+    double worst = 0.0;
+    bool anyDifferent = false;
+    for (int c = 0; c < rotated.columnCount(); ++c) {
+      const auto& a = rotated.column(c).values;
+      const auto& b = evaluated.column(c).values;
+      const double scale = std::max(testing::maxAbsColumn(evaluated, c), 1e-300);
+      for (std::size_t r = 0; r < a.size(); ++r) {
+        worst = std::max(worst, std::abs(a[r] - b[r]) / scale);
+        anyDifferent = anyDifferent || a[r] != b[r];
+      }
+    }
+    EXPECT_LT(worst, 1e-12) << "period " << period;
+    EXPECT_TRUE(anyDifferent) << "the two samplers should round differently";  // else this test checks nothing
+  }
+}
+
 TEST(Simulator, SampledIntegratorStateUsesTheControlPeriod) {
   // PID integral in sampled mode: a forward-Euler sum of e over the control instants.
   auto setup = twoLinkSetup("pid", makeSetpointTrajectory(Eigen::Vector2d(0.5, 0.0)), {}, false);

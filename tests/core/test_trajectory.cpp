@@ -124,6 +124,42 @@ TEST(TrajectoryGridSampler, SumsOfSinesMatchEvaluationOnTheGrid) {
   expectSamplerMatchesEvaluate(*makeThesisTrajectory457(), 0.25e-2, 4e-13);
 }
 
+TEST(TrajectoryGridSampler, SkippingPointsGivesTheSamplesOfAWalkThroughEveryPoint) {
+  // The sampled-mode simulator asks for every second half-step point (the step points), the every-stage one for all
+  // of them: a short step ahead rotates through the points it skips, so both see the same q_d bit for bit, across
+  // the re-anchoring points (multiples of kExactEvery) and after a jump.
+  const auto trajectory = makeThesisTrajectory4103();
+  const auto everyPoint = trajectory->gridSampler(0.5e-3);
+  TrajectorySample walked(2), skipped(2);
+  for (std::int64_t stride : {2, 3, 7, 64}) {
+    const auto skipping = trajectory->gridSampler(0.5e-3);
+    int compared = 0;
+    for (std::int64_t start : {std::int64_t{0}, std::int64_t{100001}}) {  // from the origin, and after a jump
+      for (std::int64_t k = start; k <= start + 1000; ++k) {
+        everyPoint->sample(k, walked);
+        if ((k - start) % stride != 0) continue;
+        skipping->sample(k, skipped);
+        ++compared;
+        for (int j = 0; j < 2; ++j) {
+          ASSERT_EQ(walked.position[j], skipped.position[j]) << "stride " << stride << ", k " << k;
+          ASSERT_EQ(walked.velocity[j], skipped.velocity[j]) << "stride " << stride << ", k " << k;
+          ASSERT_EQ(walked.acceleration[j], skipped.acceleration[j]) << "stride " << stride << ", k " << k;
+        }
+      }
+    }
+    EXPECT_GT(compared, 2 * 1000 / stride);
+  }
+  // A step of more than kExactEvery points, or back, is evaluated afresh: evaluate(k·Δ) exactly.
+  const auto jumping = trajectory->gridSampler(0.5e-3);
+  TrajectorySample fromTime(2);
+  for (std::int64_t k : {std::int64_t{10}, std::int64_t{75}, std::int64_t{3}, std::int64_t{-5}}) {
+    jumping->sample(k, skipped);
+    trajectory->evaluate(static_cast<double>(k) * 0.5e-3, fromTime);
+    EXPECT_EQ(skipped.position, fromTime.position) << k;
+    EXPECT_EQ(skipped.acceleration, fromTime.acceleration) << k;
+  }
+}
+
 TEST(TrajectoryGridSampler, OtherTrajectoriesAreEvaluatedOnTheGrid) {
   const auto expression = makeExpressionTrajectory({"0.2*t^2", "sin(3*t)"});
   const auto sampler = expression->gridSampler(1e-3);

@@ -53,9 +53,10 @@ class SineSumTrajectory final : public Trajectory {
 // A sum of sines on a uniform grid: the phase θ_k = ω k Δ + φ of each term advances by the rotation
 // (sin, cos)(θ + ωΔ) = (s cos ωΔ + c sin ωΔ, c cos ωΔ − s sin ωΔ): a few multiplications instead of a sin and a cos,
 // which made the trajectory a third of an RK4 step (three half-step points per step, six terms for (4.103)).
-// Rounding grows by about one ulp per rotation, so the phase is recomputed exactly every kExactEvery points and on
-// any jump: samples agree with evaluate(k·Δ) to a few ulps of the angle ωt (< 4e-13 over 100 s, tested), and are
-// bit-reproducible for a given sequence of k.
+// Rounding grows by about one ulp per rotation, so the phase is recomputed exactly at every multiple of kExactEvery
+// and on a jump back or more than kExactEvery ahead: samples agree with evaluate(k·Δ) to a few ulps of the angle ωt
+// (< 4e-13 over 100 s, tested). A sample depends only on k (and on the last jump), not on which points in between
+// were asked for: a short step ahead rotates through the points it skips.
 class SineSumGridSampler final : public TrajectoryGridSampler {
  public:
   static constexpr std::int64_t kExactEvery = 64;
@@ -80,19 +81,19 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
 
   void sample(std::int64_t k, TrajectorySample& sample) override {
     if (k != current_) {
-      if (k == current_ + 1 && k % kExactEvery != 0) {
-        for (Phase& p : phases_) {
-          const double s = p.sin * p.stepCos + p.cos * p.stepSin;
-          const double c = p.cos * p.stepCos - p.sin * p.stepSin;
-          p.sin = s;
-          p.cos = c;
+      if (k > current_ && k <= current_ + kExactEvery) {  // (not k − current_: current_ starts at INT64_MIN)
+        // A short walk forward: the phases a walk through every point in between would hold, bit for bit. The
+        // sampled-mode simulator asks for the step points 2k only and so gets the every-stage run's samples (two
+        // rotations instead of 12 libm calls for (4.103)); the points skipped cost a rotation each.
+        std::int64_t from = current_;
+        const std::int64_t lastExact = k - floorModulo(k, kExactEvery);
+        if (lastExact > current_) {
+          setExact(lastExact);
+          from = lastExact;
         }
+        for (std::int64_t i = from; i < k; ++i) rotateOnce();
       } else {
-        for (Phase& p : phases_) {
-          const double angle = p.frequency * (static_cast<double>(k) * spacing_) + p.phase;
-          p.sin = std::sin(angle);
-          p.cos = std::cos(angle);
-        }
+        setExact(k);
       }
       current_ = k;
     }
@@ -115,6 +116,26 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
   }
 
  private:
+  // k mod m in [0, m), also for k < 0 (a grid may be asked for points before its origin).
+  static std::int64_t floorModulo(std::int64_t k, std::int64_t m) {
+    const std::int64_t r = k % m;
+    return r < 0 ? r + m : r;
+  }
+  void rotateOnce() {
+    for (Phase& p : phases_) {
+      const double s = p.sin * p.stepCos + p.cos * p.stepSin;
+      const double c = p.cos * p.stepCos - p.sin * p.stepSin;
+      p.sin = s;
+      p.cos = c;
+    }
+  }
+  void setExact(std::int64_t k) {
+    for (Phase& p : phases_) {
+      const double angle = p.frequency * (static_cast<double>(k) * spacing_) + p.phase;
+      p.sin = std::sin(angle);
+      p.cos = std::cos(angle);
+    }
+  }
   // The fields a sample reads, side by side (one or two cache lines per term).
   struct Phase {
     double sin = 0, cos = 1;

@@ -23,7 +23,8 @@ struct TrajectorySample {
 class TrajectoryGridSampler {
  public:
   virtual ~TrajectoryGridSampler() = default;
-  /// Fills `sample` (sized to dof) at t_k = k·spacing. Any k is allowed; consecutive ones are the fast case.
+  /// Fills `sample` (sized to dof) at t_k = k·spacing. Any k is allowed; a k a little ahead of the last one (the
+  /// next, or the one after, as a sampled-mode simulator asks) is the fast case.
   virtual void sample(std::int64_t k, TrajectorySample& sample) = 0;
 };
 
