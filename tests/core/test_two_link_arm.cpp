@@ -111,6 +111,35 @@ TEST(TwoLinkArm, SpecialisedTermsMatchTheGenericPath) {
   EXPECT_LT((fast.acceleration - generic.acceleration).norm(), 1e-12);
 }
 
+TEST(TwoLinkArm, ClosedFormLawTorquesEqualTheDefaultsBitForBit) {
+  // The CTC and sliding-mode torques (inverseDynamics, referenceTorque) skip DynamicsData but must keep the default
+  // path's arithmetic exactly: the preset outputs depend on it. Over the grid, with zero, positive and negative
+  // velocities (sgn in F), and with gravity off.
+  for (bool gravity : {true, false}) {
+    const TwoLinkArm arm(TwoLinkLumpedParameters{}, gravity);
+    DynamicsData data(2);
+    Vector fast(2), generic(2);
+    int compared = 0;
+    for (const auto& q : configurationGrid()) {
+      for (double speed : {0.0, 0.7, -1.3}) {
+        const Vector qd = Eigen::Vector2d(speed * (1.0 + q[1]), -speed + 0.25 * q[0]);
+        const Vector qdd = Eigen::Vector2d(3.0 * q[0] - 1.0, -2.0 + q[1]);
+        const Vector qdr = Eigen::Vector2d(qd[0] + 0.1 * q[0], qd[1] - 0.3);
+        arm.inverseDynamics(q, qd, qdd, data, fast);
+        arm.DynamicsModel::inverseDynamics(q, qd, qdd, data, generic);
+        EXPECT_EQ(fast[0], generic[0]);
+        EXPECT_EQ(fast[1], generic[1]);
+        arm.referenceTorque(q, qd, qdr, qdd, data, fast);
+        arm.DynamicsModel::referenceTorque(q, qd, qdr, qdd, data, generic);
+        EXPECT_EQ(fast[0], generic[0]);
+        EXPECT_EQ(fast[1], generic[1]);
+        ++compared;
+      }
+    }
+    EXPECT_GT(compared, 20);
+  }
+}
+
 TEST(TwoLinkArm, FrictionIsViscousPlusCoulomb) {  // C2
   const TwoLinkArm arm;
   Vector friction(2);

@@ -128,7 +128,8 @@ struct Trig {
 struct ArmTerms {
   double m00, m01, m11, b, gravity0, gravity1, friction0, friction1, bias0, bias1;
 };
-ArmTerms armTerms(const TwoLinkLumpedParameters& p, double gravityScale, ConstVectorRef q, ConstVectorRef qd) {
+[[gnu::always_inline]] inline ArmTerms armTerms(const TwoLinkLumpedParameters& p, double gravityScale, ConstVectorRef q,
+                                                ConstVectorRef qd) {
   const auto [c1, s1, c2, s2] = trigonometry(q);
   const double c12 = c1 * c2 - s1 * s2;  // cos(q1 + q2)
   ArmTerms t{};
@@ -191,6 +192,45 @@ void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData&
   data.friction[1] = t.friction1;
   data.bias[0] = t.bias0;
   data.bias[1] = t.bias1;
+}
+
+// The two laws' torques without storing the terms into DynamicsData and reading them back through the generic
+// matrix loops: the same operations in the same order as DynamicsModel's defaults (bias, then each row of M q̈
+// summed from 0.0 and added: small_matrix.hpp's multiplyAddInto), so the results are bit for bit those of the
+// defaults (tests/core/test_two_link_arm.cpp), at about half the instructions of a CTC stage's law.
+void TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData&,
+                                 VectorRef torque) const {
+  const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
+  const double a0 = qdd[0], a1 = qdd[1];
+  double row0 = 0.0, row1 = 0.0;
+  row0 += t.m00 * a0;
+  row0 += t.m01 * a1;
+  row1 += t.m01 * a0;
+  row1 += t.m11 * a1;
+  torque[0] = t.bias0 + row0;
+  torque[1] = t.bias1 + row1;
+}
+
+void TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
+                                 DynamicsData&, VectorRef torque) const {
+  // G + F, then M q̈_r, then N q̇_r with the Christoffel N (thesis E1), as DynamicsModel::referenceTorque.
+  const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
+  const double r0 = qdr[0], r1 = qdr[1], a0 = qddr[0], a1 = qddr[1];
+  const double n00 = -t.b * qd[1], n01 = -t.b * (qd[0] + qd[1]), n10 = t.b * qd[0], n11 = 0.0;
+  double tau0 = t.gravity0 + t.friction0, tau1 = t.gravity1 + t.friction1;
+  double mass0 = 0.0, mass1 = 0.0, coriolis0 = 0.0, coriolis1 = 0.0;
+  mass0 += t.m00 * a0;
+  mass0 += t.m01 * a1;
+  mass1 += t.m01 * a0;
+  mass1 += t.m11 * a1;
+  tau0 += mass0;
+  tau1 += mass1;
+  coriolis0 += n00 * r0;
+  coriolis0 += n01 * r1;
+  coriolis1 += n10 * r0;
+  coriolis1 += n11 * r1;
+  torque[0] = tau0 + coriolis0;
+  torque[1] = tau1 + coriolis1;
 }
 
 void TwoLinkArm::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,

@@ -59,6 +59,12 @@ class TwoLinkArm final : public DynamicsModel {
   void gravity(ConstVectorRef q, VectorRef gravity) const override;
   void friction(ConstVectorRef qd, VectorRef friction) const override;
   void computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData& data) const override;
+  /// τ = M q̈ + N q̇ + G + F from the closed-form terms in registers; `data` is left untouched.
+  void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
+                       VectorRef torque) const override;
+  /// τ = M q̈_r + N q̇_r + G + F likewise; `data` is left untouched.
+  void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
+                       DynamicsData& data, VectorRef torque) const override;
   void forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque, DynamicsData& data) const override;
   double potentialEnergy(ConstVectorRef q) const override;
   std::unique_ptr<DynamicsModel> perturbed(const ModelUncertainty& uncertainty) const override;

@@ -81,7 +81,9 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
 
   void sample(std::int64_t k, TrajectorySample& sample) override {
     if (k != current_) {
-      if (k > current_ && k <= current_ + kExactEvery) {  // (not k − current_: current_ starts at INT64_MIN)
+      if (k == current_ + 1 && floorModulo(k, kExactEvery) != 0) {  // the next point: RK4's walk
+        rotateOnce();
+      } else if (k > current_ && k <= current_ + kExactEvery) {  // (not k − current_: current_ starts at INT64_MIN)
         // A short walk forward: the phases a walk through every point in between would hold, bit for bit. The
         // sampled-mode simulator asks for the step points 2k only and so gets the every-stage run's samples (two
         // rotations instead of 12 libm calls for (4.103)); the points skipped cost a rotation each.
