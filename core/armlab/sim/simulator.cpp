@@ -218,17 +218,19 @@ inline void addScaled(const Vector& a, double h, const Vector& b, Vector& out) {
 void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vector& dx, bool continuousController) {
   double* d = dx.data();
   const double* xv = x.data();
+  // The torque over this stage: the law's, or in sampled mode the held one, read in place (no copy per stage).
+  const Vector* torque = &heldTorque_;
   if (continuousController) {
     evaluateController(t, halfStep, x, torque_, controllerDerivative_);
     for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = controllerDerivative_[i];
+    torque = &torque_;
   } else {
-    torque_ = heldTorque_;
     for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = 0.0;
   }
-  const Vector* applied = &torque_;
+  const Vector* applied = torque;
   if (setup_.disturbance) {
-    setup_.disturbance->evaluate(t, disturbance_);
-    for (int j = 0; j < n_; ++j) netTorque_[j] = torque_[j] - disturbance_[j];  // (2.20): τ_d on the left side
+    disturbanceAt(t);
+    for (int j = 0; j < n_; ++j) netTorque_[j] = (*torque)[j] - disturbance_[j];  // (2.20): τ_d on the left side
     applied = &netTorque_;
   }
   stagePlant_->forwardDynamics(x.head(n_), x.segment(n_, n_), *applied, plantData_);
@@ -421,13 +423,16 @@ SimulationStatus Simulator::step() {
   } else if (continuous) {
     evaluateController(t0, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
   } else {
-    torqueRecorded_ = heldTorque_;
+    copyEntries(heldTorque_.data(), n_, torqueRecorded_);
     desiredAt(t0, 2 * stepIndex_);
   }
   // The continuous RK4 first stage has just evaluated τ_d(t0); the other paths have not.
-  if (setup_.disturbance && !(continuous && rk4)) setup_.disturbance->evaluate(t0, disturbance_);
-  // In continuous mode x_ is the state checked at the end of the previous step; only the new torque needs checking.
-  if (!checkDivergence(t0, continuous && stepIndex_ > 0)) {
+  if (setup_.disturbance && !(continuous && rk4)) disturbanceAt(t0);
+  // x_ is the state checked at the end of the previous step, unless a sampled controller has just updated its state:
+  // then only the new torque needs checking.
+  const bool stateUnchanged =
+      stepIndex_ > 0 && (continuous || nc_ == 0 || stepIndex_ % stepsPerControl_ != 0);
+  if (!checkDivergence(t0, stateUnchanged)) {
     status_ = SimulationStatus::Diverged;
     return status_;
   }
@@ -465,7 +470,7 @@ SimulationStatus Simulator::step() {
     } else {
       desiredAt(t1, 2 * stepIndex_);
     }
-    if (setup_.disturbance) setup_.disturbance->evaluate(t1, disturbance_);
+    if (setup_.disturbance) disturbanceAt(t1);
     if (!checkDivergence(t1)) {
       status_ = SimulationStatus::Diverged;
       return status_;

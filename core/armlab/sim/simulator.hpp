@@ -3,6 +3,7 @@
 // between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
 // own period and held (sampled). Divergence is detected every step and stops the run with a message.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -99,6 +100,14 @@ class Simulator {
     sampleDesired(t, halfStep);
   }
   void sampleDesired(double t, std::int64_t halfStep);
+  // τ_d(t) into disturbance_. A disturbance is a function of t alone (disturbance.hpp), so the value at the time
+  // last asked for is kept: RK4's two midpoint stages share their t, and a step's last stage is the next step's
+  // first whenever k·dt + dt rounds to (k + 1)·dt — half of the libm sin calls of (4.59) and C11, results unchanged.
+  void disturbanceAt(double t) {
+    if (t == disturbanceTime_) return;
+    setup_.disturbance->evaluate(t, disturbance_);
+    disturbanceTime_ = t;
+  }
   void evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
                           Vector& controllerDerivative);
   void recordRow(double t);
@@ -145,6 +154,7 @@ class Simulator {
   std::unique_ptr<TrajectoryGridSampler> desiredOnGrid_;  // on the half-step grid k·dt/2
   std::int64_t desiredHalfStep_ = -1;                     // the grid point desired_ holds, or −1
   bool noisyFeedback_ = false;
+  double disturbanceTime_ = std::numeric_limits<double>::quiet_NaN();  // the t of disturbance_ (NaN: none yet)
 };
 
 }  // namespace armlab
