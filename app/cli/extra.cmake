@@ -10,6 +10,7 @@ if(ARMLAB_BUILD_GUI AND EXISTS ${PROJECT_SOURCE_DIR}/scenes/CMakeLists.txt)
   target_include_directories(armlab-render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
   target_link_libraries(armlab-render PRIVATE armlab_core armlab_scenes_headless)
   target_compile_options(armlab-render PRIVATE -Wall -Wextra)
+  target_compile_definitions(armlab-render PRIVATE ARMLAB_PROGRAM_NAME="armlab-render")  # its --help names it
   # Building armlab-cli builds the program its render command runs (tests and users call `armlab-cli render`).
   add_dependencies(armlab-cli armlab-render)
   install(TARGETS armlab-render RUNTIME DESTINATION bin)
@@ -31,7 +32,7 @@ if(ARMLAB_WITH_MPI)
                    ${CMAKE_CURRENT_SOURCE_DIR}/cli/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_command.cpp
                    ${CMAKE_CURRENT_SOURCE_DIR}/cli/program_launch.cpp)
     target_link_libraries(armlab-sweep-mpi PRIVATE armlab_core MPI::MPI_CXX nlohmann_json::nlohmann_json)
-    target_compile_definitions(armlab-sweep-mpi PRIVATE ARMLAB_HAVE_MPI=1)
+    target_compile_definitions(armlab-sweep-mpi PRIVATE ARMLAB_HAVE_MPI=1 ARMLAB_PROGRAM_NAME="armlab-sweep-mpi")
     target_compile_options(armlab-sweep-mpi PRIVATE -Wall -Wextra)
     target_compile_definitions(armlab-cli PRIVATE ARMLAB_MPI_HANDOFF=1)
     add_dependencies(armlab-cli armlab-sweep-mpi)

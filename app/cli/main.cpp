@@ -10,15 +10,24 @@
 #include "armlab/util/process_memory.hpp"
 #include "cli_command.hpp"
 
+// This dispatcher is also armlab-render's and armlab-sweep-mpi's (app/cli/extra.cmake), each built with its own
+// name here, so that their help names the program that prints it.
+#ifndef ARMLAB_PROGRAM_NAME
+#define ARMLAB_PROGRAM_NAME "armlab-cli"
+#endif
+
 namespace armlab::cli {
 
 namespace {
+constexpr const char* kProgramName = ARMLAB_PROGRAM_NAME;
+
 void printHelp() {
   auto sorted = commands();
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
-  std::cout << "usage: armlab-cli COMMAND [ARGS...]\n\ncommands:\n";
+  std::cout << "usage: " << kProgramName << " COMMAND [ARGS...]\n\ncommands:\n";
   for (const auto& command : sorted) std::cout << "  " << command.name << "  " << command.summary << '\n';
-  std::cout << "\n'armlab-cli help COMMAND' (or COMMAND --help) shows a command's usage.\n" << kExitCodesHelp;
+  std::cout << "\n'" << kProgramName << " help COMMAND' (or COMMAND --help) shows a command's usage.\n"
+            << kExitCodesHelp;
 }
 
 bool asksForHelp(const std::vector<std::string>& args) {
@@ -47,7 +56,8 @@ int main(int argc, char** argv) {
           std::cout << command.usage << '\n' << kExitCodesHelp;
           return 0;
         }
-      std::cerr << "armlab-cli: unknown command " << armlab::quoteInput(args[1]) << " (try 'armlab-cli help')\n";
+      std::cerr << kProgramName << ": unknown command " << armlab::quoteInput(args[1]) << " (try '" << kProgramName
+                << " help')\n";
       return armlab::kExitBadInput;
     }
     printHelp();
@@ -75,6 +85,7 @@ int main(int argc, char** argv) {
     }
     return code;
   }
-  std::cerr << "armlab-cli: unknown command " << armlab::quoteInput(args[0]) << " (try 'armlab-cli help')\n";
+  std::cerr << kProgramName << ": unknown command " << armlab::quoteInput(args[0]) << " (try '" << kProgramName
+            << " help')\n";
   return armlab::kExitBadInput;
 }

@@ -26,3 +26,13 @@ endif()
 add_test(NAME armlab_cli_links_no_3d_stack_mpi_or_hdf5 COMMAND ldd $<TARGET_FILE:armlab-cli>)
 set_tests_properties(armlab_cli_links_no_3d_stack_mpi_or_hdf5 PROPERTIES PASS_REGULAR_EXPRESSION "libc\\.so"
                      FAIL_REGULAR_EXPRESSION "libosg|libOpenThreads|libOSMesa|libGL|libLLVM|libX11|libxcb|libmatio|libhdf5|libcurl|libmpi|libopen-pal")
+
+# armlab-render and armlab-sweep-mpi are armlab-cli's dispatcher with some commands: each one's help names itself.
+foreach(program armlab-render armlab-sweep-mpi)
+  if(TARGET ${program})
+    add_test(NAME ${program}_help_names_itself COMMAND ${program} --help)
+    set_tests_properties(${program}_help_names_itself PROPERTIES
+                         PASS_REGULAR_EXPRESSION "usage: ${program} COMMAND.*'${program} help COMMAND'"
+                         FAIL_REGULAR_EXPRESSION "armlab-cli")
+  endif()
+endforeach()
