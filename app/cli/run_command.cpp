@@ -1,4 +1,5 @@
 // armlab-cli run / compare / presets: dynamic-control experiments (chapters 2, 4, 5).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/util/process_memory.hpp"
 #include "cli_command.hpp"
 #include "cli_options.hpp"
 #include "figures_program.hpp"
@@ -165,8 +167,15 @@ int executeRuns(Scenario scenario, const RunOptions& options) {
   if (!options.csvPath.empty()) checkOutputTarget(options.csvPath);
   if (!options.saveScenarioPath.empty()) checkOutputTarget(options.saveScenarioPath);
   if (!options.matPath.empty()) checkOutputTarget(options.matPath);
-  for (std::size_t i = 0; i < scenario.controllers.size(); ++i)
-    requireRecordingFits(scenario, static_cast<int>(i), defaultRecordingLimitBytes());
+  std::uint64_t recordingTotal = 0;
+  for (std::size_t i = 0; i < scenario.controllers.size(); ++i) {
+    const std::uint64_t bytes = estimatedRecordingBytes(scenario, static_cast<int>(i));
+    if (bytes > defaultRecordingLimitBytes()) requireRecordingFits(scenario, static_cast<int>(i), defaultRecordingLimitBytes());
+    recordingTotal += bytes;
+  }
+  // Every run's recording is kept until the files are written, so each run records into fresh memory: mapped here
+  // in 2 MiB pages, the runs do not fault it in 4 KiB at a time (a 10 s 2-link run: 5.5 → 2.3 ms, process_memory.hpp).
+  prefaultHeap(static_cast<std::size_t>(std::min<std::uint64_t>(recordingTotal, std::uint64_t{1} << 40)));
   std::vector<RunResult> runs;
   int exitCode = kExitOk;
   for (std::size_t i = 0; i < scenario.controllers.size(); ++i) {

@@ -36,3 +36,6 @@ foreach(program armlab-render armlab-sweep-mpi)
                          FAIL_REGULAR_EXPRESSION "armlab-cli")
   endif()
 endforeach()
+
+# Its own executable: the heap must be as fresh as a CLI's (test_process_memory.cpp).
+armlab_add_test(armlab_core_memory_tests SOURCES test_process_memory.cpp)

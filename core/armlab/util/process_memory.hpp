@@ -1,6 +1,8 @@
 #pragma once
 // Heap policy for processes that run many simulations (the CLI, the workbench, the benchmarks).
 
+#include <cstddef>
+
 namespace armlab {
 
 /// Keeps memory freed by one run in the process for the next instead of handing it back to the kernel.
@@ -13,5 +15,15 @@ namespace armlab {
 /// 32 MiB (smaller blocks come from the reusable heap).
 /// Call once, early in main(). A no-op on other C libraries.
 void keepFreedMemoryForReuse();
+
+/// Maps and touches about `bytes` of heap for the allocations that follow, in 2 MiB pages where the kernel allows
+/// it (transparent huge pages on request, MADV_HUGEPAGE), so that a process's first runs do not fault their
+/// recordings in 4 KiB at a time. A process that keeps its runs' recordings (armlab-cli writes them after the last
+/// run) needs fresh memory for every run, so the first run was not the only one that paid: on this project's
+/// virtualised machine a 10 s, 1 kHz 2-link recording (1.4 MB, ~340 pages) took 3–7 ms of faults against a 2.3 ms
+/// simulation, and one 2 MiB page costs ~0.1 ms. Call once, after keepFreedMemoryForReuse(), with what the process
+/// is about to record; it does nothing without that policy (freed memory would go back to the kernel), on other C
+/// libraries, or for more than 30 MiB (glibc would then map the block on its own and unmap it when freed).
+void prefaultHeap(std::size_t bytes);
 
 }  // namespace armlab
