@@ -1,5 +1,6 @@
 #include "armlab/scenario/scenario.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cerrno>
 #include <cmath>
@@ -573,11 +574,15 @@ std::string readScenarioText(const std::string& path) {
   require(!fs::is_directory(status), "scenario: " + quoteInput(path) + " is a folder, not a scenario file");
   std::ifstream in(path, std::ios::binary);
   require(static_cast<bool>(in), "scenario: cannot open " + quoteInput(path) + ": " + std::strerror(errno));
-  // Read at most one byte past the cap, so that /dev/zero or a huge file is refused without reading it all.
-  std::string text(kScenarioFileSizeLimit + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // Read at most one byte past the cap, so that /dev/zero or a huge file is refused without reading it all; in
+  // pieces, not into a buffer of the cap's size, whose zeroing faulted in 16 MiB (~40 ms of a CLI run here).
+  std::string text;
+  char piece[1 << 16];
+  while (in && text.size() <= kScenarioFileSizeLimit) {
+    in.read(piece, static_cast<std::streamsize>(std::min(sizeof piece, kScenarioFileSizeLimit + 1 - text.size())));
+    text.append(piece, static_cast<std::size_t>(in.gcount()));
+  }
   require(!in.bad(), "scenario: cannot read " + quoteInput(path) + ": " + std::strerror(errno));
-  text.resize(static_cast<std::size_t>(in.gcount()));
   require(text.size() <= kScenarioFileSizeLimit, "scenario: " + quoteInput(path) + " is larger than " +
                                                       std::to_string(kScenarioFileSizeLimit >> 20) +
                                                       " MiB: not a scenario file");
