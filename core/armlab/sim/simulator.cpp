@@ -405,10 +405,13 @@ SimulationStatus Simulator::step() {
   const auto k = static_cast<std::uint64_t>(stepIndex_);
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
 
+  // A control instant of a sampled controller (the division only when the period spans several steps).
+  const bool controlInstant = !continuous && (stepsPerControl_ == 1 || stepIndex_ % stepsPerControl_ == 0);
+
   // One noise sample per control step (C12).
   if (noisyFeedback_) sampleNoise(k);
-  if (setup_.estimator && (continuous || stepIndex_ % stepsPerControl_ == 0)) updateEstimator();
-  if (!continuous && stepIndex_ % stepsPerControl_ == 0) {
+  if (setup_.estimator && (continuous || controlInstant)) updateEstimator();
+  if (controlInstant) {
     // Sampled controller: evaluate, hold the torque for the period, update its state by forward Euler (a discrete
     // integrator at the control period).
     evaluateController(t0, 2 * stepIndex_, x_, heldTorque_, heldControllerDerivative_);
@@ -431,12 +434,12 @@ SimulationStatus Simulator::step() {
   // x_ is the state checked at the end of the previous step, unless a sampled controller has just updated its state:
   // then only the new torque needs checking.
   const bool stateUnchanged =
-      stepIndex_ > 0 && (continuous || nc_ == 0 || stepIndex_ % stepsPerControl_ != 0);
+      stepIndex_ > 0 && (continuous || nc_ == 0 || !controlInstant);
   if (!checkDivergence(t0, stateUnchanged)) {
     status_ = SimulationStatus::Diverged;
     return status_;
   }
-  if (stepIndex_ % config.recordEvery == 0) recordRow(t0);
+  if (config.recordEvery == 1 || stepIndex_ % config.recordEvery == 0) recordRow(t0);
 
   if (rk4) {
     integrateRk4(t0, dt, stepIndex_, continuous);
