@@ -109,6 +109,12 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   plantData_.resize(n_);
   for (Vector* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &xStage_, &xNew_, &xError_}) v->setZero(x_.size());
   adaptiveStep_ = config.step;
+  plantArguments_[0].emplace(x_, n_);
+  plantArguments_[1].emplace(xStage_, n_);
+  plantArguments_[2].emplace(xNew_, n_);
+  torqueArgument_.emplace(torque_);
+  heldTorqueArgument_.emplace(heldTorque_);
+  netTorqueArgument_.emplace(netTorque_);
   stagePlant_ = setup_.plant.get();
 
   auto internalNames = setup_.controller->internalNames();
@@ -220,20 +226,22 @@ void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vec
   const double* xv = x.data();
   // The torque over this stage: the law's, or in sampled mode the held one, read in place (no copy per stage).
   const Vector* torque = &heldTorque_;
+  const Eigen::Ref<const Vector>* applied = &*heldTorqueArgument_;
   if (continuousController) {
     evaluateController(t, halfStep, x, torque_, controllerDerivative_);
     for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = controllerDerivative_[i];
     torque = &torque_;
+    applied = &*torqueArgument_;
   } else {
     for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = 0.0;
   }
-  const Vector* applied = torque;
   if (setup_.disturbance) {
     disturbanceAt(t);
     for (int j = 0; j < n_; ++j) netTorque_[j] = (*torque)[j] - disturbance_[j];  // (2.20): τ_d on the left side
-    applied = &netTorque_;
+    applied = &*netTorqueArgument_;
   }
-  stagePlant_->forwardDynamics(x.head(n_), x.segment(n_, n_), *applied, plantData_);
+  const PlantArguments& state = plantArgumentsOf(x);
+  stagePlant_->forwardDynamics(state.position, state.velocity, *applied, plantData_);
   const double* acceleration = plantData_.acceleration.data();
   for (int j = 0; j < n_; ++j) {
     d[j] = xv[n_ + j];

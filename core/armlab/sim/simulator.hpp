@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "armlab/control/controller.hpp"
@@ -155,6 +156,18 @@ class Simulator {
   std::int64_t desiredHalfStep_ = -1;                     // the grid point desired_ holds, or −1
   bool noisyFeedback_ = false;
   double disturbanceTime_ = std::numeric_limits<double>::quiet_NaN();  // the t of disturbance_ (NaN: none yet)
+  // The plant's arguments as Eigen::Refs bound once to the state vectors the integrator passes (x_, xStage_, xNew_,
+  // whose storage never moves after the constructor) and to the torque vectors: a Ref made per call costs its
+  // construction and a free() of its unused internal copy at the end (three per RK4 stage, bench/core callgrind).
+  struct PlantArguments {
+    PlantArguments(const Vector& x, int n) : position(x.head(n)), velocity(x.segment(n, n)) {}
+    Eigen::Ref<const Vector> position, velocity;
+  };
+  std::optional<PlantArguments> plantArguments_[3];  // of x_, xStage_, xNew_
+  std::optional<Eigen::Ref<const Vector>> torqueArgument_, heldTorqueArgument_, netTorqueArgument_;
+  const PlantArguments& plantArgumentsOf(const Vector& x) const {
+    return *plantArguments_[&x == &x_ ? 0 : &x == &xStage_ ? 1 : 2];
+  }
 };
 
 }  // namespace armlab
