@@ -109,6 +109,12 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   plantData_.resize(n_);
   for (Vector* v : {&k1_, &k2_, &k3_, &k4_, &k5_, &k6_, &k7_, &xStage_, &xNew_, &xError_}) v->setZero(x_.size());
   adaptiveStep_ = config.step;
+  plantArguments_[0].emplace(x_, n_);
+  plantArguments_[1].emplace(xStage_, n_);
+  plantArguments_[2].emplace(xNew_, n_);
+  torqueArgument_.emplace(torque_);
+  heldTorqueArgument_.emplace(heldTorque_);
+  netTorqueArgument_.emplace(netTorque_);
   stagePlant_ = setup_.plant.get();
 
   auto internalNames = setup_.controller->internalNames();
@@ -218,20 +224,24 @@ inline void addScaled(const Vector& a, double h, const Vector& b, Vector& out) {
 void Simulator::derivative(double t, std::int64_t halfStep, const Vector& x, Vector& dx, bool continuousController) {
   double* d = dx.data();
   const double* xv = x.data();
+  // The torque over this stage: the law's, or in sampled mode the held one, read in place (no copy per stage).
+  const Vector* torque = &heldTorque_;
+  const Eigen::Ref<const Vector>* applied = &*heldTorqueArgument_;
   if (continuousController) {
     evaluateController(t, halfStep, x, torque_, controllerDerivative_);
     for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = controllerDerivative_[i];
+    torque = &torque_;
+    applied = &*torqueArgument_;
   } else {
-    torque_ = heldTorque_;
     for (int i = 0; i < nc_; ++i) d[2 * n_ + i] = 0.0;
   }
-  const Vector* applied = &torque_;
   if (setup_.disturbance) {
-    setup_.disturbance->evaluate(t, disturbance_);
-    for (int j = 0; j < n_; ++j) netTorque_[j] = torque_[j] - disturbance_[j];  // (2.20): τ_d on the left side
-    applied = &netTorque_;
+    disturbanceAt(t);
+    for (int j = 0; j < n_; ++j) netTorque_[j] = (*torque)[j] - disturbance_[j];  // (2.20): τ_d on the left side
+    applied = &*netTorqueArgument_;
   }
-  stagePlant_->forwardDynamics(x.head(n_), x.segment(n_, n_), *applied, plantData_);
+  const PlantArguments& state = plantArgumentsOf(x);
+  stagePlant_->forwardDynamics(state.position, state.velocity, *applied, plantData_);
   const double* acceleration = plantData_.acceleration.data();
   for (int j = 0; j < n_; ++j) {
     d[j] = xv[n_ + j];
@@ -403,10 +413,13 @@ SimulationStatus Simulator::step() {
   const auto k = static_cast<std::uint64_t>(stepIndex_);
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
 
+  // A control instant of a sampled controller (the division only when the period spans several steps).
+  const bool controlInstant = !continuous && (stepsPerControl_ == 1 || stepIndex_ % stepsPerControl_ == 0);
+
   // One noise sample per control step (C12).
   if (noisyFeedback_) sampleNoise(k);
-  if (setup_.estimator && (continuous || stepIndex_ % stepsPerControl_ == 0)) updateEstimator();
-  if (!continuous && stepIndex_ % stepsPerControl_ == 0) {
+  if (setup_.estimator && (continuous || controlInstant)) updateEstimator();
+  if (controlInstant) {
     // Sampled controller: evaluate, hold the torque for the period, update its state by forward Euler (a discrete
     // integrator at the control period).
     evaluateController(t0, 2 * stepIndex_, x_, heldTorque_, heldControllerDerivative_);
@@ -421,17 +434,20 @@ SimulationStatus Simulator::step() {
   } else if (continuous) {
     evaluateController(t0, 2 * stepIndex_, x_, torqueRecorded_, controllerDerivative_);
   } else {
-    torqueRecorded_ = heldTorque_;
+    copyEntries(heldTorque_.data(), n_, torqueRecorded_);
     desiredAt(t0, 2 * stepIndex_);
   }
   // The continuous RK4 first stage has just evaluated τ_d(t0); the other paths have not.
-  if (setup_.disturbance && !(continuous && rk4)) setup_.disturbance->evaluate(t0, disturbance_);
-  // In continuous mode x_ is the state checked at the end of the previous step; only the new torque needs checking.
-  if (!checkDivergence(t0, continuous && stepIndex_ > 0)) {
+  if (setup_.disturbance && !(continuous && rk4)) disturbanceAt(t0);
+  // x_ is the state checked at the end of the previous step, unless a sampled controller has just updated its state:
+  // then only the new torque needs checking.
+  const bool stateUnchanged =
+      stepIndex_ > 0 && (continuous || nc_ == 0 || !controlInstant);
+  if (!checkDivergence(t0, stateUnchanged)) {
     status_ = SimulationStatus::Diverged;
     return status_;
   }
-  if (stepIndex_ % config.recordEvery == 0) recordRow(t0);
+  if (config.recordEvery == 1 || stepIndex_ % config.recordEvery == 0) recordRow(t0);
 
   if (rk4) {
     integrateRk4(t0, dt, stepIndex_, continuous);
@@ -465,7 +481,7 @@ SimulationStatus Simulator::step() {
     } else {
       desiredAt(t1, 2 * stepIndex_);
     }
-    if (setup_.disturbance) setup_.disturbance->evaluate(t1, disturbance_);
+    if (setup_.disturbance) disturbanceAt(t1);
     if (!checkDivergence(t1)) {
       status_ = SimulationStatus::Diverged;
       return status_;

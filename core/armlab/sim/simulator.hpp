@@ -3,7 +3,9 @@
 // between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
 // own period and held (sampled). Divergence is detected every step and stops the run with a message.
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "armlab/control/controller.hpp"
@@ -99,6 +101,14 @@ class Simulator {
     sampleDesired(t, halfStep);
   }
   void sampleDesired(double t, std::int64_t halfStep);
+  // τ_d(t) into disturbance_. A disturbance is a function of t alone (disturbance.hpp), so the value at the time
+  // last asked for is kept: RK4's two midpoint stages share their t, and a step's last stage is the next step's
+  // first whenever k·dt + dt rounds to (k + 1)·dt — half of the libm sin calls of (4.59) and C11, results unchanged.
+  void disturbanceAt(double t) {
+    if (t == disturbanceTime_) return;
+    setup_.disturbance->evaluate(t, disturbance_);
+    disturbanceTime_ = t;
+  }
   void evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
                           Vector& controllerDerivative);
   void recordRow(double t);
@@ -145,6 +155,19 @@ class Simulator {
   std::unique_ptr<TrajectoryGridSampler> desiredOnGrid_;  // on the half-step grid k·dt/2
   std::int64_t desiredHalfStep_ = -1;                     // the grid point desired_ holds, or −1
   bool noisyFeedback_ = false;
+  double disturbanceTime_ = std::numeric_limits<double>::quiet_NaN();  // the t of disturbance_ (NaN: none yet)
+  // The plant's arguments as Eigen::Refs bound once to the state vectors the integrator passes (x_, xStage_, xNew_,
+  // whose storage never moves after the constructor) and to the torque vectors: a Ref made per call costs its
+  // construction and a free() of its unused internal copy at the end (three per RK4 stage, bench/core callgrind).
+  struct PlantArguments {
+    PlantArguments(const Vector& x, int n) : position(x.head(n)), velocity(x.segment(n, n)) {}
+    Eigen::Ref<const Vector> position, velocity;
+  };
+  std::optional<PlantArguments> plantArguments_[3];  // of x_, xStage_, xNew_
+  std::optional<Eigen::Ref<const Vector>> torqueArgument_, heldTorqueArgument_, netTorqueArgument_;
+  const PlantArguments& plantArgumentsOf(const Vector& x) const {
+    return *plantArguments_[&x == &x_ ? 0 : &x == &xStage_ ? 1 : 2];
+  }
 };
 
 }  // namespace armlab
