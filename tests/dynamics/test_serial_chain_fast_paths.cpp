@@ -3,7 +3,10 @@
 // - the computed-torque laws' torque M v + N q̇ + G + F as inverse dynamics (RNEA) at q̈ = v;
 // - the sliding-mode law's M q̈_r + N(q, q̇) q̇_r + G + F by one recursion, without the matrix N (thesis E1);
 // - the plant's q̈ by the articulated-body algorithm, without M or N; and M (CRBA) + the bias by the RNEA at q̈ = 0
-//   + Cholesky, which it was measured against.
+//   + Cholesky, which it was measured against;
+// - the derivatives of the inverse dynamics and M in joint frames (the EKF's Jacobian).
+// The RNEA and the reference-torque recursion run in joint frames (issue 13's speed target), the terms and the ABA
+// in the base frame: independent paths.
 // The new paths sum the same terms in another order (no term is dropped or approximated), so they may differ from
 // the old ones in the last digits only: bounded here at 1e-12 relative. The 2-link closed form (TwoLinkArm) keeps
 // the old arithmetic: its controller torques are asserted equal bit for bit.
@@ -109,6 +112,47 @@ TEST(ChainFastPaths, ForwardDynamicsEqualsTheTermsForm) {
     expectClose(rneaBias, bias, 1.0, m.name() + " bias");
     const Vector cholesky = crbaMass.llt().solve(torque - rneaBias);
     expectClose(mass * cholesky, mass * terms, torque.cwiseAbs().maxCoeff(), m.name() + " M q̈ (CRBA + RNEA)");
+    // M by composite rigid bodies in joint frames (the EKF's) against the base-frame CRBA.
+    Matrix jointFrameMass(n, n);
+    computeJointFrameMassMatrix(m, workspace, s.q, s.qd, jointFrameMass);
+    EXPECT_LE((jointFrameMass - mass).cwiseAbs().maxCoeff(), 1e-12 * mass.cwiseAbs().maxCoeff()) << m.name();
+  });
+}
+
+// The exact derivatives of the inverse dynamics (forward-mode recursions in joint frames, the EKF's Jacobian):
+// ∂τ/∂q̇ against 2N + V from the terms (the same sums in another order: 1e-12
+// relative), ∂τ/∂q against Richardson-extrapolated central differences of the RNEA (truncation O(h⁴) ≈ 1e-12 at
+// h = 1e-3 rad, rounding ≈ 1e-13 / h: bounded at 1e-8 relative, where a wrong term is of the order of the others).
+TEST(ChainFastPaths, InverseDynamicsDerivativesEqualTermsAndDifferences) {
+  onEveryChainState([](const SerialChainDynamics& m, DynamicsData& data, const RandomState& s) {
+    const int n = m.dof();
+    SerialChainData workspace(m.chain());
+    Matrix byPosition(n, n), byVelocity(n, n);
+    computeInverseDynamicsDerivatives(m, workspace, s.q, s.qd, s.a, byPosition, byVelocity);
+    m.computeTerms(s.q, s.qd, data);
+    const double massScale = data.mass.cwiseAbs().maxCoeff();
+    Matrix expectedVelocity = 2.0 * data.coriolis;
+    Vector two = Vector::Constant(n, 2.0), one = Vector::Ones(n), f2(n), f1(n);
+    m.friction(two, f2);
+    m.friction(one, f1);
+    expectedVelocity.diagonal() += f2 - f1;  // the viscous slopes
+    const double velocityScale = expectedVelocity.cwiseAbs().maxCoeff() + massScale;
+    EXPECT_LE((byVelocity - expectedVelocity).cwiseAbs().maxCoeff(), 1e-12 * velocityScale) << m.name() << " ∂τ/∂q̇";
+    auto torqueAt = [&](const Vector& q) {
+      Vector torque(n);
+      m.inverseDynamics(q, s.qd, s.a, data, torque);
+      return torque;
+    };
+    auto central = [&](int j, double h) {
+      Vector up = s.q, down = s.q;
+      up[j] += h;
+      down[j] -= h;
+      return Vector((torqueAt(up) - torqueAt(down)) / (up[j] - down[j]));
+    };
+    Matrix differences(n, n);
+    for (int j = 0; j < n; ++j) differences.col(j) = (4.0 * central(j, 5e-4) - central(j, 1e-3)) / 3.0;
+    const double positionScale = differences.cwiseAbs().maxCoeff() + torqueAt(s.q).cwiseAbs().maxCoeff();
+    EXPECT_LE((byPosition - differences).cwiseAbs().maxCoeff(), 1e-8 * positionScale) << m.name() << " ∂τ/∂q";
   });
 }
 

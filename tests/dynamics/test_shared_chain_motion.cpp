@@ -1,6 +1,7 @@
-// The shared kinematic pass (issue 16): computeChainMotion skips the frames, axes, velocities and inertias that its
-// workspace already holds for the same bits of the chain, q, q̇ and links, so a run's plant reuses what the nominal
-// model computed at the same (q, q̇) in the same integrator stage. Reused values are the results of the same
+// The shared kinematic passes (issue 16): computeJointFrameMotion (RNEA, reference torque, derivatives) skips the
+// transforms and velocities, computeChainMotion (terms, CRBA, ABA) the frames, axes, velocities and inertias, that the workspace
+// already holds for the same bits of the chain, q, q̇ (and links), so a run's plant reuses what the nominal model
+// computed at the same (q, q̇) in the same integrator stage. Reused values are the results of the same
 // operations on the same bits, so every result must equal, bit for bit, the one from a fresh workspace — and
 // anything that differs (another chain of the same joint count, other link inertias, q or q̇ one ulp away, a pass
 // without velocities) must be recomputed, which these tests would catch as a bit difference.
@@ -58,9 +59,9 @@ SerialChainDynamics heavier(const SerialChainDynamics& m) {
   return dynamic_cast<const SerialChainDynamics&>(*m.perturbed(plus10));
 }
 
-// What the simulator does in each stage: the controller's inverse dynamics on the nominal model, then the plant's
-// forward dynamics at the same (q, q̇) — with the exact model (every motion field reused) and with a plant 10 %
-// heavier (frames, axes and velocities reused, inertias recomputed). Then the other order.
+// What the simulator does in each stage: the controller's inverse dynamics on the nominal model (joint-frame pass),
+// then the plant's forward dynamics at the same (q, q̇) (base-frame pass) — with the exact model and with a plant
+// 10 % heavier. Then the other order.
 TEST(SharedChainMotion, NominalThenPlantEqualsFreshBitForBit) {
   for (const auto& nominal : everyChain()) {
     DynamicsData data(nominal.dof());
@@ -78,31 +79,53 @@ TEST(SharedChainMotion, NominalThenPlantEqualsFreshBitForBit) {
   }
 }
 
-// The reuse itself, seen through a workspace whose fields are altered behind its key's back: after the nominal
-// model's pass, the plant at the same (q, q̇) reads the velocities left there (an altered one changes its q̈), and
-// reads the inertias only when its links are the same (a 10 % heavier plant recomputes them).
-TEST(SharedChainMotion, PlantReadsTheNominalPassAndRecomputesOnlyOtherInertias) {
+// The reuse itself, seen through a workspace whose fields are altered behind its key's back. The joint-frame pass
+// (RNEA, reference torque, derivatives): after the nominal model's RNEA, a 10 % heavier model at the same (q, q̇)
+// reads the velocities left there (an altered one changes its torque) whatever its links, since body inertias in
+// joint frames are constants of each model, not part of the pass.
+TEST(SharedChainMotion, AnotherModelReadsTheJointFramePass) {
   const SerialChainDynamics nominal = makePuma560Dynamics();
   const SerialChainDynamics plant = heavier(nominal);
   const State s = states(nominal, 1).front();
   const int n = nominal.dof();
-  Vector torque(n), acceleration(n);
+  Vector torque(n), heavierTorque(n);
   SerialChainData workspace(nominal.chain());
   computeInverseDynamicsRnea(nominal, workspace, s.q, s.qd, s.v, torque);
-  workspace.velocities[n - 1][0] += 1.0;  // the last body's ω_x: not recomputed, so the plant uses it
-  workspace.inertias[0](5, 5) += 1.0;  // recomputed for the plant's other links
-  ASSERT_TRUE(computeForwardDynamicsAba(plant, workspace, s.q, s.qd, torque, acceleration));
-  EXPECT_FALSE(sameBits(acceleration, freshAcceleration(plant, s.q, s.qd, torque)));
-  EXPECT_EQ(workspace.inertias[0], [&] {
-    SerialChainData fresh(plant.chain());
-    Vector unused(n);
-    computeInverseDynamicsRnea(plant, fresh, s.q, s.qd, s.v, unused);
-    return fresh.inertias[0];
-  }());
+  workspace.jointFrames.velocities[static_cast<std::size_t>(n - 1)].angular[0] += 1.0;  // the last body's ω_x
+  computeInverseDynamicsRnea(plant, workspace, s.q, s.qd, s.v, heavierTorque);
+  EXPECT_FALSE(sameBits(heavierTorque, freshInverse(plant, s.q, s.qd, s.v)));
   // Clearing the key makes the next pass compute everything again.
+  workspace.jointFrames.key.transforms = false;
+  computeInverseDynamicsRnea(plant, workspace, s.q, s.qd, s.v, heavierTorque);
+  EXPECT_TRUE(sameBits(heavierTorque, freshInverse(plant, s.q, s.qd, s.v)));
+}
+
+// The base-frame pass (the terms M, N, G, the CRBA, the ABA, the regressor): the second model at the same (q, q̇) reads the
+// velocities left there, and the inertias only when its links are the same (a 10 % heavier model recomputes them).
+TEST(SharedChainMotion, TermsReadTheBaseFramePassAndRecomputeOnlyOtherInertias) {
+  const SerialChainDynamics nominal = makePuma560Dynamics();
+  const SerialChainDynamics plant = heavier(nominal);
+  const State s = states(nominal, 1).front();
+  const int n = nominal.dof();
+  Matrix mass(n, n), coriolis(n, n), freshMass(n, n), freshCoriolis(n, n);
+  Vector gravity(n), freshGravity(n);
+  SerialChainData workspace(nominal.chain());
+  auto fresh = [&] {
+    SerialChainData own(plant.chain());
+    computeMassCoriolisGravity(plant, own, s.q, s.qd, freshMass, freshCoriolis, freshGravity);
+    return own.inertias[0];
+  };
+  computeMassCoriolisGravity(nominal, workspace, s.q, s.qd, mass, coriolis, gravity);
+  workspace.velocities[static_cast<std::size_t>(n - 1)][0] += 1.0;  // not recomputed, so the plant's N uses it
+  workspace.inertias[0](5, 5) += 1.0;                                // recomputed for the plant's other links
+  computeMassCoriolisGravity(plant, workspace, s.q, s.qd, mass, coriolis, gravity);
+  EXPECT_EQ(workspace.inertias[0], fresh());
+  EXPECT_NE(coriolis, freshCoriolis);
   workspace.motionKey.geometry = false;
-  ASSERT_TRUE(computeForwardDynamicsAba(plant, workspace, s.q, s.qd, torque, acceleration));
-  EXPECT_TRUE(sameBits(acceleration, freshAcceleration(plant, s.q, s.qd, torque)));
+  computeMassCoriolisGravity(plant, workspace, s.q, s.qd, mass, coriolis, gravity);
+  fresh();
+  EXPECT_EQ(coriolis, freshCoriolis);
+  EXPECT_EQ(mass, freshMass);
 }
 
 // Two different chains with the same joint count share the thread's workspace: the second must not see the first's

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/util/error.hpp"
 
@@ -382,8 +383,12 @@ void ForwardDynamicsJacobian::reset(const DynamicsModel& model) {
   model_ = &model;
   const int n = model.dof();
   twoLink_ = dynamic_cast<const TwoLinkArm*>(&model) != nullptr;
+  const auto* chain = dynamic_cast<const SerialChainDynamics*>(&model);
+  chainWorkspace_.reset();
+  if (chain != nullptr) chainWorkspace_.emplace(chain->chain());
+  zero_.setZero(n);
   data_.resize(n);
-  for (Matrix* m : {&byPosition_, &byVelocity_, &inverseMass_, &idByPosition_}) m->setZero(n, n);
+  for (Matrix* m : {&byPosition_, &byVelocity_, &inverseMass_, &idByPosition_, &idByVelocity_}) m->setZero(n, n);
   for (Vector* v : {&acceleration_, &viscousSlope_, &shifted_, &baseTorque_, &shiftedTorque_}) v->setZero(n);
   // Sized by factoring I rather than by assigning LLT(n): Eigen 3.4's LLT(Index) leaves its info flag unset, and
   // moving that object reads it (UBSan: "load of value …, not a valid value for type ComputationInfo").
@@ -433,9 +438,33 @@ void ForwardDynamicsJacobian::evaluateTwoLink(ConstVectorRef q, ConstVectorRef q
   byVelocity_(1, 1) = -(i01 * d0v2 + i11 * d1v2);
 }
 
+void ForwardDynamicsJacobian::evaluateChain(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque) {
+  // q̈ = M⁻¹(τ − h) with M by composite rigid bodies, ∂q̈/∂q̇ = −M⁻¹ ∂τ_ID/∂q̇ (= −M⁻¹(2N + V)) and ∂q̈/∂q = −M⁻¹ ∂τ_ID/∂q at this q̈,
+  // the derivatives of the inverse dynamics exact, by forward-mode recursions in joint frames (O(n²), about as much
+  // work as 3–4 inverse dynamics on 6–7 joints, where central differences took 2n + the terms).
+  const auto& chain = static_cast<const SerialChainDynamics&>(*model_);
+  SerialChainData& workspace = *chainWorkspace_;
+  const int n = chain.dof();
+  computeJointFrameMassMatrix(chain, workspace, q, qd, data_.mass);
+  computeInverseDynamicsDerivatives(chain, workspace, q, qd, zero_, noMatrix_, idByVelocity_);
+  computeInverseDynamicsRnea(chain, workspace, q, qd, zero_, baseTorque_);  // h = N q̇ + G + F
+  massFactor_.compute(data_.mass);
+  inverseMass_.setIdentity();
+  massFactor_.solveInPlace(inverseMass_);
+  for (int j = 0; j < n; ++j) baseTorque_[j] = torque[j] - baseTorque_[j];
+  acceleration_.noalias() = inverseMass_.lazyProduct(baseTorque_);
+  byVelocity_.noalias() = -inverseMass_.lazyProduct(idByVelocity_);
+  computeInverseDynamicsDerivatives(chain, workspace, q, qd, acceleration_, idByPosition_, noMatrix_);
+  byPosition_.noalias() = -inverseMass_.lazyProduct(idByPosition_);
+}
+
 void ForwardDynamicsJacobian::evaluate(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque) {
   if (twoLink_) {
     evaluateTwoLink(q, qd, torque);
+    return;
+  }
+  if (chainWorkspace_) {
+    evaluateChain(q, qd, torque);
     return;
   }
   const int n = model_->dof();

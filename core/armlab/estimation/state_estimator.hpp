@@ -13,10 +13,12 @@
 //    model-free baseline.
 // update() allocates nothing: the workspaces are sized by reset().
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "armlab/model/dynamics_model.hpp"
+#include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/util/types.hpp"
 
 namespace armlab {
@@ -71,9 +73,11 @@ std::unique_ptr<StateEstimator> makeStateEstimator(const EstimatorSpec& spec, in
 const std::vector<std::string>& estimatorKinds();
 
 /// ∂q̈/∂q and ∂q̈/∂q̇ of the forward dynamics q̈ = M⁻¹(τ − N q̇ − G − F) at (q, q̇, τ), and q̈ itself (the EKF's
-/// Jacobian). Exact for the 2-link arm (closed form of (2.30)); for any other model ∂q̈/∂q̇ = −M⁻¹(2N + V) (the
-/// Christoffel N makes ∂(N q̇)/∂q̇ = 2N; V the viscous slopes) and ∂q̈/∂q by central differences of the inverse
-/// dynamics (2n recursions). Holds its own workspace so that repeated calls do not allocate.
+/// Jacobian), −M⁻¹ times the derivatives of the inverse dynamics. Exact for the 2-link arm (closed form of (2.30))
+/// and for a serial chain (computeInverseDynamicsDerivatives, forward-mode recursions); for any other model
+/// ∂q̈/∂q̇ = −M⁻¹(2N + V) (the Christoffel N makes ∂(N q̇)/∂q̇ = 2N; V the viscous slopes) and ∂q̈/∂q by central
+/// differences of the inverse dynamics (2n recursions). Holds its own workspace so that repeated calls do not
+/// allocate.
 class ForwardDynamicsJacobian {
  public:
   void reset(const DynamicsModel& model);
@@ -84,11 +88,14 @@ class ForwardDynamicsJacobian {
 
  private:
   void evaluateTwoLink(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque);
+  void evaluateChain(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque);
   const DynamicsModel* model_ = nullptr;
   bool twoLink_ = false;
   DynamicsData data_;
-  Matrix byPosition_, byVelocity_, inverseMass_, idByPosition_;
-  Vector acceleration_, viscousSlope_, shifted_, baseTorque_, shiftedTorque_;
+  Matrix byPosition_, byVelocity_, inverseMass_, idByPosition_, idByVelocity_;
+  Vector acceleration_, viscousSlope_, shifted_, baseTorque_, shiftedTorque_, zero_;
+  Matrix noMatrix_;                                  ///< 0×0: a derivative not asked for
+  std::optional<SerialChainData> chainWorkspace_;    ///< a serial chain's own workspace (not the thread's)
   Eigen::LLT<Matrix> massFactor_;
 };
 

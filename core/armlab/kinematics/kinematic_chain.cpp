@@ -105,7 +105,12 @@ void dhStep(const KinematicChain& chain, int i, double q, const Eigen::Matrix3d&
   const DhJoint& joint = chain.joint(i);
   const double theta = joint.type == JointType::revolute ? joint.thetaOffset + q : joint.thetaOffset;
   const double d = joint.type == JointType::prismatic ? joint.dOffset + q : joint.dOffset;
-  const double ct = std::cos(theta), st = std::sin(theta);
+  dhStepWithTrig(chain, i, std::cos(theta), std::sin(theta), d, rotation, origin, nextRotation, nextOrigin);
+}
+
+void dhStepWithTrig(const KinematicChain& chain, int i, double ct, double st, double d, const Eigen::Matrix3d& rotation,
+                    const Eigen::Vector3d& origin, Eigen::Matrix3d& nextRotation, Eigen::Vector3d& nextOrigin) {
+  const DhJoint& joint = chain.joint(i);
   const double ca = chain.cosAlpha(i), sa = chain.sinAlpha(i);
   Eigen::Matrix3d local;
   // eq. (3.12) with thesis E8, rotation block and translation column.

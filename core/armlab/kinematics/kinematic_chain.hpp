@@ -88,6 +88,11 @@ Eigen::Isometry3d dhTransform(const DhJoint& joint, double q);
 /// i.e. T_0,i+1 = T_0i A_i. For algorithms that walk the chain themselves (e.g. recursive dynamics).
 void dhStep(const KinematicChain& chain, int i, double q, const Eigen::Matrix3d& rotation,
             const Eigen::Vector3d& origin, Eigen::Matrix3d& nextRotation, Eigen::Vector3d& nextOrigin);
+/// dhStep with cos θ_i, sin θ_i and d_i already evaluated at q (the same operations, so the same bits): for a caller
+/// that has the joint's trigonometry from another pass (the serial-chain dynamics' joint frames).
+void dhStepWithTrig(const KinematicChain& chain, int i, double cosTheta, double sinTheta, double d,
+                    const Eigen::Matrix3d& rotation, const Eigen::Vector3d& origin, Eigen::Matrix3d& nextRotation,
+                    Eigen::Vector3d& nextOrigin);
 
 /// Forward kinematics: fills data.rotations / data.origins (frames 0..n). q has dof() entries (not checked here).
 void computeFrames(const KinematicChain& chain, ConstVectorRef q, KinematicData& data);

@@ -14,6 +14,10 @@ namespace armlab {
 
 namespace {
 
+// The small spatial-algebra helpers of the recursions, forced inline: GCC kept them as calls returning 6-vectors
+// through memory, which cost as much as their arithmetic (callgrind, the UR5e RNEA).
+#define ARMLAB_ALWAYS_INLINE [[gnu::always_inline]] inline
+
 Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   Eigen::Matrix3d s;
   s << 0.0, -v.z(), v.y(),
@@ -53,7 +57,7 @@ SpatialMatrix forceCrossOperand(const SpatialVector& f) {
 }
 
 // v × m for motion vectors, without forming the 6×6 operator.
-SpatialVector motionCrossProduct(const SpatialVector& v, const SpatialVector& m) {
+ARMLAB_ALWAYS_INLINE SpatialVector motionCrossProduct(const SpatialVector& v, const SpatialVector& m) {
   SpatialVector result;
   result.head<3>() = v.head<3>().cross(m.head<3>());
   result.tail<3>() = v.tail<3>().cross(m.head<3>()) + v.head<3>().cross(m.tail<3>());
@@ -61,7 +65,7 @@ SpatialVector motionCrossProduct(const SpatialVector& v, const SpatialVector& m)
 }
 
 // v ×* f for a force f.
-SpatialVector forceCrossProduct(const SpatialVector& v, const SpatialVector& f) {
+ARMLAB_ALWAYS_INLINE SpatialVector forceCrossProduct(const SpatialVector& v, const SpatialVector& f) {
   SpatialVector result;
   result.head<3>() = v.head<3>().cross(f.head<3>()) + v.tail<3>().cross(f.tail<3>());
   result.tail<3>() = v.head<3>().cross(f.tail<3>());
@@ -117,6 +121,34 @@ bool sameLinkInertias(std::vector<double>& key, const std::vector<LinkInertia>& 
   return same;
 }
 
+// The joint frames' transforms at q (SerialChainData::JointFrames), skipped when the workspace holds them for the
+// same bits of the DH table and q; a new q invalidates the velocities.
+void updateJointTransforms(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q) {
+  const KinematicChain& chain = model.chain();
+  const int n = chain.dof();
+  SerialChainData::JointFrames& frames = data.jointFrames;
+  SerialChainData::JointFrames::Key& key = frames.key;
+  // Both comparisons run (and store) whatever the other finds, so the key is complete afterwards.
+  const bool sameChain = sameDhTable(key.chain, chain);
+  const bool sameQ = sameBitsElseStore(key.q.data(), q.data(), static_cast<std::size_t>(n));
+  if (key.transforms && sameChain && sameQ) return;
+  key.velocity = false;
+  for (int j = 0; j < n; ++j) {
+    const DhJoint& joint = chain.joint(j);
+    SerialChainData::JointFrames::Transform& t = frames.transforms[static_cast<std::size_t>(j)];
+    // J_j = DH frame j · Rz(θ_j) Tz(d_j), DH frame j = J_{j−1} · Tx(a_{j−1}) Rx(α_{j−1}) ((3.12), E8); J_{−1} is
+    // DH frame 0 (a_{−1} = α_{−1} = 0). θ_j and d_j as dhStep evaluates them.
+    const double theta = joint.type == JointType::revolute ? joint.thetaOffset + q[j] : joint.thetaOffset;
+    const double d = joint.type == JointType::prismatic ? joint.dOffset + q[j] : joint.dOffset;
+    t.cosTheta = std::cos(theta);
+    t.sinTheta = std::sin(theta);
+    t.cosAlpha = j > 0 ? chain.cosAlpha(j - 1) : 1.0;
+    t.sinAlpha = j > 0 ? chain.sinAlpha(j - 1) : 0.0;
+    t.translation = Eigen::Vector3d(j > 0 ? chain.joint(j - 1).a : 0.0, -t.sinAlpha * d, t.cosAlpha * d);
+  }
+  key.transforms = true;
+}
+
 // Frames, joint motion axes S_j and spatial inertias Y_j (about the base origin), and with `withVelocity` the body
 // velocities v_j and axis rates Ṡ_j for joint rates qd. Each of the three parts is skipped when `data` already holds
 // it for the same bits of its inputs (SerialChainData::MotionKey): the plant after the nominal model at the same
@@ -135,7 +167,19 @@ void computeChainMotion(const SerialChainDynamics& model, SerialChainData& data,
   const bool sameQ = sameBitsElseStore(key.q.data(), q.data(), count);
   if (!(key.geometry && sameChain && sameQ)) {
     key.inertias = key.velocity = false;
-    computeFrames(chain, q, data.frames);  // eq. (3.12) with thesis E8
+    // eq. (3.12) with thesis E8, as computeFrames does it, with the sines and cosines of the joint-frame pass (the
+    // same values): the controller's RNEA and the plant's ABA at one (q, q̇) evaluate them once.
+    updateJointTransforms(model, data, q);
+    data.frames.rotations[0].setIdentity();
+    data.frames.origins[0].setZero();
+    for (int j = 0; j < n; ++j) {
+      const auto index = static_cast<std::size_t>(j);
+      const DhJoint& joint = chain.joint(j);
+      const SerialChainData::JointFrames::Transform& t = data.jointFrames.transforms[index];
+      const double d = joint.type == JointType::prismatic ? joint.dOffset + q[j] : joint.dOffset;
+      dhStepWithTrig(chain, j, t.cosTheta, t.sinTheta, d, data.frames.rotations[index], data.frames.origins[index],
+                     data.frames.rotations[index + 1], data.frames.origins[index + 1]);
+    }
     for (int j = 0; j < n; ++j) {
       const auto index = static_cast<std::size_t>(j);
       // Joint j turns or slides about z_j through o_j (frame j precedes joint j + 1 in DH numbering, (3.25)).
@@ -279,34 +323,163 @@ void checkPerJoint(const Vector& values, int n, const std::string& name, const s
             name + ": " + what + " of joint " + std::to_string(i + 1) + " must be a finite number >= 0");
 }
 
-// The RNEA's two passes on the motion computeChainMotion left in `data` (with velocities). `qdd` null means q̈ = 0,
-// which gives the bias N q̇ + G + F of forward dynamics.
-void newtonEulerPasses(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef qd, const double* qdd,
-                       VectorRef torque) {
+// --- Joint frames: the RNEA, the reference-torque recursion, the ABA and the derivatives -------------------------
+// Body j's quantities are expressed in its joint frame J_j (SerialChainData::JointFrames), where joint j's axis is
+// the unit vector S_j = [e_z; 0] (revolute) or [0; e_z] (prismatic): S_jᵀ f is one component of f, S_j q̈_j adds to
+// one component, and body j's inertia is a constant of the model (JointFrameInertia). Between J_{j−1} and J_j there
+// is one rotation E_j = Rx(α_{j−1}) Rz(θ_j), applied as its two elementary rotations, and one translation p_j.
+// Against the base-frame recursions that these replace (6×6 inertias rebuilt at every q, 3×3 frame products), this
+// is 3-vector arithmetic only (issue 13's 3× KDL target; docs/serial_chains.md).
+using Spatial = SerialChainData::JointFrames::Spatial;
+using JointTransform = SerialChainData::JointFrames::Transform;
+
+bool revolute(const DhJoint& joint) { return joint.type == JointType::revolute; }
+
+// Eᵀ x (J_{j−1} coordinates into J_j's): Rz(θ)ᵀ Rx(α)ᵀ x.
+ARMLAB_ALWAYS_INLINE Eigen::Vector3d rotateToChild(const JointTransform& t, const Eigen::Vector3d& x) {
+  const double y1 = t.cosAlpha * x[1] + t.sinAlpha * x[2];
+  const double y2 = t.cosAlpha * x[2] - t.sinAlpha * x[1];
+  return Eigen::Vector3d(t.cosTheta * x[0] + t.sinTheta * y1, t.cosTheta * y1 - t.sinTheta * x[0], y2);
+}
+
+// E x (J_j coordinates into J_{j−1}'s): Rx(α) Rz(θ) x.
+ARMLAB_ALWAYS_INLINE Eigen::Vector3d rotateToParent(const JointTransform& t, const Eigen::Vector3d& x) {
+  const double y0 = t.cosTheta * x[0] - t.sinTheta * x[1];
+  const double y1 = t.sinTheta * x[0] + t.cosTheta * x[1];
+  return Eigen::Vector3d(y0, t.cosAlpha * y1 - t.sinAlpha * x[2], t.sinAlpha * y1 + t.cosAlpha * x[2]);
+}
+
+// ^jX_{j−1} m: a motion vector of J_{j−1} in J_j, ω' = Eᵀ ω, v' = Eᵀ (v + ω × p) (the velocity at J_j's origin).
+ARMLAB_ALWAYS_INLINE Spatial motionToChild(const JointTransform& t, const Spatial& m) {
+  return {rotateToChild(t, m.angular), rotateToChild(t, m.linear + m.angular.cross(t.translation))};
+}
+
+// ^{j−1}X_j* f: a force of J_j in J_{j−1}, f' = E f, n' = E n + p × f' (the moment about J_{j−1}'s origin).
+ARMLAB_ALWAYS_INLINE Spatial forceToParent(const JointTransform& t, const Spatial& f) {
+  const Eigen::Vector3d linear = rotateToParent(t, f.linear);
+  return {rotateToParent(t, f.angular) + t.translation.cross(linear), linear};
+}
+
+// Y m for a rigid body's spatial inertia about the frame origin: [Ī ω + h × v; m v − h × ω].
+ARMLAB_ALWAYS_INLINE Spatial inertiaTimes(const JointFrameInertia& inertia, const Spatial& m) {
+  return {inertia.rotational * m.angular + inertia.firstMoment.cross(m.linear),
+          inertia.mass * m.linear - inertia.firstMoment.cross(m.angular)};
+}
+
+// v ×* f = [ω × n + u × f; ω × f] (Featherstone's crf).
+ARMLAB_ALWAYS_INLINE Spatial forceCross(const Spatial& v, const Spatial& f) {
+  return {v.angular.cross(f.angular) + v.linear.cross(f.linear), v.angular.cross(f.linear)};
+}
+
+// v × m = [ω × ω_m; u × ω_m + ω × u_m] (Featherstone's crm).
+ARMLAB_ALWAYS_INLINE Spatial motionCross(const Spatial& v, const Spatial& m) {
+  return {v.angular.cross(m.angular), v.linear.cross(m.angular) + v.angular.cross(m.linear)};
+}
+
+ARMLAB_ALWAYS_INLINE Spatial operator+(const Spatial& x, const Spatial& y) {
+  return {x.angular + y.angular, x.linear + y.linear};
+}
+ARMLAB_ALWAYS_INLINE Spatial operator-(const Spatial& x, const Spatial& y) {
+  return {x.angular - y.angular, x.linear - y.linear};
+}
+ARMLAB_ALWAYS_INLINE Spatial& operator+=(Spatial& x, const Spatial& y) {
+  x.angular += y.angular;
+  x.linear += y.linear;
+  return x;
+}
+
+// x × e_z = (x_y, −x_x, 0) times s.
+ARMLAB_ALWAYS_INLINE Eigen::Vector3d crossZ(const Eigen::Vector3d& x, double s) {
+  return Eigen::Vector3d(x[1] * s, -x[0] * s, 0.0);
+}
+
+// m × S_j s: the motion cross product with joint j's axis times a rate s (Ṡ_j s for S_j moving with velocity m):
+// [ω; v] × [e_z; 0] = [ω × e_z; v × e_z], [ω; v] × [0; e_z] = [0; ω × e_z].
+ARMLAB_ALWAYS_INLINE Spatial crossAxis(const Spatial& m, bool isRevolute, double s) {
+  if (isRevolute) return {crossZ(m.angular, s), crossZ(m.linear, s)};
+  return {Eigen::Vector3d::Zero(), crossZ(m.angular, s)};
+}
+
+// S_j ×* f: [e_z; 0] ×* [n; f] = [e_z × n; e_z × f], [0; e_z] ×* [n; f] = [e_z × f; 0] (e_z × x = −x × e_z).
+ARMLAB_ALWAYS_INLINE Spatial axisCrossForce(bool isRevolute, const Spatial& f) {
+  if (isRevolute) return {crossZ(f.angular, -1.0), crossZ(f.linear, -1.0)};
+  return {crossZ(f.linear, -1.0), Eigen::Vector3d::Zero()};
+}
+
+// S_jᵀ f (or the S_j component of a motion vector).
+ARMLAB_ALWAYS_INLINE double& axisComponent(Spatial& x, bool isRevolute) {
+  return isRevolute ? x.angular[2] : x.linear[2];
+}
+ARMLAB_ALWAYS_INLINE double axisComponent(const Spatial& x, bool isRevolute) {
+  return isRevolute ? x.angular[2] : x.linear[2];
+}
+
+// E as a matrix (for the ABA's 6×6 inertias).
+Eigen::Matrix3d rotationMatrix(const JointTransform& t) {
+  Eigen::Matrix3d e;
+  e << t.cosTheta, -t.sinTheta, 0.0,
+       t.cosAlpha * t.sinTheta, t.cosAlpha * t.cosTheta, -t.sinAlpha,
+       t.sinAlpha * t.sinTheta, t.sinAlpha * t.cosTheta, t.cosAlpha;
+  return e;
+}
+
+// IA_{j−1} += ^{j−1}X_j* Ia ^jX_{j−1} for a symmetric Ia = [[A, B], [Bᵀ, C]] of J_j: rotated into J_{j−1}'s axes
+// (A' = E A Eᵀ, B' = E B Eᵀ, C' = E C Eᵀ), then moved from J_j's origin to J_{j−1}'s (P = p×): C'' = C',
+// B'' = B' + P C', A'' = A' − B'' P + P B'ᵀ (RBDA §2.13, the force transform applied on both sides).
+void addInertiaToParent(const JointTransform& t, const SpatialMatrix& ia, SpatialMatrix& parent) {
+  const Eigen::Matrix3d rotation = rotationMatrix(t);
+  const Eigen::Matrix3d a = rotation * ia.topLeftCorner<3, 3>() * rotation.transpose();
+  const Eigen::Matrix3d b = rotation * ia.topRightCorner<3, 3>() * rotation.transpose();
+  const Eigen::Matrix3d c = rotation * ia.bottomRightCorner<3, 3>() * rotation.transpose();
+  const Eigen::Matrix3d cross = skew(t.translation);
+  const Eigen::Matrix3d shiftedB = b + cross * c;
+  parent.topLeftCorner<3, 3>() += a - shiftedB * cross + cross * b.transpose();
+  parent.topRightCorner<3, 3>() += shiftedB;
+  parent.bottomLeftCorner<3, 3>() += shiftedB.transpose();
+  parent.bottomRightCorner<3, 3>() += c;
+}
+
+// M m for a 6×6 M and a spatial vector.
+Spatial times(const SpatialMatrix& matrix, const Spatial& m) {
+  Spatial result;
+  result.angular.noalias() = matrix.topLeftCorner<3, 3>() * m.angular;
+  result.angular.noalias() += matrix.topRightCorner<3, 3>() * m.linear;
+  result.linear.noalias() = matrix.bottomLeftCorner<3, 3>() * m.angular;
+  result.linear.noalias() += matrix.bottomRightCorner<3, 3>() * m.linear;
+  return result;
+}
+
+// The RNEA's two passes in joint frames on the velocities of computeJointFrameMotion; `qdd` null means q̈ = 0 (the
+// bias N q̇ + G + F of forward dynamics). Forward: a_j = ^jX_{j−1} a_{j−1} + S_j q̈_j + v_j × S_j q̇_j, the base
+// accelerating by −g (gravity as a fictitious force); f_j = Y_j a_j + v_j ×* Y_j v_j. Backward: f_{j−1} +=
+// ^{j−1}X_j* f_j, τ_j = S_jᵀ f_j. Leaves a_j and the transmitted forces in data.jointFrames; `torque` may be null.
+void jointFrameNewtonEuler(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef qd,
+                           const double* qdd, double* torque) {
   const int n = model.dof();
-  // Forward: a_j = a_{j−1} + Ṡ_j q̇_j + S_j q̈_j, the base accelerating by −g (gravity as a fictitious force);
-  // f_j = Y_j a_j + v_j ×* Y_j v_j (rate of change of body j's momentum in the base frame).
-  SpatialVector acceleration = SpatialVector::Zero();
-  acceleration.tail<3>() = -model.activeGravity();
+  const KinematicChain& chain = model.chain();
+  SerialChainData::JointFrames& frames = data.jointFrames;
+  const std::vector<JointFrameInertia>& inertias = model.jointFrameInertias();
+  Spatial acceleration;
+  acceleration.linear = -model.activeGravity();
   for (int j = 0; j < n; ++j) {
     const auto index = static_cast<std::size_t>(j);
-    if (qdd != nullptr)
-      acceleration += data.axisRates[index] * qd[j] + data.axes[index] * qdd[j];
-    else
-      acceleration += data.axisRates[index] * qd[j];
-    data.accelerations[index] = acceleration;
-    const SpatialVector momentum = data.inertias[index] * data.velocities[index];
-    data.forces[index].noalias() = data.inertias[index] * acceleration;
-    data.forces[index] += forceCrossProduct(data.velocities[index], momentum);
+    const bool isRevolute = revolute(chain.joint(j));
+    const Spatial& velocity = frames.velocities[index];
+    acceleration = motionToChild(frames.transforms[index], acceleration) + crossAxis(velocity, isRevolute, qd[j]);
+    if (qdd != nullptr) axisComponent(acceleration, isRevolute) += qdd[j];
+    frames.accelerations[index] = acceleration;
+    frames.forces[index] = inertiaTimes(inertias[index], acceleration) +
+                           forceCross(velocity, inertiaTimes(inertias[index], velocity));
   }
-  // Backward: joint j carries bodies j..n−1.
   const SerialChainInertialParameters& p = model.parameters();
   for (int j = n - 1; j >= 0; --j) {
     const auto index = static_cast<std::size_t>(j);
-    if (j + 1 < n) data.forces[index] += data.forces[index + 1];
-    torque[j] = data.axes[index].dot(data.forces[index]);
-    if (qdd != nullptr && p.armature.size() > 0) torque[j] += p.armature[j] * qdd[j];
-    torque[j] += jointFriction(p, j, qd[j]);
+    if (torque != nullptr) {
+      torque[j] = axisComponent(frames.forces[index], revolute(chain.joint(j)));
+      if (qdd != nullptr && p.armature.size() > 0) torque[j] += p.armature[j] * qdd[j];
+      torque[j] += jointFriction(p, j, qd[j]);
+    }
+    if (j > 0) frames.forces[index - 1] += forceToParent(frames.transforms[index], frames.forces[index]);
   }
 }
 
@@ -317,17 +490,28 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   axes.resize(n, SpatialVector::Zero());
   axisRates.resize(n, SpatialVector::Zero());
   velocities.resize(n, SpatialVector::Zero());
-  accelerations.resize(n, SpatialVector::Zero());
-  forces.resize(n, SpatialVector::Zero());
   inertias.resize(n, SpatialMatrix::Zero());
   compositeInertias.resize(n, SpatialMatrix::Zero());
   compositeCoriolis.resize(n, SpatialMatrix::Zero());
   compositeAxes.resize(n, SpatialVector::Zero());
+  accelerations.resize(n, SpatialVector::Zero());
+  forces.resize(n, SpatialVector::Zero());
   factorStorage.resize(std::max(n * n, 2 * n), 0.0);  // the Cholesky factor, or the ABA's D and u
   motionKey.chain.resize(5 * n);
   motionKey.q.resize(n);
   motionKey.qd.resize(n);
   motionKey.links.resize(13 * n);
+  jointFrames.transforms.resize(n);
+  for (auto* field : {&jointFrames.velocities, &jointFrames.accelerations, &jointFrames.forces,
+                      &jointFrames.tangentForces})
+    field->resize(n);
+  jointFrames.articulated.resize(n, SpatialMatrix::Zero());
+  jointFrames.compositeMass.resize(n, 0.0);
+  jointFrames.compositeMoment.resize(n, Eigen::Vector3d::Zero());
+  jointFrames.compositeRotational.resize(n, Eigen::Matrix3d::Zero());
+  jointFrames.key.chain.resize(5 * n);
+  jointFrames.key.q.resize(n);
+  jointFrames.key.qd.resize(n);
 }
 
 LinkInertia combineInertias(const LinkInertia& a, const LinkInertia& b) {
@@ -361,6 +545,28 @@ SerialChainDynamics::SerialChainDynamics(std::string name, KinematicChain chain,
   checkPerJoint(parameters_.armature, n, name_, "armature inertia");
   require(parameters_.gravity.allFinite(), name_ + ": gravity vector must be finite");
   activeGravity_ = gravityOn_ ? parameters_.gravity : Eigen::Vector3d::Zero();
+  // Each link's inertia in its joint frame J_j, where it stays: DH frame j+1 = J_j · Tx(a_j) Rx(α_j), so
+  // c_J = (a_j, 0, 0) + Rx(α_j) c and I_c,J = Rx(α_j) I_c Rx(α_j)ᵀ, then the parallel-axis theorem to J_j's origin.
+  for (int j = 0; j < n; ++j) {
+    const LinkInertia& link = parameters_.links[static_cast<std::size_t>(j)];
+    const double ca = chain_.cosAlpha(j), sa = chain_.sinAlpha(j);
+    Eigen::Matrix3d twist;
+    twist << 1.0, 0.0, 0.0,
+             0.0, ca, -sa,
+             0.0, sa, ca;
+    const Eigen::Vector3d centre = Eigen::Vector3d(chain_.joint(j).a, 0.0, 0.0) + twist * link.centreOfMass;
+    JointFrameInertia inertia;
+    inertia.mass = link.mass;
+    inertia.firstMoment = link.mass * centre;
+    inertia.rotational = twist * link.inertia * twist.transpose() +
+                         link.mass * (centre.squaredNorm() * Eigen::Matrix3d::Identity() - centre * centre.transpose());
+    const Eigen::Matrix3d momentCross = skew(inertia.firstMoment);
+    inertia.spatial.topLeftCorner<3, 3>() = inertia.rotational;
+    inertia.spatial.topRightCorner<3, 3>() = momentCross;
+    inertia.spatial.bottomLeftCorner<3, 3>() = -momentCross;
+    inertia.spatial.bottomRightCorner<3, 3>() = link.mass * Eigen::Matrix3d::Identity();
+    jointFrameInertias_.push_back(inertia);
+  }
 
   // A joint that moves neither mass nor inertia makes M singular everywhere; test one configuration.
   const Vector middle = 0.5 * (chain_.lowerLimits() + chain_.upperLimits());
@@ -475,9 +681,10 @@ void SerialChainDynamics::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, C
   checkJointVector(qd, "qd");
   checkJointVector(torque, "torque");
   checkData(*this, data);
-  // The articulated-body algorithm: O(n), and neither M nor the matrix N, which the plant never needs. It measured
-  // faster than M (CRBA) + bias (RNEA at q̈ = 0) + Cholesky on every chain of 2–7 joints, and both far faster than
-  // computeTerms + Cholesky (docs/serial_chains.md, "Speed").
+  // M (composite rigid bodies) + bias (RNEA at q̈ = 0) + Cholesky, all in joint frames, without the matrix N, which
+  // the plant never needs. In the base frame the articulated-body algorithm had measured faster; in joint frames
+  // its articulated inertias need a full 6×6 transform per joint where the composites are rigid bodies (10
+  // numbers), and M + bias + Cholesky measured faster on every chain of 2–7 joints (docs/serial_chains.md, "Speed").
   if (!computeForwardDynamicsAba(*this, threadWorkspace(*this), q, qd, torque, data.acceleration))
     throw InputError(name_ + ": the mass matrix is not positive definite at this q");
 }
@@ -545,45 +752,70 @@ void computeMassCoriolisGravity(const SerialChainDynamics& model, SerialChainDat
   fillGravity(model, data, gravity);
 }
 
+void computeJointFrameMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                             ConstVectorRef qd) {
+  const KinematicChain& chain = model.chain();
+  const int n = chain.dof();
+  const auto count = static_cast<std::size_t>(n);
+  SerialChainData::JointFrames& frames = data.jointFrames;
+  SerialChainData::JointFrames::Key& key = frames.key;
+  updateJointTransforms(model, data, q);
+  const bool sameQd = sameBitsElseStore(key.qd.data(), qd.data(), count);
+  if (key.velocity && sameQd) return;
+  // v_j = ^jX_{j−1} v_{j−1} + S_j q̇_j.
+  Spatial velocity;
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    velocity = motionToChild(frames.transforms[index], velocity);
+    axisComponent(velocity, revolute(chain.joint(j))) += qd[j];
+    frames.velocities[index] = velocity;
+  }
+  key.velocity = true;
+}
+
 void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque) {
-  computeChainMotion(model, data, q, qd, true);
-  newtonEulerPasses(model, data, qd, qdd.data(), torque);
+  computeJointFrameMotion(model, data, q, qd);
+  jointFrameNewtonEuler(model, data, qd, qdd.data(), torque.data());
 }
 
 void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                             ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, VectorRef torque) {
   const int n = model.dof();
-  computeChainMotion(model, data, q, qd, true);  // S_j, v_j, Ṡ_j = v_j × S_j (actual velocity)
+  const KinematicChain& chain = model.chain();
+  computeJointFrameMotion(model, data, q, qd);  // v_j, the actual velocity
   // N q̇_r = Σ_i J_iᵀ (Y_i J̇_i q̇_r + B_i J_i q̇_r) (Echeandia & Wensing 2021; thesis E1), with J_i q̇_r = w_i the
-  // reference velocity of body i and J̇_i q̇_r = Σ_{k ≤ i} Ṡ_k q̇_r,k. Body i then carries
+  // reference velocity of body i and J̇_i q̇_r = Σ_{k ≤ i} Ṡ_k q̇_r,k, Ṡ_k = v_k × S_k. Body i then carries
   // f_i = Y_i a_i + B_i w_i, a_i = J_i q̈_r + J̇_i q̇_r − [0; g] (G as for the RNEA), and
-  // B_i w = ½ (v ×* Y w − Y (v × w) + w ×* Y v). With w = v this is the RNEA's f_i (B_i v = v ×* Y v).
-  SpatialVector referenceVelocity = SpatialVector::Zero();
-  SpatialVector referenceAcceleration = SpatialVector::Zero();
-  referenceAcceleration.tail<3>() = -model.activeGravity();
+  // B_i w = ½ (v ×* Y w − Y (v × w) + w ×* Y v). With w = v this is the RNEA's f_i (B_i v = v ×* Y v). Every term
+  // is a spatial vector, so the recursion runs in the joint frames as the RNEA does.
+  SerialChainData::JointFrames& frames = data.jointFrames;
+  const std::vector<JointFrameInertia>& inertias = model.jointFrameInertias();
+  Spatial referenceVelocity, referenceAcceleration;
+  referenceAcceleration.linear = -model.activeGravity();
   for (int j = 0; j < n; ++j) {
     const auto index = static_cast<std::size_t>(j);
-    referenceVelocity += data.axes[index] * qdr[j];
-    referenceAcceleration += data.axisRates[index] * qdr[j] + data.axes[index] * qddr[j];
-    const SpatialMatrix& inertia = data.inertias[index];
-    const SpatialVector& velocity = data.velocities[index];
-    const SpatialVector referenceMomentum = inertia * referenceVelocity;
-    const SpatialVector momentum = inertia * velocity;
-    const SpatialVector velocityCross = motionCrossProduct(velocity, referenceVelocity);
-    SpatialVector coriolis = forceCrossProduct(velocity, referenceMomentum);
-    coriolis.noalias() -= inertia * velocityCross;
-    coriolis += forceCrossProduct(referenceVelocity, momentum);
-    data.forces[index].noalias() = inertia * referenceAcceleration;
-    data.forces[index] += 0.5 * coriolis;
+    const bool isRevolute = revolute(chain.joint(j));
+    const JointTransform& t = frames.transforms[index];
+    const Spatial& velocity = frames.velocities[index];
+    const JointFrameInertia& inertia = inertias[index];
+    referenceVelocity = motionToChild(t, referenceVelocity);
+    axisComponent(referenceVelocity, isRevolute) += qdr[j];
+    referenceAcceleration = motionToChild(t, referenceAcceleration) + crossAxis(velocity, isRevolute, qdr[j]);
+    axisComponent(referenceAcceleration, isRevolute) += qddr[j];
+    const Spatial coriolis = forceCross(velocity, inertiaTimes(inertia, referenceVelocity)) -
+                             inertiaTimes(inertia, motionCross(velocity, referenceVelocity)) +
+                             forceCross(referenceVelocity, inertiaTimes(inertia, velocity));
+    const Spatial inertial = inertiaTimes(inertia, referenceAcceleration);
+    frames.forces[index] = {inertial.angular + 0.5 * coriolis.angular, inertial.linear + 0.5 * coriolis.linear};
   }
   const SerialChainInertialParameters& p = model.parameters();
   for (int j = n - 1; j >= 0; --j) {
     const auto index = static_cast<std::size_t>(j);
-    if (j + 1 < n) data.forces[index] += data.forces[index + 1];
-    torque[j] = data.axes[index].dot(data.forces[index]);
+    torque[j] = axisComponent(frames.forces[index], revolute(chain.joint(j)));
     if (p.armature.size() > 0) torque[j] += p.armature[j] * qddr[j];  // the armature's M_jj q̈_r,j
     torque[j] += jointFriction(p, j, qd[j]);                             // F(q̇) at the actual rate (2.53)
+    if (j > 0) frames.forces[index - 1] += forceToParent(frames.transforms[index], frames.forces[index]);
   }
 }
 
@@ -634,14 +866,129 @@ bool computeForwardDynamicsAba(const SerialChainDynamics& model, SerialChainData
   return true;
 }
 
+void computeJointFrameMassMatrix(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                 ConstVectorRef qd, MatrixRef mass) {
+  const int n = model.dof();
+  const KinematicChain& chain = model.chain();
+  computeJointFrameMotion(model, data, q, qd);
+  SerialChainData::JointFrames& frames = data.jointFrames;
+  const std::vector<JointFrameInertia>& inertias = model.jointFrameInertias();
+  const Vector& armature = model.parameters().armature;
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    frames.compositeMass[index] = inertias[index].mass;
+    frames.compositeMoment[index] = inertias[index].firstMoment;
+    frames.compositeRotational[index] = inertias[index].rotational;
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    const bool isRevolute = revolute(chain.joint(j));
+    const double m = frames.compositeMass[index];
+    const Eigen::Vector3d& h = frames.compositeMoment[index];
+    // F = Yc_j S_j: [Ī e_z; −h × e_z] (revolute), [h × e_z; m e_z] (prismatic); then M_ij = S_iᵀ ^iX_j* F.
+    Spatial force;
+    if (isRevolute) {
+      force.angular = frames.compositeRotational[index].col(2);
+      force.linear = crossZ(h, -1.0);
+    } else {
+      force.angular = crossZ(h, 1.0);
+      force.linear = Eigen::Vector3d(0.0, 0.0, m);
+    }
+    mass(j, j) = axisComponent(force, isRevolute) + (armature.size() > 0 ? armature[j] : 0.0);
+    for (int i = j - 1; i >= 0; --i) {
+      force = forceToParent(frames.transforms[static_cast<std::size_t>(i) + 1], force);
+      mass(i, j) = mass(j, i) = axisComponent(force, revolute(chain.joint(i)));
+    }
+    if (j == 0) break;
+    // The composite moved into J_{j−1} as a rigid body: h' = E h + m p, Ī' = E Ī Eᵀ + (m|p|² + 2 p·E h) 1 − m p pᵀ
+    // − p (E h)ᵀ − (E h) pᵀ (the parallel-axis theorem from J_j's origin to J_{j−1}'s).
+    const JointTransform& t = frames.transforms[index];
+    const Eigen::Matrix3d rotation = rotationMatrix(t);
+    const Eigen::Vector3d& p = t.translation;
+    const Eigen::Vector3d rotatedMoment = rotateToParent(t, h);
+    Eigen::Matrix3d rotational = rotation * frames.compositeRotational[index] * rotation.transpose();
+    rotational.diagonal().array() += m * p.squaredNorm() + 2.0 * p.dot(rotatedMoment);
+    rotational.noalias() -= (m * p + rotatedMoment) * p.transpose();
+    rotational.noalias() -= p * rotatedMoment.transpose();
+    frames.compositeMass[index - 1] += m;
+    frames.compositeMoment[index - 1] += rotatedMoment + m * p;
+    frames.compositeRotational[index - 1] += rotational;
+  }
+}
+
 void computeMassMatrixAndBias(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                               ConstVectorRef qd, MatrixRef mass, VectorRef bias) {
-  // One pass of frames, axes, inertias and velocities serves both: the CRBA needs no velocity, the RNEA at q̈ = 0
-  // no composite.
-  computeChainMotion(model, data, q, qd, true);
-  accumulateComposites(data, model.dof(), false);
-  fillMassMatrix(model, data, mass);
-  newtonEulerPasses(model, data, qd, nullptr, bias);
+  // M by the CRBA (base frame) and the bias by the joint-frame RNEA at q̈ = 0: the alternative to the ABA that
+  // forwardDynamics was measured against.
+  computeMassMatrix(model, data, q, mass);
+  computeJointFrameMotion(model, data, q, qd);
+  jointFrameNewtonEuler(model, data, qd, nullptr, bias.data());
+}
+
+void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                       ConstVectorRef qd, ConstVectorRef qdd, MatrixRef byPosition,
+                                       MatrixRef byVelocity) {
+  const int n = model.dof();
+  const KinematicChain& chain = model.chain();
+  computeJointFrameMotion(model, data, q, qd);
+  const bool wantPosition = byPosition.size() > 0, wantVelocity = byVelocity.size() > 0;
+  // The primal pass at q̈ (a_j and the transmitted forces F_j) is needed by ∂/∂q only.
+  if (wantPosition) jointFrameNewtonEuler(model, data, qd, qdd.data(), nullptr);
+  SerialChainData::JointFrames& frames = data.jointFrames;
+  const std::vector<JointFrameInertia>& inertias = model.jointFrameInertias();
+  std::vector<Spatial>& tangentForces = frames.tangentForces;
+  enum class Direction { position, velocity };
+  // One tangent recursion: d(·) = ∂(·)/∂x_k for x = q or q̇, into column k of `out`. Bodies before k do not move
+  // with x_k. At body k (RBDA §5.3, ∂ ^kX_{k−1}/∂q_k = −S_k × ^kX_{k−1}):
+  //   ∂/∂q_k: dv_k = −S_k × v_k, da_k = −S_k × (a_k − v_k × S_k q̇_k) + dv_k × S_k q̇_k;
+  //   ∂/∂q̇_k: dv_k = S_k, da_k = v_k × S_k;
+  // beyond k, dv_j = ^jX_{j−1} dv_{j−1}, da_j = ^jX_{j−1} da_{j−1} + dv_j × S_j q̇_j; each body's
+  // df_j = Y_j da_j + dv_j ×* Y_j v_j + v_j ×* Y_j dv_j. Backward, dF_{j−1} = ^{j−1}X_j* dF_j + df_{j−1}, and for
+  // ∂/∂q_k the transform of F_k itself changes: dF_{k−1} gains ^{k−1}X_k* (S_k ×* F_k). dτ_j = S_jᵀ dF_j.
+  auto tangent = [&](Direction direction, int k, MatrixRef out) {
+    Spatial velocity, accel;
+    for (int j = k; j < n; ++j) {
+      const auto index = static_cast<std::size_t>(j);
+      const bool isRevolute = revolute(chain.joint(j));
+      const Spatial& v = frames.velocities[index];
+      if (j == k) {
+        if (direction == Direction::position) {
+          velocity = crossAxis(v, isRevolute, 1.0);
+          accel = crossAxis(frames.accelerations[index] - crossAxis(v, isRevolute, qd[j]), isRevolute, 1.0) +
+                  crossAxis(velocity, isRevolute, qd[j]);
+        } else {
+          axisComponent(velocity, isRevolute) = 1.0;
+          accel = crossAxis(v, isRevolute, 1.0);
+        }
+      } else {
+        const JointTransform& t = frames.transforms[index];
+        velocity = motionToChild(t, velocity);
+        accel = motionToChild(t, accel) + crossAxis(velocity, isRevolute, qd[j]);
+      }
+      tangentForces[index] = inertiaTimes(inertias[index], accel) +
+                             forceCross(velocity, inertiaTimes(inertias[index], v)) +
+                             forceCross(v, inertiaTimes(inertias[index], velocity));
+    }
+    Spatial carried;
+    for (int j = n - 1; j >= 0; --j) {
+      const auto index = static_cast<std::size_t>(j);
+      if (j + 1 < n) {
+        if (direction == Direction::position && j + 1 == k)
+          carried += axisCrossForce(revolute(chain.joint(k)), frames.forces[index + 1]);
+        carried = forceToParent(frames.transforms[index + 1], carried);
+      }
+      if (j >= k) carried += tangentForces[index];
+      out(j, k) = axisComponent(carried, revolute(chain.joint(j)));
+    }
+  };
+  const SerialChainInertialParameters& p = model.parameters();
+  for (int k = 0; k < n; ++k) {
+    if (wantPosition) tangent(Direction::position, k, byPosition);
+    if (wantVelocity) {
+      tangent(Direction::velocity, k, byVelocity);
+      if (p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
+    }
+  }
 }
 
 }  // namespace armlab

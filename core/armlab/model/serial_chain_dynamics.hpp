@@ -4,8 +4,10 @@
 //
 //   M(q) q̈ + N(q, q̇) q̇ + G(q) + F(q̇) = τ,   F = v q̇ + p sgn(q̇)  (thesis C2), M including a reflected rotor inertia
 //
-// Algorithms (Featherstone, "Rigid Body Dynamics Algorithms", 2008; spatial vectors [ω; v_O] in the base frame, v_O
-// the velocity of the body point at the base origin):
+// Algorithms (Featherstone, "Rigid Body Dynamics Algorithms", 2008). The terms M, N, G and the regressor use spatial
+// vectors [ω; v_O] in the base frame, v_O the velocity of the body point at the base origin; the recursions that the
+// integrator loop calls (RNEA, reference torque, ABA) and the derivatives of the inverse dynamics work in joint
+// frames, where each body's inertia is constant and each transform is one rotation and one translation:
 // - M: composite rigid bodies, M_jk = S_jᵀ Yc_max(j,k) S_k with Yc_i the inertia of bodies i..n (CRBA);
 // - N: thesis E1 requires Ṁ − 2N skew. We build N from the Christoffel symbols without differentiating M, as in
 //   Echeandia & Wensing, "Numerical methods to compute the Coriolis matrix and Christoffel symbols for rigid-body
@@ -58,8 +60,20 @@ struct SerialChainInertialParameters {
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);  ///< gravitational acceleration, base frame (m/s²)
 };
 
+/// Link j's inertia in its joint frame J_j: DH frame j turned by θ_j about z_j and moved by d_j along it, so that
+/// joint j turns or slides about J_j's z axis through its origin (the frame of the modified DH convention). Link j is
+/// rigidly fixed in J_j (DH frame j+1 = J_j Tx(a_j) Rx(α_j)), so these are constants of the model: the joint-frame
+/// recursions below never rotate an inertia into the base frame.
+struct JointFrameInertia {
+  double mass = 0.0;
+  Eigen::Vector3d firstMoment = Eigen::Vector3d::Zero();  ///< h = m c, c the centre of mass in J_j (kg·m)
+  Eigen::Matrix3d rotational = Eigen::Matrix3d::Zero();   ///< Ī about J_j's origin, J_j's axes (kg·m²)
+  SpatialMatrix spatial = SpatialMatrix::Zero();          ///< [[Ī, h×], [−h×, m 1]] (the ABA's starting IA_j)
+};
+
 /// Scratch and intermediate results of the algorithms below, for one chain of `dof` joints. Bodies and joints are
-/// indexed 0..n−1 (joint j moves body j; body j is DH link j+1). All spatial quantities are in the base frame.
+/// indexed 0..n−1 (joint j moves body j; body j is DH link j+1). Spatial quantities are in the base frame except
+/// those of `jointFrames`.
 struct SerialChainData {
   explicit SerialChainData(const KinematicChain& chain);
   int dof = 0;
@@ -67,8 +81,8 @@ struct SerialChainData {
   std::vector<SpatialVector> axes;              ///< S_j: motion of body j per unit q̇_j
   std::vector<SpatialVector> axisRates;         ///< Ṡ_j = v_j × S_j
   std::vector<SpatialVector> velocities;        ///< v_j
-  std::vector<SpatialVector> accelerations;     ///< a_j (RNEA, with the base accelerating by −g)
-  std::vector<SpatialVector> forces;            ///< f_j: force transmitted by joint j (RNEA)
+  std::vector<SpatialVector> accelerations;     ///< c_j = Ṡ_j q̇_j (ABA)
+  std::vector<SpatialVector> forces;            ///< pA_j: articulated bias forces (ABA)
   std::vector<SpatialMatrix> inertias;          ///< Y_j about the base origin
   std::vector<SpatialMatrix> compositeInertias; ///< Yc_j = Σ_{i ≥ j} Y_i
   std::vector<SpatialMatrix> compositeCoriolis; ///< Bc_j = Σ_{i ≥ j} B_i
@@ -88,6 +102,37 @@ struct SerialChainData {
     std::vector<double> q, qd;    ///< n each
     std::vector<double> links;    ///< per link: mass, centre of mass (3), inertia (9) (13 n)
   } motionKey;
+  /// The joint-frame pass (computeJointFrameMotion) of the RNEA, the reference-torque recursion, the ABA and the
+  /// inverse-dynamics derivatives: every quantity of body j in its joint frame J_j (Featherstone RBDA ch. 5 and 7,
+  /// spatial vectors [ω; v] at J_j's origin as two 3-vectors). J_{−1} is DH frame 0.
+  struct JointFrames {
+    /// From J_{j−1} to J_j: the rotation E_j = Rx(α_{j−1}) Rz(θ_j) (J_j's axes in J_{j−1}) as its two elementary
+    /// rotations, and J_j's origin in J_{j−1}, p_j = (a_{j−1}, −sin α_{j−1} d_j, cos α_{j−1} d_j).
+    struct Transform {
+      double cosTheta = 1.0, sinTheta = 0.0, cosAlpha = 1.0, sinAlpha = 0.0;
+      Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+    };
+    /// A spatial vector: [ω; v] (motion) or [n; f] (force).
+    struct Spatial {
+      Eigen::Vector3d angular = Eigen::Vector3d::Zero(), linear = Eigen::Vector3d::Zero();
+    };
+    std::vector<Transform> transforms;
+    std::vector<Spatial> velocities;       ///< v_j in J_j
+    std::vector<Spatial> accelerations;    ///< a_j (RNEA; the base accelerating by −g), c_j = v_j × S_j q̇_j (ABA)
+    std::vector<Spatial> forces;           ///< f_j, after the backward pass the force joint j transmits; pA_j (ABA)
+    std::vector<Spatial> tangentForces;    ///< scratch of the derivatives
+    std::vector<SpatialMatrix> articulated;  ///< IA_j (ABA)
+    /// Composite rigid body of links j..n−1 in J_j (joint-frame CRBA): mass, first moment, inertia about J_j's origin.
+    std::vector<double> compositeMass;
+    std::vector<Eigen::Vector3d> compositeMoment;
+    std::vector<Eigen::Matrix3d> compositeRotational;
+    /// As MotionKey: the bits the transforms (DH table, q) and the velocities (also q̇) were computed from.
+    struct Key {
+      bool transforms = false;
+      bool velocity = false;
+      std::vector<double> chain, q, qd;
+    } key;
+  } jointFrames;
 };
 
 class SerialChainDynamics final : public DynamicsModel {
@@ -130,6 +175,8 @@ class SerialChainDynamics final : public DynamicsModel {
   bool gravityOn() const { return gravityOn_; }
   /// g when gravity is on, zero otherwise (base frame, m/s²).
   const Eigen::Vector3d& activeGravity() const { return activeGravity_; }
+  /// Link j's inertia in joint frame J_j (JointFrameInertia), derived once from parameters().links.
+  const std::vector<JointFrameInertia>& jointFrameInertias() const { return jointFrameInertias_; }
   /// Throws InputError unless `values` has dof() finite entries; `what` names it in the message.
   void checkJointVector(ConstVectorRef values, const char* what) const;
 
@@ -139,6 +186,7 @@ class SerialChainDynamics final : public DynamicsModel {
   SerialChainInertialParameters parameters_;
   bool gravityOn_ = true;
   Eigen::Vector3d activeGravity_ = Eigen::Vector3d::Zero();
+  std::vector<JointFrameInertia> jointFrameInertias_;
 };
 
 // Algorithms on (model, data, arguments), style.md §2. None checks its arguments: the model's methods do.
@@ -174,8 +222,26 @@ bool computeForwardDynamicsAba(const SerialChainDynamics& model, SerialChainData
 /// recursion with the reference motion (q̇_r, q̈_r) and the actual velocity (the sliding-mode law's (2.53)).
 void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                             ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, VectorRef torque);
-/// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm.
+/// M(q) by composite rigid bodies in joint frames (each composite handed to the parent as a rigid body: mass, first
+/// moment, 3×3 inertia) into `mass`; the same matrix as computeMassMatrix up to rounding, on the joint-frame pass
+/// (the EKF's Jacobian uses it beside the derivatives below).
+void computeJointFrameMassMatrix(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                 ConstVectorRef qd, MatrixRef mass);
+/// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm, in joint frames.
 void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque);
+/// The joint frames' transforms at q and the body velocities at q̇ (SerialChainData::JointFrames), each part
+/// skipped when `data` holds it for the same bits: the plant's ABA after the controller's RNEA at the same (q, q̇)
+/// reuses the whole pass, whatever its links (the inertias are each model's constants, JointFrameInertia).
+void computeJointFrameMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                             ConstVectorRef qd);
+/// The derivatives of the inverse dynamics τ(q, q̇, q̈) = M q̈ + N q̇ + G + F: ∂τ/∂q into `byPosition` and
+/// ∂τ/∂q̇ (= 2N + V for the Christoffel N, V the viscous slopes; the Coulomb term's derivative, zero but at
+/// q̇_j = 0, is left out) into `byVelocity`, each n×n (either may be skipped by passing a 0×0 matrix). Exact:
+/// forward-mode differentiation of the joint-frame RNEA, one tangent recursion per joint (∂E_j/∂q_j is a cross
+/// product with the joint axis, RBDA §5.3), O(n²) 6-vector operations in all.
+void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                       ConstVectorRef qd, ConstVectorRef qdd, MatrixRef byPosition,
+                                       MatrixRef byVelocity);
 
 }  // namespace armlab
