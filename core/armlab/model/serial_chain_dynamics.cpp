@@ -414,39 +414,13 @@ ARMLAB_ALWAYS_INLINE double axisComponent(const Spatial& x, bool isRevolute) {
   return isRevolute ? x.angular[2] : x.linear[2];
 }
 
-// E as a matrix (for the ABA's 6×6 inertias).
+// E as a matrix (for the composites' 3×3 inertias).
 Eigen::Matrix3d rotationMatrix(const JointTransform& t) {
   Eigen::Matrix3d e;
   e << t.cosTheta, -t.sinTheta, 0.0,
        t.cosAlpha * t.sinTheta, t.cosAlpha * t.cosTheta, -t.sinAlpha,
        t.sinAlpha * t.sinTheta, t.sinAlpha * t.cosTheta, t.cosAlpha;
   return e;
-}
-
-// IA_{j−1} += ^{j−1}X_j* Ia ^jX_{j−1} for a symmetric Ia = [[A, B], [Bᵀ, C]] of J_j: rotated into J_{j−1}'s axes
-// (A' = E A Eᵀ, B' = E B Eᵀ, C' = E C Eᵀ), then moved from J_j's origin to J_{j−1}'s (P = p×): C'' = C',
-// B'' = B' + P C', A'' = A' − B'' P + P B'ᵀ (RBDA §2.13, the force transform applied on both sides).
-void addInertiaToParent(const JointTransform& t, const SpatialMatrix& ia, SpatialMatrix& parent) {
-  const Eigen::Matrix3d rotation = rotationMatrix(t);
-  const Eigen::Matrix3d a = rotation * ia.topLeftCorner<3, 3>() * rotation.transpose();
-  const Eigen::Matrix3d b = rotation * ia.topRightCorner<3, 3>() * rotation.transpose();
-  const Eigen::Matrix3d c = rotation * ia.bottomRightCorner<3, 3>() * rotation.transpose();
-  const Eigen::Matrix3d cross = skew(t.translation);
-  const Eigen::Matrix3d shiftedB = b + cross * c;
-  parent.topLeftCorner<3, 3>() += a - shiftedB * cross + cross * b.transpose();
-  parent.topRightCorner<3, 3>() += shiftedB;
-  parent.bottomLeftCorner<3, 3>() += shiftedB.transpose();
-  parent.bottomRightCorner<3, 3>() += c;
-}
-
-// M m for a 6×6 M and a spatial vector.
-Spatial times(const SpatialMatrix& matrix, const Spatial& m) {
-  Spatial result;
-  result.angular.noalias() = matrix.topLeftCorner<3, 3>() * m.angular;
-  result.angular.noalias() += matrix.topRightCorner<3, 3>() * m.linear;
-  result.linear.noalias() = matrix.bottomLeftCorner<3, 3>() * m.angular;
-  result.linear.noalias() += matrix.bottomRightCorner<3, 3>() * m.linear;
-  return result;
 }
 
 // The RNEA's two passes in joint frames on the velocities of computeJointFrameMotion; `qdd` null means q̈ = 0 (the
@@ -505,7 +479,6 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   for (auto* field : {&jointFrames.velocities, &jointFrames.accelerations, &jointFrames.forces,
                       &jointFrames.tangentForces})
     field->resize(n);
-  jointFrames.articulated.resize(n, SpatialMatrix::Zero());
   jointFrames.compositeMass.resize(n, 0.0);
   jointFrames.compositeMoment.resize(n, Eigen::Vector3d::Zero());
   jointFrames.compositeRotational.resize(n, Eigen::Matrix3d::Zero());
@@ -560,11 +533,6 @@ SerialChainDynamics::SerialChainDynamics(std::string name, KinematicChain chain,
     inertia.firstMoment = link.mass * centre;
     inertia.rotational = twist * link.inertia * twist.transpose() +
                          link.mass * (centre.squaredNorm() * Eigen::Matrix3d::Identity() - centre * centre.transpose());
-    const Eigen::Matrix3d momentCross = skew(inertia.firstMoment);
-    inertia.spatial.topLeftCorner<3, 3>() = inertia.rotational;
-    inertia.spatial.topRightCorner<3, 3>() = momentCross;
-    inertia.spatial.bottomLeftCorner<3, 3>() = -momentCross;
-    inertia.spatial.bottomRightCorner<3, 3>() = link.mass * Eigen::Matrix3d::Identity();
     jointFrameInertias_.push_back(inertia);
   }
 
@@ -681,10 +649,10 @@ void SerialChainDynamics::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, C
   checkJointVector(qd, "qd");
   checkJointVector(torque, "torque");
   checkData(*this, data);
-  // M (composite rigid bodies) + bias (RNEA at q̈ = 0) + Cholesky, all in joint frames, without the matrix N, which
-  // the plant never needs. In the base frame the articulated-body algorithm had measured faster; in joint frames
-  // its articulated inertias need a full 6×6 transform per joint where the composites are rigid bodies (10
-  // numbers), and M + bias + Cholesky measured faster on every chain of 2–7 joints (docs/serial_chains.md, "Speed").
+  // The articulated-body algorithm in the base frame: O(n), and neither M nor the matrix N, which the plant never
+  // needs. It measured faster than M (CRBA) + bias (RNEA at q̈ = 0) + Cholesky on every chain of 2–7 joints, and than
+  // the ABA or M + bias + Cholesky in joint frames, where the articulated inertias need a full 6×6 transform per
+  // joint (docs/serial_chains.md, "Speed").
   if (!computeForwardDynamicsAba(*this, threadWorkspace(*this), q, qd, torque, data.acceleration))
     throw InputError(name_ + ": the mass matrix is not positive definite at this q");
 }

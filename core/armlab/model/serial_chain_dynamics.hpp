@@ -68,7 +68,6 @@ struct JointFrameInertia {
   double mass = 0.0;
   Eigen::Vector3d firstMoment = Eigen::Vector3d::Zero();  ///< h = m c, c the centre of mass in J_j (kg·m)
   Eigen::Matrix3d rotational = Eigen::Matrix3d::Zero();   ///< Ī about J_j's origin, J_j's axes (kg·m²)
-  SpatialMatrix spatial = SpatialMatrix::Zero();          ///< [[Ī, h×], [−h×, m 1]] (the ABA's starting IA_j)
 };
 
 /// Scratch and intermediate results of the algorithms below, for one chain of `dof` joints. Bodies and joints are
@@ -118,10 +117,9 @@ struct SerialChainData {
     };
     std::vector<Transform> transforms;
     std::vector<Spatial> velocities;       ///< v_j in J_j
-    std::vector<Spatial> accelerations;    ///< a_j (RNEA; the base accelerating by −g), c_j = v_j × S_j q̇_j (ABA)
-    std::vector<Spatial> forces;           ///< f_j, after the backward pass the force joint j transmits; pA_j (ABA)
+    std::vector<Spatial> accelerations;    ///< a_j (RNEA; the base accelerating by −g)
+    std::vector<Spatial> forces;           ///< f_j, after the backward pass the force joint j transmits
     std::vector<Spatial> tangentForces;    ///< scratch of the derivatives
-    std::vector<SpatialMatrix> articulated;  ///< IA_j (ABA)
     /// Composite rigid body of links j..n−1 in J_j (joint-frame CRBA): mass, first moment, inertia about J_j's origin.
     std::vector<double> compositeMass;
     std::vector<Eigen::Vector3d> compositeMoment;
@@ -231,8 +229,9 @@ void computeJointFrameMassMatrix(const SerialChainDynamics& model, SerialChainDa
 void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                 ConstVectorRef qd, ConstVectorRef qdd, VectorRef torque);
 /// The joint frames' transforms at q and the body velocities at q̇ (SerialChainData::JointFrames), each part
-/// skipped when `data` holds it for the same bits: the plant's ABA after the controller's RNEA at the same (q, q̇)
-/// reuses the whole pass, whatever its links (the inertias are each model's constants, JointFrameInertia).
+/// skipped when `data` holds it for the same bits: a second model's RNEA or reference torque at the same (q, q̇)
+/// reuses the whole pass, whatever its links (the inertias are each model's constants, JointFrameInertia). The
+/// base-frame pass (computeMassMatrix, the terms, the ABA) takes its sines and cosines from these transforms.
 void computeJointFrameMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                              ConstVectorRef qd);
 /// The derivatives of the inverse dynamics τ(q, q̇, q̈) = M q̈ + N q̇ + G + F: ∂τ/∂q into `byPosition` and
