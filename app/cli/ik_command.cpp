@@ -239,9 +239,9 @@ int runPointIk(const IkArguments& parsed, const KinematicChain& chain) {
 
 /// Runs one closed-loop IK scenario (from --scenario FILE or from the trajectory options) and prints it.
 int runIkScenario(const IkScenario& scenario, const KinematicChain& chain, const IkArguments& parsed) {
-  const IkRunSetup setup = resolveIkScenario(scenario, chain);  // the reference's description and the options
+  const IkRunSetup setup = resolveIkScenario(scenario, chain);
   const ClosedLoopOptions& options = setup.options;
-  const IkPresetResult result = armlab::runIkScenario(scenario);  // the same run the workbench's IK tab makes
+  const IkPresetResult result = runResolvedIkScenario(chain, setup);  // the same run the workbench's IK tab makes
   const ClosedLoopRun& run = result.runs.front().run;
   const std::string method = result.runs.front().label;
   const std::vector<std::pair<std::string, double>>& figures = result.figures;

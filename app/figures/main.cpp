@@ -7,6 +7,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QFileInfo>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -179,14 +180,15 @@ int drawScenarioCharts(const armlab::Scenario& scenario, const QString& outDir, 
   const int dof = first.dof();
   armlab::widgets::LegendStrip legend(legendEntries);
   for (int j = 0; j < std::min(dof, static_cast<int>(thesisFigures.size())); ++j) {
-    const QList<QWidget*> link{views[j], views[dof + j], views[2 * dof + j]};
-    for (QWidget* view : link) static_cast<armlab::widgets::TimeSeriesChart*>(view)->chart()->legend()->hide();
+    const std::array<armlab::widgets::TimeSeriesChart*, 3> stacked{charts[j].get(), charts[dof + j].get(), charts[2 * dof + j].get()};
+    const QList<QWidget*> link(stacked.begin(), stacked.end());
+    for (auto* chart : stacked) chart->chart()->legend()->hide();
     for (const QString& format : formats) {
       const QString path = out.filePath(QStringLiteral("figure_%1.%2").arg(QString(thesisFigures[j]).replace('.', '_'), format));
       armlab::widgets::exportGrid(link, 1, QSize(size.width(), size.height() * 4 / 5), path, format == "png" ? dpi : 96.0, &legend);
       std::cout << "wrote " << path.toStdString() << '\n';
     }
-    for (QWidget* view : link) static_cast<armlab::widgets::TimeSeriesChart*>(view)->chart()->legend()->show();
+    for (auto* chart : stacked) chart->chart()->legend()->show();
   }
   if (allPagesPdf) {
     armlab::widgets::exportPdfPages(views, out.filePath("charts.pdf"), {QSize(800, 500), 96.0});

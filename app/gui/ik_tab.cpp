@@ -218,17 +218,21 @@ bool IkTab::runScenarioText(const QString& json, QString* error) {
     if (error) *error = tr("a run is still going");
     return false;
   }
-  IkScenario scenario;
+  // Parsed and resolved here, so a bad key or a trajectory that does not fit the model is reported before anything
+  // runs; the worker runs the resolved setup (shared: the job must be copyable, the reference is not).
+  std::shared_ptr<IkRunSetup> setup;
+  std::optional<KinematicChain> chain;
   try {
-    scenario = parseIkScenario(json.toStdString());
-    resolveIkScenario(scenario, makeKinematicModel(scenario.model));  // the trajectory must fit the model
+    const IkScenario scenario = parseIkScenario(json.toStdString());
+    chain = makeKinematicModel(scenario.model);
+    setup = std::make_shared<IkRunSetup>(resolveIkScenario(scenario, *chain));
   } catch (const std::exception& e) {
     if (error) *error = QString::fromUtf8(e.what());
     status_->setText(tr("Scenario not run: %1").arg(QString::fromUtf8(e.what())));
     return false;
   }
-  startRun(tr("the scenario (%1 on %2)").arg(QString::fromUtf8(toString(scenario.options.method)), QString::fromStdString(scenario.model)),
-           [scenario] { return runIkScenario(scenario); });
+  startRun(tr("the scenario (%1 on %2)").arg(QString::fromUtf8(toString(setup->options.method)), QString::fromStdString(chain->name())),
+           [chain = *chain, setup] { return runResolvedIkScenario(chain, *setup); });
   return true;
 }
 
@@ -284,15 +288,8 @@ QDialog* IkTab::scenarioEditor() {
 
   const auto fillTemplate = [model, method, text, message] {
     try {
-      IkScenario scenario = ikScenarioTemplate(model->currentData().toString().toStdString());
-      const ClosedLoopMethod chosen = closedLoopMethodFromString(method->currentData().toString().toStdString());
-      // The SMC-type loops are stiff (C6: RK4 at ≈ 5 µs); the first-order ones run at 1 ms.
-      const bool stiff = chosen == ClosedLoopMethod::smc_pd || chosen == ClosedLoopMethod::novakovic;
-      if (stiff != (scenario.options.method == ClosedLoopMethod::smc_pd || scenario.options.method == ClosedLoopMethod::novakovic)) {
-        scenario.options.step = stiff ? 5e-6 : 1e-3;
-        scenario.options.recordInterval = 1e-3;
-      }
-      scenario.options.method = chosen;
+      const IkScenario scenario = ikScenarioTemplate(model->currentData().toString().toStdString(),
+                                                     method->currentData().toString().toStdString());
       text->setPlainText(QString::fromStdString(serializeIkScenario(scenario)));
       message->clear();
     } catch (const std::exception& e) {

@@ -13,8 +13,11 @@ namespace {
 TEST(IkScenarioText, EveryTemplateAndMethodRoundTrips) {
   for (const std::string& model : kinematicModelNames())
     for (const std::string& method : closedLoopMethodNames()) {
-      IkScenario scenario = ikScenarioTemplate(model);
-      scenario.options.method = closedLoopMethodFromString(method);
+      const IkScenario scenario = ikScenarioTemplate(model, method);
+      EXPECT_EQ(toString(scenario.options.method), method);
+      // The step is the parser's for the method: the SMC-type loops' 5 µs (C6), 1 ms for the first-order ones.
+      const bool stiff = method == "smc_pd" || method == "novakovic";
+      EXPECT_EQ(scenario.options.step, stiff ? 5e-6 : 1e-3) << model << " " << method;
       const std::string text = serializeIkScenario(scenario);
       IkScenario back;
       ASSERT_NO_THROW(back = parseIkScenario(text)) << model << " " << method << "\n" << text;

@@ -64,37 +64,31 @@ std::string serializeIkScenario(const IkScenario& scenario) {
   return json.dump(2) + "\n";
 }
 
-IkScenario ikScenarioTemplate(const std::string& model) {
+IkScenario ikScenarioTemplate(const std::string& model, const std::string& method) {
   const KinematicChain chain = makeKinematicModel(model);  // throws InputError naming the known models
-  IkScenario scenario;
-  scenario.model = model;
-  ClosedLoopOptions& o = scenario.options;
+  // Only what makes the run; the parser supplies every other default (the SMC loops' 5 µs step, C6, among them).
+  OrderedJson json = {{"model", model}};
   if (model == "scara") {
-    o.method = ClosedLoopMethod::smc_pd;
-    scenario.trajectory = "scara_3_56";
-    o.step = 5e-6;  // C6: the SMC loop needs ≈ 5 µs with RK4
+    json["method"] = "smc_pd";
+    json["trajectory"] = {{"kind", "scara_3_56"}};
   } else if (chain.dof() == 2) {
-    o.method = ClosedLoopMethod::fuzzy_pd;
-    scenario.point = {-0.5, 0.8};
-    scenario.q0 = {0.5, 0.5};  // thesis C5: the start pose is not given (ik_presets.cpp)
-    o.step = 1e-3;
+    json["method"] = "fuzzy_pd";
+    json["trajectory"] = {{"kind", "point"}, {"point", {-0.5, 0.8}}};
+    json["q0"] = {0.5, 0.5};  // thesis C5: the start pose is not given (ik_presets.cpp)
   } else {
-    o.method = ClosedLoopMethod::dls;
-    scenario.q0.assign(static_cast<std::size_t>(chain.dof()), 0.0);
+    json["method"] = "dls";
     const Eigen::Vector3d target = forwardKinematics(chain, Vector::Constant(chain.dof(), 0.3)).translation();
-    scenario.point = {target.x(), target.y(), target.z()};
-    o.step = 1e-3;
+    json["trajectory"] = {{"kind", "point"}, {"point", {target.x(), target.y(), target.z()}}};
+    json["q0"] = std::vector<double>(static_cast<std::size_t>(chain.dof()), 0.0);
   }
-  o.recordInterval = std::max(1e-3, o.step);
-  return scenario;
+  if (!method.empty()) json["method"] = method;
+  return parseIkScenario(json.dump());
 }
 
-IkPresetResult runIkScenario(const IkScenario& scenario) {
-  const KinematicChain chain = makeKinematicModel(scenario.model);
-  const IkRunSetup setup = resolveIkScenario(scenario, chain);
+IkPresetResult runResolvedIkScenario(const KinematicChain& chain, const IkRunSetup& setup) {
   IkPresetResult result;
   result.name = "scenario";
-  result.model = scenario.model;
+  result.model = chain.name();
   const std::string method = toString(setup.options.method);
   result.description = method + " on " + chain.name() + ", " + setup.reference->description();
   result.runs.push_back({method, runClosedLoopIk(chain, *setup.reference, setup.q0, setup.options)});
@@ -105,6 +99,11 @@ IkPresetResult runIkScenario(const IkScenario& scenario) {
     result.figures.emplace_back(method + ".max_damping", run.maxDamping);
   }
   return result;
+}
+
+IkPresetResult runIkScenario(const IkScenario& scenario) {
+  const KinematicChain chain = makeKinematicModel(scenario.model);
+  return runResolvedIkScenario(chain, resolveIkScenario(scenario, chain));
 }
 
 }  // namespace armlab

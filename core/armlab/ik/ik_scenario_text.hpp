@@ -13,13 +13,16 @@ namespace armlab {
 /// identity on the options, tested).
 std::string serializeIkScenario(const IkScenario& scenario);
 
-/// A scenario to start from on `model` (kinematicModelNames()): the 2-link arms the §3.2.1 PD-fuzzy loop to
-/// (−0.5, 0.8) from q0 = (0.5, 0.5), the SCARA the §3.3.5 SMC+PD loop through the singular pass (3.56)–(3.58), any
-/// other chain DLS to the point forward kinematics gives at q = 0.3 rad on every joint, from q = 0.
-IkScenario ikScenarioTemplate(const std::string& model);
+/// A scenario to start from on `model` (kinematicModelNames()) with `method` (closedLoopMethodNames(); empty: the
+/// model's own): the 2-link arms go to (−0.5, 0.8) from q0 = (0.5, 0.5) (§3.2.1, PD-fuzzy), the SCARA along the
+/// singular pass (3.56)–(3.58) (§3.3.5, SMC+PD), any other chain to the point forward kinematics gives at q = 0.3 rad
+/// on every joint, from q = 0 (DLS). Every other key, the step included, is the parser's default for the method.
+IkScenario ikScenarioTemplate(const std::string& model, const std::string& method = {});
 
-/// Runs the scenario: one run labelled by its method, with the figures of appendRunFigures (and the damping range of
-/// the DLS maps). Throws InputError if the scenario does not fit its model.
+/// Runs a resolved scenario on its chain: one run labelled by its method, with the figures of appendRunFigures (and
+/// the damping range of the DLS maps).
+IkPresetResult runResolvedIkScenario(const KinematicChain& chain, const IkRunSetup& setup);
+/// Resolves the scenario on its model and runs it. Throws InputError if the scenario does not fit its model.
 IkPresetResult runIkScenario(const IkScenario& scenario);
 
 }  // namespace armlab
