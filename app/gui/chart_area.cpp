@@ -185,6 +185,7 @@ void ChartArea::rebuild(const QStringList& names, const std::vector<QColor>& col
       // The list may hold long entries (a 6-joint adaptive law's estimates): the cell's width does not follow them.
       picker->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
       picker->setMinimumContentsLength(10);
+      picker->setMinimumWidth(110);  // the policy's own minimum reserves an icon per character (about 290 px)
       picker->setCurrentIndex(picker->findData(static_cast<int>(signals_[static_cast<std::size_t>(q * dof + j)])));
       connect(picker, &QComboBox::activated, this, [this, q, j, picker] {
         const int data = picker->currentData().toInt();

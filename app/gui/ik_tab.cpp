@@ -171,6 +171,9 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   for (QComboBox* combo : {presets_, runs_, dragModel_, dragSolver_}) {
     combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
     combo->setMinimumContentsLength(combo == presets_ ? 10 : 6);
+    // The policy's own minimum reserves an icon's width per character (6 × (X + 20 px) ≈ 175 px), which still
+    // scrolled the tab at 1280 px: the layout's minimum is set here, and the combos grow with the row.
+    combo->setMinimumWidth(combo == presets_ ? 120 : 96);
   }
   connect(dragToggle_, &QCheckBox::toggled, this, &IkTab::setDragMode);
   // A new model or solver restarts drag mode with it.

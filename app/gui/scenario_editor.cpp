@@ -7,11 +7,13 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QProxyStyle>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QScrollArea>
 #include <QSpinBox>
 #include <QStackedWidget>
+#include <QTabBar>
 #include <QTabWidget>
 #include <QVBoxLayout>
 #include <algorithm>
@@ -157,6 +159,15 @@ QWidget* formPage(QFormLayout*& form) {
   return page;
 }
 
+/// The application's style with less horizontal padding in tabs (QStyle::PM_TabBarTabHSpace).
+class CompactTabStyle : public QProxyStyle {
+ public:
+  int pixelMetric(PixelMetric metric, const QStyleOption* option, const QWidget* widget) const override {
+    const int value = QProxyStyle::pixelMetric(metric, option, widget);
+    return metric == PM_TabBarTabHSpace ? std::min(value, 10) : value;
+  }
+};
+
 /// A tab's page that scrolls: the tallest tab (Settings) must not push the gain sliders off a 720 px screen.
 QWidget* scrolling(QWidget* page) {
   auto* scroll = new QScrollArea;
@@ -180,6 +191,14 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
   tabs->addTab(scrolling(buildPerturbationTab()), tr("Perturbations"));
   tabs->addTab(scrolling(buildSettingsTab()), tr("Settings"));
   tabs->addTab(scrolling(buildEstimatorTab()), tr("Estimator"));
+  // Five tabs must fit the left column at 1280 px: narrower tab padding, and where that is not enough (a narrower
+  // column, a larger font) elided names with the full names as tooltips, never tabs hidden behind scroll arrows.
+  auto* compact = new CompactTabStyle;
+  compact->setParent(tabs);
+  tabs->tabBar()->setStyle(compact);
+  tabs->setElideMode(Qt::ElideRight);
+  tabs->setUsesScrollButtons(false);
+  for (int i = 0; i < tabs->count(); ++i) tabs->setTabToolTip(i, tabs->tabText(i));
   // As tall as the Run tab's rows; the others scroll within it.
   tabs->setMinimumHeight(330);
   layout->addWidget(tabs);
@@ -197,10 +216,20 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
   // Every edit is validated at once.
   for (QLineEdit* line : findChildren<QLineEdit*>()) connect(line, &QLineEdit::textChanged, this, &ScenarioEditor::validate);
   for (QDoubleSpinBox* spin : findChildren<QDoubleSpinBox*>()) connect(spin, &QDoubleSpinBox::valueChanged, this, &ScenarioEditor::validate);
+  // No field may widen a page past the left column at 1280 px: the scroll areas scroll vertically only, and a
+  // page wider than its viewport clips every field's right edge (combo arrows, spin buttons). Spin boxes size to
+  // their range (1e6 with decimals) and line edits to a default width; the fields grow with the column.
+  for (QAbstractSpinBox* spin : findChildren<QAbstractSpinBox*>()) spin->setMinimumWidth(72);
+  for (QLineEdit* line : findChildren<QLineEdit*>())
+    if (!qobject_cast<QAbstractSpinBox*>(line->parentWidget()) && !qobject_cast<QComboBox*>(line->parentWidget()))
+      line->setMinimumWidth(72);
   for (QComboBox* combo : findChildren<QComboBox*>()) {
     // Long entries (the C11 disturbance) must not widen the panel past the window's left column.
     combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-    combo->setMinimumContentsLength(14);
+    combo->setMinimumContentsLength(8);
+    // That policy's minimum hint reserves an icon's width per character (8 × (X + 20 px) ≈ 230 px): the layout's
+    // minimum is set here instead, and the field still grows to the column's width.
+    combo->setMinimumWidth(96);
     if (combo != presetCombo_ && combo != robotCombo_) connect(combo, &QComboBox::currentIndexChanged, this, &ScenarioEditor::validate);
   }
   connect(controllerList_, &QListWidget::itemChanged, this, &ScenarioEditor::validate);
@@ -349,11 +378,13 @@ QWidget* ScenarioEditor::buildPerturbationTab() {
   form->addRow(tr("Payload from"), payloadTime_);
   positionNoise_ = makeSpin(0, 10, 4, "", tr("perturbations.noise.position: uniform noise amplitude on the measured q, "
                                              "rad or m (C12: 0.015)"));
-  form->addRow(tr("Noise on q"), positionNoise_);
+  // Named in words: the combining dot of q̇ does not render in every UI font, and "Noise on q" then appeared twice.
+  form->addRow(tr("Noise, position"), positionNoise_);
   velocityNoise_ = makeSpin(0, 100, 4, "", tr("perturbations.noise.velocity: on the measured q̇, rad/s or m/s"));
-  form->addRow(tr("Noise on q̇"), velocityNoise_);
-  gravity_ = new QCheckBox(tr("gravity (off: horizontal plane, C13)"));
-  form->addRow(QString(), gravity_);
+  form->addRow(tr("Noise, velocity"), velocityNoise_);
+  gravity_ = new QCheckBox(tr("on"));
+  gravity_->setToolTip(tr("robot.gravity: off runs the arm in the horizontal plane (C13)"));
+  form->addRow(tr("Gravity"), gravity_);
   return page;
 }
 

@@ -12,7 +12,9 @@
 #include <QLogValueAxis>
 #include <QScrollBar>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTableWidget>
+#include <QTabWidget>
 #include <QThread>
 #include <QDir>
 #include <QDoubleSpinBox>
@@ -208,6 +210,44 @@ TEST(WorkbenchWindow, SixJointLayoutFitsTheScreenWithThe3dViewOnScreen) {
   // The joint selector shows the others.
   window->chartArea()->jointButton(5)->click();
   EXPECT_FALSE(window->chart(ChartQuantity::Torque, 5)->isHidden());
+}
+
+// At 1280×720 the scenario editor's five tabs show their full names and every page fits the left column (a page
+// wider than its viewport clipped the right edge of every field: combo arrows, spin buttons), and the IK tab needs no
+// sideways scrolling. QComboBox's AdjustToMinimumContentsLengthWithIcon reserves an icon's width per character in its
+// minimum hint; the combos' minimum widths are set instead (scenario_editor.cpp, ik_tab.cpp).
+TEST(WorkbenchWindow, EditorTabsAndTheIkTabFitTheirColumnsAt1280By720) {
+  auto window = makeWindow();
+  window->resize(1280, 720);
+  auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
+  ASSERT_NE(editor, nullptr);
+  for (const QString& name : armlab::gui::ScenarioEditor::tabNames()) {
+    ASSERT_TRUE(editor->showTab(name));
+    QCoreApplication::processEvents();
+    QCoreApplication::processEvents();
+    auto* tabs = editor->findChild<QTabWidget*>("scenarioTabs");
+    ASSERT_NE(tabs, nullptr);
+    auto* scroll = qobject_cast<QScrollArea*>(tabs->currentWidget());
+    ASSERT_NE(scroll, nullptr) << name.toStdString();
+    EXPECT_LE(scroll->widget()->width(), scroll->viewport()->width()) << name.toStdString();
+    EXPECT_LE(scroll->widget()->minimumSizeHint().width(), scroll->viewport()->width()) << name.toStdString();
+    QTabBar* bar = tabs->tabBar();
+    int total = 0;
+    for (int i = 0; i < bar->count(); ++i) {
+      total += bar->tabRect(i).width();
+      EXPECT_GT(bar->tabRect(i).width(), bar->fontMetrics().horizontalAdvance(bar->tabText(i)))
+          << bar->tabText(i).toStdString() << " is elided";
+    }
+    EXPECT_LE(total, bar->width());
+  }
+  window->showTab(1);
+  QCoreApplication::processEvents();
+  QCoreApplication::processEvents();
+  QWidget* ik = window->ikTab();
+  auto* ikScroll = qobject_cast<QScrollArea*>(ik->parentWidget()->parentWidget());
+  ASSERT_NE(ikScroll, nullptr);
+  EXPECT_LE(ik->minimumSizeHint().width(), ikScroll->viewport()->width());
+  EXPECT_FALSE(ikScroll->horizontalScrollBar()->isVisible());
 }
 
 // Issue 11, item 1: the SCARA's prismatic d3 is in metres and newtons, on the charts, the gains and the metrics.
