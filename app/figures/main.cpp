@@ -101,7 +101,7 @@ struct Quantity {
   int (armlab::Recording::*column)(int) const;
 };
 const Quantity kQuantities[] = {
-    {"position", "Joint %1 position: desired (dashed) and actual", "q", &armlab::Recording::positionColumn},
+    {"position", "Joint %1 position", "q", &armlab::Recording::positionColumn},
     {"error", "Joint %1 tracking error e = q_d − q", "e", &armlab::Recording::errorColumn},
     {"torque", "Joint %1 torque", "τ", &armlab::Recording::torqueColumn},
 };

@@ -302,8 +302,8 @@ void ChartArea::configure(std::size_t row, std::size_t joint) {
       shown == ChartSignal::Internal && shownInternal_[index] >= 0 ? &internals_[static_cast<std::size_t>(shownInternal_[index])] : nullptr;
   QString title, axis;
   switch (shown) {
-    case ChartSignal::Position: title = tr("Joint %1 position: desired (dashed) and actual").arg(which), axis = tr("q%1 [%2]").arg(j).arg(length); break;
-    case ChartSignal::Velocity: title = tr("Joint %1 velocity: desired (dashed) and actual").arg(which), axis = tr("q̇%1 [%2/s]").arg(j).arg(length); break;
+    case ChartSignal::Position: title = tr("Joint %1 position").arg(which), axis = tr("q%1 [%2]").arg(j).arg(length); break;
+    case ChartSignal::Velocity: title = tr("Joint %1 velocity").arg(which), axis = tr("q̇%1 [%2/s]").arg(j).arg(length); break;
     case ChartSignal::Phase:  // the time chart stands hidden behind the phase plot; it keeps the error's look
     case ChartSignal::Error: title = tr("Joint %1 tracking error e = q_d − q").arg(which), axis = tr("e%1 [%2]").arg(j).arg(length); break;
     case ChartSignal::ErrorRate: title = tr("Joint %1 error rate ė = q̇_d − q̇").arg(which), axis = tr("ė%1 [%2/s]").arg(j).arg(length); break;
