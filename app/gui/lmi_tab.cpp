@@ -26,13 +26,18 @@ LmiTab::LmiTab(QWidget* parent) : QWidget(parent) {
   bound_->setDecimals(2);
   bound_->setValue(50.0);
   bar->addWidget(bound_);
-  computeButton_ = new QPushButton(tr("Synthesize and plot γ vs bound"));
-  bar->addWidget(computeButton_);
-  applyButton_ = new QPushButton(tr("Apply kp, kv to P-SMC / hybrid and re-run"));
-  applyButton_->setEnabled(false);
-  bar->addWidget(applyButton_);
   bar->addStretch(1);
   layout->addLayout(bar);
+  // The actions on a row of their own: on one row with the bound they made the tab 810 px wide, and it scrolled
+  // sideways in the middle column of a 1280-pixel window.
+  auto* actions = new QHBoxLayout;
+  computeButton_ = new QPushButton(tr("Synthesize and plot γ vs bound"));
+  actions->addWidget(computeButton_);
+  applyButton_ = new QPushButton(tr("Apply kp, kv to P-SMC / hybrid and re-run"));
+  applyButton_->setEnabled(false);
+  actions->addWidget(applyButton_);
+  actions->addStretch(1);
+  layout->addLayout(actions);
   summary_ = new QLabel(tr("The LMI synthesis maximises γ for the error dynamics ë + kv ė + kp e = 0 (E15) within the bound; "
                            "E14: the gains sit on the bound, so the bound is what the user trades against γ."));
   summary_->setWordWrap(true);

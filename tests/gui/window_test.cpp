@@ -216,7 +216,7 @@ TEST(WorkbenchWindow, SixJointLayoutFitsTheScreenWithThe3dViewOnScreen) {
 // wider than its viewport clipped the right edge of every field: combo arrows, spin buttons), and the IK tab needs no
 // sideways scrolling. QComboBox's AdjustToMinimumContentsLengthWithIcon reserves an icon's width per character in its
 // minimum hint; the combos' minimum widths are set instead (scenario_editor.cpp, ik_tab.cpp).
-TEST(WorkbenchWindow, EditorTabsAndTheIkTabFitTheirColumnsAt1280By720) {
+TEST(WorkbenchWindow, EditorTabsAndTheIkAndLmiTabsFitTheirColumnsAt1280By720) {
   auto window = makeWindow();
   window->resize(1280, 720);
   auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
@@ -240,14 +240,17 @@ TEST(WorkbenchWindow, EditorTabsAndTheIkTabFitTheirColumnsAt1280By720) {
     }
     EXPECT_LE(total, bar->width());
   }
-  window->showTab(1);
-  QCoreApplication::processEvents();
-  QCoreApplication::processEvents();
-  QWidget* ik = window->ikTab();
-  auto* ikScroll = qobject_cast<QScrollArea*>(ik->parentWidget()->parentWidget());
-  ASSERT_NE(ikScroll, nullptr);
-  EXPECT_LE(ik->minimumSizeHint().width(), ikScroll->viewport()->width());
-  EXPECT_FALSE(ikScroll->horizontalScrollBar()->isVisible());
+  // The IK and LMI tabs (the LMI tab's bound and its two actions on one row were 810 px wide).
+  const std::pair<int, QWidget*> middleTabs[] = {{1, window->ikTab()}, {2, window->lmiTab()}};
+  for (const auto& [index, tab] : middleTabs) {
+    window->showTab(index);
+    QCoreApplication::processEvents();
+    QCoreApplication::processEvents();
+    auto* scroll = qobject_cast<QScrollArea*>(tab->parentWidget()->parentWidget());
+    ASSERT_NE(scroll, nullptr);
+    EXPECT_LE(tab->minimumSizeHint().width(), scroll->viewport()->width()) << "tab " << index;
+    EXPECT_FALSE(scroll->horizontalScrollBar()->isVisible()) << "tab " << index;
+  }
 }
 
 // Issue 11, item 1: the SCARA's prismatic d3 is in metres and newtons, on the charts, the gains and the metrics.
