@@ -152,12 +152,17 @@ MainWindow::MainWindow(Options options, QWidget* parent)
   errorBox_->hide();
   middleLayout->addWidget(errorBox_);
   middleTabs_ = new QTabWidget;
+  middleTabs_->setObjectName("middleTabs");
   connect(chartArea_, &ChartArea::userZoomed, this, [this] { setFollowing(false); });
   connect(chartArea_, &ChartArea::followRequested, this, [this] { setFollowing(true); });
   connect(chartArea_, &ChartArea::redrawNeeded, this, &MainWindow::scheduleRedraw);
-  middleTabs_->addTab(chartArea_, tr("Dynamics: run, tune, compare"));
+  // Short tab names: the five tabs fit the middle column of a 1280-pixel window without scroll arrows (the longer
+  // names hid the Tune tab); what each tab holds is its tooltip.
+  middleTabs_->setTabToolTip(middleTabs_->addTab(chartArea_, tr("Dynamics")),
+                             tr("Run, tune and compare controllers on the chosen robot (chapters 4 and 5)"));
   ikTab_ = new IkTab;
-  middleTabs_->addTab(scrollable(ikTab_), tr("Inverse kinematics (ch. 3)"));
+  middleTabs_->setTabToolTip(middleTabs_->addTab(scrollable(ikTab_), tr("Inverse kinematics")),
+                             tr("The chapter 3 experiments, IK scenarios and a target to drag in 3D"));
   connect(ikTab_, &IkTab::poseChanged, this, [this](const scenes::ChainPose& pose, double reach) {
     if (middleTabs_->currentIndex() != 1) return;
     if (reach != sceneReach_) {
@@ -185,7 +190,8 @@ MainWindow::MainWindow(Options options, QWidget* parent)
     if (index == 0) updateScene();
   });
   lmiTab_ = new LmiTab;
-  middleTabs_->addTab(scrollable(lmiTab_), tr("LMI gains (ch. 4)"));
+  middleTabs_->setTabToolTip(middleTabs_->addTab(scrollable(lmiTab_), tr("LMI gains")),
+                             tr("LMI gain synthesis for P-SMC and the hybrid law (chapter 4)"));
   connect(lmiTab_, &LmiTab::failed, this, [this](const QString& message) { showError(tr("LMI: %1").arg(message)); });
   connect(lmiTab_, &LmiTab::applyGains, this, [this](const std::vector<double>& kp, const std::vector<double>& kv) {
     if (applyLmiGains(kp, kv) > 0) {
@@ -820,7 +826,9 @@ void MainWindow::addRobustnessTab(QTabWidget* tabs) {
   // Issue 12: sweeps of the current scenario; a clicked draw becomes the window's scenario and runs.
   auto* robustness = new RobustnessTab;
   robustnessTab_ = robustness;
-  tabs->addTab(scrollable(robustness), tr("Robustness (sweeps)"));  // scrolls, as the IK and LMI tabs, on a small screen
+  // Scrolls, as the IK and LMI tabs, on a small screen.
+  tabs->setTabToolTip(tabs->addTab(scrollable(robustness), tr("Robustness")),
+                      tr("Sweeps: every controller on the same seeded draws of the perturbations"));
   connect(tabs, &QTabWidget::currentChanged, robustness, [this, robustness] {
     // The dynamics tab's colours: by controller identity (runColour), so a controller looks the same in both tabs.
     std::vector<QColor> colours;
@@ -840,7 +848,7 @@ void MainWindow::addTuneTab(QTabWidget* tabs) {
   // Issue 15, item 4: armlab-cli tune from the window, on the current scenario; Apply runs the tuned gains.
   auto* tune = new TuneTab;
   tuneTab_ = tune;
-  tabs->addTab(scrollable(tune), tr("Tune gains"));
+  tabs->setTabToolTip(tabs->addTab(scrollable(tune), tr("Tune")), tr("Tune a controller's gains against IAE"));
   connect(tabs, &QTabWidget::currentChanged, tune, [this, tune] { tune->setScenario(scenario_); });
   connect(tune, &TuneTab::failed, this, [this](const QString& message) { showError(tr("Tune: %1").arg(message)); });
   connect(tune, &TuneTab::applyScenario, this, [this](const Scenario& scenario) {

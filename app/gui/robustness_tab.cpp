@@ -87,6 +87,9 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   sweepChoice_->setObjectName("robustnessSweep");
   sweepChoice_->addItem(tr("Current scenario, factors below"));
   for (const auto& name : sweep::sweepPresetNames()) sweepChoice_->addItem(QString::fromStdString(name));
+  // Sized to a few words, not to the longest preset name, so that the tab fits the middle column at 1280 px.
+  sweepChoice_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  sweepChoice_->setMinimumWidth(140);
   bar->addWidget(sweepChoice_, 1);
   bar->addWidget(new QLabel(tr("Draws")));
   draws_ = new QSpinBox;
@@ -103,8 +106,6 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   runButton_->setObjectName("robustnessRun");
   stopButton_ = new QPushButton(tr("Stop"));
   stopButton_->setEnabled(false);
-  bar->addWidget(runButton_);
-  bar->addWidget(stopButton_);
   bar->addStretch(1);
   layout->addLayout(bar);
 
@@ -121,17 +122,27 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   choices->addWidget(new QLabel(tr("Metric")));
   metricChoice_ = new QComboBox;
   metricChoice_->setObjectName("robustnessMetric");
+  metricChoice_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  metricChoice_->setMinimumWidth(110);
   choices->addWidget(metricChoice_, 1);
   choices->addWidget(new QLabel(tr("Scatter against factor")));
   factorChoice_ = new QComboBox;
+  factorChoice_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  factorChoice_->setMinimumWidth(110);
   choices->addWidget(factorChoice_, 1);
+  layout->addLayout(choices);
+  // Run, Stop, the progress and the status on a row of their own: beside the sweep's settings and the two pickers
+  // they made the tab 650 px wide, wider than the middle column of a 1280-pixel window.
+  auto* progressRow = new QHBoxLayout;
+  progressRow->addWidget(runButton_);
+  progressRow->addWidget(stopButton_);
   progress_ = new QProgressBar;
   progress_->setFormat(tr("%v / %m draws"));
-  choices->addWidget(progress_, 1);
+  progressRow->addWidget(progress_, 1);
   status_ = new QLabel(tr("A sweep runs every controller of the scenario on the same seeded draws (docs/sweeps.md)."));
   status_->setWordWrap(true);
-  choices->addWidget(status_, 2);
-  layout->addLayout(choices);
+  progressRow->addWidget(status_, 2);
+  layout->addLayout(progressRow);
 
   auto* charts = new QSplitter(Qt::Horizontal);
   boxView_ = makeChartView();
@@ -141,6 +152,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   // Ticks follow the plot's size (a narrow window, the splitter moved) so that no label is elided.
   for (QChartView* view : {boxView_, scatterView_})
     connect(view->chart(), &QChart::plotAreaChanged, this, [chart = view->chart()] { applyReadableTicks(chart); });
+  for (QChartView* view : {boxView_, histogramView_, scatterView_}) view->setMinimumWidth(150);
   charts->addWidget(boxView_);
   charts->addWidget(histogramView_);
   charts->addWidget(scatterView_);

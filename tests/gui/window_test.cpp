@@ -54,6 +54,7 @@
 #include "chart_area.hpp"
 #include "main_window.hpp"
 #include "osg_view_widget.hpp"
+#include "robustness_tab.hpp"
 #include "run_controls.hpp"
 #include "scenario_editor.hpp"
 
@@ -216,7 +217,7 @@ TEST(WorkbenchWindow, SixJointLayoutFitsTheScreenWithThe3dViewOnScreen) {
 // wider than its viewport clipped the right edge of every field: combo arrows, spin buttons), and the IK tab needs no
 // sideways scrolling. QComboBox's AdjustToMinimumContentsLengthWithIcon reserves an icon's width per character in its
 // minimum hint; the combos' minimum widths are set instead (scenario_editor.cpp, ik_tab.cpp).
-TEST(WorkbenchWindow, EditorTabsAndTheIkAndLmiTabsFitTheirColumnsAt1280By720) {
+TEST(WorkbenchWindow, EditorAndMiddleTabsFitTheirColumnsAt1280By720) {
   auto window = makeWindow();
   window->resize(1280, 720);
   auto* editor = window->findChild<armlab::gui::ScenarioEditor*>();
@@ -240,8 +241,15 @@ TEST(WorkbenchWindow, EditorTabsAndTheIkAndLmiTabsFitTheirColumnsAt1280By720) {
     }
     EXPECT_LE(total, bar->width());
   }
-  // The IK and LMI tabs (the LMI tab's bound and its two actions on one row were 810 px wide).
-  const std::pair<int, QWidget*> middleTabs[] = {{1, window->ikTab()}, {2, window->lmiTab()}};
+  // The IK, LMI and Robustness tabs (the LMI tab's bound and its two actions on one row were 810 px wide, the
+  // Robustness tab's rows 650 px), and the middle column's five tab names without scroll arrows.
+  auto* middle = window->findChild<QTabWidget*>("middleTabs");
+  ASSERT_NE(middle, nullptr);
+  int middleTotal = 0;
+  for (int i = 0; i < middle->count(); ++i) middleTotal += middle->tabBar()->tabRect(i).width();
+  EXPECT_LE(middleTotal, middle->tabBar()->width());
+  const std::pair<int, QWidget*> middleTabs[] = {
+      {1, window->ikTab()}, {2, window->lmiTab()}, {3, window->findChild<armlab::gui::RobustnessTab*>()}};
   for (const auto& [index, tab] : middleTabs) {
     window->showTab(index);
     QCoreApplication::processEvents();
