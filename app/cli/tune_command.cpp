@@ -109,8 +109,8 @@ TuningProblem dynamicsProblem(const std::string& specPath) {
                         spec->base.description;
     return serializeScenario(tuned);
   };
-  problem.robust = spec->robust;
-  problem.robustDraws = spec->robust ? spec->robustSweep.drawCount() : 0;
+  problem.robust = spec->robust.enabled;
+  problem.robustDraws = spec->robust.enabled ? spec->robust.draws.drawCount() : 0;
   problem.kind = "scenario";
   return problem;
 }
@@ -126,6 +126,8 @@ TuningProblem ikProblem(const std::string& specPath) {
   problem.tunedScenarioText = [spec](const OptimiserResult& result) {
     return ikCandidateScenario(*spec, result.best) + "\n";
   };
+  problem.robust = spec->robust.enabled;
+  problem.robustDraws = spec->robust.enabled ? spec->robust.draws.drawCount() : 0;
   problem.kind = "ik";
   return problem;
 }

@@ -8,11 +8,15 @@
 #include <fstream>
 #include <sstream>
 
+#include <tbb/global_control.h>
+
 #include <nlohmann/json.hpp>
 
 #include "armlab/ik/closed_loop_ik.hpp"
 #include "armlab/ik/ik_scenario.hpp"
 #include "armlab/kinematics/models.hpp"
+#include "armlab/sweep/statistics.hpp"
+#include "armlab/sweep/sweep_spec.hpp"
 #include "armlab/tune/ik_tune_spec.hpp"
 #include "armlab/util/error.hpp"
 
@@ -146,6 +150,150 @@ TEST(IkTuning, AStoppedRunIsAFiniteLargeCost) {
   json["parameters"][0]["max"] = 1e6;
   const IkTuneSpec spec = parseIkTuneSpec(json.dump());
   EXPECT_EQ(evaluateIkCost(spec, {1e6}), kDivergedCost);
+}
+
+// The SCARA task coordinates at q0 = (0.3, 1.0, d3, 0): the z-move's start, with d3 drawn in the robust tests.
+Vector scaraTaskAt(double d3) {
+  const KinematicChain chain = makeKinematicModel("scara");
+  KinematicData data(chain);
+  Vector q0(4);
+  q0 << 0.3, 1.0, d3, 0.0;
+  Vector x(4);
+  Matrix jacobian(4, 4);
+  taskCoordinates(chain, defaultTaskAxes(chain), q0, data, x, jacobian);
+  return x;
+}
+
+std::string withRobust(const std::string& specJson, const std::string& robustJson) {
+  nlohmann::json json = nlohmann::json::parse(specJson);
+  json["robust"] = nlohmann::json::parse(robustJson);
+  return json.dump();
+}
+
+// The closed-form z-move above with the start's d3 drawn (so e0_i = z_d − z(q0_i) varies over the draws): each draw
+// costs |e0_i| (1/K + w K), so the mean is mean|e0_i| (1/K + w K) and the type-7 quantile q|e0| (1/K + w K) (a common
+// positive factor commutes with the order statistics). Both are minimal at the nominal K* = 1/√w, with the costs
+// 2 √w mean|e0| and 2 √w q|e0|: the robust cost is the draws' statistic, not any one draw's.
+TEST(IkTuning, ARobustCostOverTheStartConfigurationIsTheMeanOrQuantileWithTheClosedFormOptimum) {
+  const double e0 = 0.1, weight = 0.01;
+  const double zTarget = scaraTaskAt(2.0)[2] + e0;
+  const std::string robust =
+      R"({"factors": [{"path": "q0[2]", "distribution": {"kind": "uniform", "min": 1.95, "max": 2.05}}],
+          "design": {"samples": 7, "latin_hypercube": true}, "seed": 3)";
+  for (const std::string statistic : {R"("statistic": "mean")", R"("statistic": "quantile", "quantile": 0.8)"}) {
+    const IkTuneSpec spec = parseIkTuneSpec(withRobust(scaraZSpec(e0, weight, "LN_BOBYQA"), robust + ", " + statistic + "}"));
+    ASSERT_TRUE(spec.robust.enabled);
+    ASSERT_EQ(spec.robust.draws.drawCount(), 7u);
+    // |e0_i| from the sweep engine's own draws of d3.
+    std::vector<double> errors;
+    for (std::uint64_t i = 0; i < 7; ++i)
+      errors.push_back(std::fabs(zTarget - scaraTaskAt(sweep::drawValues(spec.robust.draws, i)[0])[2]));
+    double mean = 0;
+    for (double e : errors) mean += e / 7.0;
+    std::sort(errors.begin(), errors.end());
+    const double expectedError = spec.robust.statistic == RobustStatistic::Mean
+                                     ? mean
+                                     : sweep::quantileOfSorted(errors, spec.robust.quantile);
+    EXPECT_GT(errors.back(), 1.5 * errors.front()) << "the draws do not spread the start";
+    // The statistic at one K, against the closed form and against the draws priced one by one in one thread.
+    const double at4 = evaluateIkCost(spec, {4.0});
+    EXPECT_NEAR(at4, expectedError * ((1 - std::exp(-4.0 * 2)) / 4.0 + weight * 4.0), 1e-4 * at4) << statistic;
+    {
+      tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+      EXPECT_EQ(evaluateIkCost(spec, {4.0}), at4) << "the thread count changed the robust cost";
+    }
+    const OptimiserResult result =
+        minimise([&](const std::vector<double>& v) { return evaluateIkCost(spec, v); }, spec.optimiser);
+    EXPECT_NEAR(result.best[0], 1.0 / std::sqrt(weight), 0.005 * 10.0) << statistic;
+    EXPECT_NEAR(result.bestCost, 2 * expectedError * std::sqrt(weight), 1e-4 * 2 * expectedError * std::sqrt(weight))
+        << statistic;
+  }
+}
+
+// Target noise enters the loop as K ν (q̇ = J⁺ K (x_d + ν − x)): every term it adds to the cost, the joint-rate
+// peaks K |J⁺(e + ν)| and the noise-driven tracking error, grows with K, so tuned over noise draws (levels and seeds)
+// the CLIK gain must come out below the noise-free optimum K* = 1/√w = 10, and the mean cost above the noise-free one.
+TEST(IkTuning, TunedOverTargetNoiseDrawsTheClikGainComesOutBelowTheNoiseFreeOptimum) {
+  const double e0 = 0.1, weight = 0.01;
+  const IkTuneSpec nominal = parseIkTuneSpec(scaraZSpec(e0, weight, "LN_BOBYQA"));
+  const IkTuneSpec robust = parseIkTuneSpec(withRobust(scaraZSpec(e0, weight, "LN_BOBYQA"), R"(
+      {"factors": [{"path": "noise.target", "distribution": {"kind": "uniform", "min": 0.002, "max": 0.01}},
+                   {"path": "noise.seed", "distribution": {"kind": "uniform", "min": 1, "max": 1e6}, "integer": true}],
+       "design": {"samples": 8}, "seed": 1})"));
+  const auto tune = [](const IkTuneSpec& spec) {
+    return minimise([&](const std::vector<double>& v) { return evaluateIkCost(spec, v); }, spec.optimiser);
+  };
+  const OptimiserResult clean = tune(nominal), noisy = tune(robust);
+  EXPECT_NEAR(clean.best[0], 10.0, 0.05);
+  EXPECT_LT(noisy.best[0], 0.9 * clean.best[0]) << "noise should lower the tuned gain";
+  EXPECT_GT(noisy.best[0], 1.0) << "the robust optimum sits on the lower bound: the test no longer measures a trade-off";
+  EXPECT_GT(noisy.bestCost, clean.bestCost);
+  // The robust optimum is better over the draws than the nominal gain is.
+  EXPECT_LT(noisy.bestCost, evaluateIkCost(robust, clean.best));
+}
+
+TEST(IkTuning, BadRobustSettingsAreRefusedByTheirKey) {
+  const std::string spec = scaraZSpec(0.1, 0.01, "LN_BOBYQA");
+  const auto robustError = [&](const std::string& robust) { return errorOf(withRobust(spec, robust)); };
+  const auto factor = [](const std::string& path, const std::string& distribution, const std::string& extra = "") {
+    return R"({"factors": [{"path": ")" + path + R"(", "distribution": )" + distribution + extra +
+           R"(}], "design": {"samples": 4})";
+  };
+  const std::string uniform01 = R"({"kind": "uniform", "min": 0, "max": 0.01})";
+  std::string e = robustError(factor("gain", R"({"kind": "uniform", "min": 1, "max": 2})") + "}");
+  EXPECT_NE(e.find("robust.factors[0] (gain): the key is tuned"), std::string::npos) << e;
+  e = robustError(factor("noise.seed", R"({"kind": "uniform", "min": 1, "max": 100})", R"(, "integer": true)") + "}");
+  EXPECT_NE(e.find("(noise.seed): the scenario has no noise"), std::string::npos) << e;
+  EXPECT_EQ(robustError(R"({"factors": [{"path": "noise.seed", "distribution": {"kind": "uniform", "min": 1, "max": 100},
+                                         "integer": true},
+                                        {"path": "noise.joints", "distribution": )" + uniform01 + R"(}],
+                            "design": {"samples": 4}})"),
+            "no error");
+  e = robustError(factor("q0[7]", uniform01) + "}");
+  EXPECT_NE(e.find("tune: robust: factors[0] (q0[7]"), std::string::npos) << e;
+  EXPECT_NE(e.find("index 7 is out of range"), std::string::npos) << e;
+  e = robustError(factor("noise.target", R"({"kind": "uniform", "min": -1, "max": 0.01})") + "}");
+  EXPECT_NE(e.find("tune: robust: factors[0] (noise.target"), std::string::npos) << e;
+  EXPECT_NE(e.find("noise.target = -1"), std::string::npos) << e;
+  e = robustError(factor("fuzzy.width", uniform01) + "}");
+  EXPECT_NE(e.find("IK scenario: unknown key \"fuzzy.width\""), std::string::npos) << e;
+  e = robustError(factor("noise.target", uniform01) + R"(, "statistic": "quantile"})");
+  EXPECT_NE(e.find("tune: robust.quantile is required"), std::string::npos) << e;
+  e = robustError(factor("noise.target", uniform01) + R"(, "statistic": "median"})");
+  EXPECT_NE(e.find("tune: robust.statistic must be"), std::string::npos) << e;
+  e = robustError(R"({"design": {"samples": 4}})");
+  EXPECT_NE(e.find("tune: robust: factors must be an array"), std::string::npos) << e;
+  e = robustError(factor("noise.target", uniform01) + R"(, "samples": 3})");
+  EXPECT_NE(e.find("samples"), std::string::npos) << e;
+  // A key the method does not read is refused for the tuning itself, naming the method and its keys.
+  nlohmann::json unused = nlohmann::json::parse(spec);
+  unused["parameters"][0]["name"] = "smc.kp";
+  unused["parameters"][0]["start"] = 2;
+  e = errorOf(unused.dump());
+  EXPECT_NE(e.find("method pseudo_inverse does not use this key (its tunable keys: gain)"), std::string::npos) << e;
+}
+
+TEST(IkTuning, TheTunableKeysOfAScenarioAreThoseItsMethodReads) {
+  IkScenario scenario;
+  scenario.options.method = ClosedLoopMethod::fuzzy_pd_t2;
+  scenario.options.fuzzyOutputPeak = 0.4;
+  const std::vector<IkTunableValue> fuzzy = ikTunableParametersOf(scenario);
+  ASSERT_GE(fuzzy.size(), 4u);
+  EXPECT_EQ(fuzzy[0].key.name, "fuzzy.membership.error_peak");
+  EXPECT_EQ(fuzzy[2].key.name, "fuzzy.membership.output_peak");
+  EXPECT_EQ(fuzzy[2].current, 0.4);
+  bool footprint = false;
+  for (const auto& k : fuzzy) footprint = footprint || k.key.name == "fuzzy.footprint";
+  EXPECT_TRUE(footprint);
+  scenario.options.method = ClosedLoopMethod::fuzzy_pd;
+  for (const auto& k : ikTunableParametersOf(scenario)) EXPECT_NE(k.key.name, "fuzzy.footprint");
+  scenario.options.method = ClosedLoopMethod::smc_pd;
+  for (const auto& k : ikTunableParametersOf(scenario)) EXPECT_EQ(k.key.name.rfind("smc.", 0), 0u) << k.key.name;
+  // Every method has a key to tune.
+  for (const std::string& method : closedLoopMethodNames()) {
+    scenario.options.method = closedLoopMethodFromString(method);
+    EXPECT_FALSE(ikTunableParametersOf(scenario).empty()) << method;
+  }
 }
 
 TEST(IkTuning, TheShippedIkSpecsParseAndStartFromTable31) {

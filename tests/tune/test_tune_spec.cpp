@@ -101,7 +101,7 @@ TEST(TuneSpec, ARobustCostIsTheMeanOrQuantileOverTheDrawsWhateverTheThreadCount)
   // By hand: each draw's scenario, the tuned value set, priced alone.
   std::vector<double> costs;
   for (std::uint64_t i = 0; i < 6; ++i) {
-    sweep::SweepSpec draws = mean.robustSweep;
+    sweep::SweepSpec draws = mean.robust.draws;
     draws.baseScenarioJson = serializeScenario(candidateScenario(mean, {40.0}));
     costs.push_back(scenarioCost(sweep::scenarioForDraw(draws, i), mean.weights).cost);
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <set>
 #include <sstream>
@@ -275,11 +276,15 @@ std::vector<double> drawValues(const SweepSpec& spec, std::uint64_t index) {
   return values;
 }
 
-Scenario scenarioWithValues(const SweepSpec& spec, const std::vector<double>& values) {
+std::string scenarioJsonWithValues(const SweepSpec& spec, const std::vector<double>& values) {
   require(values.size() == spec.factors.size(), "sweep: expected one value per factor");
   OrderedJson json = OrderedJson::parse(spec.baseScenarioJson);
   for (std::size_t f = 0; f < spec.factors.size(); ++f) setAtPath(json, spec.factors[f].path, valueJson(spec.factors[f], values[f]));
-  return parseScenario(json.dump());
+  return json.dump();
+}
+
+Scenario scenarioWithValues(const SweepSpec& spec, const std::vector<double>& values) {
+  return parseScenario(scenarioJsonWithValues(spec, values));
 }
 
 BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::string& baseFolder,
@@ -330,38 +335,15 @@ BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::strin
   return result;
 }
 
-SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder) {
-  Json json;
-  try {
-    json = Json::parse(jsonText);
-  } catch (const Json::parse_error& error) {
-    throw InputError(std::string("sweep: malformed JSON: ") + error.what());
-  }
-  require(json.is_object(), "sweep: the specification must be a JSON object");
-  rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "", "sweep");
-  SweepSpec spec;
-  if (json.contains("name")) {
-    require(json.at("name").is_string(), "sweep: name must be a string");
-    spec.name = json.at("name").get<std::string>();
-  }
-  if (json.contains("description")) {
-    require(json.at("description").is_string(), "sweep: description must be a string");
-    spec.description = json.at("description").get<std::string>();
-  }
+void parseDraws(const std::string& jsonText, const std::function<void(const std::string&)>& checkScenario,
+                SweepSpec& spec) {
+  const Json json = Json::parse(jsonText);
   if (json.contains("seed")) {
     const Json& seed = json.at("seed");
     require(seed.is_number_unsigned() || (seed.is_number_integer() && seed.get<std::int64_t>() >= 0),
             "sweep: seed must be a non-negative integer");
     spec.seed = seed.get<std::uint64_t>();
   }
-
-  require(json.contains("base") && json.at("base").is_object(),
-          "sweep: base is required: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
-  BaseScenario base = parseBaseScenario(json.at("base").dump(), baseFolder, "sweep");
-  spec.base = std::move(base.scenario);
-  spec.baseDescription = std::move(base.description);
-  spec.baseScenarioJson = serializeScenario(spec.base);
-  spec.joints = buildSimulation(spec.base, 0).nominal->dof();
 
   require(json.contains("factors") && json.at("factors").is_array(), "sweep: factors must be an array");
   const Json& factors = json.at("factors");
@@ -425,7 +407,7 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
       OrderedJson scenarioJson = OrderedJson::parse(spec.baseScenarioJson);
       try {
         setAtPath(scenarioJson, spec.factors[f].path, valueJson(spec.factors[f], roundIfInteger(spec.factors[f], edge)));
-        parseScenario(scenarioJson.dump());
+        checkScenario(scenarioJson.dump());
       } catch (const InputError& error) {
         std::string why = error.what();
         if (why.rfind("sweep: ", 0) == 0) why = why.substr(7);  // the prefix once
@@ -433,6 +415,35 @@ SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFol
       }
     }
   }
+}
+
+SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder) {
+  Json json;
+  try {
+    json = Json::parse(jsonText);
+  } catch (const Json::parse_error& error) {
+    throw InputError(std::string("sweep: malformed JSON: ") + error.what());
+  }
+  require(json.is_object(), "sweep: the specification must be a JSON object");
+  rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "", "sweep");
+  SweepSpec spec;
+  if (json.contains("name")) {
+    require(json.at("name").is_string(), "sweep: name must be a string");
+    spec.name = json.at("name").get<std::string>();
+  }
+  if (json.contains("description")) {
+    require(json.at("description").is_string(), "sweep: description must be a string");
+    spec.description = json.at("description").get<std::string>();
+  }
+  require(json.contains("base") && json.at("base").is_object(),
+          "sweep: base is required: {\"preset\": NAME}, {\"file\": PATH} or {\"scenario\": {...}}");
+  BaseScenario base = parseBaseScenario(json.at("base").dump(), baseFolder, "sweep");
+  spec.base = std::move(base.scenario);
+  spec.baseDescription = std::move(base.description);
+  spec.baseScenarioJson = serializeScenario(spec.base);
+  spec.joints = buildSimulation(spec.base, 0).nominal->dof();
+
+  parseDraws(jsonText, [](const std::string& scenarioJson) { parseScenario(scenarioJson); }, spec);
   // The canonical form identifies the sweep (resume, shards, merge): the base by content, not by where it was.
   Json canonical = json;
   canonical["base"] = Json{{"scenario", Json::parse(spec.baseScenarioJson)}};

@@ -4,6 +4,7 @@
 // partition of the draws (threads, MPI ranks, shards) gives the same draws (style.md §9, Drake monte_carlo.h).
 // Every controller of the base scenario runs on the same draw (paired design). docs/sweeps.md describes the format.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -65,8 +66,18 @@ BaseScenario parseBaseScenario(const std::string& baseJsonText, const std::strin
 SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder = ".");
 SweepSpec loadSweepSpec(const std::string& path);
 
+/// The draws of a specification — its "seed", "factors" and "design", with a sweep's checks and messages — over the
+/// scenario JSON already in `spec.baseScenarioJson`, whatever kind of scenario that is: `checkScenario` parses a
+/// scenario's JSON text (throwing InputError naming the key) and is called on each factor alone at the edges of its
+/// support, so a bad path or an out-of-range value is reported when the spec is read. parseSweepSpec reads a sweep's
+/// draws with it over a dynamics scenario (parseScenario), the robust IK tuning over an IK scenario (ik_tune_spec.hpp).
+void parseDraws(const std::string& jsonText, const std::function<void(const std::string&)>& checkScenario,
+                SweepSpec& spec);
+
 /// The factor values of draw `index` (after integer rounding), in factor order.
 std::vector<double> drawValues(const SweepSpec& spec, std::uint64_t index);
+/// The base scenario's JSON with the values set at the factors' key paths (not parsed: any scenario kind).
+std::string scenarioJsonWithValues(const SweepSpec& spec, const std::vector<double>& values);
 /// The base scenario with the values applied to its JSON, parsed (and so validated) by the scenario parser.
 Scenario scenarioWithValues(const SweepSpec& spec, const std::vector<double>& values);
 inline Scenario scenarioForDraw(const SweepSpec& spec, std::uint64_t index) {

@@ -1,5 +1,6 @@
 #include "armlab/tune/ik_tune_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -24,38 +25,42 @@ namespace {
 struct TunableKey {
   IkTunable description;
   std::function<double(const ClosedLoopOptions&)> current;  ///< the value a parsed scenario gives the key
+  std::vector<ClosedLoopMethod> methods;                     ///< the methods whose run the key changes
 };
+
+using M = ClosedLoopMethod;
+const std::vector<M> kFuzzy = {M::fuzzy_pd, M::fuzzy_pd_t2};
 
 const std::vector<TunableKey>& tunableKeys() {
   static const std::vector<TunableKey> keys = {
       {{"fuzzy.membership.error_peak", "", "inner peak a of the scaled-error sets (−1, −a, 0, a, 1)"},
-       [](const ClosedLoopOptions& o) { return o.fuzzyErrorPeak; }},
+       [](const ClosedLoopOptions& o) { return o.fuzzyErrorPeak; }, kFuzzy},
       {{"fuzzy.membership.rate_peak", "", "inner peak a of the scaled error-rate sets"},
-       [](const ClosedLoopOptions& o) { return o.fuzzyRatePeak; }},
+       [](const ClosedLoopOptions& o) { return o.fuzzyRatePeak; }, kFuzzy},
       {{"fuzzy.membership.output_peak", "", "inner peak of the output sets (the centre-average centres ±a)"},
-       [](const ClosedLoopOptions& o) { return o.fuzzyOutputPeak; }},
-      {{"fuzzy.ke", "", "error input scaling"}, [](const ClosedLoopOptions& o) { return o.fuzzyKe; }},
-      {{"fuzzy.kd", "", "error-rate input scaling"}, [](const ClosedLoopOptions& o) { return o.fuzzyKd; }},
-      {{"fuzzy.kf", "", "output scaling"}, [](const ClosedLoopOptions& o) { return o.fuzzyKf; }},
+       [](const ClosedLoopOptions& o) { return o.fuzzyOutputPeak; }, kFuzzy},
+      {{"fuzzy.ke", "", "error input scaling"}, [](const ClosedLoopOptions& o) { return o.fuzzyKe; }, kFuzzy},
+      {{"fuzzy.kd", "", "error-rate input scaling"}, [](const ClosedLoopOptions& o) { return o.fuzzyKd; }, kFuzzy},
+      {{"fuzzy.kf", "", "output scaling"}, [](const ClosedLoopOptions& o) { return o.fuzzyKf; }, kFuzzy},
       {{"fuzzy.footprint", "", "type-2 footprint δ (input units)"},
-       [](const ClosedLoopOptions& o) { return o.footprint; }},
+       [](const ClosedLoopOptions& o) { return o.footprint; }, {M::fuzzy_pd_t2}},
       {{"gain", "1/s", "CLIK gain K of dls, pseudo_inverse, dls_nakamura, dls_fuzzy"},
-       [](const ClosedLoopOptions& o) { return o.clikGain; }},
-      {{"damping.lambda", "", "fixed DLS damping λ"}, [](const ClosedLoopOptions& o) { return o.dlsDamping; }},
+       [](const ClosedLoopOptions& o) { return o.clikGain; }, {M::dls, M::pseudo_inverse, M::dls_nakamura, M::dls_fuzzy}},
+      {{"damping.lambda", "", "fixed DLS damping λ"}, [](const ClosedLoopOptions& o) { return o.dlsDamping; }, {M::dls, M::fuzzy_pd, M::fuzzy_pd_t2}},
       {{"damping.lambda_min", "", "λmin of the fuzzy damping rule"},
-       [](const ClosedLoopOptions& o) { return o.dampingMin; }},
+       [](const ClosedLoopOptions& o) { return o.dampingMin; }, {M::dls_fuzzy}},
       {{"damping.lambda_max", "", "λmax (λ0 of Nakamura's rule)"},
-       [](const ClosedLoopOptions& o) { return o.dampingMax; }},
+       [](const ClosedLoopOptions& o) { return o.dampingMax; }, {M::dls_nakamura, M::dls_fuzzy}},
       {{"damping.error_scale", "", "e0 of the fuzzy damping rule"},
-       [](const ClosedLoopOptions& o) { return o.dampingErrorScale; }},
-      {{"smc.kp", "", "SMC+PD kp"}, [](const ClosedLoopOptions& o) { return o.kp; }},
-      {{"smc.kd", "", "SMC+PD kd"}, [](const ClosedLoopOptions& o) { return o.kd; }},
-      {{"smc.switching_gain", "", "SMC+PD switching gain H"}, [](const ClosedLoopOptions& o) { return o.switchingGain; }},
-      {{"smc.boundary_layer", "", "SMC+PD boundary layer φ"}, [](const ClosedLoopOptions& o) { return o.boundaryLayer; }},
-      {{"smc.beta", "1/s", "sliding slope β (α of novakovic)"}, [](const ClosedLoopOptions& o) { return o.slope; }},
-      {{"novakovic.delta", "", "δ of (3.42)"}, [](const ClosedLoopOptions& o) { return o.novakovicDelta; }},
+       [](const ClosedLoopOptions& o) { return o.dampingErrorScale; }, {M::dls_fuzzy}},
+      {{"smc.kp", "", "SMC+PD kp"}, [](const ClosedLoopOptions& o) { return o.kp; }, {M::smc_pd}},
+      {{"smc.kd", "", "SMC+PD kd"}, [](const ClosedLoopOptions& o) { return o.kd; }, {M::smc_pd}},
+      {{"smc.switching_gain", "", "SMC+PD switching gain H"}, [](const ClosedLoopOptions& o) { return o.switchingGain; }, {M::smc_pd}},
+      {{"smc.boundary_layer", "", "SMC+PD boundary layer φ"}, [](const ClosedLoopOptions& o) { return o.boundaryLayer; }, {M::smc_pd}},
+      {{"smc.beta", "1/s", "sliding slope β (α of novakovic)"}, [](const ClosedLoopOptions& o) { return o.slope; }, {M::smc_pd, M::novakovic}},
+      {{"novakovic.delta", "", "δ of (3.42)"}, [](const ClosedLoopOptions& o) { return o.novakovicDelta; }, {M::novakovic}},
       {{"novakovic.epsilon", "", "ε of (3.46) or μ of (3.48)"},
-       [](const ClosedLoopOptions& o) { return o.denominatorEpsilon; }},
+       [](const ClosedLoopOptions& o) { return o.denominatorEpsilon; }, {M::novakovic}},
   };
   return keys;
 }
@@ -77,6 +82,14 @@ void checkIkScenario(const std::string& text) {
 }
 
 }  // namespace
+
+std::vector<IkTunableValue> ikTunableParametersOf(const IkScenario& scenario) {
+  std::vector<IkTunableValue> list;
+  for (const TunableKey& key : tunableKeys())
+    if (std::find(key.methods.begin(), key.methods.end(), scenario.options.method) != key.methods.end())
+      list.push_back({key.description, key.current(scenario.options)});
+  return list;
+}
 
 const std::vector<IkTunable>& ikTunableParameters() {
   static const std::vector<IkTunable> list = [] {
@@ -100,7 +113,7 @@ IkTuneSpec parseIkTuneSpec(const std::string& jsonText, const std::string& baseF
     throw InputError(std::string("tune: malformed JSON: ") + error.what());
   }
   require(json.is_object(), "tune: the specification must be a JSON object");
-  rejectUnknownKeys(json, {"name", "ik", "parameters", "cost", "optimiser"}, "", "tune");
+  rejectUnknownKeys(json, {"name", "ik", "parameters", "cost", "optimiser", "robust"}, "", "tune");
   IkTuneSpec spec;
   if (json.contains("name")) {
     require(json.at("name").is_string(), "tune: name must be a string");
@@ -146,6 +159,16 @@ IkTuneSpec parseIkTuneSpec(const std::string& jsonText, const std::string& baseF
   spec.weights.jointRate = detail::nonNegativeWeight(cost, "joint_rate_weight");
   spec.weights.chattering = detail::nonNegativeWeight(cost, "chattering_weight");
   detail::readOptimiser(json, spec.parameters, spec.optimiser);
+  // A key the method never reads would spend the budget on runs that differ in nothing.
+  const std::vector<IkTunableValue> read = ikTunableParametersOf(base);
+  for (std::size_t p = 0; p < spec.parameters.size(); ++p) {
+    const std::string& name = spec.parameters[p].name;
+    if (std::any_of(read.begin(), read.end(), [&](const IkTunableValue& k) { return k.key.name == name; })) continue;
+    std::string used;
+    for (const IkTunableValue& k : read) used += (used.empty() ? "" : ", ") + k.key.name;
+    throw InputError("tune: parameters[" + std::to_string(p) + "] (" + name + "): method " +
+                     toString(base.options.method) + " does not use this key (its tunable keys: " + used + ")");
+  }
 
   // Every corner of the box (see the header: the constraints are convex, so this covers the whole box).
   const std::size_t n = spec.parameters.size();
@@ -162,6 +185,23 @@ IkTuneSpec parseIkTuneSpec(const std::string& jsonText, const std::string& baseF
       throw InputError("tune: the range admits an invalid scenario at the corner " + at + ": " + error.what());
     }
   }
+
+  // Robust: the draws' factors are IK scenario key paths (docs/tuning.md), checked at their edges on the start
+  // candidate. A factor on a tuned key would overwrite the candidate's value and so hide it from the optimiser.
+  spec.robust = detail::readRobust(json, ikCandidateScenario(spec, spec.optimiser.start), checkIkScenario);
+  bool noiseLevelDrawn = base.options.targetNoise > 0 || base.options.jointNoise > 0;
+  for (std::size_t f = 0; f < spec.robust.draws.factors.size(); ++f) {
+    const std::string& path = spec.robust.draws.factors[f].path;
+    const std::string where = "tune: robust.factors[" + std::to_string(f) + "] (" + path + ")";
+    for (const TunedParameter& parameter : spec.parameters)
+      require(path != parameter.name, where + ": the key is tuned (a parameter); a factor may not draw it");
+    noiseLevelDrawn = noiseLevelDrawn || path == "noise.target" || path == "noise.joints";
+  }
+  for (std::size_t f = 0; f < spec.robust.draws.factors.size(); ++f)
+    require(spec.robust.draws.factors[f].path != "noise.seed" || noiseLevelDrawn,
+            "tune: robust.factors[" + std::to_string(f) +
+                "] (noise.seed): the scenario has no noise (noise.target and noise.joints are 0), so every seed "
+                "gives the same run; set a noise level or draw one");
   return spec;
 }
 
@@ -211,7 +251,10 @@ IkScenarioCost ikScenarioCost(const std::string& scenarioJson, const IkCostWeigh
 }
 
 double evaluateIkCost(const IkTuneSpec& spec, const std::vector<double>& values) {
-  return ikScenarioCost(ikCandidateScenario(spec, values), spec.weights).cost;
+  const std::string candidate = ikCandidateScenario(spec, values);
+  if (!spec.robust.enabled) return ikScenarioCost(candidate, spec.weights).cost;
+  return robustCost(spec.robust, candidate,
+                    [&](const std::string& drawJson) { return ikScenarioCost(drawJson, spec.weights).cost; });
 }
 
 }  // namespace armlab::tune

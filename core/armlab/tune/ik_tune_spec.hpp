@@ -9,10 +9,15 @@
 //   {"name": "...", "ik": {"scenario": {...}} | {"file": PATH},
 //    "parameters": [{"name": "fuzzy.membership.error_peak", "min": 0.1, "max": 0.9, "start": 0.5}, ...],
 //    "cost": {"joint_rate_weight": 0.05, "chattering_weight": 0},
-//    "optimiser": {"algorithm": "GN_CRS2_LM", "evaluations": 200, "seed": 1}}
+//    "optimiser": {"algorithm": "GN_CRS2_LM", "evaluations": 200, "seed": 1},
+//    "robust": {"factors": [{"path": "noise.seed", "distribution": {...}, "integer": true}, {"path": "q0[1]", ...}],
+//               "design": {"samples": 8}, "seed": 1, "statistic": "mean" | "quantile", "quantile": 0.9}}
+// "robust" takes the cost over a sweep's draws (the dynamics tuning's code path, tune_spec.hpp): factors are IK
+// scenario key paths (noise seeds and levels, the initial configuration, the target, …), not the tuned keys.
 #include <string>
 #include <vector>
 
+#include "armlab/ik/ik_scenario.hpp"
 #include "armlab/tune/optimiser.hpp"
 #include "armlab/tune/tune_spec.hpp"
 
@@ -29,6 +34,13 @@ struct IkTunable {
 };
 /// Every tunable key; a spec's parameter names must be among them.
 const std::vector<IkTunable>& ikTunableParameters();
+/// The tunable keys that `scenario`'s method reads (the fuzzy methods' membership peaks first), each with its value
+/// in the scenario: what the workbench's Tune tab offers, and the only names a spec on that method accepts.
+struct IkTunableValue {
+  IkTunable key;
+  double current = 0;
+};
+std::vector<IkTunableValue> ikTunableParametersOf(const IkScenario& scenario);
 
 struct IkTuneSpec {
   std::string name = "tune";
@@ -37,6 +49,7 @@ struct IkTuneSpec {
   std::vector<TunedParameter> parameters;
   IkCostWeights weights;
   OptimiserSettings optimiser;  ///< bounds and start filled from `parameters`
+  RobustSettings robust;        ///< the draws' base is the candidate IK scenario
 };
 
 /// True for a tuning specification of an IK run (it has the key "ik"): armlab-cli tune dispatches on it.
@@ -50,7 +63,7 @@ bool isIkTuneSpec(const std::string& jsonText);
 IkTuneSpec parseIkTuneSpec(const std::string& jsonText, const std::string& baseFolder = ".");
 IkTuneSpec loadIkTuneSpec(const std::string& path);
 
-/// The IK scenario (JSON text) one evaluation runs: the base with the tuned keys set to `values`.
+/// The IK scenario (JSON text) one evaluation runs (a robust evaluation: the base of its draws): the base with the tuned keys set to `values`.
 /// 'armlab-cli ik --scenario' on it reproduces the evaluation's cost.
 std::string ikCandidateScenario(const IkTuneSpec& spec, const std::vector<double>& values);
 
@@ -63,6 +76,7 @@ struct IkScenarioCost {
 /// run that stopped (non-finite state), a rejected scenario or a non-finite cost.
 IkScenarioCost ikScenarioCost(const std::string& scenarioJson, const IkCostWeights& weights);
 
+/// The cost at `values`: the candidate's own, or, when robust, the mean or quantile over the draws (robustCost).
 double evaluateIkCost(const IkTuneSpec& spec, const std::vector<double>& values);
 
 }  // namespace armlab::tune

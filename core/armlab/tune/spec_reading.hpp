@@ -31,5 +31,10 @@ std::vector<TunedParameter> readParameters(
 /// and start are then filled from `parameters`.
 void readOptimiser(const nlohmann::json& root, const std::vector<TunedParameter>& parameters,
                    OptimiserSettings& settings);
+/// The "robust" object of `root` (absent: not robust): the statistic, and the factors, design and seed read by the
+/// sweep engine (sweep::parseDraws) over `candidateJson`, the candidate scenario at the start values, whose
+/// validity `checkScenario` checks at each factor's edges. Errors "tune: robust: <problem>".
+RobustSettings readRobust(const nlohmann::json& root, const std::string& candidateJson,
+                          const std::function<void(const std::string&)>& checkScenario);
 
 }  // namespace armlab::tune::detail

@@ -117,6 +117,46 @@ double nonNegativeWeight(const Json& cost, const std::string& key) {
   return weight;
 }
 
+RobustSettings readRobust(const Json& root, const std::string& candidateJson,
+                          const std::function<void(const std::string&)>& checkScenario) {
+  RobustSettings settings;
+  if (!root.contains("robust")) return settings;
+  const Json& robust = root.at("robust");
+  require(robust.is_object(), "tune: robust must be an object");
+  rejectUnknownKeys(robust, {"factors", "design", "seed", "statistic", "quantile"}, "robust", "tune");
+  const std::string statistic =
+      robust.contains("statistic") && robust.at("statistic").is_string() ? robust.at("statistic").get<std::string>()
+                                                                         : (robust.contains("statistic") ? "?" : "mean");
+  if (statistic == "mean") {
+    settings.statistic = RobustStatistic::Mean;
+    require(!robust.contains("quantile"), "tune: robust.quantile applies to statistic \"quantile\" only");
+  } else if (statistic == "quantile") {
+    settings.statistic = RobustStatistic::Quantile;
+    require(robust.contains("quantile"), "tune: robust.quantile is required with statistic \"quantile\"");
+    settings.quantile = numberAt(robust, "quantile", "robust");
+    require(settings.quantile >= 0 && settings.quantile <= 1,
+            "tune: robust.quantile must be in [0, 1] (got " + formatNumber(settings.quantile) + ")");
+  } else {
+    throw InputError("tune: robust.statistic must be \"mean\" or \"quantile\"");
+  }
+  // The factors and design are a sweep's (docs/sweeps.md), read and checked by the sweep engine against the
+  // candidate scenario.
+  Json draws = Json::object();
+  for (const char* key : {"factors", "design", "seed"})
+    if (robust.contains(key)) draws[key] = robust.at(key);
+  settings.draws.baseScenarioJson = candidateJson;
+  try {
+    sweep::parseDraws(draws.dump(), checkScenario, settings.draws);
+  } catch (const InputError& error) {
+    std::string why = error.what();
+    if (why.rfind("sweep: ", 0) == 0) why = why.substr(7);
+    throw InputError("tune: robust: " + why);
+  }
+  require(settings.draws.drawCount() <= 100000, "tune: robust: at most 100000 draws per evaluation");
+  settings.enabled = true;
+  return settings;
+}
+
 }  // namespace detail
 
 namespace {
@@ -241,42 +281,8 @@ TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolde
 
   detail::readOptimiser(json, spec.parameters, spec.optimiser);
 
-  if (json.contains("robust")) {
-    const Json& robust = json.at("robust");
-    require(robust.is_object(), "tune: robust must be an object");
-    rejectUnknownKeys(robust, {"factors", "design", "seed", "statistic", "quantile"}, "robust", "tune");
-    const std::string statistic =
-        robust.contains("statistic") && robust.at("statistic").is_string() ? robust.at("statistic").get<std::string>()
-                                                                           : (robust.contains("statistic") ? "?" : "mean");
-    if (statistic == "mean") {
-      spec.statistic = RobustStatistic::Mean;
-      require(!robust.contains("quantile"), "tune: robust.quantile applies to statistic \"quantile\" only");
-    } else if (statistic == "quantile") {
-      spec.statistic = RobustStatistic::Quantile;
-      require(robust.contains("quantile"), "tune: robust.quantile is required with statistic \"quantile\"");
-      spec.quantile = numberAt(robust, "quantile", "robust");
-      require(spec.quantile >= 0 && spec.quantile <= 1,
-              "tune: robust.quantile must be in [0, 1] (got " + formatNumber(spec.quantile) + ")");
-    } else {
-      throw InputError("tune: robust.statistic must be \"mean\" or \"quantile\"");
-    }
-    // The factors and design are a sweep's (docs/sweeps.md), checked by the sweep parser against the candidate
-    // scenario, whose only controller is controllers[0].
-    Json sweepJson = Json::object();
-    sweepJson["name"] = spec.name;
-    sweepJson["base"] = Json{{"scenario", Json::parse(serializeScenario(candidateScenario(spec, spec.optimiser.start)))}};
-    for (const char* key : {"factors", "design", "seed"})
-      if (robust.contains(key)) sweepJson[key] = robust.at(key);
-    try {
-      spec.robustSweep = sweep::parseSweepSpec(sweepJson.dump(), baseFolder);
-    } catch (const InputError& error) {
-      std::string why = error.what();
-      if (why.rfind("sweep: ", 0) == 0) why = why.substr(7);
-      throw InputError("tune: robust: " + why);
-    }
-    require(spec.robustSweep.drawCount() <= 100000, "tune: robust: at most 100000 draws per evaluation");
-    spec.robust = true;
-  }
+  spec.robust = detail::readRobust(json, serializeScenario(candidateScenario(spec, spec.optimiser.start)),
+                                  [](const std::string& scenarioJson) { parseScenario(scenarioJson); });
   requireRecordingFits(candidateScenario(spec, spec.optimiser.start), 0, defaultRecordingLimitBytes());
   return spec;
 }
@@ -320,25 +326,32 @@ ScenarioCost scenarioCost(const Scenario& scenario, const CostWeights& weights) 
 
 double evaluateCost(const TuneSpec& spec, const std::vector<double>& values) {
   const Scenario candidate = candidateScenario(spec, values);
-  if (!spec.robust) return scenarioCost(candidate, spec.weights).cost;
-  sweep::SweepSpec draws = spec.robustSweep;
-  draws.baseScenarioJson = serializeScenario(candidate);
+  if (!spec.robust.enabled) return scenarioCost(candidate, spec.weights).cost;
+  return robustCost(spec.robust, serializeScenario(candidate), [&](const std::string& drawJson) {
+    return scenarioCost(parseScenario(drawJson), spec.weights).cost;
+  });
+}
+
+double robustCost(const RobustSettings& robust, const std::string& candidateJson,
+                  const std::function<double(const std::string& drawJson)>& costOfDraw) {
+  sweep::SweepSpec draws = robust.draws;
+  draws.baseScenarioJson = candidateJson;
   std::vector<double> costs(draws.drawCount());
   // Each draw writes its own slot: the sum below is taken in draw order, whatever the thread count.
   tbb::parallel_for(std::uint64_t{0}, draws.drawCount(), [&](std::uint64_t i) {
     try {
-      costs[i] = scenarioCost(sweep::scenarioForDraw(draws, i), spec.weights).cost;
+      costs[i] = costOfDraw(sweep::scenarioJsonWithValues(draws, sweep::drawValues(draws, i)));
     } catch (const InputError&) {
       costs[i] = kDivergedCost;
     }
   });
-  if (spec.statistic == RobustStatistic::Mean) {
+  if (robust.statistic == RobustStatistic::Mean) {
     double sum = 0;
     for (double c : costs) sum += c;
     return sum / static_cast<double>(costs.size());
   }
   std::sort(costs.begin(), costs.end());
-  return sweep::quantileOfSorted(costs, spec.quantile);
+  return sweep::quantileOfSorted(costs, robust.quantile);
 }
 
 }  // namespace armlab::tune

@@ -5,6 +5,7 @@
 // optimiser with a budget and a seed, and optionally a sweep's distribution over which the cost is averaged
 // (or a quantile taken) so that the gains are robust rather than tuned to one draw.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,22 @@ struct CostWeights {
 
 enum class RobustStatistic { Mean, Quantile };
 
+/// A cost taken over a sweep's distribution instead of one run (the dynamics and the IK tuning alike): "robust":
+/// {"factors": [...], "design": {...}, "seed": N, "statistic": "mean" | "quantile", "quantile": q}.
+struct RobustSettings {
+  bool enabled = false;
+  sweep::SweepSpec draws;  ///< factors, design and seed (the sweep engine's); its base is set per candidate
+  RobustStatistic statistic = RobustStatistic::Mean;
+  double quantile = 0.5;
+};
+
+/// The robust cost of a candidate scenario (its JSON text, of any kind): `costOfDraw` prices each draw's scenario
+/// (the candidate with the draw's factor values set, sweep::scenarioJsonWithValues; a rejected one costs
+/// kDivergedCost), the draws run in parallel through oneTBB, each into its own slot, and the mean (summed in draw
+/// order) or the quantile (sweep::quantileOfSorted) is taken: the result does not depend on the thread count.
+double robustCost(const RobustSettings& robust, const std::string& candidateJson,
+                  const std::function<double(const std::string& drawJson)>& costOfDraw);
+
 struct TuneSpec {
   std::string name = "tune";
   std::string baseDescription;
@@ -40,10 +57,7 @@ struct TuneSpec {
   std::vector<TunedParameter> parameters;
   CostWeights weights;
   OptimiserSettings optimiser;   ///< bounds and start filled from `parameters`
-  bool robust = false;
-  sweep::SweepSpec robustSweep;  ///< its base is the candidate scenario at the start values
-  RobustStatistic statistic = RobustStatistic::Mean;
-  double quantile = 0.5;
+  RobustSettings robust;
 };
 
 /// Parses a tuning specification; `baseFolder` resolves a relative "base": {"file": ...}. Throws InputError
