@@ -339,6 +339,14 @@ QDialog* IkTab::scenarioEditor() {
   return dialog;
 }
 
+QString IkTab::scenarioText() {
+  return scenarioEditor()->findChild<QPlainTextEdit*>("ikScenarioText")->toPlainText();
+}
+
+void IkTab::setScenarioText(const QString& json) {
+  scenarioEditor()->findChild<QPlainTextEdit*>("ikScenarioText")->setPlainText(json);
+}
+
 void IkTab::startRun(const QString& what, std::function<IkPresetResult()> job) {
   if (worker_.joinable()) worker_.join();
   runButton_->setEnabled(false);

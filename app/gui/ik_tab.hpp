@@ -52,6 +52,10 @@ class IkTab : public QWidget {
   bool runScenarioText(const QString& json, QString* error = nullptr);
   /// The scenario editor (created on first use): its text box is the QPlainTextEdit "ikScenarioText".
   QDialog* scenarioEditor();
+  /// The IK tab's current scenario: the editor's text (the §3.2.1 PD-fuzzy template until it is edited). The Tune
+  /// tab tunes it; setScenarioText puts a tuned one back.
+  QString scenarioText();
+  void setScenarioText(const QString& json);
   bool busy() const { return worker_.joinable() && !finished_; }
   const std::optional<IkPresetResult>& result() const { return result_; }
 

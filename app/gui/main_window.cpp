@@ -848,13 +848,27 @@ void MainWindow::addTuneTab(QTabWidget* tabs) {
   // Issue 15, item 4: armlab-cli tune from the window, on the current scenario; Apply runs the tuned gains.
   auto* tune = new TuneTab;
   tuneTab_ = tune;
-  tabs->setTabToolTip(tabs->addTab(scrollable(tune), tr("Tune")), tr("Tune a controller's gains against IAE"));
-  connect(tabs, &QTabWidget::currentChanged, tune, [this, tune] { tune->setScenario(scenario_); });
+  tabs->setTabToolTip(tabs->addTab(scrollable(tune), tr("Tune")),
+                      tr("Tune a controller's gains, or the IK tab's scenario (membership functions, gains), against IAE"));
+  connect(tabs, &QTabWidget::currentChanged, tune, [this, tune] {
+    tune->setScenario(scenario_);
+    tune->setIkScenario(ikTab_->scenarioText().toStdString());  // the IK target's problem
+  });
   connect(tune, &TuneTab::failed, this, [this](const QString& message) { showError(tr("Tune: %1").arg(message)); });
   connect(tune, &TuneTab::applyScenario, this, [this](const Scenario& scenario) {
     if (!setScenario(scenario)) return;
     showTab(0);
     play();
+  });
+  connect(tune, &TuneTab::applyIkScenario, this, [this](const QString& json) {
+    // The tuned IK scenario goes into the IK tab's editor and runs there (shown with its figures).
+    ikTab_->setScenarioText(json);
+    QString error;
+    if (!ikTab_->runScenarioText(json, &error)) {
+      showError(tr("Tune: %1").arg(error));
+      return;
+    }
+    showTab(1);  // the IK tab (middleTabs_: dynamics, IK, …)
   });
 }
 

@@ -22,9 +22,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <set>
 
+#include "armlab/ik/ik_scenario.hpp"
 #include "armlab/tune/optimiser.hpp"
+#include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 
 namespace armlab::gui {
@@ -45,13 +48,19 @@ QString shortNumber(double value) { return QString::number(value, 'g', 4); }
 
 TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
-  auto* intro = new QLabel(tr("Tunes one controller's gains: cost = Σ IAE (4.102) + w_τ Σ RMS τ + w_c Σ chattering, "
-                              "as <code>armlab-cli tune</code> does (docs/tuning.md). Each evaluation is one run of "
-                              "the scenario with that controller only."));
-  intro->setWordWrap(true);
-  layout->addWidget(intro);
+  intro_ = new QLabel;
+  intro_->setWordWrap(true);
+  layout->addWidget(intro_);
 
   auto* form = new QFormLayout;
+  form_ = form;
+  targetChoice_ = new QComboBox;
+  targetChoice_->setObjectName("tuneTarget");
+  targetChoice_->addItem(tr("Window scenario (a controller's gains)"));
+  targetChoice_->addItem(tr("IK scenario (IK tab)"));
+  targetChoice_->setToolTip(tr("A controller of the window's scenario, or the IK tab's closed-loop scenario (its "
+                               "Scenario… editor): the keys its method reads, the fuzzy membership peaks first"));
+  form->addRow(tr("Tune"), targetChoice_);
   controllerChoice_ = new QComboBox;
   controllerChoice_->setObjectName("tuneController");
   form->addRow(tr("Controller"), controllerChoice_);
@@ -84,8 +93,6 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
     weight->setDecimals(4);
     weight->setValue(0);
   }
-  torqueWeight_->setToolTip(tr("Cost per N·m of RMS torque, summed over joints"));
-  chatteringWeight_->setToolTip(tr("Cost per N·m of chattering (RMS of the torque's step-to-step change), summed over joints"));
   // One row per weight (a one-line formula made the tab wider than the window at 1280×720); the formula is the
   // intro's and the tooltips'.
   form->addRow(tr("Torque weight w_τ"), torqueWeight_);
@@ -94,7 +101,6 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
 
   parameterTable_ = new QTableWidget(0, kColumns);
   parameterTable_->setObjectName("tuneParameters");
-  parameterTable_->setHorizontalHeaderLabels({tr("Tune"), tr("Gain (every joint)"), tr("Unit"), tr("Now"), tr("Min"), tr("Max")});
   parameterTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   parameterTable_->horizontalHeader()->setStretchLastSection(true);
   parameterTable_->verticalHeader()->hide();
@@ -153,10 +159,16 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   pollTimer_->setInterval(100);
   connect(pollTimer_, &QTimer::timeout, this, &TuneTab::poll);
   connect(controllerChoice_, &QComboBox::currentIndexChanged, this, [this] { fillParameters(); });
+  connect(targetChoice_, &QComboBox::currentIndexChanged, this, [this] {
+    showTarget();
+    fillParameters();
+  });
+  showTarget();
   connect(runButton_, &QPushButton::clicked, this, [this] { run(); });
   connect(stopButton_, &QPushButton::clicked, this, [this] { stop(); });
   connect(applyButton_, &QPushButton::clicked, this, [this] {
     if (tuned_) emit applyScenario(*tuned_);
+    if (bestIkScenario_) emit applyIkScenario(QString::fromStdString(*bestIkScenario_));
   });
   connect(saveButton_, &QPushButton::clicked, this, &TuneTab::saveCandidate);
 }
@@ -178,8 +190,109 @@ void TuneTab::setScenario(const Scenario& scenario) {
   fillParameters();
 }
 
+TuneTab::Target TuneTab::target() const { return targetChoice_->currentIndex() == 1 ? Target::Ik : Target::Window; }
+
+void TuneTab::setTarget(Target target) { targetChoice_->setCurrentIndex(target == Target::Ik ? 1 : 0); }
+
+void TuneTab::setIkScenario(const std::string& json) {
+  if (busy()) return;
+  ikScenario_ = json;
+  if (target() == Target::Ik) fillParameters();
+}
+
+void TuneTab::showTarget() {
+  // The words of the chosen problem: the weights' meaning and the parameter column change, the rest is shared.
+  const bool ik = target() == Target::Ik;
+  intro_->setText(
+      ik ? tr("Tunes the IK tab's closed-loop scenario: cost = Σ IAE over the task axes (3.52)–(3.55) + w_q̇ Σ max|q̇_j| "
+              "+ w_c Σ chattering of q̇_j, as <code>armlab-cli tune</code> does with an \"ik\" spec (docs/tuning.md). "
+              "Each evaluation is one run of the IK scenario.")
+         : tr("Tunes one controller's gains: cost = Σ IAE (4.102) + w_τ Σ RMS τ + w_c Σ chattering, as "
+              "<code>armlab-cli tune</code> does (docs/tuning.md). Each evaluation is one run of the scenario with "
+              "that controller only."));
+  form_->setRowVisible(controllerChoice_, !ik);
+  if (auto* label = qobject_cast<QLabel*>(form_->labelForField(torqueWeight_)))
+    label->setText(ik ? tr("Joint-rate weight w_q̇") : tr("Torque weight w_τ"));
+  torqueWeight_->setToolTip(ik ? tr("Cost per rad/s of peak joint rate max|q̇_j|, summed over joints")
+                               : tr("Cost per N·m of RMS torque, summed over joints"));
+  chatteringWeight_->setToolTip(
+      ik ? tr("Cost per rad/s of joint-rate chattering (RMS of q̇'s step-to-step change), summed over joints")
+         : tr("Cost per N·m of chattering (RMS of the torque's step-to-step change), summed over joints"));
+  parameterTable_->setHorizontalHeaderLabels(
+      {tr("Tune"), ik ? tr("IK scenario key") : tr("Gain (every joint)"), tr("Unit"), tr("Now"), tr("Min"), tr("Max")});
+  applyButton_->setText(ik ? tr("Apply to the IK tab") : tr("Apply tuned gains"));
+  applyButton_->setToolTip(ik ? tr("Puts the tuned IK scenario into the IK tab's editor and runs it there")
+                              : tr("Runs the window's scenario with the tuned controller at its best gains (the others unchanged)"));
+  saveButton_->setText(ik ? tr("Save tuned IK scenario…") : tr("Save tuned scenario…"));
+  saveButton_->setToolTip(ik ? tr("The IK scenario at the best point: armlab-cli ik --scenario reproduces the best cost")
+                             : tr("The tuned controller alone at its best gains: armlab-cli run reproduces the best cost"));
+  tuned_.reset();
+  bestCandidate_.reset();
+  bestIkScenario_.reset();
+  applyButton_->setEnabled(false);
+  saveButton_->setEnabled(false);
+}
+
+void TuneTab::addParameterRow(const std::string& name, const std::string& unit, const std::string& description,
+                              double now, double low, double high, bool tuned, const QString& nowTip) {
+  const int row = parameterTable_->rowCount();
+  parameterTable_->insertRow(row);
+  auto* tick = new QTableWidgetItem;
+  tick->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled);
+  tick->setCheckState(tuned ? Qt::Checked : Qt::Unchecked);
+  parameterTable_->setItem(row, kTuned, tick);
+  const auto fixed = [](const QString& text, const QString& tip) {
+    auto* item = new QTableWidgetItem(text);
+    item->setFlags(Qt::ItemIsEnabled);
+    item->setToolTip(tip);
+    return item;
+  };
+  const QString meaning = QString::fromStdString(description);
+  parameterTable_->setItem(row, kGroup, fixed(QString::fromStdString(name), meaning));
+  parameterTable_->setItem(row, kUnit, fixed(QString::fromStdString(unit), meaning));
+  parameterTable_->setItem(row, kCurrent, fixed(shortNumber(now), nowTip));
+  parameterTable_->setItem(row, kMinimum, new QTableWidgetItem(shortNumber(low)));
+  parameterTable_->setItem(row, kMaximum, new QTableWidgetItem(shortNumber(high)));
+}
+
+void TuneTab::fillIkParameters() {
+  IkScenario scenario;
+  try {
+    scenario = parseIkScenario(ikScenario_);
+  } catch (const std::exception& error) {
+    status_->setText(tr("The IK tab's scenario does not parse: %1").arg(QString::fromUtf8(error.what())));
+    return;
+  }
+  const std::vector<tune::IkTunableValue> keys = tune::ikTunableParametersOf(scenario);
+  const bool fuzzy = scenario.options.method == ClosedLoopMethod::fuzzy_pd ||
+                     scenario.options.method == ClosedLoopMethod::fuzzy_pd_t2;
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    const std::string& name = keys[k].key.name;
+    const double now = keys[k].current;
+    // Ranges to start from (the spec parser checks every corner of the box and names a bad one): the membership
+    // peaks over the middle of (0, 1), where a type-2 footprint of up to 0.125 fits on the whole box; λmin up to
+    // the λmax in force; any other key a tenth to ten times its value.
+    double low = now / 10.0, high = now * 10.0;
+    if (name.rfind("fuzzy.membership.", 0) == 0) low = std::min(0.25, now), high = std::max(0.75, now);
+    else if (name == "fuzzy.footprint") low = 0.0, high = std::min(now * 1.2, 0.12);
+    else if (name == "damping.lambda_min") low = 0.0, high = scenario.options.dampingMax;
+    else if (!(now > 0)) low = 0.0, high = 1.0;
+    if (!(low < high)) low = 0.0, high = 1.0;
+    // Checked to start: the fuzzy methods' three membership peaks (issue 15: "the fuzzy membership functions"),
+    // any other method's first two keys.
+    addParameterRow(name, keys[k].key.unit, keys[k].key.meaning, now, low, high, k < (fuzzy ? 3u : 2u),
+                    tr("the IK tab's scenario's value: where the search starts"));
+  }
+  status_->setText(tr("IK scenario: %1 on %2; tick the keys to tune.")
+                       .arg(QString::fromUtf8(toString(scenario.options.method)), QString::fromStdString(scenario.model)));
+}
+
 void TuneTab::fillParameters() {
   parameterTable_->setRowCount(0);
+  if (target() == Target::Ik) {
+    fillIkParameters();
+    return;
+  }
   const int index = controllerChoice_->currentIndex();
   if (index < 0) return;
   std::unique_ptr<Controller> controller;
@@ -200,23 +313,9 @@ void TuneTab::fillParameters() {
     else high = std::min(spec.maximum, std::max(spec.minimum + 1.0, 100.0));
     if (!(low < high)) low = spec.minimum, high = spec.maximum;
     const int row = parameterTable_->rowCount();
-    parameterTable_->insertRow(row);
-    auto* tuned = new QTableWidgetItem;
-    tuned->setFlags(Qt::ItemIsUserCheckable | Qt::ItemIsEnabled);
-    tuned->setCheckState(row < 2 ? Qt::Checked : Qt::Unchecked);  // e.g. kp and kd, c and k
-    parameterTable_->setItem(row, kTuned, tuned);
-    const auto fixed = [](const QString& text, const QString& tip) {
-      auto* item = new QTableWidgetItem(text);
-      item->setFlags(Qt::ItemIsEnabled);
-      item->setToolTip(tip);
-      return item;
-    };
-    const QString description = QString::fromStdString(spec.description);
-    parameterTable_->setItem(row, kGroup, fixed(QString::fromStdString(spec.group), description));
-    parameterTable_->setItem(row, kUnit, fixed(QString::fromStdString(spec.unit), description));
-    parameterTable_->setItem(row, kCurrent, fixed(shortNumber(now), tr("joint 1's value now: where the search starts")));
-    parameterTable_->setItem(row, kMinimum, new QTableWidgetItem(shortNumber(low)));
-    parameterTable_->setItem(row, kMaximum, new QTableWidgetItem(shortNumber(high)));
+    // e.g. kp and kd, c and k
+    addParameterRow(spec.group, spec.unit, spec.description, now, low, high, row < 2,
+                    tr("joint 1's value now: where the search starts"));
     parameterTable_->item(row, kMinimum)->setToolTip(tr("allowed: %1 … %2").arg(shortNumber(spec.minimum), shortNumber(spec.maximum)));
     parameterTable_->item(row, kMaximum)->setToolTip(parameterTable_->item(row, kMinimum)->toolTip());
   }
@@ -245,8 +344,16 @@ void TuneTab::setBudget(int evaluations, const std::string& algorithm) {
 
 void TuneTab::setChatteringWeight(double weight) { chatteringWeight_->setValue(weight); }
 
-std::string TuneTab::specJson() const {
-  // The CLI's own specification, so that the window and `armlab-cli tune` accept and refuse the same settings.
+void TuneTab::setJointRateWeight(double weight) { torqueWeight_->setValue(weight); }
+
+std::vector<std::string> TuneTab::offeredParameters() const {
+  std::vector<std::string> names;
+  for (int row = 0; row < parameterTable_->rowCount(); ++row)
+    names.push_back(parameterTable_->item(row, kGroup)->text().toStdString());
+  return names;
+}
+
+std::string TuneTab::parametersJson() const {
   std::string parameters;
   for (int row = 0; row < parameterTable_->rowCount(); ++row) {
     if (parameterTable_->item(row, kTuned)->checkState() != Qt::Checked) continue;
@@ -259,27 +366,53 @@ std::string TuneTab::specJson() const {
     parameters += (parameters.empty() ? "" : ",") + std::string("{\"name\":\"") + group + "\",\"min\":" + number(low) +
                   ",\"max\":" + number(high) + "}";
   }
-  require(!parameters.empty(), "tune: tick at least one gain to tune");
+  require(!parameters.empty(), target() == Target::Ik ? "tune: tick at least one key to tune"
+                                                      : "tune: tick at least one gain to tune");
+  return "[" + parameters + "]";
+}
+
+std::string TuneTab::optimiserJson() const {
+  return "{\"algorithm\":\"" + algorithmChoice_->currentText().toStdString() +
+         "\",\"evaluations\":" + std::to_string(evaluations_->value()) + ",\"seed\":" + std::to_string(seed_->value()) +
+         "}";
+}
+
+std::string TuneTab::specJson() const {
+  // The CLI's own specification, so that the window and `armlab-cli tune` accept and refuse the same settings.
+  if (target() == Target::Ik)
+    return "{\"name\":\"workbench\",\"ik\":{\"scenario\":" + (ikScenario_.empty() ? std::string("null") : ikScenario_) +
+           "},\"parameters\":" + parametersJson() + ",\"cost\":{\"joint_rate_weight\":" + number(torqueWeight_->value()) +
+           ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":" + optimiserJson() + "}";
   return "{\"name\":\"workbench\",\"base\":{\"scenario\":" + serializeScenario(scenario_) +
-         "},\"controller\":" + std::to_string(controllerChoice_->currentIndex()) + ",\"parameters\":[" + parameters +
-         "],\"cost\":{\"rms_torque_weight\":" + number(torqueWeight_->value()) +
-         ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":{\"algorithm\":\"" +
-         algorithmChoice_->currentText().toStdString() + "\",\"evaluations\":" + std::to_string(evaluations_->value()) +
-         ",\"seed\":" + std::to_string(seed_->value()) + "}}";
+         "},\"controller\":" + std::to_string(controllerChoice_->currentIndex()) + ",\"parameters\":" +
+         parametersJson() + ",\"cost\":{\"rms_torque_weight\":" + number(torqueWeight_->value()) +
+         ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":" + optimiserJson() + "}";
 }
 
 bool TuneTab::run() {
   if (busy()) return false;
+  // One worker for both problems: the optimiser's settings and the cost of a point.
+  tune::OptimiserSettings settings;
+  std::function<double(const std::vector<double>&)> cost;
   try {
-    spec_ = tune::parseTuneSpec(specJson());
+    spec_.reset();
+    ikSpec_.reset();
+    if (target() == Target::Ik) {
+      ikSpec_ = tune::parseIkTuneSpec(specJson());
+      settings = ikSpec_->optimiser;
+      cost = [spec = *ikSpec_](const std::vector<double>& values) { return tune::evaluateIkCost(spec, values); };
+    } else {
+      spec_ = tune::parseTuneSpec(specJson());
+      settings = spec_->optimiser;
+      cost = [spec = *spec_](const std::vector<double>& values) { return tune::evaluateCost(spec, values); };
+    }
   } catch (const std::exception& error) {
     status_->setText(QString::fromUtf8(error.what()));
     emit failed(QString::fromUtf8(error.what()));
     return false;
   }
-  tune::TuneSpec spec = *spec_;
-  spec.optimiser.stopRequested = [this] { return stopRequested_.load(); };
-  spec.optimiser.onEvaluation = [this](const tune::Evaluation& evaluation) {
+  settings.stopRequested = [this] { return stopRequested_.load(); };
+  settings.onEvaluation = [this](const tune::Evaluation& evaluation) {
     const std::lock_guard lock(mutex_);
     recorded_.push_back(evaluation);
   };
@@ -294,6 +427,7 @@ bool TuneTab::run() {
   tuned_.reset();
   bestCandidate_.reset();
   bestCost_.reset();
+  bestIkScenario_.reset();
   stopReason_.clear();
   stopRequested_ = false;
   workerDone_ = false;
@@ -302,11 +436,11 @@ bool TuneTab::run() {
   applyButton_->setEnabled(false);
   saveButton_->setEnabled(false);
   controllerChoice_->setEnabled(false);
+  targetChoice_->setEnabled(false);
   status_->setText(tr("Tuning…"));
-  worker_ = std::thread([this, spec = std::move(spec)] {
+  worker_ = std::thread([this, settings = std::move(settings), cost = std::move(cost)] {
     try {
-      result_ = tune::minimise([&](const std::vector<double>& values) { return tune::evaluateCost(spec, values); },
-                               spec.optimiser);
+      result_ = tune::minimise(cost, settings);
     } catch (const std::exception& error) {
       const std::lock_guard lock(mutex_);
       workerError_ = error.what();
@@ -353,6 +487,7 @@ void TuneTab::finish() {
   runButton_->setEnabled(true);
   stopButton_->setEnabled(false);
   controllerChoice_->setEnabled(true);
+  targetChoice_->setEnabled(true);
   std::string error;
   {
     const std::lock_guard lock(mutex_);
@@ -366,16 +501,21 @@ void TuneTab::finish() {
   }
   bestCost_ = result_.bestCost;
   stopReason_ = QString::fromStdString(result_.stopReason);
-  bestCandidate_ = tune::candidateScenario(*spec_, result_.best);
-  Scenario tuned = scenario_;
-  tuned.controllers[static_cast<std::size_t>(spec_->controllerIndex)] = bestCandidate_->controllers.front();
-  tuned_ = std::move(tuned);
+  if (ikSpec_) {
+    bestIkScenario_ = tune::ikCandidateScenario(*ikSpec_, result_.best) + "\n";
+  } else {
+    bestCandidate_ = tune::candidateScenario(*spec_, result_.best);
+    Scenario tuned = scenario_;
+    tuned.controllers[static_cast<std::size_t>(spec_->controllerIndex)] = bestCandidate_->controllers.front();
+    tuned_ = std::move(tuned);
+  }
+  const std::vector<tune::TunedParameter>& parameters = ikSpec_ ? ikSpec_->parameters : spec_->parameters;
   QString gains;
-  for (std::size_t p = 0; p < spec_->parameters.size(); ++p)
+  for (std::size_t p = 0; p < parameters.size(); ++p)
     gains += QStringLiteral("%1%2 = %3%4")
-                 .arg(gains.isEmpty() ? "" : ", ", QString::fromStdString(spec_->parameters[p].name),
+                 .arg(gains.isEmpty() ? "" : ", ", QString::fromStdString(parameters[p].name),
                       shortNumber(result_.best[p]),
-                      spec_->parameters[p].unit.empty() ? QString() : " " + QString::fromStdString(spec_->parameters[p].unit));
+                      parameters[p].unit.empty() ? QString() : " " + QString::fromStdString(parameters[p].unit));
   const double before = result_.evaluations.empty() ? 0.0 : result_.evaluations.front().cost;
   status_->setText(tr("%1 after %2 evaluations (%3): cost %4 → %5 at %6.")
                        .arg(result_.stopReason == "STOPPED" ? tr("Stopped") : tr("Done"))
@@ -387,16 +527,27 @@ void TuneTab::finish() {
 }
 
 void TuneTab::saveCandidate() {
-  if (!bestCandidate_) return;
-  const QString path = QFileDialog::getSaveFileName(this, tr("Save tuned scenario"), QStringLiteral("tuned.json"),
-                                                    tr("Scenario (*.json)"));
-  if (path.isEmpty()) return;
+  if (!bestCandidate_ && !bestIkScenario_) return;
+  const bool ik = bestIkScenario_.has_value();
+  const QString path = QFileDialog::getSaveFileName(this, ik ? tr("Save tuned IK scenario") : tr("Save tuned scenario"),
+                                                    ik ? QStringLiteral("tuned_ik.json") : QStringLiteral("tuned.json"),
+                                                    ik ? tr("IK scenario (*.json)") : tr("Scenario (*.json)"));
+  if (!path.isEmpty()) saveCandidateTo(path);
+}
+
+bool TuneTab::saveCandidateTo(const QString& path) {
   try {
-    saveScenario(*bestCandidate_, path.toStdString());  // atomic (scenario.hpp)
+    require(bestCandidate_ || bestIkScenario_, "tune: nothing to save yet (no finished tuning)");
+    if (bestIkScenario_)
+      writeFileAtomically(path.toStdString(), [&](std::ostream& out) { out << *bestIkScenario_; });
+    else
+      saveScenario(*bestCandidate_, path.toStdString());  // atomic (scenario.hpp)
     status_->setText(status_->text() + tr(" Saved to %1.").arg(path));
+    return true;
   } catch (const std::exception& error) {
     status_->setText(QString::fromUtf8(error.what()));
     emit failed(QString::fromUtf8(error.what()));
+    return false;
   }
 }
 

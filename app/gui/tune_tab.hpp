@@ -5,6 +5,10 @@
 // optional torque and chattering weights. The tuning runs on a worker thread; a live convergence plot shows each
 // evaluation's cost and the best so far. Stop ends it with the best point seen; the result can be applied to the
 // window (the other controllers stay) or saved as a scenario that `armlab-cli run` reproduces.
+// Target "IK scenario (IK tab)" tunes the IK tab's current scenario instead (its editor's text): the keys its method
+// reads (the fuzzy methods' membership peaks first; ik_tune_spec.hpp) against Σ IAE + joint-rate penalties, with the
+// same plot; the best point can be applied to the IK tab (which runs it) or saved as an IK scenario file that
+// `armlab-cli ik --scenario` runs to the best cost.
 #include <QWidget>
 #include <atomic>
 #include <mutex>
@@ -14,11 +18,13 @@
 #include <vector>
 
 #include "armlab/scenario/scenario.hpp"
+#include "armlab/tune/ik_tune_spec.hpp"
 #include "armlab/tune/tune_spec.hpp"
 
 class QChartView;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
 class QLabel;
 class QLineSeries;
 class QLogValueAxis;
@@ -34,10 +40,16 @@ namespace armlab::gui {
 class TuneTab : public QWidget {
   Q_OBJECT
  public:
+  /// What is tuned: one controller of the window's scenario, or the IK tab's closed-loop scenario.
+  enum class Target { Window, Ik };
   explicit TuneTab(QWidget* parent = nullptr);
   ~TuneTab() override;
   /// The scenario whose controllers are offered (the window's); ignored while a tuning runs.
   void setScenario(const Scenario& scenario);
+  /// The IK tab's current scenario (JSON text), whose keys Target::Ik offers; ignored while a tuning runs.
+  void setIkScenario(const std::string& json);
+  void setTarget(Target target);
+  Target target() const;
   /// Starts tuning in the background; false (and failed()) when the settings are refused, with the parser's message.
   bool run();
   void stop() { stopRequested_ = true; }
@@ -49,6 +61,10 @@ class TuneTab : public QWidget {
   /// After a finished tuning: the scenario `armlab-cli run` reproduces the best cost with (the tuned controller only).
   const std::optional<Scenario>& bestCandidate() const { return bestCandidate_; }
   std::optional<double> bestCost() const { return bestCost_; }
+  /// After a finished IK tuning: the IK scenario at the best point (`armlab-cli ik --scenario` reproduces the cost).
+  const std::optional<std::string>& bestIkScenario() const { return bestIkScenario_; }
+  /// Writes the best candidate (a scenario, or an IK scenario) to `path` atomically; false (and failed()) on error.
+  bool saveCandidateTo(const QString& path);
   /// The convergence plot, for the window's chart exports.
   QChartView* chartView() const { return chartView_; }
   QString stopReason() const { return stopReason_; }
@@ -57,22 +73,37 @@ class TuneTab : public QWidget {
   void setTuned(const std::string& group, bool tuned, double minimum, double maximum);
   void setBudget(int evaluations, const std::string& algorithm);
   void setChatteringWeight(double weight);
+  /// Target::Ik: the cost per rad/s of peak joint rate (the first weight box).
+  void setJointRateWeight(double weight);
+  /// Test access: the names the parameter table offers, in order.
+  std::vector<std::string> offeredParameters() const;
 
  signals:
   /// "Apply": the window runs this scenario (every controller, the tuned one with its best gains).
   void applyScenario(const armlab::Scenario& scenario);
+  /// "Apply" in Target::Ik: the IK tab runs this IK scenario (JSON text).
+  void applyIkScenario(const QString& json);
   void failed(const QString& message);
   void finished();
 
  private:
   std::string specJson() const;
   void fillParameters();
+  void fillIkParameters();
+  void addParameterRow(const std::string& name, const std::string& unit, const std::string& description, double now,
+                       double low, double high, bool tuned, const QString& nowTip);
+  std::string parametersJson() const;
+  std::string optimiserJson() const;
+  void showTarget();
   void poll();
   void finish();
   void saveCandidate();
   int rowOf(const std::string& group) const;
 
   Scenario scenario_;
+  std::string ikScenario_;
+  QComboBox* targetChoice_;
+  QLabel* intro_;
   QComboBox* controllerChoice_;
   QTableWidget* parameterTable_;
   QComboBox* algorithmChoice_;
@@ -80,6 +111,7 @@ class TuneTab : public QWidget {
   QSpinBox* seed_;
   QDoubleSpinBox* torqueWeight_;
   QDoubleSpinBox* chatteringWeight_;
+  QFormLayout* form_;
   QPushButton* runButton_;
   QPushButton* stopButton_;
   QPushButton* applyButton_;
@@ -99,10 +131,12 @@ class TuneTab : public QWidget {
   std::string workerError_;                    // guarded by mutex_
   tune::OptimiserResult result_;               // written by the worker before workerDone_
   std::optional<tune::TuneSpec> spec_;
+  std::optional<tune::IkTuneSpec> ikSpec_;
   std::size_t plotted_ = 0;
   double plottedBest_ = 0, plottedLow_ = 0, plottedHigh_ = 0;
   std::optional<Scenario> tuned_, bestCandidate_;
   std::optional<double> bestCost_;
+  std::optional<std::string> bestIkScenario_;
   QString stopReason_;
 };
 

@@ -6,9 +6,15 @@
 #include <QScatterSeries>
 #include <QSignalSpy>
 #include <QTabWidget>
+#include <QTemporaryDir>
+#include <algorithm>
 
+#include "armlab/ik/ik_scenario_text.hpp"
+#include "armlab/scenario/scenario.hpp"
+#include "armlab/tune/ik_tune_spec.hpp"
 #include "armlab/tune/tune_spec.hpp"
 #include "gui_test_support.hpp"
+#include "ik_tab.hpp"
 #include "main_window.hpp"
 #include "tune_tab.hpp"
 
@@ -23,8 +29,16 @@ struct Fixture {
     EXPECT_TRUE(window->setScenario(scenario));
     tab = window->findChild<TuneTab*>();
     auto* tabs = window->findChild<QTabWidget*>();
+    show();
+  }
+  /// Brings the Tune tab to the front, so that it takes the window's and the IK tab's current scenarios.
+  void show() {
+    auto* tabs = window->findChild<QTabWidget*>();
     for (int i = 0; tab && tabs && i < tabs->count(); ++i)
-      if (tabs->widget(i)->isAncestorOf(tab)) tabs->setCurrentIndex(i);  // the tab takes the window's scenario
+      if (tabs->widget(i)->isAncestorOf(tab)) {
+        tabs->setCurrentIndex(i == 0 ? 1 : 0);  // away first: the tab takes the scenarios as it is shown
+        tabs->setCurrentIndex(i);
+      }
   }
 };
 
@@ -101,6 +115,86 @@ TEST(TuneTab, RefusesACrossedRangeNamingIt) {
   EXPECT_FALSE(f.tab->run());
   ASSERT_EQ(failed.count(), 1);
   EXPECT_TRUE(failed.at(0).at(0).toString().contains("min must be below max")) << failed.at(0).at(0).toString().toStdString();
+  EXPECT_FALSE(f.tab->busy());
+}
+
+// The §3.2.1 PD-fuzzy loop shortened to 2 s: the IK tab's scenario that the IK target tunes.
+const char* kShortFuzzyPd = R"({"model": "planar_2link", "method": "fuzzy_pd", "q0": [0.5, 0.5], "duration": 2,
+  "step": 0.001, "trajectory": {"kind": "point", "point": [-0.5, 0.8]}})";
+
+// Target "IK scenario (IK tab)": the IK tab's editor text is the problem, its method's keys are offered (the three
+// membership peaks first and ticked, no SMC gain), every evaluation is plotted, the saved IK scenario file prices
+// to the best cost exactly (and 'armlab-cli ik --scenario''s run of it, runIkScenario, gives the same figures), and
+// Apply puts it into the IK tab's editor and runs it there.
+TEST(TuneTab, TunesTheIkTabsScenarioMembershipPeaksAndTheSavedFileReproducesTheBestCost) {
+  Fixture f(pidScenario());
+  ASSERT_NE(f.tab, nullptr);
+  armlab::gui::IkTab* ik = f.window->ikTab();
+  ik->setScenarioText(kShortFuzzyPd);
+  f.show();
+  f.tab->setTarget(TuneTab::Target::Ik);
+  const std::vector<std::string> offered = f.tab->offeredParameters();
+  ASSERT_GE(offered.size(), 3u);
+  EXPECT_EQ(offered[0], "fuzzy.membership.error_peak");
+  EXPECT_EQ(offered[1], "fuzzy.membership.rate_peak");
+  EXPECT_EQ(offered[2], "fuzzy.membership.output_peak");
+  EXPECT_EQ(std::count(offered.begin(), offered.end(), "smc.kp"), 0);
+  EXPECT_EQ(std::count(offered.begin(), offered.end(), "fuzzy.footprint"), 0) << "fuzzy_pd has no footprint";
+  f.tab->setTuned("fuzzy.membership.rate_peak", false, 0.3, 0.7);
+  f.tab->setTuned("fuzzy.membership.output_peak", true, 0.3, 0.7);
+  f.tab->setTuned("fuzzy.membership.error_peak", true, 0.3, 0.7);
+  f.tab->setBudget(10, "LN_BOBYQA");
+  f.tab->setJointRateWeight(0.05);
+  QSignalSpy finished(f.tab, &TuneTab::finished);
+  ASSERT_TRUE(f.tab->run());
+  ASSERT_TRUE(finished.wait(120000));
+  const std::vector<armlab::tune::Evaluation> evaluations = f.tab->evaluations();
+  ASSERT_FALSE(evaluations.empty());
+  EXPECT_LE(evaluations.size(), 10u);
+  EXPECT_EQ(evaluations.front().parameters, (std::vector<double>{0.5, 0.5}));  // Table 3.1's sets
+  auto* points = qobject_cast<QScatterSeries*>(f.tab->chartView()->chart()->series().at(0));
+  ASSERT_NE(points, nullptr);
+  EXPECT_EQ(points->count(), static_cast<int>(evaluations.size())) << "an evaluation is missing from the plot";
+  ASSERT_TRUE(f.tab->bestCost().has_value());
+  EXPECT_LT(*f.tab->bestCost(), evaluations.front().cost) << "ten local steps should improve on Table 3.1";
+  ASSERT_TRUE(f.tab->bestIkScenario().has_value());
+  EXPECT_FALSE(f.tab->tunedScenario().has_value()) << "the IK target must not offer a dynamics scenario";
+
+  QTemporaryDir folder;
+  const QString path = folder.filePath("tuned_ik.json");
+  ASSERT_TRUE(f.tab->saveCandidateTo(path));
+  const std::string saved = armlab::readScenarioText(path.toStdString());
+  armlab::tune::IkCostWeights weights;
+  weights.jointRate = 0.05;
+  EXPECT_EQ(armlab::tune::ikScenarioCost(saved, weights).cost, *f.tab->bestCost())
+      << "the saved IK scenario does not reproduce the best cost";
+  const armlab::IkPresetResult rerun = armlab::runIkScenario(armlab::parseIkScenario(saved));
+  double figures = 0;
+  for (const auto& [key, value] : rerun.figures)
+    if (key.find(".iae_") != std::string::npos) figures += value;
+    else if (key.find(".max_abs_rate_q") != std::string::npos) figures += 0.05 * value;
+  EXPECT_NEAR(figures, *f.tab->bestCost(), 1e-12 * figures);  // the same run; only the sums' order differs
+
+  QSignalSpy ran(ik, &armlab::gui::IkTab::finished);
+  emit f.tab->applyIkScenario(QString::fromStdString(*f.tab->bestIkScenario()));
+  EXPECT_EQ(ik->scenarioText().toStdString(), *f.tab->bestIkScenario());
+  ASSERT_TRUE(ran.count() > 0 || ran.wait(60000)) << "Apply did not run the tuned scenario in the IK tab";
+  ASSERT_TRUE(ik->result().has_value());
+  EXPECT_EQ(ik->result()->runs.size(), 1u);
+}
+
+// A range the IK scenario cannot take is refused with the spec parser's message naming the key; nothing starts.
+TEST(TuneTab, RefusesAnIkRangeOutsideTheKeysDomainNamingIt) {
+  Fixture f(pidScenario());
+  f.window->ikTab()->setScenarioText(kShortFuzzyPd);
+  f.show();
+  f.tab->setTarget(TuneTab::Target::Ik);
+  f.tab->setTuned("fuzzy.membership.error_peak", true, 0.5, 1.0);
+  QSignalSpy failed(f.tab, &TuneTab::failed);
+  EXPECT_FALSE(f.tab->run());
+  ASSERT_EQ(failed.count(), 1);
+  const std::string message = failed.at(0).at(0).toString().toStdString();
+  EXPECT_NE(message.find("fuzzy.membership.error_peak = 1 is outside (0, 1)"), std::string::npos) << message;
   EXPECT_FALSE(f.tab->busy());
 }
 
