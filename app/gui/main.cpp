@@ -47,6 +47,9 @@ struct CommandLine {
   QCommandLineOption ikDrag{"ik-drag", "open the inverse-kinematics tab with a target to drag in the 3D view"};
   QCommandLineOption lmi{"lmi", "open the LMI tab and synthesize gains"};
   QCommandLineOption tune{"tune", "open the Tune tab and tune the last controller's first two gains (100 runs)"};
+  QCommandLineOption tuneIk{"tune-ik",
+                            "open the Tune tab on the IK tab's scenario (at first the PD-fuzzy template) and tune its "
+                            "membership peaks (100 runs, joint-rate weight 0.05)"};
   QCommandLineOption scenarioTab{"scenario-tab",
                                  "open the scenario editor on this tab (" +
                                      armlab::gui::ScenarioEditor::tabNames().join(", ") + ")",
@@ -62,7 +65,7 @@ struct CommandLine {
     parser.setApplicationDescription("ArmLab: robotic arm control workbench");
     parser.addHelpOption();
     parser.addPositionalArgument("scenario", "scenario JSON file to open");
-    parser.addOptions({ikPreset, ikDrag, lmi, tune, preset, robot, controllers, disturbance, duration, run, scenarioTab,
+    parser.addOptions({ikPreset, ikDrag, lmi, tune, tuneIk, preset, robot, controllers, disturbance, duration, run, scenarioTab,
                        no3d, speed, bench, benchReport, benchRepaint});
   }
 };
@@ -102,8 +105,8 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   options.addTo(parser);
   parser.process(app);
-  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, scenarioTab, no3d,
-               speed, bench, benchReport, benchRepaint] = options;
+  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, tuneIk, scenarioTab,
+               no3d, speed, bench, benchReport, benchRepaint] = options;
 
   // Every option is checked before the window opens: a bad value is one line on stderr and exit 2 (a negative
   // --bench once became a negative timer interval that never fired).
@@ -208,6 +211,11 @@ int main(int argc, char** argv) {
   } else if (parser.isSet(tune)) {
     window.showTab(4);
     window.tuneTab()->selectController(static_cast<int>(window.scenario().controllers.size()) - 1);
+    window.tuneTab()->run();
+  } else if (parser.isSet(tuneIk)) {
+    window.showTab(4);  // shown, the tab takes the IK tab's scenario
+    window.tuneTab()->setTarget(armlab::gui::TuneTab::Target::Ik);
+    window.tuneTab()->setJointRateWeight(0.05);  // resources/tuning/ik_two_link_fuzzy_membership.json's weight
     window.tuneTab()->run();
   }
   return app.exec();

@@ -53,25 +53,33 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   layout->addWidget(intro_);
 
   auto* form = new QFormLayout;
-  form_ = form;
   targetChoice_ = new QComboBox;
   targetChoice_->setObjectName("tuneTarget");
-  targetChoice_->addItem(tr("Window scenario (a controller's gains)"));
+  targetChoice_->addItem(tr("Window scenario"));
   targetChoice_->addItem(tr("IK scenario (IK tab)"));
   targetChoice_->setToolTip(tr("A controller of the window's scenario, or the IK tab's closed-loop scenario (its "
                                "Scenario… editor): the keys its method reads, the fuzzy membership peaks first"));
-  form->addRow(tr("Tune"), targetChoice_);
+  // The target and, for the window's scenario, its controller on one row (rows are what a 1280×720 window lacks).
+  auto* target = new QHBoxLayout;
+  target->addWidget(targetChoice_, 1);
+  controllerLabel_ = new QLabel(tr("controller"));
+  target->addSpacing(12);
+  target->addWidget(controllerLabel_);
   controllerChoice_ = new QComboBox;
   controllerChoice_->setObjectName("tuneController");
-  form->addRow(tr("Controller"), controllerChoice_);
+  target->addWidget(controllerChoice_, 1);
+  form->addRow(tr("Target"), target);
   algorithmChoice_ = new QComboBox;
   algorithmChoice_->setObjectName("tuneAlgorithm");
   for (const auto& [name, description] : tune::optimiserAlgorithms()) {
     algorithmChoice_->addItem(QString::fromStdString(name));
     algorithmChoice_->setItemData(algorithmChoice_->count() - 1, QString::fromStdString(description), Qt::ToolTipRole);
   }
-  form->addRow(tr("Method (NLopt)"), algorithmChoice_);
+  // The method, the budget and the seed on one row, so that the convergence plot fits a 1280×720 window.
   auto* budget = new QHBoxLayout;
+  budget->addWidget(algorithmChoice_, 1);
+  budget->addSpacing(12);
+  budget->addWidget(new QLabel(tr("evaluations")));
   evaluations_ = new QSpinBox;
   evaluations_->setObjectName("tuneEvaluations");
   evaluations_->setRange(1, 100000);
@@ -84,8 +92,7 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   seed_->setValue(1);
   seed_->setToolTip(tr("Seed of the stochastic methods: the same seed gives the same evaluations"));
   budget->addWidget(seed_);
-  budget->addStretch(1);
-  form->addRow(tr("Evaluations"), budget);
+  form->addRow(tr("Method (NLopt)"), budget);
   torqueWeight_ = new QDoubleSpinBox;
   chatteringWeight_ = new QDoubleSpinBox;
   for (QDoubleSpinBox* weight : {torqueWeight_, chatteringWeight_}) {
@@ -93,10 +100,16 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
     weight->setDecimals(4);
     weight->setValue(0);
   }
-  // One row per weight (a one-line formula made the tab wider than the window at 1280×720); the formula is the
-  // intro's and the tooltips'.
-  form->addRow(tr("Torque weight w_τ"), torqueWeight_);
-  form->addRow(tr("Chattering weight w_c"), chatteringWeight_);
+  // Both weights on one row of short labels (a one-line formula made the tab wider than the window at 1280×720, a
+  // row each pushed the convergence plot below the window's edge); the formula is the intro's and the tooltips'.
+  auto* weights = new QHBoxLayout;
+  firstWeightLabel_ = new QLabel;
+  weights->addWidget(firstWeightLabel_);
+  weights->addWidget(torqueWeight_, 1);
+  weights->addSpacing(12);
+  weights->addWidget(new QLabel(tr("chattering w_c")));
+  weights->addWidget(chatteringWeight_, 1);
+  form->addRow(tr("Cost weights"), weights);
   layout->addLayout(form);
 
   parameterTable_ = new QTableWidget(0, kColumns);
@@ -104,7 +117,7 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   parameterTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   parameterTable_->horizontalHeader()->setStretchLastSection(true);
   parameterTable_->verticalHeader()->hide();
-  parameterTable_->setMinimumHeight(150);
+  parameterTable_->setMinimumHeight(120);
   layout->addWidget(parameterTable_);
 
   auto* buttons = new QHBoxLayout;
@@ -128,7 +141,8 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   layout->addWidget(status_);
 
   auto* chart = new QChart;
-  chart->setTitle(tr("Convergence: cost of each evaluation and the best so far"));
+  // The legend's words are in the title: a legend row pushed the plot's foot below a 1280×720 window.
+  chart->setTitle(tr("Convergence: cost of each evaluation (dots) and the best so far (line)"));
   costSeries_ = new QScatterSeries;
   costSeries_->setName(tr("evaluation"));
   costSeries_->setMarkerSize(6);
@@ -142,17 +156,24 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   costAxis_ = new QLogValueAxis;
   costAxis_->setTitleText(tr("cost"));
   costAxis_->setLabelFormat("%.3g");
+  // A log axis labels powers of ten only: over less than a decade (an IK tuning's 2.6 → 1.9) it would show none, so
+  // such a range is drawn on a linear axis instead (poll() switches).
+  linearCostAxis_ = new QValueAxis;
+  linearCostAxis_->setTitleText(tr("cost"));
+  linearCostAxis_->setLabelFormat("%.3g");
   chart->addAxis(evaluationAxis_, Qt::AlignBottom);
   chart->addAxis(costAxis_, Qt::AlignLeft);
+  chart->addAxis(linearCostAxis_, Qt::AlignLeft);
+  linearCostAxis_->setVisible(false);
   for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{costSeries_, bestSeries_}) {
     series->attachAxis(evaluationAxis_);
     series->attachAxis(costAxis_);
   }
-  chart->legend()->setAlignment(Qt::AlignBottom);
+  chart->legend()->hide();
   chartView_ = new QChartView(chart);  // built with its chart (issue 18)
   chartView_->setObjectName("tuneConvergence");
   chartView_->setRenderHint(QPainter::Antialiasing);
-  chartView_->setMinimumHeight(260);
+  chartView_->setMinimumHeight(220);
   layout->addWidget(chartView_, 1);
 
   pollTimer_ = new QTimer(this);
@@ -204,19 +225,18 @@ void TuneTab::showTarget() {
   // The words of the chosen problem: the weights' meaning and the parameter column change, the rest is shared.
   const bool ik = target() == Target::Ik;
   intro_->setText(
-      ik ? tr("Tunes the IK tab's closed-loop scenario: cost = Σ IAE over the task axes (3.52)–(3.55) + w_q̇ Σ max|q̇_j| "
-              "+ w_c Σ chattering of q̇_j, as <code>armlab-cli tune</code> does with an \"ik\" spec (docs/tuning.md). "
-              "Each evaluation is one run of the IK scenario.")
-         : tr("Tunes one controller's gains: cost = Σ IAE (4.102) + w_τ Σ RMS τ + w_c Σ chattering, as "
-              "<code>armlab-cli tune</code> does (docs/tuning.md). Each evaluation is one run of the scenario with "
-              "that controller only."));
-  form_->setRowVisible(controllerChoice_, !ik);
-  if (auto* label = qobject_cast<QLabel*>(form_->labelForField(torqueWeight_)))
-    label->setText(ik ? tr("Joint-rate weight w_q̇") : tr("Torque weight w_τ"));
-  torqueWeight_->setToolTip(ik ? tr("Cost per rad/s of peak joint rate max|q̇_j|, summed over joints")
+      ik ? tr("Tunes the IK tab's closed-loop scenario against Σ IAE (3.52)–(3.55) + w_rate Σ max|dq_j/dt| + w_c Σ "
+              "chattering of dq_j/dt; each evaluation is one run (<code>armlab-cli tune</code>, \"ik\" spec).")
+         : tr("Tunes one controller's gains against Σ IAE (4.102) + w_τ Σ RMS τ + w_c Σ chattering; each evaluation "
+              "runs the scenario with that controller only (<code>armlab-cli tune</code>, docs/tuning.md)."));
+  controllerLabel_->setVisible(!ik);
+  controllerChoice_->setVisible(!ik);
+  // "dq/dt", not q̇: the combining dot lands on the wrong glyph in the default fonts.
+  firstWeightLabel_->setText(ik ? tr("joint rate w_rate") : tr("torque w_τ"));
+  torqueWeight_->setToolTip(ik ? tr("Cost per rad/s of peak joint rate max|dq_j/dt|, summed over joints")
                                : tr("Cost per N·m of RMS torque, summed over joints"));
   chatteringWeight_->setToolTip(
-      ik ? tr("Cost per rad/s of joint-rate chattering (RMS of q̇'s step-to-step change), summed over joints")
+      ik ? tr("Cost per rad/s of joint-rate chattering (RMS of dq_j/dt's step-to-step change), summed over joints")
          : tr("Cost per N·m of chattering (RMS of the torque's step-to-step change), summed over joints"));
   parameterTable_->setHorizontalHeaderLabels(
       {tr("Tune"), ik ? tr("IK scenario key") : tr("Gain (every joint)"), tr("Unit"), tr("Now"), tr("Min"), tr("Max")});
@@ -475,7 +495,23 @@ void TuneTab::poll() {
   }
   if (!fresh.empty()) {
     evaluationAxis_->setRange(0, std::max<double>(static_cast<double>(plotted_), 1.0) + 1.0);
-    costAxis_->setRange(plottedLow_ / 1.5, plottedHigh_ * 1.5);
+    const bool logarithmic = plottedHigh_ >= 10.0 * plottedLow_;
+    QAbstractAxis* wanted = logarithmic ? static_cast<QAbstractAxis*>(costAxis_) : linearCostAxis_;
+    QAbstractAxis* unwanted = logarithmic ? static_cast<QAbstractAxis*>(linearCostAxis_) : costAxis_;
+    if (!wanted->isVisible()) {
+      for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{costSeries_, bestSeries_}) {
+        series->detachAxis(unwanted);
+        series->attachAxis(wanted);
+      }
+      unwanted->setVisible(false);
+      wanted->setVisible(true);
+    }
+    if (logarithmic) {
+      costAxis_->setRange(plottedLow_ / 1.5, plottedHigh_ * 1.5);
+    } else {
+      const double margin = std::max(0.08 * (plottedHigh_ - plottedLow_), 1e-3 * plottedHigh_);
+      linearCostAxis_->setRange(std::max(0.0, plottedLow_ - margin), plottedHigh_ + margin);
+    }
     status_->setText(tr("%1 of %2 evaluations, best cost %3").arg(plotted_).arg(evaluations_->value()).arg(shortNumber(plottedBest_)));
   }
   if (done) finish();
@@ -512,8 +548,9 @@ void TuneTab::finish() {
   const std::vector<tune::TunedParameter>& parameters = ikSpec_ ? ikSpec_->parameters : spec_->parameters;
   QString gains;
   for (std::size_t p = 0; p < parameters.size(); ++p)
+    // The membership peaks by their last word: three full key paths wrapped the line to a third row.
     gains += QStringLiteral("%1%2 = %3%4")
-                 .arg(gains.isEmpty() ? "" : ", ", QString::fromStdString(parameters[p].name),
+                 .arg(gains.isEmpty() ? "" : ", ", QString::fromStdString(parameters[p].name).remove("fuzzy.membership."),
                       shortNumber(result_.best[p]),
                       parameters[p].unit.empty() ? QString() : " " + QString::fromStdString(parameters[p].unit));
   const double before = result_.evaluations.empty() ? 0.0 : result_.evaluations.front().cost;

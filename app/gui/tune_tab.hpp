@@ -24,7 +24,6 @@
 class QChartView;
 class QComboBox;
 class QDoubleSpinBox;
-class QFormLayout;
 class QLabel;
 class QLineSeries;
 class QLogValueAxis;
@@ -104,6 +103,7 @@ class TuneTab : public QWidget {
   std::string ikScenario_;
   QComboBox* targetChoice_;
   QLabel* intro_;
+  QLabel* controllerLabel_;
   QComboBox* controllerChoice_;
   QTableWidget* parameterTable_;
   QComboBox* algorithmChoice_;
@@ -111,7 +111,7 @@ class TuneTab : public QWidget {
   QSpinBox* seed_;
   QDoubleSpinBox* torqueWeight_;
   QDoubleSpinBox* chatteringWeight_;
-  QFormLayout* form_;
+  QLabel* firstWeightLabel_;  ///< "torque w_τ" or, for the IK target, "joint rate w_rate"
   QPushButton* runButton_;
   QPushButton* stopButton_;
   QPushButton* applyButton_;
@@ -122,6 +122,7 @@ class TuneTab : public QWidget {
   QLineSeries* bestSeries_;
   QValueAxis* evaluationAxis_;
   QLogValueAxis* costAxis_;
+  QValueAxis* linearCostAxis_;  ///< shown instead of costAxis_ while the costs span less than a decade
   QTimer* pollTimer_;
 
   std::thread worker_;
