@@ -849,7 +849,7 @@ void MainWindow::addTuneTab(QTabWidget* tabs) {
   auto* tune = new TuneTab;
   tuneTab_ = tune;
   tabs->setTabToolTip(tabs->addTab(scrollable(tune), tr("Tune")),
-                      tr("Tune a controller's gains, or the IK tab's scenario (membership functions, gains), against IAE"));
+                      tr("Tune a controller's gains or the IK tab's scenario against IAE"));
   connect(tabs, &QTabWidget::currentChanged, tune, [this, tune] {
     tune->setScenario(scenario_);
     tune->setIkScenario(ikTab_->scenarioText().toStdString());  // the IK target's problem

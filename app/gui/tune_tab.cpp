@@ -173,7 +173,10 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   chartView_ = new QChartView(chart);  // built with its chart (issue 18)
   chartView_->setObjectName("tuneConvergence");
   chartView_->setRenderHint(QPainter::Antialiasing);
-  chartView_->setMinimumHeight(220);
+  // Its height is what is left (at least 200 px): a chart view's size hint follows its scene, which grows with the
+  // view, and counted in the page's preferred height it made the page scroll at 1280×720 (the fit test).
+  chartView_->setMinimumHeight(200);
+  chartView_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Ignored);
   layout->addWidget(chartView_, 1);
 
   pollTimer_ = new QTimer(this);

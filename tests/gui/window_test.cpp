@@ -33,6 +33,7 @@
 #include <QPushButton>
 #include <QMouseEvent>
 #include <QScrollArea>
+#include <QSignalSpy>
 #include <QToolButton>
 #include <QValueAxis>
 #include <algorithm>
@@ -53,6 +54,7 @@
 #include "lmi_tab.hpp"
 #include "chart_area.hpp"
 #include "main_window.hpp"
+#include "tune_tab.hpp"
 #include "osg_view_widget.hpp"
 #include "robustness_tab.hpp"
 #include "run_controls.hpp"
@@ -258,6 +260,28 @@ TEST(WorkbenchWindow, EditorAndMiddleTabsFitTheirColumnsAt1280By720) {
     ASSERT_NE(scroll, nullptr);
     EXPECT_LE(tab->minimumSizeHint().width(), scroll->viewport()->width()) << "tab " << index;
     EXPECT_FALSE(scroll->horizontalScrollBar()->isVisible()) << "tab " << index;
+  }
+  // The Tune tab in both targets, its convergence plot included, without scrolling either way (a row per setting
+  // had pushed the plot's axis below the window's edge; docs/screenshot-tune-ik-1280x720.png).
+  auto* tune = window->tuneTab();
+  ASSERT_NE(tune, nullptr);
+  for (const auto target : {armlab::gui::TuneTab::Target::Window, armlab::gui::TuneTab::Target::Ik}) {
+    window->showTab(4);
+    tune->setTarget(target);
+    // After a (3-evaluation) tuning: the status then holds the two-line result and the plot its points.
+    tune->setBudget(3, "LN_BOBYQA");
+    QSignalSpy finished(tune, &armlab::gui::TuneTab::finished);
+    ASSERT_TRUE(tune->run());
+    ASSERT_TRUE(finished.wait(60000));
+    QCoreApplication::processEvents();
+    QCoreApplication::processEvents();
+    auto* scroll = qobject_cast<QScrollArea*>(tune->parentWidget()->parentWidget());
+    ASSERT_NE(scroll, nullptr);
+    const int which = static_cast<int>(target);
+    EXPECT_LE(tune->minimumSizeHint().width(), scroll->viewport()->width()) << "target " << which;
+    EXPECT_LE(tune->minimumSizeHint().height(), scroll->viewport()->height()) << "target " << which;
+    EXPECT_FALSE(scroll->horizontalScrollBar()->isVisible()) << "target " << which;
+    EXPECT_FALSE(scroll->verticalScrollBar()->isVisible()) << "target " << which;
   }
 }
 
