@@ -40,7 +40,7 @@ std::vector<std::string> PidController::internalNames() const { return perJointN
 void PidController::internals(VectorRef values) const { values = integral_; }
 
 // ------------------------------------------------------------------------------------------ CTC (2.35)–(2.45)
-ComputedTorqueController::ComputedTorqueController(int dof) : Controller(dof), servo_(Vector::Zero(dof)) {
+ComputedTorqueController::ComputedTorqueController(int dof) : Controller(dof), servo_(dof) {
   kp_ = parameters_.addPerJoint("kp", dof, "1/s²", 25.0, 0.0, kLargeGain, "position gain, eq. (2.39); C3");
   kd_ = parameters_.addPerJoint("kd", dof, "1/s", 10.0, 0.0, kLargeGain, "velocity gain, eq. (2.39); 2√kp (2.45)");
 }
@@ -113,7 +113,7 @@ std::vector<std::string> ProportionalSlidingModeController::internalNames() cons
 
 // ---------------------------------------------------------------------------------- Hybrid CTC-SMC (4.74)–(4.79)
 HybridCtcSmcController::HybridCtcSmcController(int dof)
-    : Controller(dof), delta_(Vector::Zero(dof)), servo_(Vector::Zero(dof)) {
+    : Controller(dof), delta_(Vector::Zero(dof)), servo_(dof) {
   kp_ = parameters_.addPerJoint("kp", dof, "1/s²", 25.0, 0.0, kLargeGain, "CTC position gain, eq. (4.75), Table 4.1");
   kv_ = parameters_.addPerJoint("kv", dof, "1/s", 250.0, 0.0, kLargeGain, "CTC velocity gain, eq. (4.75), Table 4.1");
   k_ = parameters_.addPerJoint("k", dof, "N·m/rad", 5.0, 0.0, kLargeGain, "robust gain, eq. (4.78), Table 4.1");

@@ -39,7 +39,7 @@ class ComputedTorqueController final : public Controller {
 
  private:
   int kp_, kd_;
-  Vector servo_;
+  RefBoundVector servo_;  // τ' of (2.39), passed to the model's inverse dynamics at every stage
 };
 
 /// Sliding-mode control (2.46)–(2.56): s = c e + ė, q̇_r = q̇_d + c e, q̈_r = q̈_d + c ė,
@@ -58,7 +58,8 @@ class SlidingModeController final : public Controller {
  private:
   bool saturation_;
   int c_, k_, phi_ = -1;
-  Vector surface_, referenceVelocity_, referenceAcceleration_;
+  Vector surface_;
+  RefBoundVector referenceVelocity_, referenceAcceleration_;  // q̇_r, q̈_r: the model's reference-torque arguments
 };
 
 /// Proportional sliding-mode control, the first proposed method (4.1)–(4.4): e = q_d − q, s = ė + c e,
@@ -99,7 +100,8 @@ class HybridCtcSmcController final : public Controller {
 
  private:
   int kp_, kv_, k_, nabla_;
-  Vector delta_, servo_;
+  Vector delta_;
+  RefBoundVector servo_;
 };
 
 /// Adaptive PD-SMC of chapter 5 in its consistent (Slotine–Li) form, thesis E16: the printed regressor (5.3)–(5.5)

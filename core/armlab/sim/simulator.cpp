@@ -141,6 +141,14 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   recording_.reserve(static_cast<std::size_t>(std::min(totalSteps_ / config.recordEvery + 2, kReservedRowsAtMost)));
   desiredOnGrid_ = setup_.trajectory->gridSampler(0.5 * config.step);
   noisyFeedback_ = feedbackIsNoisy();
+  const Vector* integratorVectors[kIntegratorVectors] = {&x_, &xStage_, &xNew_};
+  for (int i = 0; i < kIntegratorVectors; ++i) {
+    const Vector& x = *integratorVectors[i];
+    if (noisyFeedback_)
+      controlInputs_[i].emplace(0.0, measuredQ_, measuredQd_, desired_, x.tail(nc_));
+    else
+      controlInputs_[i].emplace(0.0, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_));
+  }
   setup_.trajectory->evaluate(0.0, desiredNow_);
 }
 
@@ -151,6 +159,7 @@ const DynamicsModel& Simulator::activePlant(double t) const {
 
 void Simulator::measure(const Vector& x) {
   // C12: measurement noise sits in the feedback path only; the sample is held over the integrator's stages.
+  // Assigned in place (same size): the bound controlInputs_ read these vectors' storage.
   measuredQ_ = x.head(n_) + noiseQ_;
   measuredQd_ = x.segment(n_, n_) + noiseQd_;
 }
@@ -159,14 +168,7 @@ bool Simulator::feedbackIsNoisy() const {
   return setup_.positionNoise.amplitude() != 0.0 || setup_.velocityNoise.amplitude() != 0.0;
 }
 
-void Simulator::sampleDesired(double t, std::int64_t halfStep) {
-  // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: on that grid the sampler
-  // remembers the last points and advances sums of sines by rotation (trajectory.hpp).
-  if (halfStep >= 0) {
-    desiredOnGrid_->sample(halfStep, desired_);
-    desiredHalfStep_ = halfStep;
-    return;
-  }
+void Simulator::sampleDesiredOffGrid(double t) {
   desiredHalfStep_ = -1;
   // Dormand–Prince's last stage is the next substep's first: remembering two samples saves re-evaluations.
   for (auto& cached : desiredCache_) {
@@ -183,22 +185,10 @@ void Simulator::sampleDesired(double t, std::int64_t halfStep) {
   slot.sample = desired_;
 }
 
-void Simulator::evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
-                                   Vector& controllerDerivative) {
-  desiredAt(t, halfStep);
-  if (setup_.estimator) {
-    // The estimate of the last control instant, held over the integrator's stages like a noise sample.
-    const ControlInput input{t, setup_.estimator->position(), setup_.estimator->velocity(), desired_, x.tail(nc_)};
-    setup_.controller->compute(input, torque, controllerDerivative);
-  } else if (noisyFeedback_) {
-    measure(x);
-    const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
-    setup_.controller->compute(input, torque, controllerDerivative);
-  } else {
-    // Noise-free feedback: the controller reads the state itself (no copy into the measured vectors).
-    const ControlInput input{t, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_)};
-    setup_.controller->compute(input, torque, controllerDerivative);
-  }
+void Simulator::evaluateControllerOnEstimate(double t, const Vector& x, Vector& torque, Vector& controllerDerivative) {
+  // The estimate of the last control instant, held over the integrator's stages like a noise sample.
+  const ControlInput input{t, setup_.estimator->position(), setup_.estimator->velocity(), desired_, x.tail(nc_)};
+  setup_.controller->compute(input, torque, controllerDerivative);
 }
 
 namespace {
@@ -375,14 +365,8 @@ void Simulator::recordRow(double t) {
   recording_.append(row_.data());
 }
 
-bool Simulator::checkDivergence(double t, bool stateAlreadyChecked) {
+bool Simulator::explainDivergence(double t) {
   const double bound = setup_.config.stateBound;
-  // Fast path: every state within the bound and every torque finite (NaN fails both comparisons).
-  bool healthy = true;
-  if (!stateAlreadyChecked)
-    for (Eigen::Index i = 0; i < x_.size(); ++i) healthy &= std::abs(x_[i]) <= bound;
-  for (int j = 0; j < n_; ++j) healthy &= std::isfinite(torqueRecorded_[j]);
-  if (healthy) return true;
   auto check = [&](double value, const std::string& what) {
     if (std::isfinite(value) && std::abs(value) <= bound) return true;
     message_ = "diverged at t = " + formatNumber(t) + " s: " + what + " = " + formatNumber(value) +

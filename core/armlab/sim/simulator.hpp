@@ -2,6 +2,7 @@
 // Scenario → Simulator → Recording (style.md §4). Fixed-step RK4 on t_k = k·dt, or adaptive Dormand–Prince 5(4)
 // between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
 // own period and held (sampled). Divergence is detected every step and stops the run with a message.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -60,6 +61,10 @@ class Simulator {
  public:
   /// Validates sizes and settings (throws InputError naming the problem) and records the initial row.
   explicit Simulator(SimulationSetup setup);
+  // Not copyable or movable: the plant's and the controller's arguments are Eigen::Refs bound to this object's
+  // vectors (below); hold a Simulator by std::unique_ptr to pass it on.
+  Simulator(const Simulator&) = delete;
+  Simulator& operator=(const Simulator&) = delete;
 
   /// Advances one output step dt. Returns Running, Finished (t reached duration) or Diverged/Failed.
   SimulationStatus step();
@@ -97,10 +102,17 @@ class Simulator {
   void measure(const Vector& x);
   bool feedbackIsNoisy() const;
   void desiredAt(double t, std::int64_t halfStep) {
-    if (halfStep >= 0 && halfStep == desiredHalfStep_) return;  // desired_ holds it: three of five RK4 asks
-    sampleDesired(t, halfStep);
+    if (halfStep >= 0) {
+      if (halfStep == desiredHalfStep_) return;  // desired_ holds it: three of five RK4 asks
+      // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: on that grid the sampler
+      // remembers the last points and advances sums of sines by rotation (trajectory.hpp).
+      desiredOnGrid_->sample(halfStep, desired_);
+      desiredHalfStep_ = halfStep;
+      return;
+    }
+    sampleDesiredOffGrid(t);
   }
-  void sampleDesired(double t, std::int64_t halfStep);
+  void sampleDesiredOffGrid(double t);
   // τ_d(t) into disturbance_. A disturbance is a function of t alone (disturbance.hpp), so the value at the time
   // last asked for is kept: RK4's two midpoint stages share their t, and a step's last stage is the next step's
   // first whenever k·dt + dt rounds to (k + 1)·dt — half of the libm sin calls of (4.59) and C11, results unchanged.
@@ -110,12 +122,40 @@ class Simulator {
     disturbanceTime_ = t;
   }
   void evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
-                          Vector& controllerDerivative);
+                          Vector& controllerDerivative) {
+    desiredAt(t, halfStep);
+    if (setup_.estimator) {
+      evaluateControllerOnEstimate(t, x, torque, controllerDerivative);
+      return;
+    }
+    // The bound input of x: noise-free, the controller reads the state itself (no copy into the measured vectors);
+    // with noise, the measured vectors, refreshed here.
+    if (noisyFeedback_) measure(x);
+    ControlInput& input = *controlInputs_[integratorVectorIndex(x)];
+    input.time = t;
+    setup_.controller->compute(input, torque, controllerDerivative);
+  }
+  void evaluateControllerOnEstimate(double t, const Vector& x, Vector& torque, Vector& controllerDerivative);
   void recordRow(double t);
   // One control period of the estimator: y_k = q(t_k) + v_k, the torque held over the period before.
   void updateEstimator();
   void sampleNoise(std::uint64_t k);
-  bool checkDivergence(double t, bool stateAlreadyChecked = false);
+  // False (with message_ set) if the state or the recorded torque has diverged. The test is inline, a few compares
+  // per step; the message is built out of line.
+  bool checkDivergence(double t, bool stateAlreadyChecked = false) {
+    return withinBounds(stateAlreadyChecked) || explainDivergence(t);
+  }
+  // Every state within the bound and every torque finite (NaN fails both comparisons).
+  bool withinBounds(bool stateAlreadyChecked) const {
+    const double bound = setup_.config.stateBound;
+    bool healthy = true;
+    if (!stateAlreadyChecked)
+      for (const double* x = x_.data(), *end = x + x_.size(); x != end; ++x) healthy &= std::abs(*x) <= bound;
+    for (const double* tau = torqueRecorded_.data(), *end = tau + n_; tau != end; ++tau) healthy &= std::isfinite(*tau);
+    return healthy;
+  }
+  // The first value out of bounds into message_; returns false (true only if every value is within bounds).
+  [[gnu::cold]] bool explainDivergence(double t);
   void integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady);
   bool integrateDormandPrince(double t0, double t1);
   const DynamicsModel& activePlant(double t) const;
@@ -165,9 +205,14 @@ class Simulator {
   };
   std::optional<PlantArguments> plantArguments_[3];  // of x_, xStage_, xNew_
   std::optional<Eigen::Ref<const Vector>> torqueArgument_, heldTorqueArgument_, netTorqueArgument_;
-  const PlantArguments& plantArgumentsOf(const Vector& x) const {
-    return *plantArguments_[&x == &x_ ? 0 : &x == &xStage_ ? 1 : 2];
-  }
+  // The controller's inputs, bound the same way: for each of x_, xStage_, xNew_ its q and q̇ (noise-free feedback)
+  // or the measured vectors (C12 noise), and its controller state; only the time is set per call. Three Refs made
+  // per stage cost their construction and three free()s (issue 16's perf profile: 1.6 % of a CTC run in free()).
+  // With an estimator the input is made per call from the estimate's vectors, which the simulator does not own.
+  std::optional<ControlInput> controlInputs_[3];
+  static constexpr int kIntegratorVectors = 3;
+  int integratorVectorIndex(const Vector& x) const { return &x == &x_ ? 0 : &x == &xStage_ ? 1 : 2; }
+  const PlantArguments& plantArgumentsOf(const Vector& x) const { return *plantArguments_[integratorVectorIndex(x)]; }
 };
 
 }  // namespace armlab

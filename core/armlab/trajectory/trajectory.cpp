@@ -82,8 +82,11 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
   void sample(std::int64_t k, TrajectorySample& sample) override {
     if (k != current_) {
       if (k == current_ + 1 && floorModulo(k, kExactEvery) != 0) {  // the next point: RK4's walk
-        rotateOnce();
-      } else if (k > current_ && k <= current_ + kExactEvery) {  // (not k − current_: current_ starts at INT64_MIN)
+        current_ = k;
+        accumulate<true>(sample);  // the rotation and the sums in one pass over the phases
+        return;
+      }
+      if (k > current_ && k <= current_ + kExactEvery) {  // (not k − current_: current_ starts at INT64_MIN)
         // A short walk forward: the phases a walk through every point in between would hold, bit for bit. The
         // sampled-mode simulator asks for the step points 2k only and so gets the every-stage run's samples (two
         // rotations instead of 12 libm calls for (4.103)); the points skipped cost a rotation each.
@@ -93,23 +96,44 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
           setExact(lastExact);
           from = lastExact;
         }
-        for (std::int64_t i = from; i < k; ++i) rotateOnce();
-      } else {
-        setExact(k);
+        current_ = k;
+        if (from == k) {  // k is the exact point itself
+          accumulate<false>(sample);
+          return;
+        }
+        for (std::int64_t i = from + 1; i < k; ++i) rotateOnce();
+        accumulate<true>(sample);  // the last rotation with the sums
+        return;
       }
+      setExact(k);
       current_ = k;
     }
+    accumulate<false>(sample);
+  }
+
+ private:
+  // The sample from the phases, after advancing each by one rotation first if `rotate` (the same operations as
+  // rotateOnce() then a separate sum, in one pass: the sums read sin and cos from registers).
+  template <bool rotate>
+  void accumulate(TrajectorySample& sample) {
     // Per joint, accumulated in locals: the stores into the sample cannot then alias the phases being read.
-    const Phase* phase = phases_.data();
+    Phase* phase = phases_.data();
     double* position = sample.position.data();
     double* velocity = sample.velocity.data();
     double* acceleration = sample.acceleration.data();
     for (std::size_t j = 0, joints = offsets_.size(); j < joints; ++j) {
       double q = offsets_[j], qd = 0.0, qdd = 0.0;
       for (const Phase* end = phases_.data() + jointEnd_[j]; phase != end; ++phase) {
-        q += phase->amplitude * phase->sin;
-        qd += phase->velocityScale * phase->cos;
-        qdd -= phase->accelerationScale * phase->sin;
+        double sin = phase->sin, cos = phase->cos;
+        if constexpr (rotate) {
+          const double s = sin * phase->stepCos + cos * phase->stepSin;
+          const double c = cos * phase->stepCos - sin * phase->stepSin;
+          phase->sin = sin = s;
+          phase->cos = cos = c;
+        }
+        q += phase->amplitude * sin;
+        qd += phase->velocityScale * cos;
+        qdd -= phase->accelerationScale * sin;
       }
       position[j] = q;
       velocity[j] = qd;
@@ -117,7 +141,6 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
     }
   }
 
- private:
   // k mod m in [0, m), also for k < 0 (a grid may be asked for points before its origin).
   static std::int64_t floorModulo(std::int64_t k, std::int64_t m) {
     const std::int64_t r = k % m;
