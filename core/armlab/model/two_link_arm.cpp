@@ -106,15 +106,19 @@ struct Trig {
 // below takes its sin/cos from here, so M, N, G of the separate accessors equal computeTerms' bit for bit.
 // The result is built in registers and returned from them, never re-read from the memo: re-reading it loaded with
 // 16-byte moves what had just been stored with 8-byte ones, a store-forwarding stall that was a third of a CTC step
-// (perf annotate of bench/core). A NaN compares unequal to everything, so a NaN q is never served from the memo.
+// (perf annotate of bench/core). A hit reads the memo field by field for the same reason: a copy of the struct
+// read it with 16-byte moves (issue 16). A NaN compares unequal to everything, so a NaN q is never served from the
+// memo. The memo uses the initial-exec TLS model (armlab_core is a static library, linked into executables only): the
+// default model's access is a __tls_get_addr call to the compiler, which spilled the sin/cos registers around it,
+// even though the linker relaxes the call to one %fs-relative move.
 [[gnu::always_inline]] inline Trig trigonometry(ConstVectorRef q) {
   struct TrigMemo {
     double q0 = 0.0, q1 = 0.0;
     Trig trig{1.0, 0.0, 1.0, 0.0};
   };
-  static thread_local TrigMemo memo;
+  [[gnu::tls_model("initial-exec")]] static thread_local TrigMemo memo;
   const double q0 = q[0], q1 = q[1];
-  if (q0 == memo.q0 && q1 == memo.q1) return memo.trig;
+  if (q0 == memo.q0 && q1 == memo.q1) return Trig{memo.trig.c1, memo.trig.s1, memo.trig.c2, memo.trig.s2};
   const SinCos first = sinCos(q0), second = sinCos(q1);  // armlab/util/fast_trig.hpp
   const Trig trig{first.cos, first.sin, second.cos, second.sin};
   memo.q0 = q0;
