@@ -44,19 +44,21 @@ int Recording::find(const std::string& name) const {
 }
 
 void Recording::append(const double* row) {
+  if (rowCount() % kRowsPerLine == 0) prefetchAhead();
+  for (auto& column : columns_) column.values.push_back(*row++);
+}
+
+void Recording::prefetchAhead() {
   // Each column is its own write stream (17 for the 2-link arm). When the machine's shared cache is busy, a row's
   // stores miss, and because stores commit in order one missing line holds up every later store of the step: a
   // 10 s CTC run took 4–5.5 ms instead of 2.7 while the same run without recording stayed at 2.4–2.7 (bench/core,
   // interleaved in one process). So, once per cache line of a column, the line 64 rows ahead is asked for with
   // write intent; by the time the simulation gets there it is in the cache.
-  constexpr std::size_t kRowsPerLine = 64 / sizeof(double), kRowsAhead = 64;
+  constexpr std::size_t kRowsAhead = 64;
   const std::size_t next = rowCount();
-  if (next % kRowsPerLine == 0) {
-    for (auto& column : columns_) {
-      if (next + kRowsAhead < column.values.capacity()) __builtin_prefetch(column.values.data() + next + kRowsAhead, 1);
-    }
+  for (auto& column : columns_) {
+    if (next + kRowsAhead < column.values.capacity()) __builtin_prefetch(column.values.data() + next + kRowsAhead, 1);
   }
-  for (auto& column : columns_) column.values.push_back(*row++);
 }
 
 void Recording::reserve(std::size_t rows) {

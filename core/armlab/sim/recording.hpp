@@ -29,6 +29,24 @@ class Recording {
   int find(const std::string& name) const;
   /// Appends one row; `row` must have columnCount() entries.
   void append(const double* row);
+  /// Appends one row value by value, in column order, without a row buffer: call add() once per column.
+  class RowAppender {
+   public:
+    void add(double value) { (column_++)->values.push_back(value); }
+    /// The number of columns written so far.
+    int written() const { return static_cast<int>(column_ - first_); }
+
+   private:
+    friend class Recording;
+    explicit RowAppender(RecordingColumn* first) : first_(first), column_(first) {}
+    RecordingColumn* first_;
+    RecordingColumn* column_;
+  };
+  /// The appender of the next row (the simulator's, per step: it writes each value once, from where it is).
+  RowAppender appendRow() {
+    if (rowCount() % kRowsPerLine == 0) prefetchAhead();
+    return RowAppender(columns_.data());
+  }
   void reserve(std::size_t rows);
   void clear();
   /// Copies rows [first, last) into `out` (configured alike), for a GUI hand-off under a short lock.
@@ -51,6 +69,9 @@ class Recording {
   int firstInternalColumn() const { return 1 + kPerJoint * dof_; }
 
  private:
+  static constexpr std::size_t kRowsPerLine = 64 / sizeof(double);
+  // Once per cache line of the columns (every kRowsPerLine rows), before the row is written.
+  void prefetchAhead();
   int dof_ = 0;
   std::vector<RecordingColumn> columns_;
 };

@@ -1,6 +1,7 @@
 #include "armlab/sim/simulator.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <sstream>
 
@@ -134,7 +135,7 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     internalNames.insert(internalNames.end(), estimatorNames.begin(), estimatorNames.end());
   }
   recording_.configure(n_, internalNames, prismatic);
-  row_.setZero(recording_.columnCount());
+  estimatorValues_.setZero(estimatorColumns_);
   // Reserve the whole run up to 2^20 rows (8 MiB a column); longer runs (the workbench allows 1e5 s) grow by
   // doubling instead of asking for gigabytes up front.
   constexpr std::int64_t kReservedRowsAtMost = std::int64_t{1} << 20;
@@ -343,26 +344,31 @@ void Simulator::updateEstimator() {
 }
 
 void Simulator::recordRow(double t) {
-  const Recording& r = recording_;
-  row_[Recording::kTime] = t;
+  // Column by column in the standard layout (Recording::configure): t, then per joint q, dq, q_d, dq_d, e, de, tau,
+  // tau_d; then the controller's internals and the estimator's columns. Each value goes straight into its column.
+  Recording::RowAppender row = recording_.appendRow();
+  row.add(t);
   for (int j = 0; j < n_; ++j) {
-    row_[r.positionColumn(j)] = x_[j];
-    row_[r.velocityColumn(j)] = x_[n_ + j];
-    row_[r.desiredPositionColumn(j)] = desired_.position[j];
-    row_[r.desiredVelocityColumn(j)] = desired_.velocity[j];
+    const double q = x_[j], qd = x_[n_ + j], qDesired = desired_.position[j], qdDesired = desired_.velocity[j];
+    row.add(q);
+    row.add(qd);
+    row.add(qDesired);
+    row.add(qdDesired);
     // The recorded error is e = q_d − q for every controller (the hybrid's own e = q − q_d differs in sign only).
-    row_[r.errorColumn(j)] = desired_.position[j] - x_[j];
-    row_[r.errorRateColumn(j)] = desired_.velocity[j] - x_[n_ + j];
-    row_[r.torqueColumn(j)] = torqueRecorded_[j];
-    row_[r.disturbanceColumn(j)] = disturbance_[j];
+    row.add(qDesired - q);
+    row.add(qdDesired - qd);
+    row.add(torqueRecorded_[j]);
+    row.add(disturbance_[j]);
   }
   if (internals_.size() > 0) {
     setup_.controller->internals(internals_);
-    row_.segment(r.firstInternalColumn(), internals_.size()) = internals_;
+    for (Eigen::Index i = 0; i < internals_.size(); ++i) row.add(internals_[i]);
   }
-  if (estimatorColumns_ > 0)
-    setup_.estimator->recorded(x_.head(n_), x_.segment(n_, n_), row_.data() + row_.size() - estimatorColumns_);
-  recording_.append(row_.data());
+  if (estimatorColumns_ > 0) {
+    setup_.estimator->recorded(x_.head(n_), x_.segment(n_, n_), estimatorValues_.data());
+    for (int i = 0; i < estimatorColumns_; ++i) row.add(estimatorValues_[i]);
+  }
+  assert(row.written() == recording_.columnCount());
 }
 
 bool Simulator::explainDivergence(double t) {

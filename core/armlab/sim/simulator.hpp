@@ -182,7 +182,7 @@ class Simulator {
   double adaptiveStep_ = 0.0;
   // activePlant(t) at the step's start, fixed over its stages: the payload switches at step boundaries.
   const DynamicsModel* stagePlant_ = nullptr;
-  Vector row_, internals_;
+  Vector internals_, estimatorValues_;  // the recorded controller internals and estimator columns of a row
   int estimatorColumns_ = 0;
   bool estimatorStarted_ = false;
   struct CachedSample {
