@@ -90,15 +90,11 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   x_.head(n_) = setup_.initialPosition;
   x_.segment(n_, n_) = setup_.initialVelocity;
   setup_.controller->initialState(x_.tail(nc_));
-  q_ = setup_.initialPosition;
-  qd_ = setup_.initialVelocity;
-  xc_ = x_.tail(nc_);
   measuredQ_.setZero(n_);
   measuredQd_.setZero(n_);
   noiseQ_.setZero(n_);
   noiseQd_.setZero(n_);
   desired_ = TrajectorySample(n_);
-  desiredNow_ = TrajectorySample(n_);
   torque_.setZero(n_);
   heldTorque_.setZero(n_);
   torqueRecorded_.setZero(n_);
@@ -150,13 +146,10 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     else
       controlInputs_[i].emplace(0.0, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_));
   }
-  setup_.trajectory->evaluate(0.0, desiredNow_);
+  // desired() before the first step; the first step samples q_d(0) afresh on the grid (desiredHalfStep_ = −1).
+  setup_.trajectory->evaluate(0.0, desired_);
 }
 
-const DynamicsModel& Simulator::activePlant(double t) const {
-  if (setup_.plantWithPayload && t >= setup_.payloadTime) return *setup_.plantWithPayload;
-  return *setup_.plant;
-}
 
 void Simulator::measure(const Vector& x) {
   // C12: measurement noise sits in the feedback path only; the sample is held over the integrator's stages.
@@ -447,13 +440,7 @@ SimulationStatus Simulator::step() {
   }
   ++stepIndex_;
   const double t1 = time();
-  copyEntries(x_.data(), n_, q_);
-  copyEntries(x_.data() + n_, n_, qd_);
-  copyEntries(x_.data() + 2 * n_, nc_, xc_);
   desiredAt(t1, 2 * stepIndex_);
-  copyEntries(desired_.position.data(), n_, desiredNow_.position);
-  copyEntries(desired_.velocity.data(), n_, desiredNow_.velocity);
-  copyEntries(desired_.acceleration.data(), n_, desiredNow_.acceleration);
 
   if (!checkDivergence(t1)) {
     status_ = SimulationStatus::Diverged;

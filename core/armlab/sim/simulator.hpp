@@ -86,11 +86,13 @@ class Simulator {
   Recording& recording() { return recording_; }
   const SimulationSetup& setup() const { return setup_; }
 
-  const Vector& position() const { return q_; }
-  const Vector& velocity() const { return qd_; }
-  const Vector& controllerState() const { return xc_; }
-  /// Desired state at the current time.
-  const TrajectorySample& desired() const { return desiredNow_; }
+  // The state where the run stands, as views of the integrated state (no copies per step). After a diverged or
+  // failed step: where it stopped.
+  Eigen::VectorBlock<const Vector> position() const { return x_.head(n_); }
+  Eigen::VectorBlock<const Vector> velocity() const { return x_.segment(n_, n_); }
+  Eigen::VectorBlock<const Vector> controllerState() const { return x_.tail(nc_); }
+  /// Desired state at the current time (between steps the integrator's last sample is q_d(t), t = time()).
+  const TrajectorySample& desired() const { return desired_; }
   /// Torque applied over the last step (the value recorded at its start).
   const Vector& lastTorque() const { return torqueRecorded_; }
 
@@ -158,7 +160,9 @@ class Simulator {
   [[gnu::cold]] bool explainDivergence(double t);
   void integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady);
   bool integrateDormandPrince(double t0, double t1);
-  const DynamicsModel& activePlant(double t) const;
+  const DynamicsModel& activePlant(double t) const {
+    return setup_.plantWithPayload && t >= setup_.payloadTime ? *setup_.plantWithPayload : *setup_.plant;
+  }
 
   SimulationSetup setup_;
   int n_ = 0;
@@ -171,9 +175,8 @@ class Simulator {
   int stepsPerControl_ = 1;
 
   Vector x_;                 // [q; q̇; x_c]
-  Vector q_, qd_, xc_;
   Vector measuredQ_, measuredQd_, noiseQ_, noiseQd_;
-  TrajectorySample desired_, desiredNow_;
+  TrajectorySample desired_;
   Vector torque_, heldTorque_, heldControllerDerivative_, controllerDerivative_, disturbance_, netTorque_;
   Vector torqueRecorded_;
   Vector appliedTorque_;  // the estimator's input in continuous RK4 mode: RK4's mean torque over the last step
