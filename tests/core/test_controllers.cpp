@@ -21,6 +21,34 @@ RunMetrics runAndMeasure(SimulationSetup setup, double duration = 10.0) {
   return computeMetrics(simulator.recording());
 }
 
+// The laws pass their servo/reference vectors to the model through Refs bound once (RefBoundVector, issue 16): a
+// clone must bind its own copy. Were the clone's Ref left on the original's storage, the clone would hand the model
+// the original's last servo (here computed at another state), or freed memory once the original is gone.
+TEST(Controllers, ClonesPassTheirOwnVectorsToTheModel) {
+  const TwoLinkArm model;
+  TrajectorySample desired(2);
+  desired.position << 0.4, -0.2;
+  desired.velocity << 0.3, 0.1;
+  desired.acceleration << -1.0, 2.0;
+  const Vector qA = Eigen::Vector2d(0.1, 0.2), qdA = Eigen::Vector2d(-0.3, 0.5);
+  const Vector qB = Eigen::Vector2d(-0.7, 1.3), qdB = Eigen::Vector2d(0.9, -0.2);
+  for (const std::string kind : {"ctc", "smc_sat", "smc_sign", "hybrid"}) {
+    auto original = makeController(kind, 2);
+    original->reset(model);
+    const Vector noState;
+    Vector torque(2), unused(0);
+    original->compute(ControlInput{0.0, qA, qdA, desired, noState}, torque, unused);
+    auto clone = original->clone();
+    original.reset();  // the clone must not read the original's storage
+    Vector cloneTorque(2), freshTorque(2);
+    clone->compute(ControlInput{0.0, qB, qdB, desired, noState}, cloneTorque, unused);
+    auto fresh = makeController(kind, 2);
+    fresh->reset(model);
+    fresh->compute(ControlInput{0.0, qB, qdB, desired, noState}, freshTorque, unused);
+    EXPECT_EQ(cloneTorque, freshTorque) << kind;
+  }
+}
+
 TEST(AdaptivePdSmc, RegressorTimesTrueParametersIsTheInverseDynamics) {  // E16
   TwoLinkLumpedParameters p;
   p.viscous[1] = 1.7;

@@ -181,6 +181,39 @@ TEST(Simulator, SampledIntegratorStateUsesTheControlPeriod) {
   EXPECT_NEAR(simulator.controllerState()[0], 0.05, 1e-12);
 }
 
+// position(), velocity() and desired() are views of the integrated state and the last grid sample (issue 16), not
+// copies: before each step they must be the state and the desired motion that the step records for its start time,
+// bit for bit, in continuous and sampled mode, and with a noisy feedback (the controller's bound input then reads
+// the measured vectors, which must not leak into the state).
+TEST(Simulator, AccessorsAreTheStateTheNextStepRecords) {
+  for (const bool sampled : {false, true}) {
+    auto setup = twoLinkSetup("ctc");
+    setup.config.duration = 0.5;
+    if (sampled) {
+      setup.config.controllerMode = ControllerMode::Sampled;
+      setup.config.controlPeriod = 0.004;
+    }
+    setup.positionNoise = UniformNoise(7, 0.01);
+    Simulator simulator(std::move(setup));
+    const Recording& r = simulator.recording();
+    std::size_t row = 0;
+    while (simulator.status() == SimulationStatus::Running) {
+      const Vector q = simulator.position(), qd = simulator.velocity();
+      const TrajectorySample desired = simulator.desired();
+      simulator.step();
+      ASSERT_GT(r.rowCount(), row);
+      for (int j = 0; j < 2; ++j) {
+        EXPECT_EQ(r.column(r.positionColumn(j)).values[row], q[j]) << row;
+        EXPECT_EQ(r.column(r.velocityColumn(j)).values[row], qd[j]) << row;
+        EXPECT_EQ(r.column(r.desiredPositionColumn(j)).values[row], desired.position[j]) << row;
+        EXPECT_EQ(r.column(r.desiredVelocityColumn(j)).values[row], desired.velocity[j]) << row;
+      }
+      ++row;
+    }
+    EXPECT_EQ(simulator.status(), SimulationStatus::Finished) << simulator.message();
+  }
+}
+
 TEST(Simulator, DivergenceStopsTheRunNamingTimeAndJoint) {
   auto setup = twoLinkSetup("ctc");
   // A sampled CTC with gains far above the Nyquist-stable range of a 20 ms hold diverges.
