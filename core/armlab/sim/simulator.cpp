@@ -1,6 +1,7 @@
 #include "armlab/sim/simulator.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <sstream>
 
@@ -89,15 +90,11 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   x_.head(n_) = setup_.initialPosition;
   x_.segment(n_, n_) = setup_.initialVelocity;
   setup_.controller->initialState(x_.tail(nc_));
-  q_ = setup_.initialPosition;
-  qd_ = setup_.initialVelocity;
-  xc_ = x_.tail(nc_);
   measuredQ_.setZero(n_);
   measuredQd_.setZero(n_);
   noiseQ_.setZero(n_);
   noiseQd_.setZero(n_);
   desired_ = TrajectorySample(n_);
-  desiredNow_ = TrajectorySample(n_);
   torque_.setZero(n_);
   heldTorque_.setZero(n_);
   torqueRecorded_.setZero(n_);
@@ -134,23 +131,29 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
     internalNames.insert(internalNames.end(), estimatorNames.begin(), estimatorNames.end());
   }
   recording_.configure(n_, internalNames, prismatic);
-  row_.setZero(recording_.columnCount());
+  estimatorValues_.setZero(estimatorColumns_);
   // Reserve the whole run up to 2^20 rows (8 MiB a column); longer runs (the workbench allows 1e5 s) grow by
   // doubling instead of asking for gigabytes up front.
   constexpr std::int64_t kReservedRowsAtMost = std::int64_t{1} << 20;
   recording_.reserve(static_cast<std::size_t>(std::min(totalSteps_ / config.recordEvery + 2, kReservedRowsAtMost)));
   desiredOnGrid_ = setup_.trajectory->gridSampler(0.5 * config.step);
   noisyFeedback_ = feedbackIsNoisy();
-  setup_.trajectory->evaluate(0.0, desiredNow_);
+  const Vector* integratorVectors[kIntegratorVectors] = {&x_, &xStage_, &xNew_};
+  for (int i = 0; i < kIntegratorVectors; ++i) {
+    const Vector& x = *integratorVectors[i];
+    if (noisyFeedback_)
+      controlInputs_[i].emplace(0.0, measuredQ_, measuredQd_, desired_, x.tail(nc_));
+    else
+      controlInputs_[i].emplace(0.0, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_));
+  }
+  // desired() before the first step; the first step samples q_d(0) afresh on the grid (desiredHalfStep_ = −1).
+  setup_.trajectory->evaluate(0.0, desired_);
 }
 
-const DynamicsModel& Simulator::activePlant(double t) const {
-  if (setup_.plantWithPayload && t >= setup_.payloadTime) return *setup_.plantWithPayload;
-  return *setup_.plant;
-}
 
 void Simulator::measure(const Vector& x) {
   // C12: measurement noise sits in the feedback path only; the sample is held over the integrator's stages.
+  // Assigned in place (same size): the bound controlInputs_ read these vectors' storage.
   measuredQ_ = x.head(n_) + noiseQ_;
   measuredQd_ = x.segment(n_, n_) + noiseQd_;
 }
@@ -159,14 +162,7 @@ bool Simulator::feedbackIsNoisy() const {
   return setup_.positionNoise.amplitude() != 0.0 || setup_.velocityNoise.amplitude() != 0.0;
 }
 
-void Simulator::sampleDesired(double t, std::int64_t halfStep) {
-  // RK4 evaluates at t, t + h/2 (twice) and t + h, and t + h starts the next step: on that grid the sampler
-  // remembers the last points and advances sums of sines by rotation (trajectory.hpp).
-  if (halfStep >= 0) {
-    desiredOnGrid_->sample(halfStep, desired_);
-    desiredHalfStep_ = halfStep;
-    return;
-  }
+void Simulator::sampleDesiredOffGrid(double t) {
   desiredHalfStep_ = -1;
   // Dormand–Prince's last stage is the next substep's first: remembering two samples saves re-evaluations.
   for (auto& cached : desiredCache_) {
@@ -183,22 +179,10 @@ void Simulator::sampleDesired(double t, std::int64_t halfStep) {
   slot.sample = desired_;
 }
 
-void Simulator::evaluateController(double t, std::int64_t halfStep, const Vector& x, Vector& torque,
-                                   Vector& controllerDerivative) {
-  desiredAt(t, halfStep);
-  if (setup_.estimator) {
-    // The estimate of the last control instant, held over the integrator's stages like a noise sample.
-    const ControlInput input{t, setup_.estimator->position(), setup_.estimator->velocity(), desired_, x.tail(nc_)};
-    setup_.controller->compute(input, torque, controllerDerivative);
-  } else if (noisyFeedback_) {
-    measure(x);
-    const ControlInput input{t, measuredQ_, measuredQd_, desired_, x.tail(nc_)};
-    setup_.controller->compute(input, torque, controllerDerivative);
-  } else {
-    // Noise-free feedback: the controller reads the state itself (no copy into the measured vectors).
-    const ControlInput input{t, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_)};
-    setup_.controller->compute(input, torque, controllerDerivative);
-  }
+void Simulator::evaluateControllerOnEstimate(double t, const Vector& x, Vector& torque, Vector& controllerDerivative) {
+  // The estimate of the last control instant, held over the integrator's stages like a noise sample.
+  const ControlInput input{t, setup_.estimator->position(), setup_.estimator->velocity(), desired_, x.tail(nc_)};
+  setup_.controller->compute(input, torque, controllerDerivative);
 }
 
 namespace {
@@ -353,36 +337,35 @@ void Simulator::updateEstimator() {
 }
 
 void Simulator::recordRow(double t) {
-  const Recording& r = recording_;
-  row_[Recording::kTime] = t;
+  // Column by column in the standard layout (Recording::configure): t, then per joint q, dq, q_d, dq_d, e, de, tau,
+  // tau_d; then the controller's internals and the estimator's columns. Each value goes straight into its column.
+  Recording::RowAppender row = recording_.appendRow();
+  row.add(t);
   for (int j = 0; j < n_; ++j) {
-    row_[r.positionColumn(j)] = x_[j];
-    row_[r.velocityColumn(j)] = x_[n_ + j];
-    row_[r.desiredPositionColumn(j)] = desired_.position[j];
-    row_[r.desiredVelocityColumn(j)] = desired_.velocity[j];
+    const double q = x_[j], qd = x_[n_ + j], qDesired = desired_.position[j], qdDesired = desired_.velocity[j];
+    row.add(q);
+    row.add(qd);
+    row.add(qDesired);
+    row.add(qdDesired);
     // The recorded error is e = q_d − q for every controller (the hybrid's own e = q − q_d differs in sign only).
-    row_[r.errorColumn(j)] = desired_.position[j] - x_[j];
-    row_[r.errorRateColumn(j)] = desired_.velocity[j] - x_[n_ + j];
-    row_[r.torqueColumn(j)] = torqueRecorded_[j];
-    row_[r.disturbanceColumn(j)] = disturbance_[j];
+    row.add(qDesired - q);
+    row.add(qdDesired - qd);
+    row.add(torqueRecorded_[j]);
+    row.add(disturbance_[j]);
   }
   if (internals_.size() > 0) {
     setup_.controller->internals(internals_);
-    row_.segment(r.firstInternalColumn(), internals_.size()) = internals_;
+    for (Eigen::Index i = 0; i < internals_.size(); ++i) row.add(internals_[i]);
   }
-  if (estimatorColumns_ > 0)
-    setup_.estimator->recorded(x_.head(n_), x_.segment(n_, n_), row_.data() + row_.size() - estimatorColumns_);
-  recording_.append(row_.data());
+  if (estimatorColumns_ > 0) {
+    setup_.estimator->recorded(x_.head(n_), x_.segment(n_, n_), estimatorValues_.data());
+    for (int i = 0; i < estimatorColumns_; ++i) row.add(estimatorValues_[i]);
+  }
+  assert(row.written() == recording_.columnCount());
 }
 
-bool Simulator::checkDivergence(double t, bool stateAlreadyChecked) {
+bool Simulator::explainDivergence(double t) {
   const double bound = setup_.config.stateBound;
-  // Fast path: every state within the bound and every torque finite (NaN fails both comparisons).
-  bool healthy = true;
-  if (!stateAlreadyChecked)
-    for (Eigen::Index i = 0; i < x_.size(); ++i) healthy &= std::abs(x_[i]) <= bound;
-  for (int j = 0; j < n_; ++j) healthy &= std::isfinite(torqueRecorded_[j]);
-  if (healthy) return true;
   auto check = [&](double value, const std::string& what) {
     if (std::isfinite(value) && std::abs(value) <= bound) return true;
     message_ = "diverged at t = " + formatNumber(t) + " s: " + what + " = " + formatNumber(value) +
@@ -457,13 +440,7 @@ SimulationStatus Simulator::step() {
   }
   ++stepIndex_;
   const double t1 = time();
-  copyEntries(x_.data(), n_, q_);
-  copyEntries(x_.data() + n_, n_, qd_);
-  copyEntries(x_.data() + 2 * n_, nc_, xc_);
   desiredAt(t1, 2 * stepIndex_);
-  copyEntries(desired_.position.data(), n_, desiredNow_.position);
-  copyEntries(desired_.velocity.data(), n_, desiredNow_.velocity);
-  copyEntries(desired_.acceleration.data(), n_, desiredNow_.acceleration);
 
   if (!checkDivergence(t1)) {
     status_ = SimulationStatus::Diverged;
