@@ -7,6 +7,7 @@
 
 #include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/model/two_link_arm.hpp"
+#include "armlab/util/small_matrix.hpp"
 #include "armlab/util/error.hpp"
 
 namespace armlab {
@@ -149,7 +150,8 @@ class ExtendedKalmanFilter final : public StateEstimator {
     for (Vector* v : {&stagePosition_, &stageVelocity_, &sumPosition_, &sumVelocity_}) v->setZero(n);
     position_.setZero(n);
     velocity_.setZero(n);
-    for (Matrix* matrix : {&transition_, &covariance_, &scratch_, &processCovariance_}) matrix->setZero(m, m);
+    for (Matrix* matrix : {&covariance_, &scratch_, &processCovariance_}) matrix->setZero(m, m);
+    covarianceJacobian_.setZero(m, n);  // G = P Jᵀ
     const double T = period, q = spec_.processNoise;
     for (int j = 0; j < n; ++j) {
       processCovariance_(j, j) = q * T * T * T / 3;
@@ -159,7 +161,6 @@ class ExtendedKalmanFilter final : public StateEstimator {
     innovationCovariance_.setZero(n, n);
     gainTransposed_.setZero(n, m);
     innovation_.setZero(n);
-    innovationFactor_.compute(Matrix::Identity(n, n));  // sized and flagged (see ForwardDynamicsJacobian::reset)
   }
 
   void initialize(ConstVectorRef y) override {
@@ -175,42 +176,83 @@ class ExtendedKalmanFilter final : public StateEstimator {
   }
 
   void update(ConstVectorRef y, ConstVectorRef torque) override {
-    const int n = dof_;
-    const double T = period_;
     // The Jacobian only propagates P; on a chain it costs 2n + 2 recursions, so `jacobian_every` > 1 re-linearises
     // every that many updates and keeps F in between (the mean is propagated exactly every update).
     const bool relinearise = updatesSinceJacobian_ == 0;
-    if (relinearise) {
-      jacobian_.evaluate(position_, velocity_, torque);
-      discreteJacobian(jacobian_.byPosition(), jacobian_.byVelocity(), T, transition_);
-    }
+    if (relinearise) jacobian_.evaluate(position_, velocity_, torque);
     if (++updatesSinceJacobian_ >= spec_.jacobianEvery) updatesSinceJacobian_ = 0;
     predictMean(torque, relinearise);
-    // P⁻ = F P Fᵀ + Q (Eigen picks coefficient-wise or blocked products by size; neither allocates: tests/estimation).
-    scratch_.noalias() = transition_ * covariance_;
-    covariance_.noalias() = scratch_ * transition_.transpose();
-    covariance_ += processCovariance_;
-    // H = [I 0]: S = P⁻_qq + R, Kᵀ = S⁻¹ P⁻_{q·} (P symmetric), x += K (y − q̂⁻), P = P⁻ − K P⁻_{q·}.
-    innovationCovariance_ = covariance_.topLeftCorner(n, n);
-    innovationCovariance_.diagonal().array() += spec_.measurementStd * spec_.measurementStd;
-    innovationFactor_.compute(innovationCovariance_);
-    gainTransposed_ = covariance_.topRows(n);
-    innovationFactor_.solveInPlace(gainTransposed_);
-    for (int j = 0; j < n; ++j) innovation_[j] = y[j] - position_[j];
-    for (int i = 0; i < n; ++i) {
-      double dq = 0.0, dqd = 0.0;
-      for (int j = 0; j < n; ++j) {
-        dq += gainTransposed_(j, i) * innovation_[j];
-        dqd += gainTransposed_(j, n + i) * innovation_[j];
-      }
-      position_[i] += dq;
-      velocity_[i] += dqd;
+    const Matrix& byPosition = jacobian_.byPosition();
+    const Matrix& byVelocity = jacobian_.byVelocity();
+    switch (dof_) {
+      case 2: predictAndCorrect<2>(byPosition, byVelocity, y); break;
+      case 3: predictAndCorrect<3>(byPosition, byVelocity, y); break;
+      case 4: predictAndCorrect<4>(byPosition, byVelocity, y); break;
+      case 5: predictAndCorrect<5>(byPosition, byVelocity, y); break;
+      case 6: predictAndCorrect<6>(byPosition, byVelocity, y); break;
+      case 7: predictAndCorrect<7>(byPosition, byVelocity, y); break;
+      default: predictAndCorrect<Eigen::Dynamic>(byPosition, byVelocity, y);
     }
-    scratch_.noalias() = gainTransposed_.transpose() * covariance_.topRows(n);
-    covariance_ -= scratch_;
-    // Symmetrise: the subtraction leaves rounding asymmetry that would grow over 10⁴ updates.
-    for (int r = 0; r < 2 * n; ++r)
-      for (int c = r + 1; c < 2 * n; ++c) covariance_(r, c) = covariance_(c, r) = 0.5 * (covariance_(r, c) + covariance_(c, r));
+  }
+
+  /// P⁻ = F P Fᵀ + Q without forming F: F = E + C J with E = [[I, T I], [0, I]], C = [c₁ I; c₂ I] (c₁ = ½T²,
+  /// c₂ = T) and J = [A_q A_q̇] (n×2n), so with G = P Jᵀ (2n×n) and Z = J G (n×n, J P Jᵀ)
+  ///   F P Fᵀ = E P Eᵀ + C (E G)ᵀ + (E G) Cᵀ + C Z Cᵀ,
+  /// whose E and C parts are sums of blocks: two products, 4n³ + 2n³ multiply-adds, where the dense F P Fᵀ took
+  /// 16n³ (and Eigen's blocked dynamic-size product spent as much again in packing at 12×12). Then the correction,
+  /// H = [I 0]: S = P⁻_qq + R = L Lᵀ, W = L⁻¹ P⁻_{q·}, K ν = P⁻_{·q} S⁻¹ ν = Wᵀ (L⁻¹ ν), P = P⁻ − K P⁻_{q·} =
+  /// P⁻ − Wᵀ W. Both P⁻ and P are symmetrised, (X + Xᵀ)/2, against the rounding asymmetry that would grow over 10⁴
+  /// updates. N is the joint count when it is one of the sizes instantiated below (fixed-size Eigen maps onto the
+  /// workspaces: unrolled, vectorised coefficient-wise products), Eigen::Dynamic otherwise; nothing allocates.
+  template <int N>
+  void predictAndCorrect(const Matrix& byPosition, const Matrix& byVelocity, ConstVectorRef y) {
+    constexpr int M = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N;
+    using Square = Eigen::Matrix<double, N, N>;
+    using Double = Eigen::Matrix<double, M, M>;
+    using Tall = Eigen::Matrix<double, M, N>;
+    using Wide = Eigen::Matrix<double, N, M>;
+    const Eigen::Index n = dof_, m = 2 * n;
+    const double T = period_, c1 = 0.5 * T * T, c2 = T;
+    Eigen::Map<Double> p(covariance_.data(), m, m), next(scratch_.data(), m, m);
+    const Eigen::Map<const Square> a(byPosition.data(), n, n), b(byVelocity.data(), n, n);
+    Eigen::Map<Tall> g(covarianceJacobian_.data(), m, n);
+    Eigen::Map<Square> z(innovationCovariance_.data(), n, n);
+    g.noalias() = p.template leftCols<N>(n).lazyProduct(a.transpose());
+    g.noalias() += p.template rightCols<N>(n).lazyProduct(b.transpose());
+    z.noalias() = a.lazyProduct(g.template topRows<N>(n));
+    z.noalias() += b.lazyProduct(g.template bottomRows<N>(n));
+    // next = E P Eᵀ, then + C (E G)ᵀ + (E G) Cᵀ + C Z Cᵀ + Q; E G = [G_q + T G_q̇; G_q̇] goes into g in place.
+    next.template topRows<N>(n) = p.template topRows<N>(n) + T * p.template bottomRows<N>(n);
+    next.template bottomRows<N>(n) = p.template bottomRows<N>(n);
+    next.template leftCols<N>(n) += T * next.template rightCols<N>(n);
+    g.template topRows<N>(n) += T * g.template bottomRows<N>(n);
+    next.template topRows<N>(n) += c1 * g.transpose();
+    next.template bottomRows<N>(n) += c2 * g.transpose();
+    next.template leftCols<N>(n) += c1 * g;
+    next.template rightCols<N>(n) += c2 * g;
+    next.topLeftCorner(n, n) += (c1 * c1) * z;
+    next.topRightCorner(n, n) += (c1 * c2) * z;
+    next.bottomLeftCorner(n, n) += (c1 * c2) * z;
+    next.bottomRightCorner(n, n) += (c2 * c2) * z;
+    next += processCovariance_;
+    p = 0.5 * (next + next.transpose());
+    // The correction.
+    Eigen::Map<Square> factor(innovationCovariance_.data(), n, n);
+    factor = p.template topLeftCorner<N, N>(n, n);
+    factor.diagonal().array() += spec_.measurementStd * spec_.measurementStd;
+    choleskyInPlace(innovationCovariance_);  // S ≥ R = σ² I > 0
+    Eigen::Map<Wide> w(gainTransposed_.data(), n, m);
+    w = p.template topRows<N>(n);
+    forwardSubstituteInPlace(innovationCovariance_, gainTransposed_);
+    for (Eigen::Index j = 0; j < n; ++j) innovation_[j] = y[j] - position_[j];
+    forwardSubstituteInPlace(innovationCovariance_, innovation_);
+    const Eigen::Map<const Eigen::Matrix<double, N, 1>> nu(innovation_.data(), n);
+    Eigen::Map<Eigen::Matrix<double, M, 1>> correction(scratch_.data(), m);
+    correction.noalias() = w.transpose().lazyProduct(nu);
+    position_ += correction.head(n);
+    velocity_ += correction.tail(n);
+    next.noalias() = p - w.transpose().lazyProduct(w);
+    p = 0.5 * (next + next.transpose());
   }
 
   /// x̂ ← RK4 step of (q̇, q̈ = f(q, q̇, τ)) over the period, τ held.
@@ -246,20 +288,6 @@ class ExtendedKalmanFilter final : public StateEstimator {
     }
   }
 
-  /// F of the held-acceleration step from the continuous Jacobians (above), into `out` (2n×2n).
-  static void discreteJacobian(const Matrix& byPosition, const Matrix& byVelocity, double T, Matrix& out) {
-    const Eigen::Index n = byPosition.rows();
-    const double halfT2 = 0.5 * T * T;
-    for (Eigen::Index r = 0; r < n; ++r)
-      for (Eigen::Index c = 0; c < n; ++c) {
-        const double identity = r == c ? 1.0 : 0.0;
-        out(r, c) = identity + halfT2 * byPosition(r, c);
-        out(r, n + c) = T * identity + halfT2 * byVelocity(r, c);
-        out(n + r, c) = T * byPosition(r, c);
-        out(n + r, n + c) = identity + T * byVelocity(r, c);
-      }
-  }
-
   std::vector<std::string> recordedNames(const std::vector<bool>& prismatic) const override {
     return columnNames(dof_, 2, true, prismatic);
   }
@@ -287,9 +315,10 @@ class ExtendedKalmanFilter final : public StateEstimator {
   const DynamicsModel* nominal_ = nullptr;
   DynamicsData stageData_;
   Vector stagePosition_, stageVelocity_, sumPosition_, sumVelocity_;
-  Matrix transition_, covariance_, scratch_, processCovariance_, innovationCovariance_, gainTransposed_;
+  Matrix covariance_, scratch_, covarianceJacobian_, processCovariance_;
+  Matrix innovationCovariance_;  ///< Z = J P Jᵀ in the prediction; S, then its Cholesky factor L (lower triangle)
+  Matrix gainTransposed_;        ///< W = L⁻¹ P⁻_{q·} (Kᵀ = L⁻ᵀ W)
   Vector innovation_;
-  Eigen::LLT<Matrix> innovationFactor_;
 };
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -492,23 +521,20 @@ void ForwardDynamicsJacobian::evaluateTwoLink(ConstVectorRef q, ConstVectorRef q
 }
 
 void ForwardDynamicsJacobian::evaluateChain(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque) {
-  // q̈ = M⁻¹(τ − h) with M by composite rigid bodies, ∂q̈/∂q̇ = −M⁻¹ ∂τ_ID/∂q̇ (= −M⁻¹(2N + V)) and ∂q̈/∂q = −M⁻¹ ∂τ_ID/∂q at this q̈,
-  // the derivatives of the inverse dynamics exact, by forward-mode recursions in joint frames (O(n²), about as much
-  // work as 3–4 inverse dynamics on 6–7 joints, where central differences took 2n + the terms).
+  // q̈ = M⁻¹(τ − h) with M by composite rigid bodies, ∂q̈/∂q̇ = −M⁻¹ ∂τ_ID/∂q̇ (= −M⁻¹(2N + V)) and
+  // ∂q̈/∂q = −M⁻¹ ∂τ_ID/∂q at this q̈, the derivatives of the inverse dynamics exact, in closed form on one
+  // base-frame pass (computeForwardDynamicsDerivatives; the joint-frame tangent recursions of
+  // computeInverseDynamicsDerivatives cost 2n passes), solved with the Cholesky factor that gave q̈ (plain loops:
+  // small_matrix.hpp); no explicit M⁻¹.
   const auto& chain = static_cast<const SerialChainDynamics&>(*model_);
   SerialChainData& workspace = *chainWorkspace_;
-  const int n = chain.dof();
-  computeJointFrameMassMatrix(chain, workspace, q, qd, data_.mass);
-  computeInverseDynamicsDerivatives(chain, workspace, q, qd, zero_, noMatrix_, idByVelocity_);
-  computeInverseDynamicsRnea(chain, workspace, q, qd, zero_, baseTorque_);  // h = N q̇ + G + F
-  massFactor_.compute(data_.mass);
-  inverseMass_.setIdentity();
-  massFactor_.solveInPlace(inverseMass_);
-  for (int j = 0; j < n; ++j) baseTorque_[j] = torque[j] - baseTorque_[j];
-  acceleration_.noalias() = inverseMass_.lazyProduct(baseTorque_);
-  byVelocity_.noalias() = -inverseMass_.lazyProduct(idByVelocity_);
-  computeInverseDynamicsDerivatives(chain, workspace, q, qd, acceleration_, idByPosition_, noMatrix_);
-  byPosition_.noalias() = -inverseMass_.lazyProduct(idByPosition_);
+  if (!computeForwardDynamicsDerivatives(chain, workspace, q, qd, torque, data_.mass, acceleration_, byPosition_,
+                                         byVelocity_))
+    throw InputError(chain.name() + ": the mass matrix is not positive definite at this q");
+  choleskySolveInPlace(data_.mass, byPosition_);
+  choleskySolveInPlace(data_.mass, byVelocity_);
+  byPosition_ = -byPosition_;
+  byVelocity_ = -byVelocity_;
 }
 
 void ForwardDynamicsJacobian::evaluate(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque) {

@@ -9,6 +9,7 @@
 
 #include "armlab/model/two_link_arm.hpp"  // signum
 #include "armlab/util/error.hpp"
+#include "armlab/util/small_matrix.hpp"
 
 namespace armlab {
 
@@ -470,6 +471,7 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   compositeAxes.resize(n, SpatialVector::Zero());
   accelerations.resize(n, SpatialVector::Zero());
   forces.resize(n, SpatialVector::Zero());
+  upperColumns.resize(n, SpatialVector::Zero());
   factorStorage.resize(std::max(n * n, 2 * n), 0.0);  // the Cholesky factor, or the ABA's D and u
   motionKey.chain.resize(5 * n);
   motionKey.q.resize(n);
@@ -477,7 +479,7 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   motionKey.links.resize(13 * n);
   jointFrames.transforms.resize(n);
   for (auto* field : {&jointFrames.velocities, &jointFrames.accelerations, &jointFrames.forces,
-                      &jointFrames.tangentForces})
+                      &jointFrames.tangentForces, &jointFrames.velocityTangentForces, &jointFrames.momenta})
     field->resize(n);
   jointFrames.compositeMass.resize(n, 0.0);
   jointFrames.compositeMoment.resize(n, Eigen::Vector3d::Zero());
@@ -904,59 +906,186 @@ void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   if (wantPosition) jointFrameNewtonEuler(model, data, qd, qdd.data(), nullptr);
   SerialChainData::JointFrames& frames = data.jointFrames;
   const std::vector<JointFrameInertia>& inertias = model.jointFrameInertias();
-  std::vector<Spatial>& tangentForces = frames.tangentForces;
-  enum class Direction { position, velocity };
-  // One tangent recursion: d(·) = ∂(·)/∂x_k for x = q or q̇, into column k of `out`. Bodies before k do not move
-  // with x_k. At body k (RBDA §5.3, ∂ ^kX_{k−1}/∂q_k = −S_k × ^kX_{k−1}):
+  std::vector<Spatial>& positionForces = frames.tangentForces;
+  std::vector<Spatial>& velocityForces = frames.velocityTangentForces;
+  std::vector<Spatial>& momenta = frames.momenta;
+  // h_j = Y_j v_j: the same in every tangent below, so once here (the same operations, so the same bits).
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    momenta[index] = inertiaTimes(inertias[index], frames.velocities[index]);
+  }
+  // Tangent recursions for x_k = q_k and x_k = q̇_k, both in one sweep over the bodies (they share the transforms,
+  // v_j and h_j): d(·) = ∂(·)/∂x_k, into column k. Bodies before k do not move with x_k. At body k (RBDA §5.3,
+  // ∂ ^kX_{k−1}/∂q_k = −S_k × ^kX_{k−1}):
   //   ∂/∂q_k: dv_k = −S_k × v_k, da_k = −S_k × (a_k − v_k × S_k q̇_k) + dv_k × S_k q̇_k;
   //   ∂/∂q̇_k: dv_k = S_k, da_k = v_k × S_k;
   // beyond k, dv_j = ^jX_{j−1} dv_{j−1}, da_j = ^jX_{j−1} da_{j−1} + dv_j × S_j q̇_j; each body's
-  // df_j = Y_j da_j + dv_j ×* Y_j v_j + v_j ×* Y_j dv_j. Backward, dF_{j−1} = ^{j−1}X_j* dF_j + df_{j−1}, and for
+  // df_j = Y_j da_j + dv_j ×* h_j + v_j ×* Y_j dv_j. Backward, dF_{j−1} = ^{j−1}X_j* dF_j + df_{j−1}, and for
   // ∂/∂q_k the transform of F_k itself changes: dF_{k−1} gains ^{k−1}X_k* (S_k ×* F_k). dτ_j = S_jᵀ dF_j.
-  auto tangent = [&](Direction direction, int k, MatrixRef out) {
-    Spatial velocity, accel;
+  auto bodyForce = [&](std::size_t index, const Spatial& velocity, const Spatial& accel) {
+    const Spatial& v = frames.velocities[index];
+    return inertiaTimes(inertias[index], accel) + forceCross(velocity, momenta[index]) +
+           forceCross(v, inertiaTimes(inertias[index], velocity));
+  };
+  const SerialChainInertialParameters& p = model.parameters();
+  for (int k = 0; k < n; ++k) {
+    Spatial positionVelocity, positionAccel, velocityVelocity, velocityAccel;
     for (int j = k; j < n; ++j) {
       const auto index = static_cast<std::size_t>(j);
       const bool isRevolute = revolute(chain.joint(j));
       const Spatial& v = frames.velocities[index];
       if (j == k) {
-        if (direction == Direction::position) {
-          velocity = crossAxis(v, isRevolute, 1.0);
-          accel = crossAxis(frames.accelerations[index] - crossAxis(v, isRevolute, qd[j]), isRevolute, 1.0) +
-                  crossAxis(velocity, isRevolute, qd[j]);
-        } else {
-          axisComponent(velocity, isRevolute) = 1.0;
-          accel = crossAxis(v, isRevolute, 1.0);
+        if (wantPosition) {
+          positionVelocity = crossAxis(v, isRevolute, 1.0);
+          positionAccel = crossAxis(frames.accelerations[index] - crossAxis(v, isRevolute, qd[j]), isRevolute, 1.0) +
+                          crossAxis(positionVelocity, isRevolute, qd[j]);
+        }
+        if (wantVelocity) {
+          axisComponent(velocityVelocity, isRevolute) = 1.0;
+          velocityAccel = crossAxis(v, isRevolute, 1.0);
         }
       } else {
         const JointTransform& t = frames.transforms[index];
-        velocity = motionToChild(t, velocity);
-        accel = motionToChild(t, accel) + crossAxis(velocity, isRevolute, qd[j]);
+        if (wantPosition) {
+          positionVelocity = motionToChild(t, positionVelocity);
+          positionAccel = motionToChild(t, positionAccel) + crossAxis(positionVelocity, isRevolute, qd[j]);
+        }
+        if (wantVelocity) {
+          velocityVelocity = motionToChild(t, velocityVelocity);
+          velocityAccel = motionToChild(t, velocityAccel) + crossAxis(velocityVelocity, isRevolute, qd[j]);
+        }
       }
-      tangentForces[index] = inertiaTimes(inertias[index], accel) +
-                             forceCross(velocity, inertiaTimes(inertias[index], v)) +
-                             forceCross(v, inertiaTimes(inertias[index], velocity));
+      if (wantPosition) positionForces[index] = bodyForce(index, positionVelocity, positionAccel);
+      if (wantVelocity) velocityForces[index] = bodyForce(index, velocityVelocity, velocityAccel);
     }
-    Spatial carried;
+    Spatial positionCarried, velocityCarried;
     for (int j = n - 1; j >= 0; --j) {
       const auto index = static_cast<std::size_t>(j);
+      const bool isRevolute = revolute(chain.joint(j));
       if (j + 1 < n) {
-        if (direction == Direction::position && j + 1 == k)
-          carried += axisCrossForce(revolute(chain.joint(k)), frames.forces[index + 1]);
-        carried = forceToParent(frames.transforms[index + 1], carried);
+        const JointTransform& t = frames.transforms[index + 1];
+        if (wantPosition) {
+          if (j + 1 == k) positionCarried += axisCrossForce(revolute(chain.joint(k)), frames.forces[index + 1]);
+          positionCarried = forceToParent(t, positionCarried);
+        }
+        if (wantVelocity) velocityCarried = forceToParent(t, velocityCarried);
       }
-      if (j >= k) carried += tangentForces[index];
-      out(j, k) = axisComponent(carried, revolute(chain.joint(j)));
+      if (j >= k) {
+        if (wantPosition) positionCarried += positionForces[index];
+        if (wantVelocity) velocityCarried += velocityForces[index];
+      }
+      if (wantPosition) byPosition(j, k) = axisComponent(positionCarried, isRevolute);
+      if (wantVelocity) byVelocity(j, k) = axisComponent(velocityCarried, isRevolute);
     }
-  };
-  const SerialChainInertialParameters& p = model.parameters();
-  for (int k = 0; k < n; ++k) {
-    if (wantPosition) tangent(Direction::position, k, byPosition);
-    if (wantVelocity) {
-      tangent(Direction::velocity, k, byVelocity);
-      if (p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
-    }
+    if (wantVelocity && p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
   }
+}
+
+bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                       ConstVectorRef qd, ConstVectorRef torque, MatrixRef massFactor,
+                                       VectorRef acceleration, MatrixRef byPosition, MatrixRef byVelocity) {
+  const int n = model.dof();
+  // One base-frame pass (frames, S_j, Y_j, v_j, Ṡ_j) and its composites Yc_j, Yc_j S_j, Bc_j serve M, the bias, q̈
+  // and both derivatives; no tangent recursion.
+  computeChainMotion(model, data, q, qd, true);
+  accumulateComposites(data, n, false);
+  // Bc_j = Σ_{i ≥ j} B_i, B = ½ (v×* Y − Y v× + (Y v)⊼) as accumulateComposites forms it, but from its blocks:
+  // with Y = [[Ī, (mc)×], [−(mc)×, m 1]] about the base origin, v = [ω; u] and Y v = [n; f], the right half of B
+  // vanishes (ω×(mc)× − (mc)×ω× = (ω × mc)× cancels m u× − f×) and
+  //   2B = [[ω×Ī − Īω× − (mc uᵀ + u mcᵀ − 2 (u·mc) 1) − n×, 0], [−2 (ω × mc + m u)×, 0]],
+  // a quarter of the two 6×6 products (the same matrix up to rounding: tests/dynamics).
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    const SpatialMatrix& inertia = data.inertias[index];
+    const Eigen::Matrix3d rotational = inertia.topLeftCorner<3, 3>();
+    const double mass = inertia(5, 5);
+    const Eigen::Vector3d moment(inertia(2, 4), inertia(0, 5), inertia(1, 3));  // m c, from (mc)×
+    const Eigen::Vector3d angular = data.velocities[index].head<3>(), linear = data.velocities[index].tail<3>();
+    const Eigen::Vector3d angularMomentum = rotational * angular + moment.cross(linear);
+    const Eigen::Matrix3d spin = skew(angular);
+    Eigen::Matrix3d top = spin * rotational - rotational * spin - skew(angularMomentum);
+    top.noalias() -= moment * linear.transpose() + linear * moment.transpose();
+    top.diagonal().array() += 2.0 * linear.dot(moment);
+    SpatialMatrix& composite = data.compositeCoriolis[index];
+    composite.leftCols<3>() << 0.5 * top, skew(-(angular.cross(moment) + mass * linear));
+    composite.rightCols<3>().setZero();
+    if (j + 1 < n) composite.leftCols<3>() += data.compositeCoriolis[index + 1].leftCols<3>();
+  }
+  fillMassMatrix(model, data, massFactor);
+  const SerialChainInertialParameters& p = model.parameters();
+  const Eigen::Vector3d& g = model.activeGravity();
+  std::vector<SpatialVector>& transposedCoriolisAxes = data.accelerations;  // Bc_jᵀ S_j
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    transposedCoriolisAxes[index].noalias() = data.compositeCoriolis[index].transpose() * data.axes[index];
+  }
+  // ∂τ/∂q̇ = 2N + V, N_ik = S_iᵀ (Yc_m Ṡ_k + Bc_m S_k), m = max(i, k) (fillCoriolis), and the bias
+  // h = N q̇ + G + F, G_i = −(Yc_i S_i)ᵀ [0; g]; acceleration holds τ − h until the solve.
+  for (int i = 0; i < n; ++i)
+    acceleration[i] = torque[i] + data.compositeAxes[static_cast<std::size_t>(i)].tail<3>().dot(g) -
+                      jointFriction(p, i, qd[i]);
+  for (int k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const SpatialVector& axis = data.axes[kk];
+    const SpatialVector& rate = data.axisRates[kk];
+    SpatialVector upper;
+    upper.noalias() = data.compositeInertias[kk] * rate;
+    upper.noalias() += data.compositeCoriolis[kk] * axis;
+    for (int i = 0; i < n; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const double coriolis = i <= k ? data.axes[ii].dot(upper)
+                                     : data.compositeAxes[ii].dot(rate) + transposedCoriolisAxes[ii].dot(axis);
+      acceleration[i] -= coriolis * qd[k];
+      byVelocity(i, k) = 2.0 * coriolis;
+    }
+    if (p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
+  }
+  // q̈ = M⁻¹ (τ − h); M's factor stays in massFactor's lower triangle for the caller.
+  if (!choleskyInPlace(massFactor)) return false;
+  choleskySolveInPlace(massFactor, acceleration);
+  // The RNEA at this q̈ in the base frame: a_j = a_{j−1} + S_j q̈_j + Ṡ_j q̇_j (a_{−1} = [0; −g]),
+  // f_j = Y_j a_j + v_j ×* Y_j v_j, F_j = Σ_{i ≥ j} f_i.
+  //
+  // ∂τ/∂q at this q̈, on the same pass. Derivation (base frame; every quantity of a body j ≥ k turns with joint k:
+  // ∂S_j/∂q_k = S_k × S_j, ∂Y_j/∂q_k = S_k ×* Y_j − Y_j S_k×): with u_k = v_{k−1} × S_k (= Ṡ_k) and
+  // c_k = a_{k−1} × S_k + v_{k−1} × u_k, ∂v_j/∂q_k = S_k × v_j + u_k and ∂a_j/∂q_k = S_k × a_j + c_k + u_k × v_j,
+  // so ∂f_j/∂q_k = S_k ×* f_j + Y_j c_k + 2 B_j u_k (B_j the Christoffel body term of accumulateComposites). In
+  // τ_i = S_iᵀ F_i, F_i = Σ_{j ≥ i} f_j, the S_k ×* F_i part cancels ∂S_i/∂q_k for i ≥ k (turning the subtree
+  // rigidly changes no torque inside it): ∂τ_i/∂q_k = (Yc_i S_i)ᵀ c_k + 2 (Bc_iᵀ S_i)ᵀ u_k. For i < k, S_i does
+  // not move: ∂τ_i/∂q_k = S_iᵀ (S_k ×* F_k + Yc_k c_k + 2 Bc_k u_k). The same steps for q̇_k give the 2N above.
+  // (The structure of Carpentier & Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018:
+  // O(n) 6-vector work per joint and dot products per pair, where the tangent recursions cost a pass per column.)
+  // The accelerations a_j = a_{j−1} + S_j q̈_j + Ṡ_j q̇_j (a_{−1} = [0; −g]) and f_j = Y_j a_j + v_j ×* Y_j v_j of
+  // the RNEA at q̈ go along.
+  std::vector<SpatialVector>& subtreeForces = data.forces;       // f_j, then F_j
+  std::vector<SpatialVector>& upperColumns = data.upperColumns;  // Yc_k c_k + 2 Bc_k u_k, then + S_k ×* F_k
+  SpatialVector parentVelocity = SpatialVector::Zero(), parentAcceleration = SpatialVector::Zero();
+  parentAcceleration.tail<3>() = -g;
+  for (int k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const SpatialVector& axis = data.axes[kk];
+    const SpatialVector& rate = data.axisRates[kk];
+    const SpatialVector& velocity = data.velocities[kk];
+    const SpatialVector correction = motionCrossProduct(parentAcceleration, axis) + motionCrossProduct(parentVelocity, rate);
+    for (int i = k; i < n; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      byPosition(i, k) = data.compositeAxes[ii].dot(correction) + 2.0 * transposedCoriolisAxes[ii].dot(rate);
+    }
+    upperColumns[kk].noalias() = data.compositeInertias[kk] * correction;
+    upperColumns[kk].noalias() += 2.0 * (data.compositeCoriolis[kk] * rate);
+    parentAcceleration += axis * acceleration[k] + rate * qd[k];  // a_k
+    const SpatialVector momentum = data.inertias[kk] * velocity;
+    subtreeForces[kk].noalias() = data.inertias[kk] * parentAcceleration;
+    subtreeForces[kk] += forceCrossProduct(velocity, momentum);
+    parentVelocity = velocity;
+  }
+  for (int k = n - 1; k >= 1; --k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (k + 1 < n) subtreeForces[kk] += subtreeForces[kk + 1];
+    const SpatialVector upper = upperColumns[kk] + forceCrossProduct(data.axes[kk], subtreeForces[kk]);
+    for (int i = 0; i < k; ++i) byPosition(i, k) = data.axes[static_cast<std::size_t>(i)].dot(upper);
+  }
+  return true;
 }
 
 }  // namespace armlab

@@ -81,7 +81,8 @@ struct SerialChainData {
   std::vector<SpatialVector> axisRates;         ///< Ṡ_j = v_j × S_j
   std::vector<SpatialVector> velocities;        ///< v_j
   std::vector<SpatialVector> accelerations;     ///< c_j = Ṡ_j q̇_j (ABA)
-  std::vector<SpatialVector> forces;            ///< pA_j: articulated bias forces (ABA)
+  std::vector<SpatialVector> forces;            ///< pA_j: articulated bias forces (ABA); F_j (the derivatives)
+  std::vector<SpatialVector> upperColumns;      ///< ∂τ_i/∂q_k = S_iᵀ upperColumns_k for i < k (the derivatives)
   std::vector<SpatialMatrix> inertias;          ///< Y_j about the base origin
   std::vector<SpatialMatrix> compositeInertias; ///< Yc_j = Σ_{i ≥ j} Y_i
   std::vector<SpatialMatrix> compositeCoriolis; ///< Bc_j = Σ_{i ≥ j} B_i
@@ -119,7 +120,9 @@ struct SerialChainData {
     std::vector<Spatial> velocities;       ///< v_j in J_j
     std::vector<Spatial> accelerations;    ///< a_j (RNEA; the base accelerating by −g)
     std::vector<Spatial> forces;           ///< f_j, after the backward pass the force joint j transmits
-    std::vector<Spatial> tangentForces;    ///< scratch of the derivatives
+    std::vector<Spatial> tangentForces;    ///< scratch of the derivatives: df_j of a ∂/∂q_k tangent
+    std::vector<Spatial> velocityTangentForces;  ///< df_j of a ∂/∂q̇_k tangent
+    std::vector<Spatial> momenta;          ///< h_j = Y_j v_j (the derivatives)
     /// Composite rigid body of links j..n−1 in J_j (joint-frame CRBA): mass, first moment, inertia about J_j's origin.
     std::vector<double> compositeMass;
     std::vector<Eigen::Vector3d> compositeMoment;
@@ -234,6 +237,16 @@ void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainDat
 /// base-frame pass (computeMassMatrix, the terms, the ABA) takes its sines and cosines from these transforms.
 void computeJointFrameMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                              ConstVectorRef qd);
+/// Forward dynamics and the derivatives of the inverse dynamics on one base-frame pass (computeChainMotion and the
+/// composites): M by the CRBA, its Cholesky factor L (M = L Lᵀ) into the lower triangle of `massFactor` (the upper
+/// triangle holds M), q̈ = M⁻¹ (τ − N q̇ − G − F) into `acceleration`, ∂τ/∂q at that q̈ into `byPosition` and
+/// ∂τ/∂q̇ = 2N + V into `byVelocity` (the Coulomb term left out, as below), each n×n. The derivatives are closed
+/// forms on the composite inertias Yc_j and Christoffel terms Bc_j (derivation in the source), O(n²) dot products
+/// after O(n) 6×6 work, where computeInverseDynamicsDerivatives runs a tangent recursion per column. False (nothing
+/// but M and the bias written) when M(q) is not positive definite.
+bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                       ConstVectorRef qd, ConstVectorRef torque, MatrixRef massFactor,
+                                       VectorRef acceleration, MatrixRef byPosition, MatrixRef byVelocity);
 /// The derivatives of the inverse dynamics τ(q, q̇, q̈) = M q̈ + N q̇ + G + F: ∂τ/∂q into `byPosition` and
 /// ∂τ/∂q̇ (= 2N + V for the Christoffel N, V the viscous slopes; the Coulomb term's derivative, zero but at
 /// q̇_j = 0, is left out) into `byVelocity`, each n×n (either may be skipped by passing a 0×0 matrix). Exact:

@@ -2,6 +2,8 @@
 // out = A·x (+ out) for the small dense matrices of joint-space dynamics. Eigen's dynamic-size product dispatches
 // to a general GEMV kernel whose set-up dominates at n = 2…6 (measured with callgrind, bench/core); a plain loop is
 // several times cheaper there.
+#include <cmath>
+
 #include <Eigen/Cholesky>
 
 #include "armlab/util/types.hpp"
@@ -40,6 +42,57 @@ inline void solveSymmetricPositiveInPlace(const Matrix& m, Eigen::LLT<Matrix>& f
   }
   factor.compute(m);
   factor.solveInPlace(b);
+}
+
+/// The lower Cholesky factor L of a symmetric positive definite `a` (L Lᵀ = a, read from a's lower triangle) into
+/// a's lower triangle, the upper triangle left as it was. False when a pivot is not positive (a is not positive
+/// definite; the factor is then incomplete). Plain loops: at n = 2…14 Eigen's dynamic-size LLT and its triangular
+/// solves spend more in set-up and blocking than in arithmetic (perf, the EKF update on the UR5e). The solves below
+/// multiply by 1/L_kk, computed once per k for all columns: a division per entry was their critical path.
+inline bool choleskyInPlace(MatrixRef a) {
+  const Eigen::Index n = a.rows();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    double pivot = a(k, k);
+    for (Eigen::Index l = 0; l < k; ++l) pivot -= a(k, l) * a(k, l);
+    if (!(pivot > 0.0)) return false;
+    const double diagonal = std::sqrt(pivot), reciprocal = 1.0 / diagonal;
+    a(k, k) = diagonal;
+    for (Eigen::Index i = k + 1; i < n; ++i) {
+      double sum = a(i, k);
+      for (Eigen::Index l = 0; l < k; ++l) sum -= a(i, l) * a(k, l);
+      a(i, k) = sum * reciprocal;
+    }
+  }
+  return true;
+}
+
+/// b ← L⁻¹ b for the lower triangle L of `factor` (choleskyInPlace), every column of b.
+template <typename B>
+inline void forwardSubstituteInPlace(const Matrix& factor, B&& b) {
+  const Eigen::Index n = factor.rows(), columns = b.cols();
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const double reciprocal = 1.0 / factor(k, k);
+    for (Eigen::Index c = 0; c < columns; ++c) {
+      const double x = b(k, c) * reciprocal;
+      b(k, c) = x;
+      for (Eigen::Index i = k + 1; i < n; ++i) b(i, c) -= factor(i, k) * x;
+    }
+  }
+}
+
+/// b ← (L Lᵀ)⁻¹ b for the lower triangle L of `factor` (choleskyInPlace), every column of b.
+template <typename B>
+inline void choleskySolveInPlace(const Matrix& factor, B&& b) {
+  forwardSubstituteInPlace(factor, b);
+  const Eigen::Index n = factor.rows(), columns = b.cols();
+  for (Eigen::Index k = n - 1; k >= 0; --k) {
+    const double reciprocal = 1.0 / factor(k, k);
+    for (Eigen::Index c = 0; c < columns; ++c) {
+      double sum = b(k, c);
+      for (Eigen::Index i = k + 1; i < n; ++i) sum -= factor(i, k) * b(i, c);
+      b(k, c) = sum * reciprocal;
+    }
+  }
 }
 
 }  // namespace armlab
