@@ -4,7 +4,8 @@
 // - the sliding-mode law's M q̈_r + N(q, q̇) q̇_r + G + F by one recursion, without the matrix N (thesis E1);
 // - the plant's q̈ by the articulated-body algorithm, without M or N; and M (CRBA) + the bias by the RNEA at q̈ = 0
 //   + Cholesky, which it was measured against;
-// - the derivatives of the inverse dynamics and M in joint frames (the EKF's Jacobian).
+// - the derivatives of the inverse dynamics and M in joint frames, and the EKF's one-pass forward dynamics with the
+//   derivatives in closed form on the base-frame composites.
 // The RNEA and the reference-torque recursion run in joint frames (issue 13's speed target), the terms and the ABA
 // in the base frame: independent paths.
 // The new paths sum the same terms in another order (no term is dropped or approximated), so they may differ from
@@ -153,6 +154,53 @@ TEST(ChainFastPaths, InverseDynamicsDerivativesEqualTermsAndDifferences) {
     for (int j = 0; j < n; ++j) differences.col(j) = (4.0 * central(j, 5e-4) - central(j, 1e-3)) / 3.0;
     const double positionScale = differences.cwiseAbs().maxCoeff() + torqueAt(s.q).cwiseAbs().maxCoeff();
     EXPECT_LE((byPosition - differences).cwiseAbs().maxCoeff(), 1e-8 * positionScale) << m.name() << " ∂τ/∂q";
+  });
+}
+
+// The EKF's one-pass forward dynamics with derivatives (closed forms on the base-frame composites) against the
+// independent paths: q̈ against the articulated-body algorithm (compared as M q̈, 1e-12 of the torque), M against
+// the CRBA of computeTerms (the same sums: 1e-12), ∂τ/∂q̇ against 2N + V from the terms and both against the
+// joint-frame tangent recursions above, at the q̈ it computed: each the same derivative by another route, bounded at
+// 1e-12 of the matrix's scale (measured below 1e-13), where a wrong or missing term is of the order of the others.
+TEST(ChainFastPaths, ForwardDynamicsDerivativesEqualTheRecursionsAndTheAba) {
+  onEveryChainState([](const SerialChainDynamics& m, DynamicsData& data, const RandomState& s) {
+    const int n = m.dof();
+    m.computeTerms(s.q, s.qd, data);
+    const Vector torque = data.bias + data.mass * s.a;  // then q̈ = a
+    SerialChainData workspace(m.chain());
+    Matrix factor(n, n), byPosition(n, n), byVelocity(n, n);
+    Vector acceleration(n);
+    ASSERT_TRUE(computeForwardDynamicsDerivatives(m, workspace, s.q, s.qd, torque, factor, acceleration, byPosition,
+                                                  byVelocity))
+        << m.name();
+    const Matrix lower = factor.triangularView<Eigen::Lower>();
+    const Matrix upper = factor.triangularView<Eigen::StrictlyUpper>();
+    const double massScale = data.mass.cwiseAbs().maxCoeff();
+    EXPECT_LE((Matrix(lower * lower.transpose()) - data.mass).cwiseAbs().maxCoeff(), 1e-12 * massScale) << m.name();
+    EXPECT_LE((upper - Matrix(data.mass.triangularView<Eigen::StrictlyUpper>())).cwiseAbs().maxCoeff(),
+              1e-12 * massScale)
+        << m.name() << " M in the upper triangle";
+    DynamicsData aba(n);
+    m.forwardDynamics(s.q, s.qd, torque, aba);
+    expectClose(data.mass * acceleration, data.mass * aba.acceleration, torque.cwiseAbs().maxCoeff(),
+                m.name() + " M q̈");
+    Matrix expectedVelocity = 2.0 * data.coriolis;
+    Vector two = Vector::Constant(n, 2.0), one = Vector::Ones(n), f2(n), f1(n);
+    m.friction(two, f2);
+    m.friction(one, f1);
+    expectedVelocity.diagonal() += f2 - f1;
+    EXPECT_LE((byVelocity - expectedVelocity).cwiseAbs().maxCoeff(),
+              1e-12 * (expectedVelocity.cwiseAbs().maxCoeff() + massScale))
+        << m.name() << " ∂τ/∂q̇";
+    SerialChainData other(m.chain());
+    Matrix recursionPosition(n, n), recursionVelocity(n, n);
+    computeInverseDynamicsDerivatives(m, other, s.q, s.qd, acceleration, recursionPosition, recursionVelocity);
+    const double positionScale = recursionPosition.cwiseAbs().maxCoeff() + torque.cwiseAbs().maxCoeff();
+    EXPECT_LE((byPosition - recursionPosition).cwiseAbs().maxCoeff(), 1e-12 * positionScale)
+        << m.name() << " ∂τ/∂q\n" << byPosition << "\n" << recursionPosition;
+    EXPECT_LE((byVelocity - recursionVelocity).cwiseAbs().maxCoeff(),
+              1e-12 * (recursionVelocity.cwiseAbs().maxCoeff() + massScale))
+        << m.name() << " ∂τ/∂q̇ against the recursions";
   });
 }
 

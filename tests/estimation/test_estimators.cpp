@@ -1,5 +1,6 @@
 // State estimators (issue 15 item 1): convergence without noise, the Kalman filters' covariance against the
-// empirical error on long seeded runs, the EKF's Jacobian against central differences, recording, and bad input.
+// empirical error on long seeded runs, the EKF's Jacobian against central differences, its update against the dense
+// textbook form, recording, and bad input.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "armlab/estimation/state_estimator.hpp"
 #include "armlab/model/robot_library.hpp"
+#include "armlab/model/serial_chain_dynamics.hpp"
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/perturbation/disturbance.hpp"
 #include "armlab/scenario/presets.hpp"
@@ -382,6 +384,156 @@ TEST(Estimators, EkfJacobianMatchesCentralDifferences) {
     robot->inverseDynamics(q, qd, Vector::LinSpaced(n, 2.0, -3.0), data, torque);
     // The generic path: ∂q̈/∂q̇ in closed form, ∂q̈/∂q by central differences of the inverse dynamics.
     expectJacobianMatchesCentralDifferences(*robot, q, qd, torque, 1e-5);
+  }
+}
+
+// --- The EKF's update against its textbook dense form. -----------------------------------------------------------
+// The update forms P⁻ = F P Fᵀ + Q from the blocks of F without the dense 2n×2n products, corrects with
+// P = P⁻ − Wᵀ W (W = L⁻¹ P⁻_{q·}, S = L Lᵀ) and solves with its own Cholesky loops, and on a chain takes q̈ and
+// ∂q̈/∂x from closed forms on one base-frame pass: the same quantities summed in another order, so the estimate and
+// P may differ from the dense form in the last digits only. The reference below is the formulation it replaced,
+// kept here: F assembled, dense products, K = P⁻Hᵀ S⁻¹ by Eigen's LLT, P = P⁻ − K H P⁻ symmetrised, and on a chain
+// M (joint-frame CRBA), M⁻¹ by Eigen's LLT, q̈ = M⁻¹ (τ − RNEA bias) and ∂τ/∂x by the joint-frame tangent
+// recursions; the mean is the same RK4 on forwardDynamics. Bounded at 1e-12 of each quantity's largest magnitude.
+struct DenseReferenceEkf {
+  DenseReferenceEkf(const DynamicsModel& model, const EstimatorSpec& spec, double period)
+      : model(model), spec(spec), T(period), n(model.dof()) {
+    const double qa = spec.processNoise;
+    processCovariance.setZero(2 * n, 2 * n);
+    for (int j = 0; j < n; ++j) {
+      processCovariance(j, j) = qa * T * T * T / 3;
+      processCovariance(j, n + j) = processCovariance(n + j, j) = qa * T * T / 2;
+      processCovariance(n + j, n + j) = qa * T;
+    }
+    jacobian.reset(model);
+    chain = dynamic_cast<const SerialChainDynamics*>(&model);
+  }
+
+  void initialize(const Vector& y) {
+    q = y;
+    qd.setZero(n);
+    P.setZero(2 * n, 2 * n);
+    P.topLeftCorner(n, n).diagonal().setConstant(spec.initialPositionStd * spec.initialPositionStd);
+    P.bottomRightCorner(n, n).diagonal().setConstant(spec.initialVelocityStd * spec.initialVelocityStd);
+  }
+
+  // ∂q̈/∂q, ∂q̈/∂q̇ and q̈ at (q, q̇, τ).
+  void linearise(const Vector& torque, Matrix& byPosition, Matrix& byVelocity, Vector& acceleration) {
+    if (chain == nullptr) {
+      jacobian.evaluate(q, qd, torque);
+      byPosition = jacobian.byPosition();
+      byVelocity = jacobian.byVelocity();
+      acceleration = jacobian.acceleration();
+      return;
+    }
+    SerialChainData workspace(chain->chain());
+    Matrix mass(n, n), idByPosition(n, n), idByVelocity(n, n);
+    Vector bias(n);
+    computeJointFrameMassMatrix(*chain, workspace, q, qd, mass);
+    computeInverseDynamicsRnea(*chain, workspace, q, qd, Vector::Zero(n), bias);
+    const Matrix inverseMass = mass.llt().solve(Matrix::Identity(n, n));
+    acceleration = inverseMass * (torque - bias);
+    computeInverseDynamicsDerivatives(*chain, workspace, q, qd, acceleration, idByPosition, idByVelocity);
+    byPosition = -inverseMass * idByPosition;
+    byVelocity = -inverseMass * idByVelocity;
+  }
+
+  void update(const Vector& y, const Vector& torque) {
+    Matrix A, B;
+    Vector first;
+    linearise(torque, A, B, first);
+    Matrix F(2 * n, 2 * n);
+    const Matrix I = Matrix::Identity(n, n);
+    F << I + 0.5 * T * T * A, T * I + 0.5 * T * T * B, T * A, I + T * B;
+    // RK4 with τ held, the first stage's q̈ from the linearisation.
+    DynamicsData data(n);
+    auto slope = [&](const Vector& p, const Vector& v) {
+      model.forwardDynamics(p, v, torque, data);
+      return Vector(data.acceleration);
+    };
+    const Vector k1q = qd, k1v = first;
+    const Vector k2q = qd + 0.5 * T * k1v, k2v = slope(q + 0.5 * T * k1q, k2q);
+    const Vector k3q = qd + 0.5 * T * k2v, k3v = slope(q + 0.5 * T * k2q, k3q);
+    const Vector k4q = qd + T * k3v, k4v = slope(q + T * k3q, k4q);
+    q += T / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+    qd += T / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+    P = F * P * F.transpose() + processCovariance;
+    Matrix S = P.topLeftCorner(n, n);
+    S.diagonal().array() += spec.measurementStd * spec.measurementStd;
+    const Matrix gain = S.llt().solve(Matrix(P.topRows(n))).transpose();  // K = P⁻Hᵀ S⁻¹ (P, S symmetric)
+    const Vector innovation = y - q;
+    const Vector correction = gain * innovation;
+    q += correction.head(n);
+    qd += correction.tail(n);
+    P -= gain * P.topRows(n);
+    P = (0.5 * (P + P.transpose())).eval();
+  }
+
+  const DynamicsModel& model;
+  EstimatorSpec spec;
+  double T;
+  int n;
+  const SerialChainDynamics* chain = nullptr;
+  ForwardDynamicsJacobian jacobian;
+  Matrix processCovariance, P;
+  Vector q, qd;
+};
+
+TEST(Estimators, EkfUpdateEqualsTheDenseFormToRoundingOnEveryModel) {
+  const double T = 1e-3;
+  for (const std::string robot : {"two_link", "scara", "puma560", "ur5e"}) {
+    const std::unique_ptr<DynamicsModel> model =
+        robot == "two_link" ? std::make_unique<TwoLinkArm>(TwoLinkLumpedParameters{}, true)
+                            : makeDynamicRobot(robot, true);
+    const int n = model->dof();
+    EstimatorSpec s = spec("ekf");
+    s.measurementStd = 0.005;
+    s.processNoise = 0.5;
+    const auto estimator = makeStateEstimator(s, n);
+    estimator->reset(*model, T);
+    DenseReferenceEkf reference(*model, s, T);
+    // Measurements of joint sines (plus a deterministic ±σ ripple) and the torque that drives the model along them.
+    DynamicsData data(n);
+    Vector y(n), torque(n), qr(n), qdr(n), qddr(n);
+    double worstQ = 0.0, worstQd = 0.0, worstP = 0.0, scaleQ = 0.0, scaleQd = 0.0, scaleP = 0.0;
+    std::vector<double> recorded(estimator->recordedNames().size()), truth(n, 0.0);
+    for (int k = 0; k < 3000; ++k) {
+      const double t = k * T;
+      for (int j = 0; j < n; ++j) {
+        const double w = 1.0 + 0.3 * j;
+        qr[j] = 0.2 + 0.4 * std::sin(w * t + j);
+        qdr[j] = 0.4 * w * std::cos(w * t + j);
+        qddr[j] = -0.4 * w * w * std::sin(w * t + j);
+        y[j] = qr[j] + s.measurementStd * std::sin(977.0 * t + 3.0 * j);
+      }
+      if (k == 0) {
+        estimator->initialize(y);
+        reference.initialize(y);
+      } else {
+        estimator->update(y, torque);
+        reference.update(y, torque);
+      }
+      model->inverseDynamics(qr, qdr, qddr, data, torque);  // held over the next period
+      const Eigen::Map<const Vector> zero(truth.data(), n);
+      estimator->recorded(zero, zero, recorded.data());
+      for (int j = 0; j < n; ++j) {
+        worstQ = std::max(worstQ, std::abs(estimator->position()[j] - reference.q[j]));
+        worstQd = std::max(worstQd, std::abs(estimator->velocity()[j] - reference.qd[j]));
+        scaleQ = std::max(scaleQ, std::abs(reference.q[j]));
+        scaleQd = std::max(scaleQd, std::abs(reference.qd[j]));
+        // recorded(): per joint q̂, q̂̇, P_qq, P_q̇q̇, errors.
+        for (int i = 0; i < 2; ++i) {
+          const double expected = reference.P(i * n + j, i * n + j);
+          worstP = std::max(worstP, std::abs(recorded[static_cast<std::size_t>(6 * j + 2 + i)] - expected));
+          scaleP = std::max(scaleP, std::abs(expected));
+        }
+      }
+    }
+    EXPECT_LE(worstQ, 1e-12 * scaleQ) << robot;
+    EXPECT_LE(worstQd, 1e-12 * scaleQd) << robot;
+    EXPECT_LE(worstP, 1e-12 * scaleP) << robot;
+    std::cout << robot << ": largest difference from the dense form, relative: q " << worstQ / scaleQ << ", q̇ "
+              << worstQd / scaleQd << ", P " << worstP / scaleP << "\n";
   }
 }
 
