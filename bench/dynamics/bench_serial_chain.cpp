@@ -2,9 +2,12 @@
 // bias), forwardDynamics (M by the CRBA + the bias by the RNEA at q̈ = 0 + in-place Cholesky), the two forward
 // dynamics it was chosen against (issue 16: computeTerms + Cholesky, the path before; the articulated-body algorithm),
 // inverseDynamics (RNEA, the computed-torque laws' path). For scale, the closed-form TwoLinkArm and Orocos KDL's
-// ChainDynParam (M, C q̇, G — it gives no N matrix) on the same chains.
+// ChainDynParam (M, C q̇, G — it gives no N matrix) on the same chains. And the EKF Jacobian's model work, the
+// tangent recursions against the closed forms (docs/estimation.md).
 //   ./build/bench/dynamics/armlab_bench_dynamics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+
+#include <cmath>
 
 #include <kdl/chaindynparam.hpp>
 
@@ -83,6 +86,47 @@ void inverseDynamics(benchmark::State& state, const DynamicsModel& model) {
   }
 }
 
+// The EKF's Jacobian work on a chain: the joint-frame tangent recursions (∂τ/∂q and ∂τ/∂q̇, after M by the
+// joint-frame CRBA, the RNEA bias and an LLT for q̈: the path before) against the one base-frame pass with closed
+// forms (computeForwardDynamicsDerivatives: M, its Cholesky, q̈, both derivatives). q moves every iteration so that
+// no pass is reused from the workspace's keys.
+void derivativesByTangentRecursions(benchmark::State& state, const armlab::SerialChainDynamics& model) {
+  State s = stateFor(model);
+  const int n = model.dof();
+  armlab::SerialChainData data(model.chain());
+  Matrix mass(n, n), byPosition(n, n), byVelocity(n, n);
+  Vector bias(n), acceleration(n);
+  const Vector zero = Vector::Zero(n);
+  Eigen::LLT<Matrix> factor(n);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    s.q[0] = -0.6 + 0.1 * std::sin(t);
+    armlab::computeJointFrameMassMatrix(model, data, s.q, s.qd, mass);
+    armlab::computeInverseDynamicsRnea(model, data, s.q, s.qd, zero, bias);
+    factor.compute(mass);
+    acceleration = factor.solve(s.torque - bias);
+    armlab::computeInverseDynamicsDerivatives(model, data, s.q, s.qd, acceleration, byPosition, byVelocity);
+    benchmark::DoNotOptimize(byPosition.data());
+  }
+}
+
+void derivativesInClosedForm(benchmark::State& state, const armlab::SerialChainDynamics& model) {
+  State s = stateFor(model);
+  const int n = model.dof();
+  armlab::SerialChainData data(model.chain());
+  Matrix factor(n, n), byPosition(n, n), byVelocity(n, n);
+  Vector acceleration(n);
+  double t = 0.0;
+  for (auto _ : state) {
+    t += 1e-3;
+    s.q[0] = -0.6 + 0.1 * std::sin(t);
+    armlab::computeForwardDynamicsDerivatives(model, data, s.q, s.qd, s.torque, factor, acceleration, byPosition,
+                                              byVelocity);
+    benchmark::DoNotOptimize(byPosition.data());
+  }
+}
+
 void kdlTerms(benchmark::State& state, const armlab::SerialChainDynamics& model) {
   const KDL::Chain chain = armlab::testing::toKdlChain(model);
   const Eigen::Vector3d g = model.activeGravity();
@@ -121,6 +165,10 @@ const int registered = [] {
                                  [model](benchmark::State& s) { forwardDynamicsAba(s, *model); });
     benchmark::RegisterBenchmark(("inverseDynamicsRnea/" + chain.name()).c_str(),
                                  [model](benchmark::State& s) { inverseDynamics(s, *model); });
+    benchmark::RegisterBenchmark(("derivativesByTangentRecursions/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { derivativesByTangentRecursions(s, *model); });
+    benchmark::RegisterBenchmark(("derivativesInClosedForm/" + chain.name()).c_str(),
+                                 [model](benchmark::State& s) { derivativesInClosedForm(s, *model); });
     benchmark::RegisterBenchmark(("kdlMassCoriolisGravity/" + chain.name()).c_str(),
                                  [model](benchmark::State& s) { kdlTerms(s, *model); });
   }

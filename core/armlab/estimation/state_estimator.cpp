@@ -184,15 +184,7 @@ class ExtendedKalmanFilter final : public StateEstimator {
     predictMean(torque, relinearise);
     const Matrix& byPosition = jacobian_.byPosition();
     const Matrix& byVelocity = jacobian_.byVelocity();
-    switch (dof_) {
-      case 2: predictAndCorrect<2>(byPosition, byVelocity, y); break;
-      case 3: predictAndCorrect<3>(byPosition, byVelocity, y); break;
-      case 4: predictAndCorrect<4>(byPosition, byVelocity, y); break;
-      case 5: predictAndCorrect<5>(byPosition, byVelocity, y); break;
-      case 6: predictAndCorrect<6>(byPosition, byVelocity, y); break;
-      case 7: predictAndCorrect<7>(byPosition, byVelocity, y); break;
-      default: predictAndCorrect<Eigen::Dynamic>(byPosition, byVelocity, y);
-    }
+    withJointCount(dof_, [&](auto size) { predictAndCorrect<decltype(size)::value>(byPosition, byVelocity, y); });
   }
 
   /// P⁻ = F P Fᵀ + Q without forming F: F = E + C J with E = [[I, T I], [0, I]], C = [c₁ I; c₂ I] (c₁ = ½T²,
@@ -201,9 +193,8 @@ class ExtendedKalmanFilter final : public StateEstimator {
   /// whose E and C parts are sums of blocks: two products, 4n³ + 2n³ multiply-adds, where the dense F P Fᵀ took
   /// 16n³ (and Eigen's blocked dynamic-size product spent as much again in packing at 12×12). Then the correction,
   /// H = [I 0]: S = P⁻_qq + R = L Lᵀ, W = L⁻¹ P⁻_{q·}, K ν = P⁻_{·q} S⁻¹ ν = Wᵀ (L⁻¹ ν), P = P⁻ − K P⁻_{q·} =
-  /// P⁻ − Wᵀ W. Both P⁻ and P are symmetrised, (X + Xᵀ)/2, against the rounding asymmetry that would grow over 10⁴
-  /// updates. N is the joint count when it is one of the sizes instantiated below (fixed-size Eigen maps onto the
-  /// workspaces: unrolled, vectorised coefficient-wise products), Eigen::Dynamic otherwise; nothing allocates.
+  /// P⁻ − Wᵀ W, symmetrised, (P + Pᵀ)/2, against the rounding asymmetry that would grow over 10⁴ updates. N is the joint count when withJointCount instantiates it (fixed-size Eigen maps onto the workspaces:
+  /// unrolled, vectorised coefficient-wise products), Eigen::Dynamic otherwise; nothing allocates.
   template <int N>
   void predictAndCorrect(const Matrix& byPosition, const Matrix& byVelocity, ConstVectorRef y) {
     constexpr int M = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N;
@@ -235,23 +226,22 @@ class ExtendedKalmanFilter final : public StateEstimator {
     next.bottomLeftCorner(n, n) += (c1 * c2) * z;
     next.bottomRightCorner(n, n) += (c2 * c2) * z;
     next += processCovariance_;
-    p = 0.5 * (next + next.transpose());
-    // The correction.
+    // The correction, on P⁻ as assembled (its two triangles equal up to rounding; P is symmetrised at the end).
     Eigen::Map<Square> factor(innovationCovariance_.data(), n, n);
-    factor = p.template topLeftCorner<N, N>(n, n);
+    factor = next.template topLeftCorner<N, N>(n, n);
     factor.diagonal().array() += spec_.measurementStd * spec_.measurementStd;
-    choleskyInPlace(innovationCovariance_);  // S ≥ R = σ² I > 0
+    choleskyInPlace<N>(innovationCovariance_);  // S ≥ R = σ² I > 0
     Eigen::Map<Wide> w(gainTransposed_.data(), n, m);
-    w = p.template topRows<N>(n);
-    forwardSubstituteInPlace(innovationCovariance_, gainTransposed_);
+    w = next.template topRows<N>(n);
+    forwardSubstituteInPlace<N>(innovationCovariance_, gainTransposed_);
     for (Eigen::Index j = 0; j < n; ++j) innovation_[j] = y[j] - position_[j];
-    forwardSubstituteInPlace(innovationCovariance_, innovation_);
+    forwardSubstituteInPlace<N>(innovationCovariance_, innovation_);
     const Eigen::Map<const Eigen::Matrix<double, N, 1>> nu(innovation_.data(), n);
-    Eigen::Map<Eigen::Matrix<double, M, 1>> correction(scratch_.data(), m);
+    Eigen::Map<Eigen::Matrix<double, M, 1>> correction(covarianceJacobian_.data(), m);  // G is spent
     correction.noalias() = w.transpose().lazyProduct(nu);
     position_ += correction.head(n);
     velocity_ += correction.tail(n);
-    next.noalias() = p - w.transpose().lazyProduct(w);
+    next.noalias() -= w.transpose().lazyProduct(w);
     p = 0.5 * (next + next.transpose());
   }
 
@@ -531,8 +521,11 @@ void ForwardDynamicsJacobian::evaluateChain(ConstVectorRef q, ConstVectorRef qd,
   if (!computeForwardDynamicsDerivatives(chain, workspace, q, qd, torque, data_.mass, acceleration_, byPosition_,
                                          byVelocity_))
     throw InputError(chain.name() + ": the mass matrix is not positive definite at this q");
-  choleskySolveInPlace(data_.mass, byPosition_);
-  choleskySolveInPlace(data_.mass, byVelocity_);
+  withJointCount(chain.dof(), [&](auto size) {
+    constexpr int N = decltype(size)::value;
+    choleskySolveInPlace<N>(data_.mass, byPosition_);
+    choleskySolveInPlace<N>(data_.mass, byVelocity_);
+  });
   byPosition_ = -byPosition_;
   byVelocity_ = -byVelocity_;
 }

@@ -479,7 +479,7 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   motionKey.links.resize(13 * n);
   jointFrames.transforms.resize(n);
   for (auto* field : {&jointFrames.velocities, &jointFrames.accelerations, &jointFrames.forces,
-                      &jointFrames.tangentForces, &jointFrames.velocityTangentForces, &jointFrames.momenta})
+                      &jointFrames.tangentForces})
     field->resize(n);
   jointFrames.compositeMass.resize(n, 0.0);
   jointFrames.compositeMoment.resize(n, Eigen::Vector3d::Zero());
@@ -906,78 +906,58 @@ void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   if (wantPosition) jointFrameNewtonEuler(model, data, qd, qdd.data(), nullptr);
   SerialChainData::JointFrames& frames = data.jointFrames;
   const std::vector<JointFrameInertia>& inertias = model.jointFrameInertias();
-  std::vector<Spatial>& positionForces = frames.tangentForces;
-  std::vector<Spatial>& velocityForces = frames.velocityTangentForces;
-  std::vector<Spatial>& momenta = frames.momenta;
-  // h_j = Y_j v_j: the same in every tangent below, so once here (the same operations, so the same bits).
-  for (int j = 0; j < n; ++j) {
-    const auto index = static_cast<std::size_t>(j);
-    momenta[index] = inertiaTimes(inertias[index], frames.velocities[index]);
-  }
-  // Tangent recursions for x_k = q_k and x_k = q̇_k, both in one sweep over the bodies (they share the transforms,
-  // v_j and h_j): d(·) = ∂(·)/∂x_k, into column k. Bodies before k do not move with x_k. At body k (RBDA §5.3,
-  // ∂ ^kX_{k−1}/∂q_k = −S_k × ^kX_{k−1}):
+  std::vector<Spatial>& tangentForces = frames.tangentForces;
+  enum class Direction { position, velocity };
+  // One tangent recursion: d(·) = ∂(·)/∂x_k for x = q or q̇, into column k of `out`. Bodies before k do not move
+  // with x_k. At body k (RBDA §5.3, ∂ ^kX_{k−1}/∂q_k = −S_k × ^kX_{k−1}):
   //   ∂/∂q_k: dv_k = −S_k × v_k, da_k = −S_k × (a_k − v_k × S_k q̇_k) + dv_k × S_k q̇_k;
   //   ∂/∂q̇_k: dv_k = S_k, da_k = v_k × S_k;
   // beyond k, dv_j = ^jX_{j−1} dv_{j−1}, da_j = ^jX_{j−1} da_{j−1} + dv_j × S_j q̇_j; each body's
-  // df_j = Y_j da_j + dv_j ×* h_j + v_j ×* Y_j dv_j. Backward, dF_{j−1} = ^{j−1}X_j* dF_j + df_{j−1}, and for
+  // df_j = Y_j da_j + dv_j ×* Y_j v_j + v_j ×* Y_j dv_j. Backward, dF_{j−1} = ^{j−1}X_j* dF_j + df_{j−1}, and for
   // ∂/∂q_k the transform of F_k itself changes: dF_{k−1} gains ^{k−1}X_k* (S_k ×* F_k). dτ_j = S_jᵀ dF_j.
-  auto bodyForce = [&](std::size_t index, const Spatial& velocity, const Spatial& accel) {
-    const Spatial& v = frames.velocities[index];
-    return inertiaTimes(inertias[index], accel) + forceCross(velocity, momenta[index]) +
-           forceCross(v, inertiaTimes(inertias[index], velocity));
-  };
-  const SerialChainInertialParameters& p = model.parameters();
-  for (int k = 0; k < n; ++k) {
-    Spatial positionVelocity, positionAccel, velocityVelocity, velocityAccel;
+  auto tangent = [&](Direction direction, int k, MatrixRef out) {
+    Spatial velocity, accel;
     for (int j = k; j < n; ++j) {
       const auto index = static_cast<std::size_t>(j);
       const bool isRevolute = revolute(chain.joint(j));
       const Spatial& v = frames.velocities[index];
       if (j == k) {
-        if (wantPosition) {
-          positionVelocity = crossAxis(v, isRevolute, 1.0);
-          positionAccel = crossAxis(frames.accelerations[index] - crossAxis(v, isRevolute, qd[j]), isRevolute, 1.0) +
-                          crossAxis(positionVelocity, isRevolute, qd[j]);
-        }
-        if (wantVelocity) {
-          axisComponent(velocityVelocity, isRevolute) = 1.0;
-          velocityAccel = crossAxis(v, isRevolute, 1.0);
+        if (direction == Direction::position) {
+          velocity = crossAxis(v, isRevolute, 1.0);
+          accel = crossAxis(frames.accelerations[index] - crossAxis(v, isRevolute, qd[j]), isRevolute, 1.0) +
+                  crossAxis(velocity, isRevolute, qd[j]);
+        } else {
+          axisComponent(velocity, isRevolute) = 1.0;
+          accel = crossAxis(v, isRevolute, 1.0);
         }
       } else {
         const JointTransform& t = frames.transforms[index];
-        if (wantPosition) {
-          positionVelocity = motionToChild(t, positionVelocity);
-          positionAccel = motionToChild(t, positionAccel) + crossAxis(positionVelocity, isRevolute, qd[j]);
-        }
-        if (wantVelocity) {
-          velocityVelocity = motionToChild(t, velocityVelocity);
-          velocityAccel = motionToChild(t, velocityAccel) + crossAxis(velocityVelocity, isRevolute, qd[j]);
-        }
+        velocity = motionToChild(t, velocity);
+        accel = motionToChild(t, accel) + crossAxis(velocity, isRevolute, qd[j]);
       }
-      if (wantPosition) positionForces[index] = bodyForce(index, positionVelocity, positionAccel);
-      if (wantVelocity) velocityForces[index] = bodyForce(index, velocityVelocity, velocityAccel);
+      tangentForces[index] = inertiaTimes(inertias[index], accel) +
+                             forceCross(velocity, inertiaTimes(inertias[index], v)) +
+                             forceCross(v, inertiaTimes(inertias[index], velocity));
     }
-    Spatial positionCarried, velocityCarried;
+    Spatial carried;
     for (int j = n - 1; j >= 0; --j) {
       const auto index = static_cast<std::size_t>(j);
-      const bool isRevolute = revolute(chain.joint(j));
       if (j + 1 < n) {
-        const JointTransform& t = frames.transforms[index + 1];
-        if (wantPosition) {
-          if (j + 1 == k) positionCarried += axisCrossForce(revolute(chain.joint(k)), frames.forces[index + 1]);
-          positionCarried = forceToParent(t, positionCarried);
-        }
-        if (wantVelocity) velocityCarried = forceToParent(t, velocityCarried);
+        if (direction == Direction::position && j + 1 == k)
+          carried += axisCrossForce(revolute(chain.joint(k)), frames.forces[index + 1]);
+        carried = forceToParent(frames.transforms[index + 1], carried);
       }
-      if (j >= k) {
-        if (wantPosition) positionCarried += positionForces[index];
-        if (wantVelocity) velocityCarried += velocityForces[index];
-      }
-      if (wantPosition) byPosition(j, k) = axisComponent(positionCarried, isRevolute);
-      if (wantVelocity) byVelocity(j, k) = axisComponent(velocityCarried, isRevolute);
+      if (j >= k) carried += tangentForces[index];
+      out(j, k) = axisComponent(carried, revolute(chain.joint(j)));
     }
-    if (wantVelocity && p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
+  };
+  const SerialChainInertialParameters& p = model.parameters();
+  for (int k = 0; k < n; ++k) {
+    if (wantPosition) tangent(Direction::position, k, byPosition);
+    if (wantVelocity) {
+      tangent(Direction::velocity, k, byVelocity);
+      if (p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
+    }
   }
 }
 
@@ -1017,7 +997,8 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   std::vector<SpatialVector>& transposedCoriolisAxes = data.accelerations;  // Bc_jᵀ S_j
   for (int j = 0; j < n; ++j) {
     const auto index = static_cast<std::size_t>(j);
-    transposedCoriolisAxes[index].noalias() = data.compositeCoriolis[index].transpose() * data.axes[index];
+    transposedCoriolisAxes[index].head<3>().noalias() = data.compositeCoriolis[index].leftCols<3>().transpose() * data.axes[index];
+    transposedCoriolisAxes[index].tail<3>().setZero();  // Bc's right half is zero (above)
   }
   // ∂τ/∂q̇ = 2N + V, N_ik = S_iᵀ (Yc_m Ṡ_k + Bc_m S_k), m = max(i, k) (fillCoriolis), and the bias
   // h = N q̇ + G + F, G_i = −(Yc_i S_i)ᵀ [0; g]; acceleration holds τ − h until the solve.
@@ -1030,11 +1011,12 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
     const SpatialVector& rate = data.axisRates[kk];
     SpatialVector upper;
     upper.noalias() = data.compositeInertias[kk] * rate;
-    upper.noalias() += data.compositeCoriolis[kk] * axis;
+    upper.noalias() += data.compositeCoriolis[kk].leftCols<3>() * axis.head<3>();
     for (int i = 0; i < n; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       const double coriolis = i <= k ? data.axes[ii].dot(upper)
-                                     : data.compositeAxes[ii].dot(rate) + transposedCoriolisAxes[ii].dot(axis);
+                                     : data.compositeAxes[ii].dot(rate) +
+                                           transposedCoriolisAxes[ii].head<3>().dot(axis.head<3>());
       acceleration[i] -= coriolis * qd[k];
       byVelocity(i, k) = 2.0 * coriolis;
     }
@@ -1069,10 +1051,11 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
     const SpatialVector correction = motionCrossProduct(parentAcceleration, axis) + motionCrossProduct(parentVelocity, rate);
     for (int i = k; i < n; ++i) {
       const auto ii = static_cast<std::size_t>(i);
-      byPosition(i, k) = data.compositeAxes[ii].dot(correction) + 2.0 * transposedCoriolisAxes[ii].dot(rate);
+      byPosition(i, k) = data.compositeAxes[ii].dot(correction) +
+                         2.0 * transposedCoriolisAxes[ii].head<3>().dot(rate.head<3>());
     }
     upperColumns[kk].noalias() = data.compositeInertias[kk] * correction;
-    upperColumns[kk].noalias() += 2.0 * (data.compositeCoriolis[kk] * rate);
+    upperColumns[kk].noalias() += data.compositeCoriolis[kk].leftCols<3>() * (2.0 * rate.head<3>());
     parentAcceleration += axis * acceleration[k] + rate * qd[k];  // a_k
     const SpatialVector momentum = data.inertias[kk] * velocity;
     subtreeForces[kk].noalias() = data.inertias[kk] * parentAcceleration;

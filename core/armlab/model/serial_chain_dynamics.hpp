@@ -120,9 +120,7 @@ struct SerialChainData {
     std::vector<Spatial> velocities;       ///< v_j in J_j
     std::vector<Spatial> accelerations;    ///< a_j (RNEA; the base accelerating by −g)
     std::vector<Spatial> forces;           ///< f_j, after the backward pass the force joint j transmits
-    std::vector<Spatial> tangentForces;    ///< scratch of the derivatives: df_j of a ∂/∂q_k tangent
-    std::vector<Spatial> velocityTangentForces;  ///< df_j of a ∂/∂q̇_k tangent
-    std::vector<Spatial> momenta;          ///< h_j = Y_j v_j (the derivatives)
+    std::vector<Spatial> tangentForces;    ///< scratch of the derivatives
     /// Composite rigid body of links j..n−1 in J_j (joint-frame CRBA): mass, first moment, inertia about J_j's origin.
     std::vector<double> compositeMass;
     std::vector<Eigen::Vector3d> compositeMoment;
@@ -225,7 +223,7 @@ void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& d
                             ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, VectorRef torque);
 /// M(q) by composite rigid bodies in joint frames (each composite handed to the parent as a rigid body: mass, first
 /// moment, 3×3 inertia) into `mass`; the same matrix as computeMassMatrix up to rounding, on the joint-frame pass
-/// (the EKF's Jacobian uses it beside the derivatives below).
+/// (the EKF's Jacobian used it beside the derivatives below; its dense reference in tests/estimation still does).
 void computeJointFrameMassMatrix(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                  ConstVectorRef qd, MatrixRef mass);
 /// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm, in joint frames.
@@ -251,7 +249,9 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
 /// ∂τ/∂q̇ (= 2N + V for the Christoffel N, V the viscous slopes; the Coulomb term's derivative, zero but at
 /// q̇_j = 0, is left out) into `byVelocity`, each n×n (either may be skipped by passing a 0×0 matrix). Exact:
 /// forward-mode differentiation of the joint-frame RNEA, one tangent recursion per joint (∂E_j/∂q_j is a cross
-/// product with the joint axis, RBDA §5.3), O(n²) 6-vector operations in all.
+/// product with the joint axis, RBDA §5.3), O(n²) 6-vector operations in all. The EKF now uses the closed forms
+/// of computeForwardDynamicsDerivatives (1.9× cheaper on the PUMA 560 and the UR5e, M and q̈ included:
+/// bench/dynamics, derivatives*); this recursion is their independent check.
 void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                        ConstVectorRef qd, ConstVectorRef qdd, MatrixRef byPosition,
                                        MatrixRef byVelocity);

@@ -3,6 +3,7 @@
 // to a general GEMV kernel whose set-up dominates at n = 2…6 (measured with callgrind, bench/core); a plain loop is
 // several times cheaper there.
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Cholesky>
 
@@ -44,13 +45,31 @@ inline void solveSymmetricPositiveInPlace(const Matrix& m, Eigen::LLT<Matrix>& f
   factor.solveInPlace(b);
 }
 
+/// Calls f(std::integral_constant<int, N>{}) with N = n for the joint counts 2…7 of the shipped robots, and with
+/// N = Eigen::Dynamic otherwise, so that a kernel written for a compile-time size (the helpers below, fixed-size
+/// Eigen maps) runs unrolled on the common sizes and still serves any chain.
+template <typename F>
+inline void withJointCount(Eigen::Index n, F&& f) {
+  switch (n) {
+    case 2: f(std::integral_constant<int, 2>{}); break;
+    case 3: f(std::integral_constant<int, 3>{}); break;
+    case 4: f(std::integral_constant<int, 4>{}); break;
+    case 5: f(std::integral_constant<int, 5>{}); break;
+    case 6: f(std::integral_constant<int, 6>{}); break;
+    case 7: f(std::integral_constant<int, 7>{}); break;
+    default: f(std::integral_constant<int, Eigen::Dynamic>{});
+  }
+}
+
 /// The lower Cholesky factor L of a symmetric positive definite `a` (L Lᵀ = a, read from a's lower triangle) into
 /// a's lower triangle, the upper triangle left as it was. False when a pivot is not positive (a is not positive
-/// definite; the factor is then incomplete). Plain loops: at n = 2…14 Eigen's dynamic-size LLT and its triangular
-/// solves spend more in set-up and blocking than in arithmetic (perf, the EKF update on the UR5e). The solves below
-/// multiply by 1/L_kk, computed once per k for all columns: a division per entry was their critical path.
-inline bool choleskyInPlace(MatrixRef a) {
-  const Eigen::Index n = a.rows();
+/// definite; the factor is then incomplete). Plain loops, N the size when known at compile time (withJointCount):
+/// at n = 2…14 Eigen's dynamic-size LLT and its triangular solves spend more in set-up and blocking than in
+/// arithmetic (perf, the EKF update on the UR5e). The solves below multiply by 1/L_kk, computed once per k for all
+/// columns: a division per entry was their critical path.
+template <int N = Eigen::Dynamic, typename A>
+inline bool choleskyInPlace(A& a) {
+  const Eigen::Index n = N == Eigen::Dynamic ? a.rows() : N;
   for (Eigen::Index k = 0; k < n; ++k) {
     double pivot = a(k, k);
     for (Eigen::Index l = 0; l < k; ++l) pivot -= a(k, l) * a(k, l);
@@ -67,9 +86,9 @@ inline bool choleskyInPlace(MatrixRef a) {
 }
 
 /// b ← L⁻¹ b for the lower triangle L of `factor` (choleskyInPlace), every column of b.
-template <typename B>
-inline void forwardSubstituteInPlace(const Matrix& factor, B&& b) {
-  const Eigen::Index n = factor.rows(), columns = b.cols();
+template <int N = Eigen::Dynamic, typename L, typename B>
+inline void forwardSubstituteInPlace(const L& factor, B& b) {
+  const Eigen::Index n = N == Eigen::Dynamic ? factor.rows() : N, columns = b.cols();
   for (Eigen::Index k = 0; k < n; ++k) {
     const double reciprocal = 1.0 / factor(k, k);
     for (Eigen::Index c = 0; c < columns; ++c) {
@@ -81,10 +100,10 @@ inline void forwardSubstituteInPlace(const Matrix& factor, B&& b) {
 }
 
 /// b ← (L Lᵀ)⁻¹ b for the lower triangle L of `factor` (choleskyInPlace), every column of b.
-template <typename B>
-inline void choleskySolveInPlace(const Matrix& factor, B&& b) {
-  forwardSubstituteInPlace(factor, b);
-  const Eigen::Index n = factor.rows(), columns = b.cols();
+template <int N = Eigen::Dynamic, typename L, typename B>
+inline void choleskySolveInPlace(const L& factor, B& b) {
+  forwardSubstituteInPlace<N>(factor, b);
+  const Eigen::Index n = N == Eigen::Dynamic ? factor.rows() : N, columns = b.cols();
   for (Eigen::Index k = n - 1; k >= 0; --k) {
     const double reciprocal = 1.0 / factor(k, k);
     for (Eigen::Index c = 0; c < columns; ++c) {
