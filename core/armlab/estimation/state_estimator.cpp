@@ -176,8 +176,9 @@ class ExtendedKalmanFilter final : public StateEstimator {
   }
 
   void update(ConstVectorRef y, ConstVectorRef torque) override {
-    // The Jacobian only propagates P; on a chain it costs 2n + 2 recursions, so `jacobian_every` > 1 re-linearises
-    // every that many updates and keeps F in between (the mean is propagated exactly every update).
+    // The Jacobian only propagates P; on a chain it is about a third of the update (one base-frame pass, the
+    // composites and 2n solves), so `jacobian_every` > 1 re-linearises every that many updates and keeps A_q, A_q̇
+    // in between (the mean is propagated exactly every update).
     const bool relinearise = updatesSinceJacobian_ == 0;
     if (relinearise) jacobian_.evaluate(position_, velocity_, torque);
     if (++updatesSinceJacobian_ >= spec_.jacobianEvery) updatesSinceJacobian_ = 0;
@@ -458,9 +459,8 @@ void ForwardDynamicsJacobian::reset(const DynamicsModel& model) {
   const auto* chain = dynamic_cast<const SerialChainDynamics*>(&model);
   chainWorkspace_.reset();
   if (chain != nullptr) chainWorkspace_.emplace(chain->chain());
-  zero_.setZero(n);
   data_.resize(n);
-  for (Matrix* m : {&byPosition_, &byVelocity_, &inverseMass_, &idByPosition_, &idByVelocity_}) m->setZero(n, n);
+  for (Matrix* m : {&byPosition_, &byVelocity_, &inverseMass_, &idByPosition_}) m->setZero(n, n);
   for (Vector* v : {&acceleration_, &viscousSlope_, &shifted_, &baseTorque_, &shiftedTorque_}) v->setZero(n);
   // Sized by factoring I rather than by assigning LLT(n): Eigen 3.4's LLT(Index) leaves its info flag unset, and
   // moving that object reads it (UBSan: "load of value …, not a valid value for type ComputationInfo").

@@ -79,7 +79,7 @@ const std::vector<std::string>& estimatorKinds();
 
 /// ∂q̈/∂q and ∂q̈/∂q̇ of the forward dynamics q̈ = M⁻¹(τ − N q̇ − G − F) at (q, q̇, τ), and q̈ itself (the EKF's
 /// Jacobian), −M⁻¹ times the derivatives of the inverse dynamics. Exact for the 2-link arm (closed form of (2.30))
-/// and for a serial chain (computeInverseDynamicsDerivatives, forward-mode recursions); for any other model
+/// and for a serial chain (computeForwardDynamicsDerivatives: closed forms on one base-frame pass); for any other model
 /// ∂q̈/∂q̇ = −M⁻¹(2N + V) (the Christoffel N makes ∂(N q̇)/∂q̇ = 2N; V the viscous slopes) and ∂q̈/∂q by central
 /// differences of the inverse dynamics (2n recursions). Holds its own workspace so that repeated calls do not
 /// allocate.
@@ -96,10 +96,9 @@ class ForwardDynamicsJacobian {
   void evaluateChain(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque);
   const DynamicsModel* model_ = nullptr;
   bool twoLink_ = false;
-  DynamicsData data_;
-  Matrix byPosition_, byVelocity_, inverseMass_, idByPosition_, idByVelocity_;
-  Vector acceleration_, viscousSlope_, shifted_, baseTorque_, shiftedTorque_, zero_;
-  Matrix noMatrix_;                                  ///< 0×0: a derivative not asked for
+  DynamicsData data_;  ///< a chain's data_.mass: M in the upper triangle, its Cholesky factor in the lower
+  Matrix byPosition_, byVelocity_, inverseMass_, idByPosition_;
+  Vector acceleration_, viscousSlope_, shifted_, baseTorque_, shiftedTorque_;
   std::optional<SerialChainData> chainWorkspace_;    ///< a serial chain's own workspace (not the thread's)
   Eigen::LLT<Matrix> massFactor_;
 };
