@@ -194,8 +194,9 @@ class ExtendedKalmanFilter final : public StateEstimator {
   /// whose E and C parts are sums of blocks: two products, 4n³ + 2n³ multiply-adds, where the dense F P Fᵀ took
   /// 16n³ (and Eigen's blocked dynamic-size product spent as much again in packing at 12×12). Then the correction,
   /// H = [I 0]: S = P⁻_qq + R = L Lᵀ, W = L⁻¹ P⁻_{q·}, K ν = P⁻_{·q} S⁻¹ ν = Wᵀ (L⁻¹ ν), P = P⁻ − K P⁻_{q·} =
-  /// P⁻ − Wᵀ W, symmetrised, (P + Pᵀ)/2, against the rounding asymmetry that would grow over 10⁴ updates. N is the joint count when withJointCount instantiates it (fixed-size Eigen maps onto the workspaces:
-  /// unrolled, vectorised coefficient-wise products), Eigen::Dynamic otherwise; nothing allocates.
+  /// P⁻ − Wᵀ W, symmetrised, (P + Pᵀ)/2, against the rounding asymmetry that would grow over 10⁴ updates.
+  /// N is the joint count when withJointCount instantiates it (fixed-size Eigen maps onto the workspaces: unrolled,
+  /// vectorised coefficient-wise products), Eigen::Dynamic otherwise; nothing allocates.
   template <int N>
   void predictAndCorrect(const Matrix& byPosition, const Matrix& byVelocity, ConstVectorRef y) {
     constexpr int M = N == Eigen::Dynamic ? Eigen::Dynamic : 2 * N;

@@ -973,7 +973,7 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   // with Y = [[Ī, (mc)×], [−(mc)×, m 1]] about the base origin, v = [ω; u] and Y v = [n; f], the right half of B
   // vanishes (ω×(mc)× − (mc)×ω× = (ω × mc)× cancels m u× − f×) and
   //   2B = [[ω×Ī − Īω× − (mc uᵀ + u mcᵀ − 2 (u·mc) 1) − n×, 0], [−2 (ω × mc + m u)×, 0]],
-  // a quarter of the two 6×6 products (the same matrix up to rounding: tests/dynamics).
+  // a quarter of the two 6×6 products (the same matrix up to rounding: 2N + V against the terms, tests/dynamics).
   for (int j = n - 1; j >= 0; --j) {
     const auto index = static_cast<std::size_t>(j);
     const SpatialMatrix& inertia = data.inertias[index];
@@ -997,7 +997,8 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   std::vector<SpatialVector>& transposedCoriolisAxes = data.accelerations;  // Bc_jᵀ S_j
   for (int j = 0; j < n; ++j) {
     const auto index = static_cast<std::size_t>(j);
-    transposedCoriolisAxes[index].head<3>().noalias() = data.compositeCoriolis[index].leftCols<3>().transpose() * data.axes[index];
+    transposedCoriolisAxes[index].head<3>().noalias() =
+        data.compositeCoriolis[index].leftCols<3>().transpose() * data.axes[index];
     transposedCoriolisAxes[index].tail<3>().setZero();  // Bc's right half is zero (above)
   }
   // ∂τ/∂q̇ = 2N + V, N_ik = S_iᵀ (Yc_m Ṡ_k + Bc_m S_k), m = max(i, k) (fillCoriolis), and the bias
@@ -1025,9 +1026,6 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   // q̈ = M⁻¹ (τ − h); M's factor stays in massFactor's lower triangle for the caller.
   if (!choleskyInPlace(massFactor)) return false;
   choleskySolveInPlace(massFactor, acceleration);
-  // The RNEA at this q̈ in the base frame: a_j = a_{j−1} + S_j q̈_j + Ṡ_j q̇_j (a_{−1} = [0; −g]),
-  // f_j = Y_j a_j + v_j ×* Y_j v_j, F_j = Σ_{i ≥ j} f_i.
-  //
   // ∂τ/∂q at this q̈, on the same pass. Derivation (base frame; every quantity of a body j ≥ k turns with joint k:
   // ∂S_j/∂q_k = S_k × S_j, ∂Y_j/∂q_k = S_k ×* Y_j − Y_j S_k×): with u_k = v_{k−1} × S_k (= Ṡ_k) and
   // c_k = a_{k−1} × S_k + v_{k−1} × u_k, ∂v_j/∂q_k = S_k × v_j + u_k and ∂a_j/∂q_k = S_k × a_j + c_k + u_k × v_j,
@@ -1038,7 +1036,7 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
   // (The structure of Carpentier & Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018:
   // O(n) 6-vector work per joint and dot products per pair, where the tangent recursions cost a pass per column.)
   // The accelerations a_j = a_{j−1} + S_j q̈_j + Ṡ_j q̇_j (a_{−1} = [0; −g]) and f_j = Y_j a_j + v_j ×* Y_j v_j of
-  // the RNEA at q̈ go along.
+  // the RNEA at q̈ go along, F_j = Σ_{i ≥ j} f_i on the way back.
   std::vector<SpatialVector>& subtreeForces = data.forces;       // f_j, then F_j
   std::vector<SpatialVector>& upperColumns = data.upperColumns;  // Yc_k c_k + 2 Bc_k u_k, then + S_k ×* F_k
   SpatialVector parentVelocity = SpatialVector::Zero(), parentAcceleration = SpatialVector::Zero();
@@ -1048,7 +1046,8 @@ bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialC
     const SpatialVector& axis = data.axes[kk];
     const SpatialVector& rate = data.axisRates[kk];
     const SpatialVector& velocity = data.velocities[kk];
-    const SpatialVector correction = motionCrossProduct(parentAcceleration, axis) + motionCrossProduct(parentVelocity, rate);
+    const SpatialVector correction =
+        motionCrossProduct(parentAcceleration, axis) + motionCrossProduct(parentVelocity, rate);  // c_k
     for (int i = k; i < n; ++i) {
       const auto ii = static_cast<std::size_t>(i);
       byPosition(i, k) = data.compositeAxes[ii].dot(correction) +
