@@ -214,20 +214,19 @@ class ExtendedKalmanFilter final : public StateEstimator {
     g.noalias() += p.template rightCols<N>(n).lazyProduct(b.transpose());
     z.noalias() = a.lazyProduct(g.template topRows<N>(n));
     z.noalias() += b.lazyProduct(g.template bottomRows<N>(n));
-    // next = E P Eᵀ, then + C (E G)ᵀ + (E G) Cᵀ + C Z Cᵀ + Q; E G = [G_q + T G_q̇; G_q̇] goes into g in place.
-    next.template topRows<N>(n) = p.template topRows<N>(n) + T * p.template bottomRows<N>(n);
-    next.template bottomRows<N>(n) = p.template bottomRows<N>(n);
-    next.template leftCols<N>(n) += T * next.template rightCols<N>(n);
+    // next = E P Eᵀ + C Hᵀ + H Cᵀ + C Z Cᵀ + Q with H = E G = [G_q + T G_q̇; G_q̇] (into g in place), block by
+    // block in one sweep (E P Eᵀ: [[P₁₁ + T(P₂₁ + P₁₂) + T² P₂₂, P₁₂ + T P₂₂], [P₂₁ + T P₂₂, P₂₂]]).
     g.template topRows<N>(n) += T * g.template bottomRows<N>(n);
-    next.template topRows<N>(n) += c1 * g.transpose();
-    next.template bottomRows<N>(n) += c2 * g.transpose();
-    next.template leftCols<N>(n) += c1 * g;
-    next.template rightCols<N>(n) += c2 * g;
-    next.topLeftCorner(n, n) += (c1 * c1) * z;
-    next.topRightCorner(n, n) += (c1 * c2) * z;
-    next.bottomLeftCorner(n, n) += (c1 * c2) * z;
-    next.bottomRightCorner(n, n) += (c2 * c2) * z;
-    next += processCovariance_;
+    const double* q = processCovariance_.data();
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double p11 = p(i, j), p12 = p(i, n + j), p21 = p(n + i, j), p22 = p(n + i, n + j), zij = z(i, j);
+        const double h1ij = g(i, j), h1ji = g(j, i), h2ij = g(n + i, j), h2ji = g(n + j, i);
+        next(i, j) = p11 + T * (p21 + p12) + T * T * p22 + c1 * (h1ji + h1ij) + c1 * c1 * zij + q[i + m * j];
+        next(i, n + j) = p12 + T * p22 + c1 * h2ji + c2 * h1ij + c1 * c2 * zij + q[i + m * (n + j)];
+        next(n + i, j) = p21 + T * p22 + c2 * h1ji + c1 * h2ij + c1 * c2 * zij + q[n + i + m * j];
+        next(n + i, n + j) = p22 + c2 * (h2ji + h2ij) + c2 * c2 * zij + q[n + i + m * (n + j)];
+      }
     // The correction, on P⁻ as assembled (its two triangles equal up to rounding; P is symmetrised at the end).
     Eigen::Map<Square> factor(innovationCovariance_.data(), n, n);
     factor = next.template topLeftCorner<N, N>(n, n);
