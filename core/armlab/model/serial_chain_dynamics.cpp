@@ -9,6 +9,7 @@
 
 #include "armlab/model/two_link_arm.hpp"  // signum
 #include "armlab/util/error.hpp"
+#include "armlab/util/small_matrix.hpp"
 
 namespace armlab {
 
@@ -470,6 +471,7 @@ SerialChainData::SerialChainData(const KinematicChain& chain) : dof(chain.dof())
   compositeAxes.resize(n, SpatialVector::Zero());
   accelerations.resize(n, SpatialVector::Zero());
   forces.resize(n, SpatialVector::Zero());
+  upperColumns.resize(n, SpatialVector::Zero());
   factorStorage.resize(std::max(n * n, 2 * n), 0.0);  // the Cholesky factor, or the ABA's D and u
   motionKey.chain.resize(5 * n);
   motionKey.q.resize(n);
@@ -957,6 +959,115 @@ void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialC
       if (p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
     }
   }
+}
+
+bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                       ConstVectorRef qd, ConstVectorRef torque, MatrixRef massFactor,
+                                       VectorRef acceleration, MatrixRef byPosition, MatrixRef byVelocity) {
+  const int n = model.dof();
+  // One base-frame pass (frames, S_j, Y_j, v_j, Ṡ_j) and its composites Yc_j, Yc_j S_j, Bc_j serve M, the bias, q̈
+  // and both derivatives; no tangent recursion.
+  computeChainMotion(model, data, q, qd, true);
+  accumulateComposites(data, n, false);
+  // Bc_j = Σ_{i ≥ j} B_i, B = ½ (v×* Y − Y v× + (Y v)⊼) as accumulateComposites forms it, but from its blocks:
+  // with Y = [[Ī, (mc)×], [−(mc)×, m 1]] about the base origin, v = [ω; u] and Y v = [n; f], the right half of B
+  // vanishes (ω×(mc)× − (mc)×ω× = (ω × mc)× cancels m u× − f×) and
+  //   2B = [[ω×Ī − Īω× − (mc uᵀ + u mcᵀ − 2 (u·mc) 1) − n×, 0], [−2 (ω × mc + m u)×, 0]],
+  // a quarter of the two 6×6 products (the same matrix up to rounding: 2N + V against the terms, tests/dynamics).
+  for (int j = n - 1; j >= 0; --j) {
+    const auto index = static_cast<std::size_t>(j);
+    const SpatialMatrix& inertia = data.inertias[index];
+    const Eigen::Matrix3d rotational = inertia.topLeftCorner<3, 3>();
+    const double mass = inertia(5, 5);
+    const Eigen::Vector3d moment(inertia(2, 4), inertia(0, 5), inertia(1, 3));  // m c, from (mc)×
+    const Eigen::Vector3d angular = data.velocities[index].head<3>(), linear = data.velocities[index].tail<3>();
+    const Eigen::Vector3d angularMomentum = rotational * angular + moment.cross(linear);
+    const Eigen::Matrix3d spin = skew(angular);
+    Eigen::Matrix3d top = spin * rotational - rotational * spin - skew(angularMomentum);
+    top.noalias() -= moment * linear.transpose() + linear * moment.transpose();
+    top.diagonal().array() += 2.0 * linear.dot(moment);
+    SpatialMatrix& composite = data.compositeCoriolis[index];
+    composite.leftCols<3>() << 0.5 * top, skew(-(angular.cross(moment) + mass * linear));
+    composite.rightCols<3>().setZero();
+    if (j + 1 < n) composite.leftCols<3>() += data.compositeCoriolis[index + 1].leftCols<3>();
+  }
+  fillMassMatrix(model, data, massFactor);
+  const SerialChainInertialParameters& p = model.parameters();
+  const Eigen::Vector3d& g = model.activeGravity();
+  std::vector<SpatialVector>& transposedCoriolisAxes = data.accelerations;  // Bc_jᵀ S_j
+  for (int j = 0; j < n; ++j) {
+    const auto index = static_cast<std::size_t>(j);
+    transposedCoriolisAxes[index].head<3>().noalias() =
+        data.compositeCoriolis[index].leftCols<3>().transpose() * data.axes[index];
+    transposedCoriolisAxes[index].tail<3>().setZero();  // Bc's right half is zero (above)
+  }
+  // ∂τ/∂q̇ = 2N + V, N_ik = S_iᵀ (Yc_m Ṡ_k + Bc_m S_k), m = max(i, k) (fillCoriolis), and the bias
+  // h = N q̇ + G + F, G_i = −(Yc_i S_i)ᵀ [0; g]; acceleration holds τ − h until the solve.
+  for (int i = 0; i < n; ++i)
+    acceleration[i] = torque[i] + data.compositeAxes[static_cast<std::size_t>(i)].tail<3>().dot(g) -
+                      jointFriction(p, i, qd[i]);
+  for (int k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const SpatialVector& axis = data.axes[kk];
+    const SpatialVector& rate = data.axisRates[kk];
+    SpatialVector upper;
+    upper.noalias() = data.compositeInertias[kk] * rate;
+    upper.noalias() += data.compositeCoriolis[kk].leftCols<3>() * axis.head<3>();
+    for (int i = 0; i < n; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      const double coriolis = i <= k ? data.axes[ii].dot(upper)
+                                     : data.compositeAxes[ii].dot(rate) +
+                                           transposedCoriolisAxes[ii].head<3>().dot(axis.head<3>());
+      acceleration[i] -= coriolis * qd[k];
+      byVelocity(i, k) = 2.0 * coriolis;
+    }
+    if (p.viscous.size() > 0) byVelocity(k, k) += p.viscous[k];
+  }
+  // q̈ = M⁻¹ (τ − h); M's factor stays in massFactor's lower triangle for the caller.
+  if (!choleskyInPlace(massFactor)) return false;
+  choleskySolveInPlace(massFactor, acceleration);
+  // ∂τ/∂q at this q̈, on the same pass. Derivation (base frame; every quantity of a body j ≥ k turns with joint k:
+  // ∂S_j/∂q_k = S_k × S_j, ∂Y_j/∂q_k = S_k ×* Y_j − Y_j S_k×): with u_k = v_{k−1} × S_k (= Ṡ_k) and
+  // c_k = a_{k−1} × S_k + v_{k−1} × u_k, ∂v_j/∂q_k = S_k × v_j + u_k and ∂a_j/∂q_k = S_k × a_j + c_k + u_k × v_j,
+  // so ∂f_j/∂q_k = S_k ×* f_j + Y_j c_k + 2 B_j u_k (B_j the Christoffel body term of accumulateComposites). In
+  // τ_i = S_iᵀ F_i, F_i = Σ_{j ≥ i} f_j, the S_k ×* F_i part cancels ∂S_i/∂q_k for i ≥ k (turning the subtree
+  // rigidly changes no torque inside it): ∂τ_i/∂q_k = (Yc_i S_i)ᵀ c_k + 2 (Bc_iᵀ S_i)ᵀ u_k. For i < k, S_i does
+  // not move: ∂τ_i/∂q_k = S_iᵀ (S_k ×* F_k + Yc_k c_k + 2 Bc_k u_k). The same steps for q̇_k give the 2N above.
+  // (The structure of Carpentier & Mansard, "Analytical derivatives of rigid body dynamics algorithms", RSS 2018:
+  // O(n) 6-vector work per joint and dot products per pair, where the tangent recursions cost a pass per column.)
+  // The accelerations a_j = a_{j−1} + S_j q̈_j + Ṡ_j q̇_j (a_{−1} = [0; −g]) and f_j = Y_j a_j + v_j ×* Y_j v_j of
+  // the RNEA at q̈ go along, F_j = Σ_{i ≥ j} f_i on the way back.
+  std::vector<SpatialVector>& subtreeForces = data.forces;       // f_j, then F_j
+  std::vector<SpatialVector>& upperColumns = data.upperColumns;  // Yc_k c_k + 2 Bc_k u_k, then + S_k ×* F_k
+  SpatialVector parentVelocity = SpatialVector::Zero(), parentAcceleration = SpatialVector::Zero();
+  parentAcceleration.tail<3>() = -g;
+  for (int k = 0; k < n; ++k) {
+    const auto kk = static_cast<std::size_t>(k);
+    const SpatialVector& axis = data.axes[kk];
+    const SpatialVector& rate = data.axisRates[kk];
+    const SpatialVector& velocity = data.velocities[kk];
+    const SpatialVector correction =
+        motionCrossProduct(parentAcceleration, axis) + motionCrossProduct(parentVelocity, rate);  // c_k
+    for (int i = k; i < n; ++i) {
+      const auto ii = static_cast<std::size_t>(i);
+      byPosition(i, k) = data.compositeAxes[ii].dot(correction) +
+                         2.0 * transposedCoriolisAxes[ii].head<3>().dot(rate.head<3>());
+    }
+    upperColumns[kk].noalias() = data.compositeInertias[kk] * correction;
+    upperColumns[kk].noalias() += data.compositeCoriolis[kk].leftCols<3>() * (2.0 * rate.head<3>());
+    parentAcceleration += axis * acceleration[k] + rate * qd[k];  // a_k
+    const SpatialVector momentum = data.inertias[kk] * velocity;
+    subtreeForces[kk].noalias() = data.inertias[kk] * parentAcceleration;
+    subtreeForces[kk] += forceCrossProduct(velocity, momentum);
+    parentVelocity = velocity;
+  }
+  for (int k = n - 1; k >= 1; --k) {
+    const auto kk = static_cast<std::size_t>(k);
+    if (k + 1 < n) subtreeForces[kk] += subtreeForces[kk + 1];
+    const SpatialVector upper = upperColumns[kk] + forceCrossProduct(data.axes[kk], subtreeForces[kk]);
+    for (int i = 0; i < k; ++i) byPosition(i, k) = data.axes[static_cast<std::size_t>(i)].dot(upper);
+  }
+  return true;
 }
 
 }  // namespace armlab

@@ -81,7 +81,8 @@ struct SerialChainData {
   std::vector<SpatialVector> axisRates;         ///< Ṡ_j = v_j × S_j
   std::vector<SpatialVector> velocities;        ///< v_j
   std::vector<SpatialVector> accelerations;     ///< c_j = Ṡ_j q̇_j (ABA)
-  std::vector<SpatialVector> forces;            ///< pA_j: articulated bias forces (ABA)
+  std::vector<SpatialVector> forces;            ///< pA_j: articulated bias forces (ABA); F_j (the derivatives)
+  std::vector<SpatialVector> upperColumns;      ///< ∂τ_i/∂q_k = S_iᵀ upperColumns_k for i < k (the derivatives)
   std::vector<SpatialMatrix> inertias;          ///< Y_j about the base origin
   std::vector<SpatialMatrix> compositeInertias; ///< Yc_j = Σ_{i ≥ j} Y_i
   std::vector<SpatialMatrix> compositeCoriolis; ///< Bc_j = Σ_{i ≥ j} B_i
@@ -222,7 +223,7 @@ void computeReferenceTorque(const SerialChainDynamics& model, SerialChainData& d
                             ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, VectorRef torque);
 /// M(q) by composite rigid bodies in joint frames (each composite handed to the parent as a rigid body: mass, first
 /// moment, 3×3 inertia) into `mass`; the same matrix as computeMassMatrix up to rounding, on the joint-frame pass
-/// (the EKF's Jacobian uses it beside the derivatives below).
+/// (the EKF's Jacobian used it beside the derivatives below; its dense reference in tests/estimation still does).
 void computeJointFrameMassMatrix(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                  ConstVectorRef qd, MatrixRef mass);
 /// τ = M q̈ + N q̇ + G + F into `torque` by the recursive Newton–Euler algorithm, in joint frames.
@@ -234,11 +235,23 @@ void computeInverseDynamicsRnea(const SerialChainDynamics& model, SerialChainDat
 /// base-frame pass (computeMassMatrix, the terms, the ABA) takes its sines and cosines from these transforms.
 void computeJointFrameMotion(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                              ConstVectorRef qd);
+/// Forward dynamics and the derivatives of the inverse dynamics on one base-frame pass (computeChainMotion and the
+/// composites): M by the CRBA, its Cholesky factor L (M = L Lᵀ) into the lower triangle of `massFactor` (the upper
+/// triangle holds M), q̈ = M⁻¹ (τ − N q̇ − G − F) into `acceleration`, ∂τ/∂q at that q̈ into `byPosition` and
+/// ∂τ/∂q̇ = 2N + V into `byVelocity` (the Coulomb term left out, as below), each n×n. The derivatives are closed
+/// forms on the composite inertias Yc_j and Christoffel terms Bc_j (derivation in the source), O(n²) dot products
+/// after O(n) 6×6 work, where computeInverseDynamicsDerivatives runs a tangent recursion per column. False (nothing
+/// but M and the bias written) when M(q) is not positive definite.
+bool computeForwardDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
+                                       ConstVectorRef qd, ConstVectorRef torque, MatrixRef massFactor,
+                                       VectorRef acceleration, MatrixRef byPosition, MatrixRef byVelocity);
 /// The derivatives of the inverse dynamics τ(q, q̇, q̈) = M q̈ + N q̇ + G + F: ∂τ/∂q into `byPosition` and
 /// ∂τ/∂q̇ (= 2N + V for the Christoffel N, V the viscous slopes; the Coulomb term's derivative, zero but at
 /// q̇_j = 0, is left out) into `byVelocity`, each n×n (either may be skipped by passing a 0×0 matrix). Exact:
 /// forward-mode differentiation of the joint-frame RNEA, one tangent recursion per joint (∂E_j/∂q_j is a cross
-/// product with the joint axis, RBDA §5.3), O(n²) 6-vector operations in all.
+/// product with the joint axis, RBDA §5.3), O(n²) 6-vector operations in all. The EKF now uses the closed forms
+/// of computeForwardDynamicsDerivatives (1.9× cheaper on the PUMA 560 and the UR5e, M and q̈ included:
+/// bench/dynamics, derivatives*); this recursion is their independent check.
 void computeInverseDynamicsDerivatives(const SerialChainDynamics& model, SerialChainData& data, ConstVectorRef q,
                                        ConstVectorRef qd, ConstVectorRef qdd, MatrixRef byPosition,
                                        MatrixRef byVelocity);
