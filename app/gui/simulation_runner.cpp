@@ -345,7 +345,10 @@ void SimulationRunner::loop() {
     if (speed != anchoredSpeed_) anchorClock();
     const auto chunkEnd = Clock::now() + std::chrono::milliseconds(8);
     if (speed <= 0.0) {
-      while (Clock::now() < chunkEnd && std::any_of(runs_.begin(), runs_.end(), isRunning)) stepAll();
+      for (int steps = 0; steps < kMaxStepsPerBurst && Clock::now() < chunkEnd &&
+                          std::any_of(runs_.begin(), runs_.end(), isRunning);
+           ++steps)
+        stepAll();
     } else {
       double simulated = 0, step = 1e-3;
       for (const auto& run : runs_) {

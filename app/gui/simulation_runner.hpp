@@ -70,6 +70,10 @@ class SimulationRunner {
   /// `notify` is called from the simulation thread when new data waits (at most once until the next take()).
   /// Rows a recording holds in memory before its handed rows are spilled: 8192 rows, 8 s at 1 kHz.
   static constexpr std::size_t kDefaultSpillThresholdRows = 8192;
+  /// "As fast as possible" advances at most this many steps per burst (and at most 8 ms of wall time), so what a
+  /// recording holds between two spills stays bounded in rows however fast the machine and the model are: 8 ms at
+  /// 6,000× real time were 48,000 rows of a 1 kHz run.
+  static constexpr int kMaxStepsPerBurst = 4096;
   /// Paced runs advance in bursts of this much wall time (at most this far behind real time, a quarter frame).
   static constexpr double kPacingBurstSeconds = 0.004;
   explicit SimulationRunner(std::function<void()> notify, std::size_t spillThresholdRows = kDefaultSpillThresholdRows);

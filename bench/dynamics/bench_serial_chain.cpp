@@ -32,20 +32,33 @@ State stateFor(const DynamicsModel& model) {
   return {Vector::LinSpaced(n, -0.6, 0.9), Vector::LinSpaced(n, 0.8, -0.5), Vector::LinSpaced(n, 2.0, -1.0)};
 }
 
+/// q alternates between two configurations from one iteration to the next: the chains keep their last kinematic
+/// pass keyed on the bits of q (SerialChainData::MotionKey), and a fixed q would time only what follows it.
+/// (Before this, these benchmarks used one fixed state; their figures in docs/serial_chains.md said so.)
+const Vector& alternatingPosition(const State& s, const Vector& other, bool& flip) {
+  flip = !flip;
+  return flip ? other : s.q;
+}
+Vector shiftedPosition(const State& s) { return s.q.array() + 0.01; }
+
 void computeTerms(benchmark::State& state, const DynamicsModel& model) {
   const State s = stateFor(model);
+  const Vector other = shiftedPosition(s);
+  bool flip = false;
   DynamicsData data(model.dof());
   for (auto _ : state) {
-    model.computeTerms(s.q, s.qd, data);
+    model.computeTerms(alternatingPosition(s, other, flip), s.qd, data);
     benchmark::DoNotOptimize(data.bias.data());
   }
 }
 
 void forwardDynamics(benchmark::State& state, const DynamicsModel& model) {
   const State s = stateFor(model);
+  const Vector other = shiftedPosition(s);
+  bool flip = false;
   DynamicsData data(model.dof());
   for (auto _ : state) {
-    model.forwardDynamics(s.q, s.qd, s.torque, data);
+    model.forwardDynamics(alternatingPosition(s, other, flip), s.qd, s.torque, data);
     benchmark::DoNotOptimize(data.acceleration.data());
   }
 }
@@ -56,8 +69,10 @@ void forwardDynamicsTermsCholesky(benchmark::State& state, const armlab::SerialC
   const int n = model.dof();
   DynamicsData data(n);
   Matrix factorStorage(n, n);
+  const Vector other = shiftedPosition(s);
+  bool flip = false;
   for (auto _ : state) {
-    model.computeTerms(s.q, s.qd, data);
+    model.computeTerms(alternatingPosition(s, other, flip), s.qd, data);
     factorStorage = data.mass;
     Eigen::LLT<Eigen::Ref<Matrix>> cholesky(factorStorage);
     data.acceleration = s.torque - data.bias;
@@ -70,8 +85,10 @@ void forwardDynamicsAba(benchmark::State& state, const armlab::SerialChainDynami
   const State s = stateFor(model);
   armlab::SerialChainData data(model.chain());
   Vector acceleration(model.dof());
+  const Vector other = shiftedPosition(s);
+  bool flip = false;
   for (auto _ : state) {
-    armlab::computeForwardDynamicsAba(model, data, s.q, s.qd, s.torque, acceleration);
+    armlab::computeForwardDynamicsAba(model, data, alternatingPosition(s, other, flip), s.qd, s.torque, acceleration);
     benchmark::DoNotOptimize(acceleration.data());
   }
 }
@@ -80,8 +97,10 @@ void inverseDynamics(benchmark::State& state, const DynamicsModel& model) {
   const State s = stateFor(model);
   DynamicsData data(model.dof());
   Vector torque(model.dof());
+  const Vector other = shiftedPosition(s);
+  bool flip = false;
   for (auto _ : state) {
-    model.inverseDynamics(s.q, s.qd, s.torque, data, torque);
+    model.inverseDynamics(alternatingPosition(s, other, flip), s.qd, s.torque, data, torque);
     benchmark::DoNotOptimize(torque.data());
   }
 }
@@ -137,10 +156,15 @@ void kdlTerms(benchmark::State& state, const armlab::SerialChainDynamics& model)
   q.data = s.q;
   qd.data = s.qd;
   KDL::JntSpaceInertiaMatrix mass(n);
+  KDL::JntArray otherQ(n);
+  otherQ.data = shiftedPosition(s);
+  bool flip = false;
   for (auto _ : state) {
-    dynParam.JntToMass(q, mass);
-    dynParam.JntToCoriolis(q, qd, coriolis);
-    dynParam.JntToGravity(q, gravity);
+    flip = !flip;
+    const KDL::JntArray& at = flip ? otherQ : q;  // as ArmLab's benchmarks, although KDL keeps no cache
+    dynParam.JntToMass(at, mass);
+    dynParam.JntToCoriolis(at, qd, coriolis);
+    dynParam.JntToGravity(at, gravity);
     benchmark::DoNotOptimize(gravity.data.data());
   }
 }

@@ -889,7 +889,10 @@ TEST(WorkbenchWindow, LongRunSpillsTheRecordingToDiskAndStillExportsEveryRow) {
   while (headless.status() == armlab::SimulationStatus::Running) headless.step();
   const armlab::Recording& expected = headless.recording();
   const std::size_t rowBytes = static_cast<std::size_t>(expected.columnCount()) * sizeof(double);
-  // Bounded: the spill threshold plus what arrives between two hand-offs (8 ms bursts), far below 120 s of rows.
+  // Bounded: the spill threshold plus what arrives between two hand-offs (bursts of at most kMaxStepsPerBurst
+  // steps; bounded by 8 ms of wall time alone, a burst grew with the machine's and the model's speed and broke this
+  // bound once the 2-link run passed 6,000× real time), far below 120 s of rows.
+  static_assert(armlab::gui::SimulationRunner::kMaxStepsPerBurst * 4 <= 20000);
   EXPECT_LE(mostInMemory, (armlab::gui::SimulationRunner::kDefaultSpillThresholdRows + 20000) * rowBytes);
   EXPECT_LT(mostInMemory, expected.rowCount() * rowBytes / 3);
   EXPECT_GT(window->spilledRecordingBytes(), expected.rowCount() * rowBytes / 2) << "nothing was spilled";

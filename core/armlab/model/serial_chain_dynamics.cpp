@@ -9,6 +9,7 @@
 
 #include "armlab/model/two_link_arm.hpp"  // signum
 #include "armlab/util/error.hpp"
+#include "armlab/util/fast_trig.hpp"
 #include "armlab/util/small_matrix.hpp"
 
 namespace armlab {
@@ -141,8 +142,11 @@ void updateJointTransforms(const SerialChainDynamics& model, SerialChainData& da
     // DH frame 0 (a_{−1} = α_{−1} = 0). θ_j and d_j as dhStep evaluates them.
     const double theta = joint.type == JointType::revolute ? joint.thetaOffset + q[j] : joint.thetaOffset;
     const double d = joint.type == JointType::prismatic ? joint.dOffset + q[j] : joint.dOffset;
-    t.cosTheta = std::cos(theta);
-    t.sinTheta = std::sin(theta);
+    // armlab::sinCos (util/fast_trig.hpp, within 1 ulp of libm for joint angles): libm's sincos was about a fifth
+    // of a 7-joint RNEA (a call with its range checks per joint); every chain pass reads these values.
+    const SinCos trig = sinCos(theta);
+    t.cosTheta = trig.cos;
+    t.sinTheta = trig.sin;
     t.cosAlpha = j > 0 ? chain.cosAlpha(j - 1) : 1.0;
     t.sinAlpha = j > 0 ? chain.sinAlpha(j - 1) : 0.0;
     t.translation = Eigen::Vector3d(j > 0 ? chain.joint(j - 1).a : 0.0, -t.sinAlpha * d, t.cosAlpha * d);
