@@ -204,7 +204,7 @@ const CommandRegistrar tuneCommand({
     "                      (an IK spec: the tuned IK scenario, for 'armlab-cli ik --scenario F')\n"
     "  --csv F             every evaluation: iteration, the parameters, cost, diverged (0/1)\n"
     "  --json              the summary (costs before and after, gains, wall time) as JSON on stdout\n"
-    "  --threads N         threads for a robust cost's draws (default: every core)\n"
+    "  --threads N         threads for a robust cost's draws and ARMLAB_PSO/ARMLAB_GA batches (default: every core)\n"
     "A diverged evaluation costs 1e6 (finite: the optimiser goes on). Both files are written together or not at all.\n"
     "exit codes: 0 done, 2 bad input (the message names the key), 3 every evaluation diverged, 4 an output could\n"
     "not be written",

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
+
+#include <tbb/global_control.h>
 
 #include "armlab/tune/optimiser.hpp"
 #include "armlab/util/error.hpp"
@@ -63,7 +66,8 @@ TEST_P(ClosedFormOptimum, PdGainsOnADoubleIntegratorReachTheAnalyticMinimum) {
 INSTANTIATE_TEST_SUITE_P(Algorithms, ClosedFormOptimum,
                          ::testing::Values(Case{"LN_BOBYQA", 300, 1e-3}, Case{"LN_NELDERMEAD", 600, 1e-3},
                                            Case{"LN_SBPLX", 600, 1e-3}, Case{"GN_CRS2_LM", 3000, 0.05},
-                                           Case{"GN_ISRES", 6000, 0.1}, Case{"GN_DIRECT_L", 3000, 0.05}),
+                                           Case{"GN_ISRES", 6000, 0.1}, Case{"GN_DIRECT_L", 3000, 0.05},
+                                           Case{"ARMLAB_PSO", 300, 0.1}, Case{"ARMLAB_GA", 300, 0.1}),
                          [](const auto& info) { return std::string(info.param.algorithm); });
 
 TEST(Optimiser, AMinimumOnABoundIsFound) {
@@ -160,3 +164,52 @@ TEST(Optimiser, APopulationMethodKeepsToASmallBudget) {
 }
 
 }  // namespace
+
+// ArmLab's own population methods (NLopt has no particle swarm and no genetic algorithm): a fixed seed gives the
+// same history whatever the number of threads the batches are evaluated on (draws happen on the optimising thread,
+// costs are recorded in batch order), another seed another history; every point stays in the box; a stop ends the
+// run at the end of the batch it was asked in, with the best point seen.
+TEST(Optimiser, PopulationMethodsRepeatForASeedOnAnyThreadCountStayInTheBoxAndStopAtABatchEnd) {
+  for (const char* algorithm : {"ARMLAB_PSO", "ARMLAB_GA"}) {
+    auto run = [&](std::uint64_t seed, int threads) {
+      const tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(threads));
+      OptimiserSettings s = pdSettings(algorithm, 250);
+      s.seed = seed;
+      return minimise(pdCost, s);
+    };
+    const auto parallel = run(3, 4), serial = run(3, 1), other = run(4, 4);
+    ASSERT_EQ(parallel.evaluations.size(), 250u) << algorithm;
+    ASSERT_EQ(serial.evaluations.size(), 250u) << algorithm;
+    EXPECT_EQ(parallel.stopReason, "MAXEVAL_REACHED") << algorithm;
+    bool differs = false;
+    for (std::size_t i = 0; i < parallel.evaluations.size(); ++i) {
+      EXPECT_EQ(parallel.evaluations[i].parameters, serial.evaluations[i].parameters) << algorithm << " " << i;
+      EXPECT_EQ(parallel.evaluations[i].cost, serial.evaluations[i].cost) << algorithm << " " << i;
+      differs = differs || parallel.evaluations[i].parameters != other.evaluations[i].parameters;
+      const auto& x = parallel.evaluations[i].parameters;
+      const OptimiserSettings box = pdSettings(algorithm, 1);
+      for (std::size_t j = 0; j < x.size(); ++j) {
+        EXPECT_GE(x[j], box.lower[j]) << algorithm;
+        EXPECT_LE(x[j], box.upper[j]) << algorithm;
+      }
+    }
+    EXPECT_TRUE(differs) << algorithm;
+    // Distinct points: the swarm and the population do not collapse onto the start in their first batch.
+    std::set<std::vector<double>> firstBatch;
+    for (std::size_t i = 0; i < 12; ++i) firstBatch.insert(parallel.evaluations[i].parameters);
+    EXPECT_EQ(firstBatch.size(), 12u) << algorithm;
+
+    OptimiserSettings stopping = pdSettings(algorithm, 250);
+    std::size_t reported = 0;
+    stopping.onEvaluation = [&](const armlab::tune::Evaluation&) { ++reported; };
+    stopping.stopRequested = [&] { return reported >= 20; };
+    const auto stopped = minimise(pdCost, stopping);
+    EXPECT_EQ(stopped.stopReason, "STOPPED") << algorithm;
+    // The first batch is the swarm (12 members for 2 parameters, the start among them), each later batch 12 or 11.
+    EXPECT_GE(stopped.evaluations.size(), 20u) << algorithm;
+    EXPECT_LE(stopped.evaluations.size(), 36u) << algorithm;
+    double least = INFINITY;
+    for (const auto& e : stopped.evaluations) least = std::min(least, e.cost);
+    EXPECT_EQ(stopped.bestCost, least) << algorithm;
+  }
+}
