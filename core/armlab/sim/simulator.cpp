@@ -141,10 +141,12 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   const Vector* integratorVectors[kIntegratorVectors] = {&x_, &xStage_, &xNew_};
   for (int i = 0; i < kIntegratorVectors; ++i) {
     const Vector& x = *integratorVectors[i];
+    // Braced, then copied in: clang before 16 has no parenthesised aggregate initialisation (P0960), which
+    // emplace(args...) needs. The Refs map the vectors directly, so the copy points at the same data.
     if (noisyFeedback_)
-      controlInputs_[i].emplace(0.0, measuredQ_, measuredQd_, desired_, x.tail(nc_));
+      controlInputs_[i].emplace(ControlInput{0.0, measuredQ_, measuredQd_, desired_, x.tail(nc_)});
     else
-      controlInputs_[i].emplace(0.0, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_));
+      controlInputs_[i].emplace(ControlInput{0.0, x.head(n_), x.segment(n_, n_), desired_, x.tail(nc_)});
   }
   // desired() before the first step; the first step samples q_d(0) afresh on the grid (desiredHalfStep_ = −1).
   setup_.trajectory->evaluate(0.0, desired_);
