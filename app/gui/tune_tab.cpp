@@ -29,6 +29,7 @@
 #include "armlab/tune/optimiser.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/widgets/time_series_chart.hpp"
 
 namespace armlab::gui {
 
@@ -92,7 +93,7 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   seed_->setValue(1);
   seed_->setToolTip(tr("Seed of the stochastic methods: the same seed gives the same evaluations"));
   budget->addWidget(seed_);
-  form->addRow(tr("Method (NLopt)"), budget);
+  form->addRow(tr("Method"), budget);  // NLopt's and ArmLab's own (particle swarm, genetic)
   torqueWeight_ = new QDoubleSpinBox;
   chatteringWeight_ = new QDoubleSpinBox;
   for (QDoubleSpinBox* weight : {torqueWeight_, chatteringWeight_}) {
@@ -514,7 +515,10 @@ void TuneTab::poll() {
     } else {
       const double margin = std::max(0.08 * (plottedHigh_ - plottedLow_), 1e-3 * plottedHigh_);
       linearCostAxis_->setRange(std::max(0.0, plottedLow_ - margin), plottedHigh_ + margin);
+      // 1-2-5 ticks spaced for their labels, as the other charts (the axis's own 5 ticks read 3.12, 2.8, 2.47 …).
+      widgets::TimeSeriesChart::applyReadableTicks(linearCostAxis_, 5, chartView_->chart()->plotArea().height());
     }
+    widgets::TimeSeriesChart::applyReadableTicks(evaluationAxis_, 6, chartView_->chart()->plotArea().width());
     status_->setText(tr("%1 of %2 evaluations, best cost %3").arg(plotted_).arg(evaluations_->value()).arg(shortNumber(plottedBest_)));
   }
   if (done) finish();
