@@ -29,7 +29,6 @@
 #include "armlab/tune/optimiser.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
-#include "armlab/widgets/time_series_chart.hpp"
 
 namespace armlab::gui {
 
@@ -515,10 +514,7 @@ void TuneTab::poll() {
     } else {
       const double margin = std::max(0.08 * (plottedHigh_ - plottedLow_), 1e-3 * plottedHigh_);
       linearCostAxis_->setRange(std::max(0.0, plottedLow_ - margin), plottedHigh_ + margin);
-      // 1-2-5 ticks spaced for their labels, as the other charts (the axis's own 5 ticks read 3.12, 2.8, 2.47 …).
-      widgets::TimeSeriesChart::applyReadableTicks(linearCostAxis_, 5, chartView_->chart()->plotArea().height());
     }
-    widgets::TimeSeriesChart::applyReadableTicks(evaluationAxis_, 6, chartView_->chart()->plotArea().width());
     status_->setText(tr("%1 of %2 evaluations, best cost %3").arg(plotted_).arg(evaluations_->value()).arg(shortNumber(plottedBest_)));
   }
   if (done) finish();
