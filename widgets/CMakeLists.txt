@@ -11,6 +11,7 @@ add_library(armlab_widgets STATIC
   armlab/widgets/chart_export.cpp
   armlab/widgets/legend_strip.cpp
   armlab/widgets/chart_style.cpp
+  armlab/widgets/compact_combo.cpp
   armlab/widgets/gain_panel.cpp
   armlab/widgets/metrics_panel.cpp
   armlab/widgets/report_pdf.cpp)

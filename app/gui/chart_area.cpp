@@ -20,6 +20,7 @@
 #include "armlab/widgets/phase_plot_chart.hpp"
 #include "armlab/widgets/chart_style.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "armlab/widgets/compact_combo.hpp"
 #include "main_window.hpp"
 #include "simulation_runner.hpp"
 
@@ -183,9 +184,7 @@ void ChartArea::rebuild(const QStringList& names, const std::vector<QColor>& col
         picker->addItem(tr("%1: %2").arg(name, owners.join(", ")), kInternalItem + static_cast<int>(i));
       }
       // The list may hold long entries (a 6-joint adaptive law's estimates): the cell's width does not follow them.
-      picker->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-      picker->setMinimumContentsLength(10);
-      picker->setMinimumWidth(110);  // the policy's own minimum reserves an icon per character (about 290 px)
+      widgets::sizeToAFewWords(picker, 110, 10);
       picker->setCurrentIndex(picker->findData(static_cast<int>(signals_[static_cast<std::size_t>(q * dof + j)])));
       connect(picker, &QComboBox::activated, this, [this, q, j, picker] {
         const int data = picker->currentData().toInt();

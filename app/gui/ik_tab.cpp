@@ -24,6 +24,7 @@
 #include "armlab/scenes/robot_pose.hpp"
 #include "armlab/widgets/decimation.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "armlab/widgets/compact_combo.hpp"
 
 namespace armlab::gui {
 
@@ -169,11 +170,7 @@ IkTab::IkTab(QWidget* parent) : QWidget(parent) {
   // The combo boxes size to a few words, not to their longest entry, so that the tab fits a 1280-pixel window without
   // a horizontal scroll bar (the experiment names made the first row 1,000 px wide); each list still opens wide.
   for (QComboBox* combo : {presets_, runs_, dragModel_, dragSolver_}) {
-    combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-    combo->setMinimumContentsLength(combo == presets_ ? 10 : 6);
-    // The policy's own minimum reserves an icon's width per character (6 × (X + 20 px) ≈ 175 px), which still
-    // scrolled the tab at 1280 px: the layout's minimum is set here, and the combos grow with the row.
-    combo->setMinimumWidth(combo == presets_ ? 120 : 96);
+    widgets::sizeToAFewWords(combo, combo == presets_ ? 120 : 96, combo == presets_ ? 10 : 6);
   }
   connect(dragToggle_, &QCheckBox::toggled, this, &IkTab::setDragMode);
   // A new model or solver restarts drag mode with it.

@@ -33,6 +33,7 @@
 #include "armlab/widgets/time_series_chart.hpp"
 #include "armlab/sweep/sweep_presets.hpp"
 #include "armlab/sweep/sweep_runner.hpp"
+#include "armlab/widgets/compact_combo.hpp"
 
 namespace armlab::gui {
 
@@ -88,8 +89,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   sweepChoice_->addItem(tr("Current scenario, factors below"));
   for (const auto& name : sweep::sweepPresetNames()) sweepChoice_->addItem(QString::fromStdString(name));
   // Sized to a few words, not to the longest preset name, so that the tab fits the middle column at 1280 px.
-  sweepChoice_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-  sweepChoice_->setMinimumWidth(140);
+  widgets::sizeToAFewWords(sweepChoice_, 140);
   bar->addWidget(sweepChoice_, 1);
   bar->addWidget(new QLabel(tr("Draws")));
   draws_ = new QSpinBox;
@@ -122,13 +122,11 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   choices->addWidget(new QLabel(tr("Metric")));
   metricChoice_ = new QComboBox;
   metricChoice_->setObjectName("robustnessMetric");
-  metricChoice_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-  metricChoice_->setMinimumWidth(110);
+  widgets::sizeToAFewWords(metricChoice_, 110);
   choices->addWidget(metricChoice_, 1);
   choices->addWidget(new QLabel(tr("Scatter against factor")));
   factorChoice_ = new QComboBox;
-  factorChoice_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-  factorChoice_->setMinimumWidth(110);
+  widgets::sizeToAFewWords(factorChoice_, 110);
   choices->addWidget(factorChoice_, 1);
   layout->addLayout(choices);
   // Run, Stop, the progress and the status on a row of their own: beside the sweep's settings and the two pickers

@@ -28,6 +28,7 @@
 #include "armlab/scenario/presets.hpp"
 #include "armlab/util/error.hpp"
 #include "armlab/util/expression.hpp"
+#include "armlab/widgets/compact_combo.hpp"
 
 namespace armlab::gui {
 
@@ -225,11 +226,7 @@ ScenarioEditor::ScenarioEditor(QWidget* parent) : QGroupBox(tr("Scenario"), pare
       line->setMinimumWidth(72);
   for (QComboBox* combo : findChildren<QComboBox*>()) {
     // Long entries (the C11 disturbance) must not widen the panel past the window's left column.
-    combo->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-    combo->setMinimumContentsLength(8);
-    // That policy's minimum hint reserves an icon's width per character (8 × (X + 20 px) ≈ 230 px): the layout's
-    // minimum is set here instead, and the field still grows to the column's width.
-    combo->setMinimumWidth(96);
+    widgets::sizeToAFewWords(combo, 96, 8);
     if (combo != presetCombo_ && combo != robotCombo_) connect(combo, &QComboBox::currentIndexChanged, this, &ScenarioEditor::validate);
   }
   connect(controllerList_, &QListWidget::itemChanged, this, &ScenarioEditor::validate);

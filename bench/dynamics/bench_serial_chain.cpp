@@ -14,6 +14,7 @@
 #include "armlab/model/robot_library.hpp"
 #include "armlab/model/two_link_arm.hpp"
 #include "armlab/model/urdf_import.hpp"
+#include "alternating.hpp"
 #include "kdl_chain.hpp"
 
 namespace {
@@ -32,35 +33,28 @@ State stateFor(const DynamicsModel& model) {
   return {Vector::LinSpaced(n, -0.6, 0.9), Vector::LinSpaced(n, 0.8, -0.5), Vector::LinSpaced(n, 2.0, -1.0)};
 }
 
-/// q alternates between two configurations from one iteration to the next: the chains keep their last kinematic
-/// pass keyed on the bits of q (SerialChainData::MotionKey), and a fixed q would time only what follows it.
-/// (Before this, these benchmarks used one fixed state; their figures in docs/serial_chains.md said so.)
-const Vector& alternatingPosition(const State& s, const Vector& other, bool& flip) {
-  flip = !flip;
-  return flip ? other : s.q;
-}
-Vector shiftedPosition(const State& s) { return s.q.array() + 0.01; }
+// q alternates between two configurations from one iteration to the next (alternating.hpp): a fixed q would time
+// only what follows the chains' cached kinematic pass. (Before, these benchmarks used one fixed state; their figures
+// in docs/serial_chains.md say so.)
+using armlab::bench::alternating;
+using armlab::bench::shifted;
 
 void computeTerms(benchmark::State& state, const DynamicsModel& model) {
   const State s = stateFor(model);
-  const Vector other = shiftedPosition(s);
-  bool flip = false;
   DynamicsData data(model.dof());
-  for (auto _ : state) {
-    model.computeTerms(alternatingPosition(s, other, flip), s.qd, data);
+  alternating(state, s.q, shifted(s.q), [&](const Vector& q) {
+    model.computeTerms(q, s.qd, data);
     benchmark::DoNotOptimize(data.bias.data());
-  }
+  });
 }
 
 void forwardDynamics(benchmark::State& state, const DynamicsModel& model) {
   const State s = stateFor(model);
-  const Vector other = shiftedPosition(s);
-  bool flip = false;
   DynamicsData data(model.dof());
-  for (auto _ : state) {
-    model.forwardDynamics(alternatingPosition(s, other, flip), s.qd, s.torque, data);
+  alternating(state, s.q, shifted(s.q), [&](const Vector& q) {
+    model.forwardDynamics(q, s.qd, s.torque, data);
     benchmark::DoNotOptimize(data.acceleration.data());
-  }
+  });
 }
 
 // The forward dynamics before issue 16: every term (the full N), then q̈ = M⁻¹ (τ − bias) by Cholesky.
@@ -69,40 +63,34 @@ void forwardDynamicsTermsCholesky(benchmark::State& state, const armlab::SerialC
   const int n = model.dof();
   DynamicsData data(n);
   Matrix factorStorage(n, n);
-  const Vector other = shiftedPosition(s);
-  bool flip = false;
-  for (auto _ : state) {
-    model.computeTerms(alternatingPosition(s, other, flip), s.qd, data);
+  alternating(state, s.q, shifted(s.q), [&](const Vector& q) {
+    model.computeTerms(q, s.qd, data);
     factorStorage = data.mass;
     Eigen::LLT<Eigen::Ref<Matrix>> cholesky(factorStorage);
     data.acceleration = s.torque - data.bias;
     cholesky.solveInPlace(data.acceleration);
     benchmark::DoNotOptimize(data.acceleration.data());
-  }
+  });
 }
 
 void forwardDynamicsAba(benchmark::State& state, const armlab::SerialChainDynamics& model) {
   const State s = stateFor(model);
   armlab::SerialChainData data(model.chain());
   Vector acceleration(model.dof());
-  const Vector other = shiftedPosition(s);
-  bool flip = false;
-  for (auto _ : state) {
-    armlab::computeForwardDynamicsAba(model, data, alternatingPosition(s, other, flip), s.qd, s.torque, acceleration);
+  alternating(state, s.q, shifted(s.q), [&](const Vector& q) {
+    armlab::computeForwardDynamicsAba(model, data, q, s.qd, s.torque, acceleration);
     benchmark::DoNotOptimize(acceleration.data());
-  }
+  });
 }
 
 void inverseDynamics(benchmark::State& state, const DynamicsModel& model) {
   const State s = stateFor(model);
   DynamicsData data(model.dof());
   Vector torque(model.dof());
-  const Vector other = shiftedPosition(s);
-  bool flip = false;
-  for (auto _ : state) {
-    model.inverseDynamics(alternatingPosition(s, other, flip), s.qd, s.torque, data, torque);
+  alternating(state, s.q, shifted(s.q), [&](const Vector& q) {
+    model.inverseDynamics(q, s.qd, s.torque, data, torque);
     benchmark::DoNotOptimize(torque.data());
-  }
+  });
 }
 
 // The EKF's Jacobian work on a chain: the joint-frame tangent recursions (∂τ/∂q and ∂τ/∂q̇, after M by the
@@ -157,16 +145,14 @@ void kdlTerms(benchmark::State& state, const armlab::SerialChainDynamics& model)
   qd.data = s.qd;
   KDL::JntSpaceInertiaMatrix mass(n);
   KDL::JntArray otherQ(n);
-  otherQ.data = shiftedPosition(s);
-  bool flip = false;
-  for (auto _ : state) {
-    flip = !flip;
-    const KDL::JntArray& at = flip ? otherQ : q;  // as ArmLab's benchmarks, although KDL keeps no cache
+  otherQ.data = shifted(s.q);
+  // As ArmLab's benchmarks, although KDL keeps no cache.
+  alternating(state, q, otherQ, [&](const KDL::JntArray& at) {
     dynParam.JntToMass(at, mass);
     dynParam.JntToCoriolis(at, qd, coriolis);
     dynParam.JntToGravity(at, gravity);
     benchmark::DoNotOptimize(gravity.data.data());
-  }
+  });
 }
 
 const int registered = [] {

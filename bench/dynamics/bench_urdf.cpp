@@ -18,6 +18,7 @@
 #include "armlab/control/registry.hpp"
 #include "armlab/model/robot_library.hpp"
 #include "armlab/sim/simulator.hpp"
+#include "alternating.hpp"
 
 namespace {
 
@@ -41,18 +42,8 @@ const Robot& robot(const std::string& name) {
   return name == "ur5e" ? ur5e : panda;
 }
 
-/// Runs call(q) with q alternating between two configurations, so that no library can serve a cached result
-/// (DART keeps its results until the state changes).
-template <class Configuration, class Call>
-void alternating(benchmark::State& state, const Configuration& a, const Configuration& b, Call call) {
-  bool flip = false;
-  for (auto _ : state) {
-    flip = !flip;
-    call(flip ? b : a);
-  }
-}
-
-Vector shifted(const Vector& q) { return q.array() + 0.01; }
+using armlab::bench::alternating;
+using armlab::bench::shifted;
 
 // ---------------------------------------------------------------------------------------------------- ArmLab
 void oursInverse(benchmark::State& state, const std::string& name) {

@@ -153,8 +153,8 @@ void genetic(PopulationRun& run, double startCost) {
   if (fitness.size() < size - 1) return;
   fitness.insert(fitness.begin(), startCost);
   auto tournament = [&]() -> const Point& {
-    const auto a = static_cast<std::size_t>(run.uniform(0, 1) * static_cast<double>(size)) % size;
-    const auto b = static_cast<std::size_t>(run.uniform(0, 1) * static_cast<double>(size)) % size;
+    std::uniform_int_distribution<std::size_t> member(0, size - 1);
+    const std::size_t a = member(run.random), b = member(run.random);
     return fitness[a] <= fitness[b] ? population[a] : population[b];
   };
   auto mutate = [&](Point& x) {
