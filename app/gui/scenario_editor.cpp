@@ -395,8 +395,12 @@ QWidget* ScenarioEditor::buildSettingsTab() {
   integrator_ = new QComboBox;
   integrator_->addItem(tr("RK4, fixed step"), QStringLiteral("rk4"));
   integrator_->addItem(tr("Dormand–Prince 4(5), adaptive"), QStringLiteral("dopri45"));
+  integrator_->addItem(tr("Semi-implicit Euler"), QStringLiteral("semi_implicit_euler"));
+  integrator_->setToolTip(tr("simulation.integrator: RK4 (4th order, 4 stages a step), Dormand–Prince (adaptive "
+                             "substeps within each step) or semi-implicit Euler (1st order, one stage a step: "
+                             "MuJoCo's default)"));
   form->addRow(tr("Integrator"), integrator_);
-  step_ = makeLine("step", "0.001", tr("simulation.step: output (and RK4) step [s]"));
+  step_ = makeLine("step", "0.001", tr("simulation.step: output (and RK4/Euler) step [s]"));
   form->addRow(tr("Step [s]"), step_);
   controllerMode_ = new QComboBox;
   controllerMode_->addItem(tr("continuous (every stage)"), QStringLiteral("continuous"));
@@ -566,7 +570,7 @@ void ScenarioEditor::showScenario(const Scenario& s) {
   velocityNoise_->setValue(p.velocityNoise);
   gravity_->setChecked(s.robot.gravity);
   const SimulatorConfig& c = s.simulation;
-  selectKey(integrator_, c.scheme == IntegratorScheme::RungeKutta4 ? "rk4" : "dopri45");
+  selectKey(integrator_, integratorKey(c.scheme));
   step_->setText(exact(c.step));
   selectKey(controllerMode_, c.controllerMode == ControllerMode::Continuous ? "continuous" : "sampled");
   controlPeriod_->setText(exact(c.controlPeriod));
@@ -656,7 +660,8 @@ Scenario ScenarioEditor::edited(const Scenario& base) const {
   p.positionNoise = positionNoise_->value();
   p.velocityNoise = velocityNoise_->value();
   SimulatorConfig& c = s.simulation;
-  c.scheme = integrator_->currentData().toString() == "rk4" ? IntegratorScheme::RungeKutta4 : IntegratorScheme::DormandPrince45;
+  for (const IntegratorScheme scheme : kIntegratorSchemes)
+    if (integrator_->currentData().toString() == QLatin1String(integratorKey(scheme))) c.scheme = scheme;
   c.step = number(step_, tr("step"));
   c.duration = duration_->value();
   c.controllerMode = controllerMode_->currentData().toString() == "continuous" ? ControllerMode::Continuous : ControllerMode::Sampled;

@@ -284,7 +284,7 @@ ReportContent describeRun(const Scenario& s, const QStringList& labels, double s
                        << QStringLiteral("Payload: %1 kg from t = %2 s").arg(s.perturbations.payloadMass).arg(s.perturbations.payloadTime)
                        << QStringLiteral("Measurement noise: q ±%1 rad, q̇ ±%2 rad/s").arg(s.perturbations.positionNoise).arg(s.perturbations.velocityNoise)
                        << QStringLiteral("Simulation: %1, step %2 s, %3 s of %4 s run, seed %5")
-                              .arg(s.simulation.scheme == IntegratorScheme::RungeKutta4 ? "RK4" : "Dormand–Prince 4(5)")
+                              .arg(QString::fromUtf8(integratorName(s.simulation.scheme)))
                               .arg(s.simulation.step).arg(simulatedTime).arg(s.simulation.duration).arg(s.seed);
   if (!s.name.empty() && s.name != "untitled")
     report.scenarioLines << QStringLiteral("Opened from the scenario \"%1\"%2 (the settings above are those run)")

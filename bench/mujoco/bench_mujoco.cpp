@@ -1,6 +1,7 @@
 // ArmLab beside its anchors in one process (issue 16, item 4): MuJoCo 2.2 (Debian's libmujoco-dev) on the PUMA 560
 // and the 7-joint Panda-like arm, and a hand-written C++ loop on the 2-link arm (2.30), each doing the same physics
-// as ArmLab's run: computed torque (2.35) with τ' of (2.39), 10 s at 1 kHz, RK4, the law evaluated at every stage.
+// as ArmLab's run: computed torque (2.35) with τ' of (2.39), 10 s at 1 kHz, RK4, the law evaluated at every stage;
+// and the two chains again with semi-implicit Euler on both sides (MuJoCo's default integrator, the law once per step).
 // Rounds are interleaved (every case once per round, in turn), so a slow phase of this shared machine hits all of
 // them alike; the figures are medians of the rounds, wall and CPU time, and their ratios.
 //   ./build/bench/mujoco/armlab_bench_mujoco [--rounds N]
@@ -12,7 +13,9 @@
 // callback, which MuJoCo calls at every RK4 stage, reading MuJoCo's own M and bias. Friction: the viscous part is
 // MuJoCo's joint damping; the Coulomb part p sgn(q̇) (thesis C2), which MuJoCo has no term for (its frictionloss is
 // a constraint), is applied with the torque, so both plants integrate M q̈ + N q̇ + G + v q̇ + p sgn(q̇) = τ; the
-// armature is MuJoCo's dof_armature (ArmLab's M includes it, so does MuJoCo's qM).
+// armature is MuJoCo's dof_armature (ArmLab's M includes it, so does MuJoCo's qM). With Euler, MuJoCo integrates its
+// joint damping implicitly ((M + h D) q̈ = …), where ArmLab's semi-implicit Euler takes q̈ explicitly: there the damping
+// is off and the viscous torque too is applied with the control, so both integrate the same explicit q̈.
 #include <mujoco/mujoco.h>
 
 #include <sys/resource.h>
@@ -71,6 +74,12 @@ armlab::Scenario pandaScenario() {
   return s;
 }
 
+/// The same run integrated by semi-implicit Euler (the law evaluated once per step).
+armlab::Scenario withEuler(armlab::Scenario s) {
+  s.simulation.scheme = armlab::IntegratorScheme::SemiImplicitEuler;
+  return s;
+}
+
 /// The workbench's default: the 2-link arm (2.30) with gravity, CTC, trajectory (4.103), from rest at zero.
 armlab::Scenario twoLinkScenario(bool sampled, int recordEvery) {
   armlab::Scenario s = armlab::loadPreset("default");
@@ -121,10 +130,12 @@ struct MujocoArm {
   JointSines sines;
   std::vector<double> viscous, coulomb;
   std::vector<double> mass, servo;
+  bool viscousWithTheControl = false;  // Euler: the viscous torque applied explicitly (no implicit damping)
   double iae = 0.0;  // Σ_j ∫|e_j| dt, trapezoidal over the 1 ms samples, as armlab::computeMetrics
 
-  MujocoArm(const std::string& urdf, const armlab::SerialChainDynamics& armlab, const JointSines& trajectory)
-      : n(armlab.dof()), sines(trajectory), mass(n * n), servo(n) {
+  MujocoArm(const std::string& urdf, const armlab::SerialChainDynamics& armlab, const JointSines& trajectory,
+            mjtIntegrator integrator = mjINT_RK4)
+      : n(armlab.dof()), sines(trajectory), mass(n * n), servo(n), viscousWithTheControl(integrator == mjINT_EULER) {
     // The compiler options of MuJoCo's URDF reader, stated rather than left to defaults: visuals dropped (they
     // carry no inertia), fixed links fused into their parent (their inertia added), inertias from <inertial>.
     // MuJoCo's compiler rejects principal moments that break the triangle inequality A + B ≥ C, which Corke's
@@ -149,7 +160,7 @@ struct MujocoArm {
       if (model->jnt_type[j] != mjJNT_HINGE) throw std::runtime_error("MuJoCo's model has a non-hinge joint");
     // The plant of (2.20) has no joint limits and no contacts: every constraint off.
     model->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_CONTACT;
-    model->opt.integrator = mjINT_RK4;
+    model->opt.integrator = integrator;
     model->opt.timestep = kStep;
     model->opt.gravity[0] = armlab.activeGravity()[0];  // ArmLab's gravity in the base frame = MuJoCo's world
     model->opt.gravity[1] = armlab.activeGravity()[1];
@@ -160,6 +171,7 @@ struct MujocoArm {
       model->dof_damping[j] = p.viscous.size() ? p.viscous[j] : 0.0;
       model->dof_frictionloss[j] = 0.0;
       viscous.push_back(model->dof_damping[j]);
+      if (viscousWithTheControl) model->dof_damping[j] = 0.0;
       coulomb.push_back(p.coulomb.size() ? p.coulomb[j] : 0.0);
     }
     restoreInertias(urdf);
@@ -207,7 +219,8 @@ struct MujocoArm {
     }
   }
 
-  // The callback MuJoCo calls at each RK4 stage (after qM and qfrc_bias, before the accelerations): CTC (2.35),
+  // The callback MuJoCo calls at each RK4 stage, or once per Euler step (after qM and qfrc_bias, before the
+  // accelerations): CTC (2.35),
   // τ = M (q̈_d + kp e + kd ė) + N q̇ + G + F, from MuJoCo's own M and bias; the plant's Coulomb term subtracted.
   static MujocoArm* active;
   static void control(const mjModel* m, mjData* d) {
@@ -223,7 +236,8 @@ struct MujocoArm {
     for (int i = 0; i < arm.n; ++i) {
       double torque = d->qfrc_bias[i] + arm.viscous[i] * d->qvel[i] + arm.coulomb[i] * armlab::signum(d->qvel[i]);
       for (int k = 0; k < arm.n; ++k) torque += arm.mass[i * arm.n + k] * arm.servo[k];
-      d->qfrc_applied[i] = torque - arm.coulomb[i] * armlab::signum(d->qvel[i]);
+      d->qfrc_applied[i] = torque - arm.coulomb[i] * armlab::signum(d->qvel[i]) -
+                           (arm.viscousWithTheControl ? arm.viscous[i] * d->qvel[i] : 0.0);
     }
   }
 
@@ -424,7 +438,8 @@ int main(int argc, char** argv) {
     if (arg == "--help" || arg == "-h") {
       std::cout << "Usage: armlab_bench_mujoco [--rounds N | --check]\n"
                    "ArmLab beside MuJoCo (PUMA 560 and Panda-like arm) and a hand-written loop (2-link arm): CTC,\n"
-                   "10 s at 1 kHz, RK4, in N interleaved rounds (default 5, at least 3); prints medians of wall and\n"
+                   "10 s at 1 kHz, RK4 (and the chains with semi-implicit Euler on both sides), in N interleaved\n"
+                   "rounds (default 5, at least 3); prints medians of wall and\n"
                    "CPU time, their ratios and the issue-16 targets. First it checks that MuJoCo's M and bias equal\n"
                    "ArmLab's (1e-9 relative) and that each pair of runs gives the same sum of IAE (1e-9 relative);\n"
                    "--check stops there. Exit codes: 0 ok, 2 bad input, 1 a check or a run failed.\n";
@@ -463,6 +478,11 @@ int main(int argc, char** argv) {
                          JointSines(puma.trajectory, pumaModel.dof()));
     MujocoArm pandaMujoco(armlab::shippedUrdfRobot("panda_like"), pandaModel,
                           JointSines(panda.trajectory, pandaModel.dof()));
+    const armlab::Scenario pumaEuler = withEuler(puma), pandaEuler = withEuler(panda);
+    MujocoArm pumaMujocoEuler(armlab::dhChainToUrdf(pumaModel, "puma560", true), pumaModel,
+                              JointSines(puma.trajectory, pumaModel.dof()), mjINT_EULER);
+    MujocoArm pandaMujocoEuler(armlab::shippedUrdfRobot("panda_like"), pandaModel,
+                               JointSines(panda.trajectory, pandaModel.dof()), mjINT_EULER);
     for (auto [name, arm, model] : {std::tuple{"PUMA 560", &pumaMujoco, &pumaModel},
                                     std::tuple{"Panda-like", &pandaMujoco, &pandaModel}}) {
       const auto [massDiff, biasDiff] = arm->compare(*model, 8);
@@ -477,8 +497,11 @@ int main(int argc, char** argv) {
     HandWrittenTwoLink loop;
     const double pumaIae = iaeSum(runArmLab(puma)), pandaIae = iaeSum(runArmLab(panda));
     const double twoLinkIae = iaeSum(runArmLab(twoLink));
+    const double pumaEulerIae = iaeSum(runArmLab(pumaEuler)), pandaEulerIae = iaeSum(runArmLab(pandaEuler));
     pumaMujoco.run(pumaSetup.initialPosition);
     pandaMujoco.run(pandaSetup.initialPosition);
+    pumaMujocoEuler.run(pumaSetup.initialPosition);
+    pandaMujocoEuler.run(pandaSetup.initialPosition);
     loop.run(true);
     armlab::Recording loopRecording;
     loopRecording.configure(2, {});
@@ -492,9 +515,14 @@ int main(int argc, char** argv) {
     std::printf("Σ IAE (rad·s)  PUMA: ArmLab %.9g MuJoCo %.9g | Panda-like: ArmLab %.9g MuJoCo %.9g | 2-link: ArmLab "
                 "%.9g hand-written %.9g\n",
                 pumaIae, pumaMujoco.iae, pandaIae, pandaMujoco.iae, twoLinkIae, iaeSum(loopRecording));
+    std::printf("Σ IAE (rad·s), semi-implicit Euler  PUMA: ArmLab %.9g MuJoCo %.9g | Panda-like: ArmLab %.9g MuJoCo "
+                "%.9g\n",
+                pumaEulerIae, pumaMujocoEuler.iae, pandaEulerIae, pandaMujocoEuler.iae);
     // The same physics gives the same IAE up to rounding (the runs sum the same terms in other orders).
     for (auto [name, ours, theirs] : {std::tuple{"PUMA 560", pumaIae, pumaMujoco.iae},
                                       std::tuple{"Panda-like", pandaIae, pandaMujoco.iae},
+                                      std::tuple{"PUMA 560 (Euler)", pumaEulerIae, pumaMujocoEuler.iae},
+                                      std::tuple{"Panda-like (Euler)", pandaEulerIae, pandaMujocoEuler.iae},
                                       std::tuple{"2-link (recorded)", twoLinkIae, iaeSum(loopRecording)},
                                       std::tuple{"2-link (online)", twoLinkIae, loop.iae}}) {
       std::printf("  %-18s relative difference of Σ IAE %.1e\n", name, std::abs(ours - theirs) / std::abs(ours));
@@ -524,6 +552,10 @@ int main(int argc, char** argv) {
     cases.push_back({"2-link: ArmLab (1 row in 1000)", [&] { runArmLab(twoLinkSparse); }, 10});
     cases.push_back({"2-link: hand-written (Σ IAE only)", [&] { loop.run(false); }, 10});
     cases.push_back({"2-link: ArmLab sampled at 1 kHz (full recording)", [&] { runArmLab(twoLinkSampled); }, 10});
+    cases.push_back({"PUMA 560, Euler: ArmLab (full recording)", [&] { runArmLab(pumaEuler); }});
+    cases.push_back({"PUMA 560, Euler: MuJoCo", [&] { pumaMujocoEuler.run(pumaSetup.initialPosition); }});
+    cases.push_back({"Panda-like, Euler: ArmLab (full recording)", [&] { runArmLab(pandaEuler); }});
+    cases.push_back({"Panda-like, Euler: MuJoCo", [&] { pandaMujocoEuler.run(pandaSetup.initialPosition); }});
     for (Case& c : cases) c.run();  // warm: the first run in a process pays its page faults
     for (int r = 0; r < rounds; ++r)
       for (Case& c : cases) timeOnce(c);
@@ -555,6 +587,13 @@ int main(int argc, char** argv) {
     // Sampled cheaper by 1.5x: sampled / every-stage <= 1 / 1.5.
     std::printf("2-link every-stage/sampled  %.2f, %.2f  target >= 1.5: %s\n", 1.0 / ratio(10, 6, true),
                 1.0 / ratio(10, 6, false), verdict(both(10, 6, 1.0 / 1.5)));
+    std::printf("semi-implicit Euler, ArmLab/MuJoCo: PUMA %.2f, %.2f; Panda-like %.2f, %.2f\n", ratio(11, 12, true),
+                ratio(11, 12, false), ratio(13, 14, true), ratio(13, 14, false));
+    // Issue 13's figure: the 7-joint arm's 10 s, 1 kHz CTC run under 20 ms (wall), with RK4 and with Euler.
+    std::printf("Panda-like 10 s CTC run, wall ms: RK4 %.1f, semi-implicit Euler %.1f  target < 20 ms: RK4 %s, Euler "
+                "%s\n",
+                1e3 * median(cases[3].wall), 1e3 * median(cases[13].wall), verdict(median(cases[3].wall) < 0.020),
+                verdict(median(cases[13].wall) < 0.020));
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "armlab_bench_mujoco: " << e.what() << "\n";

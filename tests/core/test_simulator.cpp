@@ -49,6 +49,68 @@ TEST(Simulator, EnergyDriftOfRk4ShrinksLikeDtToTheFourth) {
   EXPECT_LT(ratio, 24.0) << "coarse " << coarse << " fine " << fine;
 }
 
+// One step by hand: q̈₀ from the plant at (q₀, q̇₀, τ₀), the velocity first, the position with the new velocity, the
+// controller's state (the PID integral) by forward Euler; τ₀ is the recorded first row's torque.
+TEST(Simulator, SemiImplicitEulerStepIsVelocityFirstThenPosition) {
+  auto setup = twoLinkSetup("pid");
+  setup.config.scheme = IntegratorScheme::SemiImplicitEuler;
+  setup.initialPosition = Eigen::Vector2d(0.3, -0.2);
+  setup.initialVelocity = Eigen::Vector2d(0.5, 0.1);
+  const TwoLinkArm plant{TwoLinkLumpedParameters{}, true};
+  const double dt = setup.config.step;
+  Simulator simulator(std::move(setup));
+  const Vector q0 = simulator.position(), qd0 = simulator.velocity(), xc0 = simulator.controllerState();
+  const Vector e0 = simulator.desired().position - q0;
+  ASSERT_EQ(simulator.step(), SimulationStatus::Running);
+  const Recording& r = simulator.recording();
+  const Vector tau0 = Eigen::Vector2d(r.column(r.torqueColumn(0)).values[0], r.column(r.torqueColumn(1)).values[0]);
+  DynamicsData data(2);
+  plant.forwardDynamics(q0, qd0, tau0, data);
+  const Vector qd1 = qd0 + dt * data.acceleration;
+  EXPECT_EQ(Vector(simulator.velocity()), qd1);
+  EXPECT_EQ(Vector(simulator.position()), Vector(q0 + dt * qd1));
+  ASSERT_EQ(simulator.controllerState().size(), 2);
+  EXPECT_DOUBLE_EQ(simulator.controllerState()[0], xc0[0] + dt * e0[0]);  // ẋ_c = e for the PID integral
+}
+
+// Its global error is first order: against a fine RK4 reference, halving dt halves the error of a PID run (with its
+// integral state) on a 10 % heavier plant; and a 1 kHz digital controller (sampled at the step) is the continuous
+// Euler run bit for bit, since Euler evaluates the law once per step at the step's start either way (all rows but
+// the last: the continuous run records the law at t_N, the sampled one the torque it held).
+TEST(Simulator, SemiImplicitEulerConvergesAtFirstOrderAndIsItsOwnSampledMode) {
+  auto finalState = [](IntegratorScheme scheme, double dt, ControllerMode mode) {
+    ModelUncertainty heavier;
+    heavier.massPercent = 10.0;
+    auto setup = twoLinkSetup("pid", {}, heavier);
+    setup.config.scheme = scheme;
+    setup.config.step = dt;
+    setup.config.duration = 2.0;
+    setup.config.controllerMode = mode;
+    setup.config.controlPeriod = dt;
+    Simulator simulator(std::move(setup));
+    EXPECT_EQ(simulator.run(), SimulationStatus::Finished);
+    Vector x(simulator.position().size() * 2 + simulator.controllerState().size());
+    x << simulator.position(), simulator.velocity(), simulator.controllerState();
+    return std::pair{x, std::move(simulator.recording())};
+  };
+  const auto euler = IntegratorScheme::SemiImplicitEuler;
+  const Vector reference = finalState(IntegratorScheme::RungeKutta4, 1e-4, ControllerMode::Continuous).first;
+  const auto coarse = finalState(euler, 2e-3, ControllerMode::Continuous);
+  const auto fine = finalState(euler, 1e-3, ControllerMode::Continuous);
+  const double ratio = (coarse.first - reference).norm() / (fine.first - reference).norm();
+  EXPECT_GT(ratio, 1.6) << ratio;
+  EXPECT_LT(ratio, 2.5) << ratio;
+  const auto sampled = finalState(euler, 1e-3, ControllerMode::Sampled);
+  EXPECT_EQ(sampled.first, fine.first);
+  for (int c = 0; c < fine.second.columnCount(); ++c) {
+    auto withoutLastRow = [c](const Recording& r) {
+      const auto& values = r.column(c).values;
+      return std::vector<double>(values.begin(), values.end() - 1);
+    };
+    EXPECT_EQ(withoutLastRow(sampled.second), withoutLastRow(fine.second)) << fine.second.column(c).name;
+  }
+}
+
 TEST(Simulator, TimesAreMultiplesOfTheStep) {
   auto setup = twoLinkSetup("ctc");
   setup.config.step = 0.1;

@@ -45,12 +45,17 @@ TEST(EstimatorAllocations, SimulatorStepsDoNotAllocateWithOrWithoutAnEstimator) 
   ARMLAB_SKIP_WITHOUT_COUNTER();
   for (const char* name : {"s4_6_2_noise", "s4_6_2_noise_kalman", "s4_6_2_noise_kalman_ca", "s4_6_2_noise_ekf",
                            "s4_6_2_noise_high_gain", "s4_6_2_noise_sliding_mode"}) {
-    for (int controller = 0; controller < 3; ++controller) {
-      Simulator simulator(buildSimulation(loadPreset(name), controller));
-      for (int i = 0; i < 10; ++i) simulator.step();
-      const long before = mallocCount.load();
-      for (int i = 0; i < 2000; ++i) simulator.step();
-      EXPECT_EQ(mallocCount.load() - before, 0) << name << " controller " << controller;
+    for (const IntegratorScheme scheme : kIntegratorSchemes) {
+      Scenario scenario = loadPreset(name);
+      scenario.simulation.scheme = scheme;
+      for (int controller = 0; controller < 3; ++controller) {
+        Simulator simulator(buildSimulation(scenario, controller));
+        for (int i = 0; i < 10; ++i) simulator.step();
+        const long before = mallocCount.load();
+        for (int i = 0; i < 2000; ++i) simulator.step();
+        EXPECT_EQ(mallocCount.load() - before, 0)
+            << name << " controller " << controller << " " << integratorKey(scheme);
+      }
     }
   }
 }

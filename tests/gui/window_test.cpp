@@ -437,6 +437,7 @@ TEST(ScenarioEditorTest, EveryKeyRoundTripsThroughTheFields) {
   expressions.robot.parameterForm = "lumped";
   expressions.robot.parameters = {{"alpha", 22.2}};
   expressions.perturbations.uncertainty.linkMassPercent.clear();
+  expressions.simulation.scheme = armlab::IntegratorScheme::SemiImplicitEuler;  // each integrator once
   scenarios.push_back(armlab::parseScenario(armlab::serializeScenario(expressions)));
   for (const armlab::Scenario& scenario : scenarios) {
     ASSERT_TRUE(window->setScenario(scenario)) << scenario.name << ": " << window->lastError().toStdString();

@@ -303,8 +303,9 @@ EstimatorSpec parseEstimator(const Json& json) {
 SimulatorConfig parseSimulation(const Json& json) {
   ObjectReader reader(json, "simulation");
   SimulatorConfig config;
-  const std::string integrator = reader.text("integrator", "rk4", {"rk4", "dopri45"});
-  config.scheme = integrator == "rk4" ? IntegratorScheme::RungeKutta4 : IntegratorScheme::DormandPrince45;
+  const std::string integrator = reader.text("integrator", "rk4", {"rk4", "dopri45", "semi_implicit_euler"});
+  for (const IntegratorScheme scheme : kIntegratorSchemes)
+    if (integrator == integratorKey(scheme)) config.scheme = scheme;
   // 1 ns at the least: a denormal step would pass "> 0" and fail later, far from its key.
   config.step = reader.number("step", config.step, 1e-9, 1.0);
   config.duration = reader.number("duration", config.duration, 0.0, 1e6, true);
@@ -661,7 +662,7 @@ std::string serializeScenario(const Scenario& s) {
   json["initial_condition"] = initial;
   const SimulatorConfig& c = s.simulation;
   json["simulation"] = {
-      {"integrator", c.scheme == IntegratorScheme::RungeKutta4 ? "rk4" : "dopri45"},
+      {"integrator", integratorKey(c.scheme)},
       {"step", c.step},
       {"duration", c.duration},
       {"controller_mode", c.controllerMode == ControllerMode::Continuous ? "continuous" : "sampled"},

@@ -20,6 +20,24 @@ const char* toString(SimulationStatus status) {
   return "unknown";
 }
 
+const char* integratorKey(IntegratorScheme scheme) {
+  switch (scheme) {
+    case IntegratorScheme::RungeKutta4: return "rk4";
+    case IntegratorScheme::DormandPrince45: return "dopri45";
+    case IntegratorScheme::SemiImplicitEuler: return "semi_implicit_euler";
+  }
+  return "unknown";
+}
+
+const char* integratorName(IntegratorScheme scheme) {
+  switch (scheme) {
+    case IntegratorScheme::RungeKutta4: return "RK4";
+    case IntegratorScheme::DormandPrince45: return "Dormand–Prince 4(5)";
+    case IntegratorScheme::SemiImplicitEuler: return "semi-implicit Euler";
+  }
+  return "unknown";
+}
+
 namespace {
 
 // Dormand–Prince 5(4) tableau (Hairer, Nørsett & Wanner, Table II.5.2).
@@ -261,6 +279,20 @@ void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstSta
     x[i] += sixth * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
 }
 
+void Simulator::integrateSemiImplicitEuler(double t0, double dt, std::int64_t k, bool derivativeReady) {
+  // One stage at (t_k, x_k): the law (continuous mode) and the plant's q̈ there; then the velocity first and the
+  // position with the new velocity (MuJoCo's mjINT_EULER without its implicit damping term), the controller's own
+  // state by forward Euler.
+  if (!derivativeReady) derivative(t0, 2 * k, x_, k1_, setup_.config.controllerMode == ControllerMode::Continuous);
+  double* x = x_.data();
+  const double* d = k1_.data();
+  for (int j = 0; j < n_; ++j) {
+    x[n_ + j] += dt * d[n_ + j];
+    x[j] += dt * x[n_ + j];
+  }
+  for (Eigen::Index i = 2 * n_, size = x_.size(); i < size; ++i) x[i] += dt * d[i];
+}
+
 bool Simulator::integrateDormandPrince(double t0, double t1) {
   const SimulatorConfig& config = setup_.config;
   const bool continuous = config.controllerMode == ControllerMode::Continuous;
@@ -411,9 +443,12 @@ SimulationStatus Simulator::step() {
     x_.tail(nc_) += config.controlPeriod * heldControllerDerivative_;
   }
 
-  // The recorded torque at t_k is the control law at (t_k, x_k), i.e. the first integrator stage.
+  // The recorded torque at t_k is the control law at (t_k, x_k), i.e. the first integrator stage (RK4's k₁, Euler's
+  // only stage).
   const bool rk4 = config.scheme == IntegratorScheme::RungeKutta4;
-  if (continuous && rk4) {
+  const bool euler = config.scheme == IntegratorScheme::SemiImplicitEuler;
+  const bool fixedStep = rk4 || euler;
+  if (continuous && fixedStep) {
     derivative(t0, 2 * stepIndex_, x_, k1_, true);
     copyEntries(torque_.data(), n_, torqueRecorded_);
   } else if (continuous) {
@@ -422,8 +457,8 @@ SimulationStatus Simulator::step() {
     copyEntries(heldTorque_.data(), n_, torqueRecorded_);
     desiredAt(t0, 2 * stepIndex_);
   }
-  // The continuous RK4 first stage has just evaluated τ_d(t0); the other paths have not.
-  if (setup_.disturbance && !(continuous && rk4)) disturbanceAt(t0);
+  // The continuous fixed-step first stage has just evaluated τ_d(t0); the other paths have not.
+  if (setup_.disturbance && !(continuous && fixedStep)) disturbanceAt(t0);
   // x_ is the state checked at the end of the previous step, unless a sampled controller has just updated its state:
   // then only the new torque needs checking.
   const bool stateUnchanged =
@@ -436,6 +471,8 @@ SimulationStatus Simulator::step() {
 
   if (rk4) {
     integrateRk4(t0, dt, stepIndex_, continuous);
+  } else if (euler) {
+    integrateSemiImplicitEuler(t0, dt, stepIndex_, continuous);
   } else if (!integrateDormandPrince(t0, t0 + dt)) {
     status_ = SimulationStatus::Failed;
     return status_;

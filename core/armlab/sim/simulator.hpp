@@ -1,6 +1,6 @@
 #pragma once
-// Scenario → Simulator → Recording (style.md §4). Fixed-step RK4 on t_k = k·dt, or adaptive Dormand–Prince 5(4)
-// between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
+// Scenario → Simulator → Recording (style.md §4). Fixed-step RK4 or semi-implicit Euler on t_k = k·dt, or adaptive
+// Dormand–Prince 5(4) between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
 // own period and held (sampled). Divergence is detected every step and stops the run with a message.
 #include <cmath>
 #include <cstdint>
@@ -18,13 +18,23 @@
 
 namespace armlab {
 
-enum class IntegratorScheme { RungeKutta4, DormandPrince45 };
+/// RK4 (fourth order, four stages per step), Dormand–Prince 5(4) (adaptive substeps), or semi-implicit Euler (first
+/// order, one stage per step: q̇ₖ₊₁ = q̇ₖ + dt q̈ₖ, qₖ₊₁ = qₖ + dt q̇ₖ₊₁ — MuJoCo's default integrator, with the law
+/// evaluated once per step as a digital controller at the step's rate). Euler is not symplectic here: the kinetic
+/// energy q̇ᵀM(q)q̇/2 depends on q, so in (q, q̇) the method is not the symplectic Euler of a separable Hamiltonian;
+/// the frictionless 2-link arm swinging from (0.3, 0.5) rad loses 4.4 J of 105 J in 5 s at 1 ms (RK4: 7e-7 J).
+enum class IntegratorScheme { RungeKutta4, DormandPrince45, SemiImplicitEuler };
+/// The scenario key of a scheme ("rk4", "dopri45", "semi_implicit_euler") and its name for people.
+inline constexpr IntegratorScheme kIntegratorSchemes[] = {IntegratorScheme::RungeKutta4, IntegratorScheme::DormandPrince45,
+                                                          IntegratorScheme::SemiImplicitEuler};
+const char* integratorKey(IntegratorScheme scheme);
+const char* integratorName(IntegratorScheme scheme);
 enum class ControllerMode { Continuous, Sampled };
 
 /// Plain integrator settings (Drake simulator_config.h).
 struct SimulatorConfig {
   IntegratorScheme scheme = IntegratorScheme::RungeKutta4;
-  double step = 1e-3;        ///< output and RK4 step dt (s); 1 kHz default
+  double step = 1e-3;        ///< output step dt (s), RK4's and Euler's step too; 1 kHz default
   double duration = 10.0;    ///< end time (s)
   ControllerMode controllerMode = ControllerMode::Continuous;
   double controlPeriod = 1e-3;  ///< sampled mode: period (s), a whole multiple of `step`
@@ -159,6 +169,7 @@ class Simulator {
   // The first value out of bounds into message_; returns false (true only if every value is within bounds).
   [[gnu::cold]] bool explainDivergence(double t);
   void integrateRk4(double t0, double dt, std::int64_t k, bool firstStageReady);
+  void integrateSemiImplicitEuler(double t0, double dt, std::int64_t k, bool derivativeReady);
   bool integrateDormandPrince(double t0, double t1);
   const DynamicsModel& activePlant(double t) const {
     return setup_.plantWithPayload && t >= setup_.payloadTime ? *setup_.plantWithPayload : *setup_.plant;
