@@ -589,6 +589,10 @@ void ScenarioEditor::showScenario(const Scenario& s) {
   for (const auto& [key, value] : s.robot.parameters) parameters << QStringLiteral("%1=%2").arg(QString::fromStdString(key), exact(value));
   robotParameters_->setText(parameters.join(", "));
   presetDescription_->setText(QString::fromStdString(s.description));
+  // The preset the scenario came from (by its name), or the "choose" entry: opened with --preset or from a file, the
+  // combo names what is shown instead of inviting a choice already made.
+  const int presetIndex = presetCombo_->findData(QString::fromStdString(s.name));
+  presetCombo_->setCurrentIndex(presetIndex > 0 ? presetIndex : 0);
   const EstimatorSpec& e = s.estimator;
   selectKey(estimatorKind_, e.kind);
   selectKey(estimatorModel_, e.model);

@@ -562,6 +562,12 @@ TEST(ScenarioEditorTest, PresetsAreListedWithTheirDescriptions) {
               armlab::loadPreset(presets->itemData(i).toString().toStdString()).description);
   ASSERT_TRUE(window->setScenario(armlab::loadPreset("s4_6_2_noise")));
   EXPECT_EQ(window->findChild<QLabel*>("presetDescription")->text().toStdString(), armlab::loadPreset("s4_6_2_noise").description);
+  // The combo names the preset shown, and goes back to its "choose" entry for a scenario that is not one.
+  EXPECT_EQ(presets->currentData().toString(), "s4_6_2_noise");
+  armlab::Scenario own = armlab::loadPreset("s4_6_2_noise");
+  own.name = "my experiment";
+  ASSERT_TRUE(window->setScenario(own));
+  EXPECT_EQ(presets->currentIndex(), 0);
 }
 
 // Issue 11, state cues: the error banner can be dismissed, and it does not stay over another tab.
