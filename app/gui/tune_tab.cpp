@@ -23,12 +23,14 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <set>
 
 #include "armlab/ik/ik_scenario.hpp"
 #include "armlab/tune/optimiser.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
+#include "armlab/widgets/time_series_chart.hpp"
 
 namespace armlab::gui {
 
@@ -150,17 +152,17 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   bestSeries_->setName(tr("best so far"));
   chart->addSeries(costSeries_);
   chart->addSeries(bestSeries_);
+  // The linear axes tick at 1-2-5 steps spaced for their labels (widgets::TimeSeriesChart::setRangeWithReadableTicks;
+  // Qt's own 5 fixed ticks read 3.12, 2.8, 2.47 and 0, 7, 15, 22, 30), and label themselves to match.
   evaluationAxis_ = new QValueAxis;
   evaluationAxis_->setTitleText(tr("evaluation"));
-  evaluationAxis_->setLabelFormat("%d");
   costAxis_ = new QLogValueAxis;
   costAxis_->setTitleText(tr("cost"));
   costAxis_->setLabelFormat("%.3g");
-  // A log axis labels powers of ten only: over less than a decade (an IK tuning's 2.6 → 1.9) it would show none, so
-  // such a range is drawn on a linear axis instead (poll() switches).
+  // A log axis labels powers of its base only: over less than a decade (an IK tuning's 2.6 → 1.9) it would show none,
+  // so such a range is drawn on a linear axis instead (showCostRange switches).
   linearCostAxis_ = new QValueAxis;
   linearCostAxis_->setTitleText(tr("cost"));
-  linearCostAxis_->setLabelFormat("%.3g");
   chart->addAxis(evaluationAxis_, Qt::AlignBottom);
   chart->addAxis(costAxis_, Qt::AlignLeft);
   chart->addAxis(linearCostAxis_, Qt::AlignLeft);
@@ -170,6 +172,12 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
     series->attachAxis(costAxis_);
   }
   chart->legend()->hide();
+  // A new plot size gives the labels a new room: the steps again for the same ranges.
+  connect(chart, &QChart::plotAreaChanged, this, [this](const QRectF& plot) {
+    widgets::TimeSeriesChart::applyReadableTicks(evaluationAxis_, kEvaluationTicks, plot.width(), 1.0);
+    widgets::TimeSeriesChart::applyReadableTicks(linearCostAxis_, kCostTicks, plot.height());
+    widgets::TimeSeriesChart::applyReadableTicks(costAxis_, plot.height());
+  });
   chartView_ = new QChartView(chart);  // built with its chart (issue 18)
   chartView_->setObjectName("tuneConvergence");
   chartView_->setRenderHint(QPainter::Antialiasing);
@@ -178,6 +186,8 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   chartView_->setMinimumHeight(200);
   chartView_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Ignored);
   layout->addWidget(chartView_, 1);
+
+  clearPlot();
 
   pollTimer_ = new QTimer(this);
   pollTimer_->setInterval(100);
@@ -444,9 +454,7 @@ bool TuneTab::run() {
     recorded_.clear();
     workerError_.clear();
   }
-  costSeries_->clear();
-  bestSeries_->clear();
-  plotted_ = 0;
+  clearPlot();
   tuned_.reset();
   bestCandidate_.reset();
   bestCost_.reset();
@@ -486,38 +494,80 @@ void TuneTab::poll() {
     const std::lock_guard lock(mutex_);
     fresh.assign(recorded_.begin() + static_cast<std::ptrdiff_t>(plotted_), recorded_.end());
   }
-  for (const tune::Evaluation& e : fresh) {
-    // The log axis needs positive values; a cost of exactly 0 is drawn at the axis' floor.
-    const double shown = std::max(e.cost, 1e-12);
-    if (plotted_ == 0 || e.cost < plottedBest_) plottedBest_ = e.cost;
-    plottedLow_ = plotted_ == 0 ? shown : std::min(plottedLow_, shown);
-    plottedHigh_ = plotted_ == 0 ? shown : std::max(plottedHigh_, shown);
-    costSeries_->append(e.iteration, shown);
-    bestSeries_->append(e.iteration, std::max(plottedBest_, 1e-12));
-    ++plotted_;
-  }
   if (!fresh.empty()) {
-    evaluationAxis_->setRange(0, std::max<double>(static_cast<double>(plotted_), 1.0) + 1.0);
-    const bool logarithmic = plottedHigh_ >= 10.0 * plottedLow_;
-    QAbstractAxis* wanted = logarithmic ? static_cast<QAbstractAxis*>(costAxis_) : linearCostAxis_;
-    QAbstractAxis* unwanted = logarithmic ? static_cast<QAbstractAxis*>(linearCostAxis_) : costAxis_;
-    if (!wanted->isVisible()) {
-      for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{costSeries_, bestSeries_}) {
-        series->detachAxis(unwanted);
-        series->attachAxis(wanted);
-      }
-      unwanted->setVisible(false);
-      wanted->setVisible(true);
-    }
-    if (logarithmic) {
-      costAxis_->setRange(plottedLow_ / 1.5, plottedHigh_ * 1.5);
-    } else {
-      const double margin = std::max(0.08 * (plottedHigh_ - plottedLow_), 1e-3 * plottedHigh_);
-      linearCostAxis_->setRange(std::max(0.0, plottedLow_ - margin), plottedHigh_ + margin);
-    }
-    status_->setText(tr("%1 of %2 evaluations, best cost %3").arg(plotted_).arg(evaluations_->value()).arg(shortNumber(plottedBest_)));
+    plot(fresh);
+    status_->setText(tr("%1 of %2 evaluations, best cost %3")
+                         .arg(plotted_)
+                         .arg(evaluations_->value())
+                         .arg(drawn_ > 0 ? shortNumber(plottedBest_) : QStringLiteral("–")));
   }
   if (done) finish();
+}
+
+void TuneTab::clearPlot() {
+  costSeries_->clear();
+  bestSeries_->clear();
+  plotted_ = 0;
+  drawn_ = 0;
+  // Before any evaluation: ten evaluations and costs 0.1 … 10, so that the empty plot has a scale to read.
+  showCostRange(0.1, 10.0);
+  const QRectF plot = chartView_->chart()->plotArea();
+  widgets::TimeSeriesChart::setRangeWithReadableTicks(evaluationAxis_, 0, 10, kEvaluationTicks, plot.width(), 1.0);
+}
+
+void TuneTab::replot(const std::vector<tune::Evaluation>& evaluations) {
+  clearPlot();
+  plot(evaluations);
+}
+
+void TuneTab::plot(const std::vector<tune::Evaluation>& fresh) {
+  for (const tune::Evaluation& e : fresh) {
+    ++plotted_;
+    // The optimiser refuses a non-finite cost (optimiser.cpp), so none should come; one would be neither drawn nor
+    // stretch the axes (a range reaching infinity is refused by Qt, and a NaN one poisons every later min and max).
+    if (!std::isfinite(e.cost)) continue;
+    // The log axis needs positive values; a cost of exactly 0 is drawn at the axis' floor.
+    const double shown = std::max(e.cost, 1e-12);
+    if (drawn_ == 0 || e.cost < plottedBest_) plottedBest_ = e.cost;
+    plottedLow_ = drawn_ == 0 ? shown : std::min(plottedLow_, shown);
+    plottedHigh_ = drawn_ == 0 ? shown : std::max(plottedHigh_, shown);
+    costSeries_->append(e.iteration, shown);
+    bestSeries_->append(e.iteration, std::max(plottedBest_, 1e-12));
+    ++drawn_;
+  }
+  if (fresh.empty()) return;
+  widgets::TimeSeriesChart::setRangeWithReadableTicks(evaluationAxis_, 0, std::max<double>(static_cast<double>(plotted_), 1.0) + 1.0,
+                                                      kEvaluationTicks, chartView_->chart()->plotArea().width(), 1.0);
+  if (drawn_ > 0) showCostRange(plottedLow_, plottedHigh_);
+}
+
+void TuneTab::showCostRange(double low, double high) {
+  const bool logarithmic = high >= 10.0 * low;
+  QAbstractAxis* wanted = logarithmic ? static_cast<QAbstractAxis*>(costAxis_) : linearCostAxis_;
+  QAbstractAxis* unwanted = logarithmic ? static_cast<QAbstractAxis*>(linearCostAxis_) : costAxis_;
+  if (!wanted->isVisible()) {
+    // Attaching lays an axis out at once, with the step it has, over a range of Qt's choosing: the series' domain
+    // when the axis' own span is below 1e-12 (QValueAxisPrivate::initializeDomain), as after costs of exactly 0 —
+    // then a step of 5e-16 met a range of 1 (docs/gui-engineering.md, "Tick steps"). Fixed ticks (a count, not a
+    // step) for that moment; the readable step comes with the range below.
+    linearCostAxis_->setTickType(QValueAxis::TicksFixed);
+    for (QAbstractSeries* series : std::initializer_list<QAbstractSeries*>{costSeries_, bestSeries_}) {
+      series->detachAxis(unwanted);
+      series->attachAxis(wanted);
+    }
+    unwanted->setVisible(false);
+    wanted->setVisible(true);
+  }
+  // Capped at the largest double: a margin beyond it would be a range reaching infinity, which Qt refuses.
+  constexpr double kLargest = std::numeric_limits<double>::max();
+  const double pixels = chartView_->chart()->plotArea().height();
+  if (logarithmic) {
+    widgets::TimeSeriesChart::setRangeWithReadableTicks(costAxis_, low / 1.5, std::min(high * 1.5, kLargest), pixels);
+  } else {
+    const double margin = std::max(0.08 * (high - low), 1e-3 * high);
+    widgets::TimeSeriesChart::setRangeWithReadableTicks(linearCostAxis_, std::max(0.0, low - margin),
+                                                        std::min(high + margin, kLargest), kCostTicks, pixels);
+  }
 }
 
 void TuneTab::finish() {

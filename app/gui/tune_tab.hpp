@@ -76,6 +76,16 @@ class TuneTab : public QWidget {
   void setJointRateWeight(double weight);
   /// Test access: the names the parameter table offers, in order.
   std::vector<std::string> offeredParameters() const;
+  /// Test access: the convergence plot as a tuning that recorded `evaluations` leaves it (cleared first; none: the
+  /// empty plot before any tuning).
+  void replot(const std::vector<tune::Evaluation>& evaluations);
+  /// The plot's axes (tests read their ticks).
+  QValueAxis* evaluationAxis() const { return evaluationAxis_; }
+  QValueAxis* linearCostAxis() const { return linearCostAxis_; }
+  QLogValueAxis* logCostAxis() const { return costAxis_; }
+  /// Tick counts the convergence plot's linear axes aim at (the labels' room may coarsen them).
+  static constexpr int kEvaluationTicks = 6;
+  static constexpr int kCostTicks = 5;
 
  signals:
   /// "Apply": the window runs this scenario (every controller, the tuned one with its best gains).
@@ -95,6 +105,12 @@ class TuneTab : public QWidget {
   std::string optimiserJson() const;
   void showTarget();
   void poll();
+  /// Empties the convergence plot and gives it the axes of the empty plot.
+  void clearPlot();
+  /// Adds these evaluations to the convergence plot and fits its axes.
+  void plot(const std::vector<tune::Evaluation>& fresh);
+  /// Fits the cost axis to costs [low, high]: the log axis over a decade or more, else the linear one.
+  void showCostRange(double low, double high);
   void finish();
   void saveCandidate();
   int rowOf(const std::string& group) const;
@@ -133,7 +149,8 @@ class TuneTab : public QWidget {
   tune::OptimiserResult result_;               // written by the worker before workerDone_
   std::optional<tune::TuneSpec> spec_;
   std::optional<tune::IkTuneSpec> ikSpec_;
-  std::size_t plotted_ = 0;
+  std::size_t plotted_ = 0;  ///< evaluations taken from recorded_
+  std::size_t drawn_ = 0;    ///< of those, the ones drawn (a finite cost)
   double plottedBest_ = 0, plottedLow_ = 0, plottedHigh_ = 0;
   std::optional<Scenario> tuned_, bestCandidate_;
   std::optional<double> bestCost_;

@@ -62,15 +62,17 @@ void PhasePlotChart::fitAxes() {
       yLow = std::min(yLow, p.y()), yHigh = std::max(yHigh, p.y());
     }
   }
-  const auto fit = [](QValueAxis* axis, double low, double high) {
+  // The range with its ticks (setRangeWithReadableTicks: the step first, or a fit from errors near 1e-9 to errors
+  // near 1 would lay the axis out with 1e9 ticks of the old step).
+  const QRectF plot = chart()->plotArea();
+  const auto fit = [](QValueAxis* axis, double low, double high, double pixels) {
     if (!(high >= low)) low = -1, high = 1;  // nothing drawn yet
     double span = high - low;
     if (span < 1e-12 * std::max(1.0, std::abs(high))) span = std::max(1e-9, 0.1 * std::abs(high));
-    axis->setRange(low - 0.05 * span, high + 0.05 * span);
+    TimeSeriesChart::setRangeWithReadableTicks(axis, low - 0.05 * span, high + 0.05 * span, TimeSeriesChart::kValueTicks, pixels);
   };
-  fit(errorAxis_, xLow, xHigh);
-  fit(rateAxis_, yLow, yHigh);
-  applyTicks();
+  fit(errorAxis_, xLow, xHigh, plot.width());
+  fit(rateAxis_, yLow, yHigh, plot.height());
 }
 
 void PhasePlotChart::applyTicks() {

@@ -8,6 +8,7 @@
 #include <QGraphicsSimpleTextItem>
 #include <QKeyEvent>
 #include <QLegendMarker>
+#include <QLogValueAxis>
 #include <QMenu>
 #include <QMouseEvent>
 #include <QPen>
@@ -120,11 +121,29 @@ QString TimeSeriesChart::tickLabelFormat(double step, double magnitude) {
 }
 
 void TimeSeriesChart::applyNiceTicks(QValueAxis* axis, int ticks) {
-  prepareTicks(axis, axis->min(), axis->max(), ticks, axisPixels(axis));
+  prepareTicks(axis, axis->min(), axis->max(), ticks, axisPixels(axis), 0.0);
 }
 
-void TimeSeriesChart::applyReadableTicks(QValueAxis* axis, int ticks, double pixels) {
-  prepareTicks(axis, axis->min(), axis->max(), ticks, pixels);
+void TimeSeriesChart::applyReadableTicks(QValueAxis* axis, int ticks, double pixels, double minimumStep) {
+  prepareTicks(axis, axis->min(), axis->max(), ticks, pixels, minimumStep);
+}
+
+void TimeSeriesChart::setRangeWithReadableTicks(QValueAxis* axis, double min, double max, int ticks, double pixels,
+                                                double minimumStep) {
+  if (!std::isfinite(min) || !std::isfinite(max) || min > max) return;
+  prepareTicks(axis, min, max, ticks, pixels, minimumStep);
+  axis->setRange(min, max);
+}
+
+void TimeSeriesChart::setRangeWithReadableTicks(QLogValueAxis* axis, double min, double max, double pixels) {
+  if (!(min > 0) || !std::isfinite(max) || min > max) return;
+  const double base = std::pow(10.0, readableLogDecades(min, max, pixels, axis->labelsFont()));
+  if (axis->base() != base) axis->setBase(base);
+  axis->setRange(min, max);
+}
+
+void TimeSeriesChart::applyReadableTicks(QLogValueAxis* axis, double pixels) {
+  setRangeWithReadableTicks(axis, axis->min(), axis->max(), pixels);
 }
 
 double TimeSeriesChart::axisPixels(const QValueAxis* axis) const {
@@ -135,47 +154,79 @@ double TimeSeriesChart::axisPixels(const QValueAxis* axis) const {
 void TimeSeriesChart::setAxisRange(QValueAxis* axis, double min, double max, int ticks) {
   // The ticks first: a range change lays the axis out at once with the interval it has, and a later interval change
   // only at the next layout request (an export drawn before it had 2000 grid lines of the old 0.2 step).
-  prepareTicks(axis, min, max, ticks, axisPixels(axis));
-  axis->setRange(min, max);
+  setRangeWithReadableTicks(axis, min, max, ticks, axisPixels(axis));
 }
 
+namespace {
+/// The smallest 1-2-5 number (1, 2 or 5 × 10^k, formed as niceTickStep forms it) not below x (x > 0, at most 1e300).
+double oneTwoFiveAtLeast(double x) {
+  double power = std::floor(std::log10(x));
+  if (std::pow(10.0, power) > x) power -= 1;  // log10 rounded up just below a power of ten
+  const double decade = std::pow(10.0, power);
+  for (double q : {1.0, 2.0, 5.0})
+    if (q * decade >= x) return q * decade;
+  return std::pow(10.0, power + 1);
+}
+}  // namespace
+
 double TimeSeriesChart::readableTickStep(double min, double max, int ticks, double pixels, Qt::Orientation orientation,
-                                         const QFont& font) {
+                                         const QFont& font, double minimumStep) {
+  if (!std::isfinite(min) || !std::isfinite(max)) return 1.0;
+  if (min > max) std::swap(min, max);
+  const double magnitude = std::max(std::abs(min), std::abs(max));
+  // The finest step allowed. Qt Charts draws a dynamic axis' ticks by adding the step to the first tick until it
+  // passes the range's end, with no cap: a span over ten steps at most (kMaxTicks, one tick of slack for Qt's sums
+  // rounding), and at least 1e-9 of the magnitude (far above the doubles' 2.2e-16, so that the sum always grows).
+  // Half spans: max - min overflows for ends near ±1.8e308.
+  const double halfSpan = max / 2 - min / 2;
+  double finest = std::max({halfSpan / ((kMaxTicks - 2) / 2.0), magnitude * 1e-9, std::numeric_limits<double>::min()});
+  if (minimumStep > 0 && std::isfinite(minimumStep)) finest = std::max(finest, std::min(minimumStep, 1e300));
   double step = niceTickStep(max - min, ticks);
-  if (!(pixels > 0) || !(max > min) || !std::isfinite(max - min)) return step;
+  if (!(step >= finest) || !std::isfinite(step)) step = oneTwoFiveAtLeast(finest);  // (niceTickStep overflows near 1.8e308)
+  if (!(pixels > 0) || !(max > min) || !std::isfinite(pixels)) return step;
   // Labels sit centred on their ticks: neighbours are one step apart on screen, and need their extent along the axis
   // (the font's height, or the widest label's width) plus a gap of 2 px (digits are about two thirds of the font's
   // height, so stacked labels 15 px apart read as a column of numbers, not a blur).
   constexpr double kGap = 2.0;
   const QFontMetricsF metrics(font);
-  const double magnitude = std::max(std::abs(min), std::abs(max));
   double coarsestWithTwo = step;
   for (int attempt = 0; attempt < 24; ++attempt) {
-    const double first = std::ceil(min / step - 1e-9), last = std::floor(max / step + 1e-9);
-    const int count = static_cast<int>(last - first) + 1;
+    // The ticks where Qt Charts 6.4 puts them (ChartValueAxisY::calculateLayout, anchor 0): the first multiple of
+    // the step at or after min, then the step added while the value is <= max; at most kMaxTicks of them.
+    const QByteArray format = tickLabelFormat(step, magnitude).toLatin1();
+    int count = 0;
+    double widest = 0;
+    for (double value = -std::floor(-min / step) * step; value <= max && count < kMaxTicks; value += step) {
+      ++count;
+      if (orientation == Qt::Horizontal)
+        widest = std::max(widest, metrics.horizontalAdvance(QString::asprintf(format.constData(), value)));
+    }
     if (count < 2) return coarsestWithTwo;  // a scale needs two ticks: the coarsest step that has them
     coarsestWithTwo = step;
-    double need = metrics.height();
-    if (orientation == Qt::Horizontal) {
-      const QByteArray format = tickLabelFormat(step, magnitude).toLatin1();
-      need = 0;
-      for (double k = first; k <= last; ++k) need = std::max(need, metrics.horizontalAdvance(QString::asprintf(format.constData(), k * step)));
-    }
+    const double need = orientation == Qt::Horizontal ? widest : metrics.height();
     if (need + kGap <= pixels * step / (max - min)) return step;
     // The next 1-2-5 step up.
     const double decade = std::pow(10.0, std::floor(std::log10(step) + 1e-9));
     const double q = std::round(step / decade);
-    step = (q < 2 ? 2.0 : q < 5 ? 5.0 : 10.0) * decade;
+    const double coarser = (q < 2 ? 2.0 : q < 5 ? 5.0 : 10.0) * decade;
+    if (!std::isfinite(coarser)) return step;
+    step = coarser;
   }
   return step;
 }
 
-void TimeSeriesChart::prepareTicks(QValueAxis* axis, double min, double max, int ticks, double pixels) {
-  const double step = readableTickStep(min, max, ticks, pixels, axis->orientation(), axis->labelsFont());
+double TimeSeriesChart::readableLogDecades(double min, double max, double pixels, const QFont& font) {
+  if (!(min > 0) || !(max >= min) || !std::isfinite(max)) return 1.0;
+  return readableTickStep(std::log10(min), std::log10(max), kValueTicks, pixels, Qt::Vertical, font, 1.0);
+}
+
+void TimeSeriesChart::prepareTicks(QValueAxis* axis, double min, double max, int ticks, double pixels, double minimumStep) {
+  const double step = readableTickStep(min, max, ticks, pixels, axis->orientation(), axis->labelsFont(), minimumStep);
   const QString format = tickLabelFormat(step, std::max(std::abs(min), std::abs(max)));
-  if (axis->tickType() != QValueAxis::TicksDynamic) axis->setTickType(QValueAxis::TicksDynamic);
-  if (axis->tickAnchor() != 0.0) axis->setTickAnchor(0.0);
+  // The step before the tick type: a dynamic axis with the default step of 0 would never reach its end.
   if (axis->tickInterval() != step) axis->setTickInterval(step);
+  if (axis->tickAnchor() != 0.0) axis->setTickAnchor(0.0);
+  if (axis->tickType() != QValueAxis::TicksDynamic) axis->setTickType(QValueAxis::TicksDynamic);
   if (axis->labelFormat() != format) axis->setLabelFormat(format);
 }
 

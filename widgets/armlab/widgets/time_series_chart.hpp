@@ -30,6 +30,7 @@
 class QGraphicsLineItem;
 class QGraphicsSimpleTextItem;
 class QGraphicsRectItem;
+class QLogValueAxis;
 
 namespace armlab::widgets {
 
@@ -121,15 +122,38 @@ class TimeSeriesChart : public QChartView {
   /// A printf label format for ticks `step` apart on values up to `magnitude`: decimals enough for the step, or
   /// scientific notation beyond 1e5 or below 1e-3.
   static QString tickLabelFormat(double step, double magnitude);
+  /// Most ticks any readable step leaves on an axis, whatever the range (Qt Charts draws a dynamic axis' ticks one
+  /// step at a time with no cap of its own: docs/gui-engineering.md, "Tick steps").
+  static constexpr int kMaxTicks = 12;
   /// The step for [min, max] on an axis `pixels` long: the 1-2-5 step of about `ticks` intervals, made coarser until
   /// neighbouring labels do not overlap (one step apart on screen: a label's width on a horizontal axis, the font's
   /// height on a vertical one, plus a gap), but never so coarse that fewer than two ticks remain. `pixels` ≤ 0 (not
   /// laid out yet): no limit. Seen at 1280×720: fixed steps left labels that Qt Charts elided to "…".
+  /// For every input the step is a finite 1-2-5 number > 0 that leaves at most kMaxTicks ticks in [min, max], and is
+  /// at least 1e-9 of the range's magnitude, so that adding it up tick by tick (as Qt Charts does) always advances
+  /// (for [1e12, 1e12 + 1e-4] that means one tick or none). `minimumStep` > 0: no finer step (1 on an axis that
+  /// counts). A non-finite end (which QValueAxis refuses as a range) gives 1.
   static double readableTickStep(double min, double max, int ticks, double pixels, Qt::Orientation orientation,
-                                 const QFont& font);
+                                 const QFont& font, double minimumStep = 0.0);
+  /// Decades between the labels of a vertical log axis over [min, max] (both > 0): readableTickStep on the exponents
+  /// with whole decades (1, 2, 5, 10, … decades), so at most kMaxTicks labels that do not overlap. The axis' base is
+  /// 10^decades (QLogValueAxis labels the powers of its base). Not positive or not finite: 1.
+  static double readableLogDecades(double min, double max, double pixels, const QFont& font);
   /// Dynamic 1-2-5 ticks anchored at 0 for `axis`' range, readable along `pixels` (readableTickStep), labels
-  /// formatted to match: for any chart's value axis (the phase plot, the Robustness tab).
-  static void applyReadableTicks(QValueAxis* axis, int ticks, double pixels);
+  /// formatted to match: for any chart's value axis (the phase plot, the Robustness tab). For the axis' current
+  /// range only: to change the range, setRangeWithReadableTicks.
+  static void applyReadableTicks(QValueAxis* axis, int ticks, double pixels, double minimumStep = 0.0);
+  /// Sets `axis` to [min, max] with readable ticks for that range. The step goes in first: Qt Charts lays a shown
+  /// axis out inside setRange with the step it has, and the step of a range 1e8 times shorter (the Tune tab's
+  /// convergence plot, from costs near 1e-11 to costs near 2) made 4e8 ticks and grew past 4 GB. A non-finite or
+  /// crossed range leaves the axis as it is (Qt refuses it, and the new step would then meet the old range).
+  static void setRangeWithReadableTicks(QValueAxis* axis, double min, double max, int ticks, double pixels,
+                                        double minimumStep = 0.0);
+  /// The same for a vertical log axis: its base set to 10^readableLogDecades first, then the range. A range not
+  /// within (0, ∞) leaves the axis as it is.
+  static void setRangeWithReadableTicks(QLogValueAxis* axis, double min, double max, double pixels);
+  /// The log axis' base for its current range, readable along `pixels` (after a resize).
+  static void applyReadableTicks(QLogValueAxis* axis, double pixels);
   /// A curve's pen: live, a cosmetic 1 px line (the raster engine's fast path); print look (files), 1.6 px.
   static QPen linePen(const SeriesStyle& style, bool printLook);
   /// Width of the plot area in pixels: the decimation's column count.
@@ -159,7 +183,7 @@ class TimeSeriesChart : public QChartView {
   void leaveFollowing();
   /// 1-2-5 ticks anchored at 0 for the axis' current range, readable at the plot's size (labels formatted to match).
   void applyNiceTicks(QValueAxis* axis, int ticks);
-  static void prepareTicks(QValueAxis* axis, double min, double max, int ticks, double pixels);
+  static void prepareTicks(QValueAxis* axis, double min, double max, int ticks, double pixels, double minimumStep);
   /// Sets the range with its 1-2-5 ticks already in place (one layout, not two).
   void setAxisRange(QValueAxis* axis, double min, double max, int ticks);
   /// The plot's length along `axis` in pixels (0 before the first layout).
