@@ -28,7 +28,6 @@ struct Fixture {
   explicit Fixture(const armlab::Scenario& scenario) {
     EXPECT_TRUE(window->setScenario(scenario));
     tab = window->findChild<TuneTab*>();
-    auto* tabs = window->findChild<QTabWidget*>();
     show();
   }
   /// Brings the Tune tab to the front, so that it takes the window's and the IK tab's current scenarios.
