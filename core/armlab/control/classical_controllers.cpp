@@ -46,11 +46,17 @@ ComputedTorqueController::ComputedTorqueController(int dof) : Controller(dof), s
 }
 
 void ComputedTorqueController::compute(const ControlInput& in, VectorRef torque, VectorRef) {
-  for (int j = 0; j < dof_; ++j) {
+  auto servo = [&](int j) {
     const double e = in.desired.position[j] - in.position[j];     // (2.37)
     const double de = in.desired.velocity[j] - in.velocity[j];    // (2.38)
-    servo_[j] = in.desired.acceleration[j] + parameters_.value(kp_ + j) * e + parameters_.value(kd_ + j) * de;
+    return in.desired.acceleration[j] + parameters_.value(kp_ + j) * e + parameters_.value(kd_ + j) * de;
+  };
+  if (nominalTwoLink_ != nullptr) {  // τ' in registers (TwoLinkArm::inverseDynamics by value)
+    const double servo0 = servo(0), servo1 = servo(1);
+    nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo0, servo1, torque);
+    return;
   }
+  for (int j = 0; j < dof_; ++j) servo_[j] = servo(j);
   // (2.35) with τ' of (2.39): M0 τ' + N0 q̇ + G0 + F0 is the nominal inverse dynamics at q̈ = τ' (a chain's RNEA,
   // O(n), builds neither M nor N).
   nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
@@ -127,8 +133,12 @@ void HybridCtcSmcController::compute(const ControlInput& in, VectorRef torque, V
     servo_[j] = in.desired.acceleration[j] - parameters_.value(kp_ + j) * e - parameters_.value(kv_ + j) * de;
     delta_[j] = e + parameters_.value(nabla_ + j) * de;           // (4.79)
   }
-  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0, the nominal inverse dynamics at the servo acceleration.
-  nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
+  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0, the nominal inverse dynamics at the servo acceleration (the
+  // 2-link arm's with the servo in registers, as CTC).
+  if (nominalTwoLink_ != nullptr)
+    nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo_[0], servo_[1], torque);
+  else
+    nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
   for (int j = 0; j < dof_; ++j) torque[j] -= parameters_.value(k_ + j) * delta_[j];  // −kδ (Table 4.1; C8)
 }
 

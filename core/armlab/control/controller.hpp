@@ -15,6 +15,8 @@
 
 namespace armlab {
 
+class TwoLinkArm;
+
 /// Everything a control law may read at one evaluation. Sizes: n = dof for q, qd; desired is n as well.
 struct ControlInput {
   double time = 0.0;
@@ -68,6 +70,8 @@ class Controller {
 
  protected:
   const DynamicsModel* nominal_ = nullptr;
+  /// nominal_ if it is the 2-link arm, else nullptr: its non-virtual calls take scalar arguments in registers.
+  const TwoLinkArm* nominalTwoLink_ = nullptr;
   DynamicsData nominalData_;
   int dof_;
   ParameterSet parameters_;

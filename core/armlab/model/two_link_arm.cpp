@@ -204,8 +204,11 @@ void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData&
 // defaults (tests/core/test_two_link_arm.cpp), at about half the instructions of a CTC stage's law.
 void TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData&,
                                  VectorRef torque) const {
+  inverseDynamics(q, qd, qdd[0], qdd[1], torque);
+}
+
+void TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double a0, double a1, VectorRef torque) const {
   const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
-  const double a0 = qdd[0], a1 = qdd[1];
   double row0 = 0.0, row1 = 0.0;
   row0 += t.m00 * a0;
   row0 += t.m01 * a1;

@@ -243,13 +243,25 @@ void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstSta
   // error of 1e-3 rad/s on 1 rad/s sines from kd·Δq̇_d alone).
   const bool averageTorque = continuous && setup_.estimator;
   if (averageTorque) copyEntries(torque_.data(), n_, appliedTorque_);
+  // After derivative() the velocity entries of its k are the plant's q̈, still in plantData_: the stages and the
+  // update read them from there (the same values) rather than from the copy just stored into k, one store-to-load
+  // forwarding less per stage on the run's chain of dependent operations (issue 16).
+  const double* acceleration = plantData_.acceleration.data();
+  auto stageAfter = [&](double h, const Vector& stageDerivative) {
+    const double* x = x_.data();
+    const double* d = stageDerivative.data();
+    double* out = xStage_.data();
+    for (int j = 0; j < n_; ++j) out[j] = x[j] + h * d[j];
+    for (int j = n_; j < 2 * n_; ++j) out[j] = x[j] + h * acceleration[j - n_];
+    for (Eigen::Index i = 2 * n_, size = x_.size(); i < size; ++i) out[i] = x[i] + h * d[i];
+  };
   addScaled(x_, 0.5 * dt, k1_, xStage_);
   derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k2_, continuous);
   if (averageTorque) addScaled(appliedTorque_, 2.0, torque_, appliedTorque_);
-  addScaled(x_, 0.5 * dt, k2_, xStage_);
+  stageAfter(0.5 * dt, k2_);
   derivative(t0 + 0.5 * dt, 2 * k + 1, xStage_, k3_, continuous);
   if (averageTorque) addScaled(appliedTorque_, 2.0, torque_, appliedTorque_);
-  addScaled(x_, dt, k3_, xStage_);
+  stageAfter(dt, k3_);
   derivative(t0 + dt, 2 * k + 2, xStage_, k4_, continuous);
   if (averageTorque) {
     addScaled(appliedTorque_, 1.0, torque_, appliedTorque_);
@@ -257,7 +269,9 @@ void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstSta
   }
   const double sixth = dt / 6.0;
   double* x = x_.data();
-  for (Eigen::Index i = 0, size = x_.size(); i < size; ++i)
+  for (int j = 0; j < n_; ++j) x[j] += sixth * (k1_[j] + 2.0 * k2_[j] + 2.0 * k3_[j] + k4_[j]);
+  for (int j = n_; j < 2 * n_; ++j) x[j] += sixth * (k1_[j] + 2.0 * k2_[j] + 2.0 * k3_[j] + acceleration[j - n_]);
+  for (Eigen::Index i = 2 * n_, size = x_.size(); i < size; ++i)
     x[i] += sixth * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
 }
 

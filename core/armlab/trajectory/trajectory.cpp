@@ -57,26 +57,48 @@ class SineSumTrajectory final : public Trajectory {
 // and on a jump back or more than kExactEvery ahead: samples agree with evaluate(k·Δ) to a few ulps of the angle ωt
 // (< 4e-13 over 100 s, tested). A sample depends only on k (and on the last jump), not on which points in between
 // were asked for: a short step ahead rotates through the points it skips.
+//
+// `Lanes` joints are worked on side by side, each in its own lane of a `Real` (double, or two doubles in one SSE
+// register): with two, joint 2g and 2g + 1 are lanes 0 and 1 of group g, their i-th terms side by side. A lane
+// performs exactly the scalar operations, in the same order (IEEE arithmetic is per lane), so both forms give the
+// same samples bit for bit (tests/core/test_trajectory.cpp); the paired form does (4.103)'s two joints in half the
+// arithmetic instructions (issue 16: the sampler was 12 % of a CTC run). It needs the paired joints to have the
+// same number of terms; otherwise one joint per group.
+using PairOfDoubles = double __attribute__((vector_size(2 * sizeof(double))));
+inline double laneOf(double x, int) { return x; }
+inline double laneOf(PairOfDoubles x, int i) { return x[i]; }
+inline void setLane(double& x, int, double value) { x = value; }
+inline void setLane(PairOfDoubles& x, int i, double value) { x[i] = value; }
+
+template <typename Real, int Lanes>
 class SineSumGridSampler final : public TrajectoryGridSampler {
  public:
   static constexpr std::int64_t kExactEvery = 64;
 
   SineSumGridSampler(const SineSumTrajectory& trajectory, double spacing) : spacing_(spacing) {
-    for (std::size_t j = 0; j < trajectory.terms().size(); ++j) {
-      for (const SineTerm& term : trajectory.terms()[j]) {
+    const auto& terms = trajectory.terms();
+    for (std::size_t first = 0; first < terms.size(); first += Lanes) {
+      Real offset{};
+      for (int lane = 0; lane < Lanes; ++lane) setLane(offset, lane, trajectory.offsets()[first + lane]);
+      offsets_.push_back(offset);
+      for (std::size_t i = 0; i < terms[first].size(); ++i) {
         Phase phase;
-        phase.amplitude = term.amplitude;
-        phase.frequency = term.frequency;
-        phase.phase = term.phase;
-        phase.velocityScale = term.amplitude * term.frequency;
-        phase.accelerationScale = term.amplitude * term.frequency * term.frequency;
-        phase.stepCos = std::cos(term.frequency * spacing);
-        phase.stepSin = std::sin(term.frequency * spacing);
+        for (int lane = 0; lane < Lanes; ++lane) {
+          const SineTerm& term = terms[first + lane][i];
+          setLane(phase.amplitude, lane, term.amplitude);
+          setLane(phase.frequency, lane, term.frequency);
+          setLane(phase.phase, lane, term.phase);
+          setLane(phase.velocityScale, lane, term.amplitude * term.frequency);
+          setLane(phase.accelerationScale, lane, term.amplitude * term.frequency * term.frequency);
+          setLane(phase.stepCos, lane, std::cos(term.frequency * spacing));
+          setLane(phase.stepSin, lane, std::sin(term.frequency * spacing));
+          setLane(phase.sin, lane, 0.0);
+          setLane(phase.cos, lane, 1.0);
+        }
         phases_.push_back(phase);
       }
-      jointEnd_.push_back(phases_.size());
+      groupEnd_.push_back(phases_.size());
     }
-    offsets_ = trajectory.offsets();
   }
 
   void sample(std::int64_t k, TrajectorySample& sample) override {
@@ -116,18 +138,18 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
   // rotateOnce() then a separate sum, in one pass: the sums read sin and cos from registers).
   template <bool rotate>
   void accumulate(TrajectorySample& sample) {
-    // Per joint, accumulated in locals: the stores into the sample cannot then alias the phases being read.
+    // Per group, accumulated in locals: the stores into the sample cannot then alias the phases being read.
     Phase* phase = phases_.data();
     double* position = sample.position.data();
     double* velocity = sample.velocity.data();
     double* acceleration = sample.acceleration.data();
-    for (std::size_t j = 0, joints = offsets_.size(); j < joints; ++j) {
-      double q = offsets_[j], qd = 0.0, qdd = 0.0;
-      for (const Phase* end = phases_.data() + jointEnd_[j]; phase != end; ++phase) {
-        double sin = phase->sin, cos = phase->cos;
+    for (std::size_t g = 0, groups = offsets_.size(); g < groups; ++g) {
+      Real q = offsets_[g], qd{}, qdd{};
+      for (const Phase* end = phases_.data() + groupEnd_[g]; phase != end; ++phase) {
+        Real sin = phase->sin, cos = phase->cos;
         if constexpr (rotate) {
-          const double s = sin * phase->stepCos + cos * phase->stepSin;
-          const double c = cos * phase->stepCos - sin * phase->stepSin;
+          const Real s = sin * phase->stepCos + cos * phase->stepSin;
+          const Real c = cos * phase->stepCos - sin * phase->stepSin;
           phase->sin = sin = s;
           phase->cos = cos = c;
         }
@@ -135,9 +157,11 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
         qd += phase->velocityScale * cos;
         qdd -= phase->accelerationScale * sin;
       }
-      position[j] = q;
-      velocity[j] = qd;
-      acceleration[j] = qdd;
+      for (int lane = 0; lane < Lanes; ++lane) {
+        position[Lanes * g + lane] = laneOf(q, lane);
+        velocity[Lanes * g + lane] = laneOf(qd, lane);
+        acceleration[Lanes * g + lane] = laneOf(qdd, lane);
+      }
     }
   }
 
@@ -148,36 +172,42 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
   }
   void rotateOnce() {
     for (Phase& p : phases_) {
-      const double s = p.sin * p.stepCos + p.cos * p.stepSin;
-      const double c = p.cos * p.stepCos - p.sin * p.stepSin;
+      const Real s = p.sin * p.stepCos + p.cos * p.stepSin;
+      const Real c = p.cos * p.stepCos - p.sin * p.stepSin;
       p.sin = s;
       p.cos = c;
     }
   }
   void setExact(std::int64_t k) {
     for (Phase& p : phases_) {
-      const double angle = p.frequency * (static_cast<double>(k) * spacing_) + p.phase;
-      p.sin = std::sin(angle);
-      p.cos = std::cos(angle);
+      for (int lane = 0; lane < Lanes; ++lane) {
+        const double angle =
+            laneOf(p.frequency, lane) * (static_cast<double>(k) * spacing_) + laneOf(p.phase, lane);
+        setLane(p.sin, lane, std::sin(angle));
+        setLane(p.cos, lane, std::cos(angle));
+      }
     }
   }
-  // The fields a sample reads, side by side (one or two cache lines per term).
+  // The fields a sample reads, side by side (one or two cache lines per term, or per pair of terms).
   struct Phase {
-    double sin = 0, cos = 1;
-    double stepCos = 1, stepSin = 0;
-    double amplitude = 0, velocityScale = 0, accelerationScale = 0;
-    double frequency = 0, phase = 0;
+    Real sin, cos;
+    Real stepCos, stepSin;
+    Real amplitude, velocityScale, accelerationScale;
+    Real frequency, phase;
   };
   double spacing_;
-  std::vector<double> offsets_;
-  std::vector<Phase> phases_;         // joint by joint
-  std::vector<std::size_t> jointEnd_;  // one past joint j's last phase
+  std::vector<Real> offsets_;          // per group
+  std::vector<Phase> phases_;          // group by group
+  std::vector<std::size_t> groupEnd_;  // one past group g's last phase
   std::int64_t current_ = std::numeric_limits<std::int64_t>::min();
 };
 
 std::unique_ptr<TrajectoryGridSampler> SineSumTrajectory::gridSampler(double spacing) const {
   require(std::isfinite(spacing) && spacing > 0.0, "trajectory: the grid spacing must be > 0");
-  return std::make_unique<SineSumGridSampler>(*this, spacing);
+  bool paired = terms_.size() % 2 == 0;
+  for (std::size_t j = 0; paired && j < terms_.size(); j += 2) paired = terms_[j].size() == terms_[j + 1].size();
+  if (paired) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2>>(*this, spacing);
+  return std::make_unique<SineSumGridSampler<double, 1>>(*this, spacing);
 }
 
 class ExpressionTrajectory final : public Trajectory {
