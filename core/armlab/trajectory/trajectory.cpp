@@ -1,6 +1,7 @@
 #include "armlab/trajectory/trajectory.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -63,14 +64,15 @@ class SineSumTrajectory final : public Trajectory {
 // performs exactly the scalar operations, in the same order (IEEE arithmetic is per lane), so both forms give the
 // same samples bit for bit (tests/core/test_trajectory.cpp); the paired form does (4.103)'s two joints in half the
 // arithmetic instructions (issue 16: the sampler was 12 % of a CTC run). It needs the paired joints to have the
-// same number of terms; otherwise one joint per group.
+// same number of terms; otherwise one joint per group. `Terms` > 0 says every group has that many terms, fixed at
+// compile time so that the loop over them unrolls (the thesis trajectories have one or three per joint); 0, any.
 using PairOfDoubles = double __attribute__((vector_size(2 * sizeof(double))));
 inline double laneOf(double x, int) { return x; }
 inline double laneOf(PairOfDoubles x, int i) { return x[i]; }
 inline void setLane(double& x, int, double value) { x = value; }
 inline void setLane(PairOfDoubles& x, int i, double value) { x[i] = value; }
 
-template <typename Real, int Lanes>
+template <typename Real, int Lanes, int Terms>
 class SineSumGridSampler final : public TrajectoryGridSampler {
  public:
   static constexpr std::int64_t kExactEvery = 64;
@@ -145,7 +147,8 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
     double* acceleration = sample.acceleration.data();
     for (std::size_t g = 0, groups = offsets_.size(); g < groups; ++g) {
       Real q = offsets_[g], qd{}, qdd{};
-      for (const Phase* end = phases_.data() + groupEnd_[g]; phase != end; ++phase) {
+      const Phase* end = Terms > 0 ? phase + Terms : phases_.data() + groupEnd_[g];
+      for (int i = 0; Terms > 0 ? i < Terms : phase != end; ++i, ++phase) {
         Real sin = phase->sin, cos = phase->cos;
         if constexpr (rotate) {
           const Real s = sin * phase->stepCos + cos * phase->stepSin;
@@ -157,11 +160,9 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
         qd += phase->velocityScale * cos;
         qdd -= phase->accelerationScale * sin;
       }
-      for (int lane = 0; lane < Lanes; ++lane) {
-        position[Lanes * g + lane] = laneOf(q, lane);
-        velocity[Lanes * g + lane] = laneOf(qd, lane);
-        acceleration[Lanes * g + lane] = laneOf(qdd, lane);
-      }
+      std::memcpy(position + Lanes * g, &q, sizeof(Real));
+      std::memcpy(velocity + Lanes * g, &qd, sizeof(Real));
+      std::memcpy(acceleration + Lanes * g, &qdd, sizeof(Real));
     }
   }
 
@@ -206,8 +207,13 @@ std::unique_ptr<TrajectoryGridSampler> SineSumTrajectory::gridSampler(double spa
   require(std::isfinite(spacing) && spacing > 0.0, "trajectory: the grid spacing must be > 0");
   bool paired = terms_.size() % 2 == 0;
   for (std::size_t j = 0; paired && j < terms_.size(); j += 2) paired = terms_[j].size() == terms_[j + 1].size();
-  if (paired) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2>>(*this, spacing);
-  return std::make_unique<SineSumGridSampler<double, 1>>(*this, spacing);
+  bool sameCount = true;
+  for (const auto& joint : terms_) sameCount = sameCount && joint.size() == terms_.front().size();
+  const std::size_t count = sameCount ? terms_.front().size() : 0;
+  if (paired && count == 3) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2, 3>>(*this, spacing);
+  if (paired && count == 1) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2, 1>>(*this, spacing);
+  if (paired) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2, 0>>(*this, spacing);
+  return std::make_unique<SineSumGridSampler<double, 1, 0>>(*this, spacing);
 }
 
 class ExpressionTrajectory final : public Trajectory {
