@@ -53,7 +53,9 @@ void ComputedTorqueController::compute(const ControlInput& in, VectorRef torque,
   };
   if (nominalTwoLink_ != nullptr) {  // τ' in registers (TwoLinkArm::inverseDynamics by value)
     const double servo0 = servo(0), servo1 = servo(1);
-    nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo0, servo1, torque);
+    const TwoLinkArm::JointPair tau = nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo0, servo1);
+    torque[0] = tau.first;
+    torque[1] = tau.second;
     return;
   }
   for (int j = 0; j < dof_; ++j) servo_[j] = servo(j);
@@ -135,10 +137,13 @@ void HybridCtcSmcController::compute(const ControlInput& in, VectorRef torque, V
   }
   // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0, the nominal inverse dynamics at the servo acceleration (the
   // 2-link arm's with the servo in registers, as CTC).
-  if (nominalTwoLink_ != nullptr)
-    nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo_[0], servo_[1], torque);
-  else
+  if (nominalTwoLink_ != nullptr) {
+    const TwoLinkArm::JointPair tau = nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo_[0], servo_[1]);
+    torque[0] = tau.first;
+    torque[1] = tau.second;
+  } else {
     nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
+  }
   for (int j = 0; j < dof_; ++j) torque[j] -= parameters_.value(k_ + j) * delta_[j];  // −kδ (Table 4.1; C8)
 }
 

@@ -204,18 +204,19 @@ void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData&
 // defaults (tests/core/test_two_link_arm.cpp), at about half the instructions of a CTC stage's law.
 void TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData&,
                                  VectorRef torque) const {
-  inverseDynamics(q, qd, qdd[0], qdd[1], torque);
+  const JointPair tau = inverseDynamics(q, qd, qdd[0], qdd[1]);
+  torque[0] = tau.first;
+  torque[1] = tau.second;
 }
 
-void TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double a0, double a1, VectorRef torque) const {
+TwoLinkArm::JointPair TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double a0, double a1) const {
   const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
   double row0 = 0.0, row1 = 0.0;
   row0 += t.m00 * a0;
   row0 += t.m01 * a1;
   row1 += t.m01 * a0;
   row1 += t.m11 * a1;
-  torque[0] = t.bias0 + row0;
-  torque[1] = t.bias1 + row1;
+  return {t.bias0 + row0, t.bias1 + row1};
 }
 
 void TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,

@@ -62,11 +62,15 @@ class TwoLinkArm final : public DynamicsModel {
   /// τ = M q̈ + N q̇ + G + F from the closed-form terms in registers; `data` is left untouched.
   void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
                        VectorRef torque) const override;
-  /// The same τ with q̈ = (qdd0, qdd1) passed by value, bit for bit the same operations. For the computed-torque laws
-  /// (CTC, hybrid), whose servo acceleration is computed just before the call: passed through a vector it was stored
-  /// and loaded back on the run's chain of dependent operations, a store-to-load forwarding of ~8 cycles at every
-  /// RK4 stage (issue 16).
-  void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double qdd0, double qdd1, VectorRef torque) const;
+  /// The same τ with q̈ = (qdd0, qdd1) passed and τ returned in registers, bit for bit the same operations. For the
+  /// computed-torque laws (CTC, hybrid), whose servo acceleration is computed just before the call: passed through a
+  /// vector it was stored and loaded back on the run's chain of dependent operations at every RK4 stage, and the
+  /// torque's Eigen::Ref, copied into the call, was read with one 16-byte load of the two 8-byte stores that had just
+  /// made it, which the processor cannot forward (issue 16).
+  struct JointPair {
+    double first, second;
+  };
+  JointPair inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double qdd0, double qdd1) const;
   /// τ = M q̈_r + N q̇_r + G + F likewise; `data` is left untouched.
   void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
                        DynamicsData& data, VectorRef torque) const override;
