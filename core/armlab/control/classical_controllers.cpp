@@ -84,8 +84,17 @@ void SlidingModeController::compute(const ControlInput& in, VectorRef torque, Ve
     referenceAcceleration_[j] = in.desired.acceleration[j] + c * de;  // q̈_r
   }
   // (2.53): u_eq = M0 q̈_r + N0 q̇_r + G0 + F0. N0 q̇_r needs the Christoffel N (thesis E1), not the matrix: a
-  // chain computes it by one recursion.
-  nominal_->referenceTorque(in.position, in.velocity, referenceVelocity_, referenceAcceleration_, nominalData_, torque);
+  // chain computes it by one recursion. The 2-link arm's closed form takes and returns its values in registers.
+  if (nominalTwoLink_ != nullptr) {
+    const TwoLinkArm::JointPair tau =
+        nominalTwoLink_->referenceTorque(in.position, in.velocity, {referenceVelocity_[0], referenceVelocity_[1]},
+                                         {referenceAcceleration_[0], referenceAcceleration_[1]});
+    torque[0] = tau.first;
+    torque[1] = tau.second;
+  } else {
+    nominal_->referenceTorque(in.position, in.velocity, referenceVelocity_, referenceAcceleration_, nominalData_,
+                              torque);
+  }
   for (int j = 0; j < dof_; ++j) {
     const double switching = saturation_ ? saturate(surface_[j] / parameters_.value(phi_)) : signum(surface_[j]);
     torque[j] += parameters_.value(k_ + j) * switching;  // (2.55)

@@ -221,9 +221,16 @@ TwoLinkArm::JointPair TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorR
 
 void TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
                                  DynamicsData&, VectorRef torque) const {
+  const JointPair tau = referenceTorque(q, qd, {qdr[0], qdr[1]}, {qddr[0], qddr[1]});
+  torque[0] = tau.first;
+  torque[1] = tau.second;
+}
+
+TwoLinkArm::JointPair TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, JointPair qdr,
+                                                  JointPair qddr) const {
   // G + F, then M q̈_r, then N q̇_r with the Christoffel N (thesis E1), as DynamicsModel::referenceTorque.
   const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
-  const double r0 = qdr[0], r1 = qdr[1], a0 = qddr[0], a1 = qddr[1];
+  const double r0 = qdr.first, r1 = qdr.second, a0 = qddr.first, a1 = qddr.second;
   const double n00 = -t.b * qd[1], n01 = -t.b * (qd[0] + qd[1]), n10 = t.b * qd[0], n11 = 0.0;
   double tau0 = t.gravity0 + t.friction0, tau1 = t.gravity1 + t.friction1;
   double mass0 = 0.0, mass1 = 0.0, coriolis0 = 0.0, coriolis1 = 0.0;
@@ -237,8 +244,7 @@ void TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVecto
   coriolis0 += n01 * r1;
   coriolis1 += n10 * r0;
   coriolis1 += n11 * r1;
-  torque[0] = tau0 + coriolis0;
-  torque[1] = tau1 + coriolis1;
+  return {tau0 + coriolis0, tau1 + coriolis1};
 }
 
 void TwoLinkArm::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,

@@ -71,6 +71,8 @@ class TwoLinkArm final : public DynamicsModel {
     double first, second;
   };
   JointPair inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double qdd0, double qdd1) const;
+  /// referenceTorque likewise, q̇_r and q̈_r passed and τ returned in registers (the sliding-mode laws).
+  JointPair referenceTorque(ConstVectorRef q, ConstVectorRef qd, JointPair qdr, JointPair qddr) const;
   /// τ = M q̈_r + N q̇_r + G + F likewise; `data` is left untouched.
   void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
                        DynamicsData& data, VectorRef torque) const override;
