@@ -49,6 +49,60 @@ TEST(Controllers, ClonesPassTheirOwnVectorsToTheModel) {
   }
 }
 
+// On the 2-link arm CTC, the hybrid and the sliding-mode laws call the model's closed form with their vectors in
+// registers (TwoLinkArm's by-value overloads, issue 16); through any other model they take the virtual call. A model
+// that is the same arm behind another type (so the controller cannot see the 2-link arm) must get the same torques
+// bit for bit.
+class OpaqueTwoLinkArm final : public DynamicsModel {
+ public:
+  int dof() const override { return 2; }
+  std::string name() const override { return "opaque_two_link"; }
+  std::unique_ptr<DynamicsModel> clone() const override { return std::make_unique<OpaqueTwoLinkArm>(*this); }
+  void massMatrix(ConstVectorRef q, MatrixRef mass) const override { arm_.massMatrix(q, mass); }
+  void coriolisMatrix(ConstVectorRef q, ConstVectorRef qd, MatrixRef n) const override { arm_.coriolisMatrix(q, qd, n); }
+  void gravity(ConstVectorRef q, VectorRef g) const override { arm_.gravity(q, g); }
+  void friction(ConstVectorRef qd, VectorRef f) const override { arm_.friction(qd, f); }
+  void inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData& data,
+                       VectorRef torque) const override {
+    arm_.inverseDynamics(q, qd, qdd, data, torque);
+  }
+  void referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr, DynamicsData& data,
+                       VectorRef torque) const override {
+    arm_.referenceTorque(q, qd, qdr, qddr, data, torque);
+  }
+  double potentialEnergy(ConstVectorRef q) const override { return arm_.potentialEnergy(q); }
+  std::unique_ptr<DynamicsModel> perturbed(const ModelUncertainty& u) const override { return arm_.perturbed(u); }
+
+ private:
+  TwoLinkArm arm_;
+};
+
+TEST(Controllers, TheTwoLinkArmsRegisterCallsGiveTheVirtualCallsTorques) {
+  const TwoLinkArm arm;
+  const OpaqueTwoLinkArm opaque;
+  TrajectorySample desired(2);
+  int compared = 0;
+  for (const std::string kind : {"ctc", "hybrid", "smc_sat", "smc_sign"}) {
+    auto direct = makeController(kind, 2), throughVirtual = makeController(kind, 2);
+    direct->reset(arm);
+    throughVirtual->reset(opaque);
+    for (int i = 0; i < 12; ++i) {
+      desired.position << 0.3 + 0.05 * i, -0.4 + 0.1 * i;
+      desired.velocity << 0.2 - 0.07 * i, 0.6 - 0.02 * i;
+      desired.acceleration << -1.0 + 0.3 * i, 2.0 - 0.25 * i;
+      const Vector q = Eigen::Vector2d(0.1 * i - 0.5, 1.2 - 0.2 * i), qd = Eigen::Vector2d(0.4 - 0.1 * i, 0.03 * i);
+      const Vector noState;
+      Vector torque(2), expected(2), unused(0);
+      direct->compute(ControlInput{0.0, q, qd, desired, noState}, torque, unused);
+      throughVirtual->compute(ControlInput{0.0, q, qd, desired, noState}, expected, unused);
+      EXPECT_EQ(torque[0], expected[0]) << kind << ", sample " << i;
+      EXPECT_EQ(torque[1], expected[1]) << kind << ", sample " << i;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 48);
+}
+
 TEST(AdaptivePdSmc, RegressorTimesTrueParametersIsTheInverseDynamics) {  // E16
   TwoLinkLumpedParameters p;
   p.viscous[1] = 1.7;

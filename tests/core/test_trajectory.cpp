@@ -160,6 +160,39 @@ TEST(TrajectoryGridSampler, SkippingPointsGivesTheSamplesOfAWalkThroughEveryPoin
   }
 }
 
+TEST(TrajectoryGridSampler, PairedJointsGiveTheOneJointSamplesBitForBit) {
+  // Joints 2g and 2g + 1 with as many terms share one two-lane register (issue 16); an odd joint count is sampled one
+  // joint at a time. Each lane must do the one-joint arithmetic exactly: the same pair with a third joint added
+  // (one joint per group) must give joints 1 and 2 bit for bit, along RK4's walk, strides, jumps back and ahead and
+  // across the re-anchoring points. Three terms and one (the thesis trajectories: their counts are fixed at compile
+  // time) and two (any count).
+  const std::vector<SineTerm> three{{0.1, 1.0, 0.0}, {0.3, 1.7, 0.2}, {0.2, 2.9, -0.4}};
+  const std::vector<SineTerm> threeMore{{0.1, 1.0, 1.5}, {0.3, 2.9, 1.5}, {0.2, 3.7, 1.6}};
+  const std::vector<SineTerm> one{{0.7, 6.3, 0.1}}, oneMore{{1.1, 2.2, -0.3}};
+  const std::vector<SineTerm> two{{0.4, 0.9, 0.0}, {0.05, 11.0, 0.3}}, twoMore{{0.2, 1.3, 0.5}, {0.1, 7.0, 0.0}};
+  int compared = 0;
+  for (const auto& [first, second] : {std::pair{three, threeMore}, std::pair{one, oneMore}, std::pair{two, twoMore}}) {
+    const auto paired = makeSineSumTrajectory({0.3, 0.4}, {first, second}, "pair");
+    const auto single = makeSineSumTrajectory({0.3, 0.4, -0.2}, {first, second, {{0.5, 2.0, 0.0}}}, "three joints");
+    const auto pairedSampler = paired->gridSampler(0.5e-3), singleSampler = single->gridSampler(0.5e-3);
+    TrajectorySample fromPair(2), fromSingle(3);
+    std::vector<std::int64_t> ks;
+    for (std::int64_t k = 0; k <= 3000; ++k) ks.push_back(k);
+    for (std::int64_t k : {3002, 3004, 3011, 3075, 3074, 10, -7, 100000, 100001, 100063, 100064, 100065}) ks.push_back(k);
+    for (std::int64_t k : ks) {
+      pairedSampler->sample(k, fromPair);
+      singleSampler->sample(k, fromSingle);
+      for (int j = 0; j < 2; ++j) {
+        ASSERT_EQ(fromPair.position[j], fromSingle.position[j]) << "k " << k << ", joint " << j;
+        ASSERT_EQ(fromPair.velocity[j], fromSingle.velocity[j]) << "k " << k << ", joint " << j;
+        ASSERT_EQ(fromPair.acceleration[j], fromSingle.acceleration[j]) << "k " << k << ", joint " << j;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 9000);
+}
+
 TEST(TrajectoryGridSampler, OtherTrajectoriesAreEvaluatedOnTheGrid) {
   const auto expression = makeExpressionTrajectory({"0.2*t^2", "sin(3*t)"});
   const auto sampler = expression->gridSampler(1e-3);

@@ -133,6 +133,14 @@ TEST(TwoLinkArm, ClosedFormLawTorquesEqualTheDefaultsBitForBit) {
         arm.DynamicsModel::referenceTorque(q, qd, qdr, qdd, data, generic);
         EXPECT_EQ(fast[0], generic[0]);
         EXPECT_EQ(fast[1], generic[1]);
+        // The by-value forms the CTC, hybrid and sliding-mode laws call on the 2-link arm (issue 16).
+        const TwoLinkArm::JointPair reference = arm.referenceTorque(q, qd, {qdr[0], qdr[1]}, {qdd[0], qdd[1]});
+        EXPECT_EQ(reference.first, generic[0]);
+        EXPECT_EQ(reference.second, generic[1]);
+        arm.DynamicsModel::inverseDynamics(q, qd, qdd, data, generic);
+        const TwoLinkArm::JointPair inverse = arm.inverseDynamics(q, qd, qdd[0], qdd[1]);
+        EXPECT_EQ(inverse.first, generic[0]);
+        EXPECT_EQ(inverse.second, generic[1]);
         ++compared;
       }
     }
