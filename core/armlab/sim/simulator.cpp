@@ -243,9 +243,10 @@ void Simulator::integrateRk4(double t0, double dt, std::int64_t k, bool firstSta
   // error of 1e-3 rad/s on 1 rad/s sines from kd·Δq̇_d alone).
   const bool averageTorque = continuous && setup_.estimator;
   if (averageTorque) copyEntries(torque_.data(), n_, appliedTorque_);
-  // After derivative() the velocity entries of its k are the plant's q̈, still in plantData_: the stages and the
+  // After derivative() the velocity entries of its k are the plant's q̈, still in plantData_: stages 3 and 4 and the
   // update read them from there (the same values) rather than from the copy just stored into k, one store-to-load
-  // forwarding less per stage on the run's chain of dependent operations (issue 16).
+  // forwarding less per stage on the run's chain of dependent operations (issue 16). Stage 2 reads k1, which step()
+  // may have evaluated before other work.
   const double* acceleration = plantData_.acceleration.data();
   auto stageAfter = [&](double h, const Vector& stageDerivative) {
     const double* x = x_.data();
