@@ -46,11 +46,19 @@ ComputedTorqueController::ComputedTorqueController(int dof) : Controller(dof), s
 }
 
 void ComputedTorqueController::compute(const ControlInput& in, VectorRef torque, VectorRef) {
-  for (int j = 0; j < dof_; ++j) {
+  auto servo = [&](int j) {
     const double e = in.desired.position[j] - in.position[j];     // (2.37)
     const double de = in.desired.velocity[j] - in.velocity[j];    // (2.38)
-    servo_[j] = in.desired.acceleration[j] + parameters_.value(kp_ + j) * e + parameters_.value(kd_ + j) * de;
+    return in.desired.acceleration[j] + parameters_.value(kp_ + j) * e + parameters_.value(kd_ + j) * de;
+  };
+  if (nominalTwoLink_ != nullptr) {  // τ' in registers (TwoLinkArm::inverseDynamics by value)
+    const double servo0 = servo(0), servo1 = servo(1);
+    const TwoLinkArm::JointPair tau = nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo0, servo1);
+    torque[0] = tau.first;
+    torque[1] = tau.second;
+    return;
   }
+  for (int j = 0; j < dof_; ++j) servo_[j] = servo(j);
   // (2.35) with τ' of (2.39): M0 τ' + N0 q̇ + G0 + F0 is the nominal inverse dynamics at q̈ = τ' (a chain's RNEA,
   // O(n), builds neither M nor N).
   nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
@@ -76,8 +84,17 @@ void SlidingModeController::compute(const ControlInput& in, VectorRef torque, Ve
     referenceAcceleration_[j] = in.desired.acceleration[j] + c * de;  // q̈_r
   }
   // (2.53): u_eq = M0 q̈_r + N0 q̇_r + G0 + F0. N0 q̇_r needs the Christoffel N (thesis E1), not the matrix: a
-  // chain computes it by one recursion.
-  nominal_->referenceTorque(in.position, in.velocity, referenceVelocity_, referenceAcceleration_, nominalData_, torque);
+  // chain computes it by one recursion. The 2-link arm's closed form takes and returns its values in registers.
+  if (nominalTwoLink_ != nullptr) {
+    const TwoLinkArm::JointPair tau =
+        nominalTwoLink_->referenceTorque(in.position, in.velocity, {referenceVelocity_[0], referenceVelocity_[1]},
+                                         {referenceAcceleration_[0], referenceAcceleration_[1]});
+    torque[0] = tau.first;
+    torque[1] = tau.second;
+  } else {
+    nominal_->referenceTorque(in.position, in.velocity, referenceVelocity_, referenceAcceleration_, nominalData_,
+                              torque);
+  }
   for (int j = 0; j < dof_; ++j) {
     const double switching = saturation_ ? saturate(surface_[j] / parameters_.value(phi_)) : signum(surface_[j]);
     torque[j] += parameters_.value(k_ + j) * switching;  // (2.55)
@@ -127,8 +144,15 @@ void HybridCtcSmcController::compute(const ControlInput& in, VectorRef torque, V
     servo_[j] = in.desired.acceleration[j] - parameters_.value(kp_ + j) * e - parameters_.value(kv_ + j) * de;
     delta_[j] = e + parameters_.value(nabla_ + j) * de;           // (4.79)
   }
-  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0, the nominal inverse dynamics at the servo acceleration.
-  nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
+  // (4.75): M0(q̈_d − kp e − kv ė) + C0 q̇ + F0 + G0, the nominal inverse dynamics at the servo acceleration (the
+  // 2-link arm's with the servo in registers, as CTC).
+  if (nominalTwoLink_ != nullptr) {
+    const TwoLinkArm::JointPair tau = nominalTwoLink_->inverseDynamics(in.position, in.velocity, servo_[0], servo_[1]);
+    torque[0] = tau.first;
+    torque[1] = tau.second;
+  } else {
+    nominal_->inverseDynamics(in.position, in.velocity, servo_, nominalData_, torque);
+  }
   for (int j = 0; j < dof_; ++j) torque[j] -= parameters_.value(k_ + j) * delta_[j];  // −kδ (Table 4.1; C8)
 }
 

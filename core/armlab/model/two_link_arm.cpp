@@ -204,22 +204,33 @@ void TwoLinkArm::computeTerms(ConstVectorRef q, ConstVectorRef qd, DynamicsData&
 // defaults (tests/core/test_two_link_arm.cpp), at about half the instructions of a CTC stage's law.
 void TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdd, DynamicsData&,
                                  VectorRef torque) const {
+  const JointPair tau = inverseDynamics(q, qd, qdd[0], qdd[1]);
+  torque[0] = tau.first;
+  torque[1] = tau.second;
+}
+
+TwoLinkArm::JointPair TwoLinkArm::inverseDynamics(ConstVectorRef q, ConstVectorRef qd, double a0, double a1) const {
   const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
-  const double a0 = qdd[0], a1 = qdd[1];
   double row0 = 0.0, row1 = 0.0;
   row0 += t.m00 * a0;
   row0 += t.m01 * a1;
   row1 += t.m01 * a0;
   row1 += t.m11 * a1;
-  torque[0] = t.bias0 + row0;
-  torque[1] = t.bias1 + row1;
+  return {t.bias0 + row0, t.bias1 + row1};
 }
 
 void TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef qdr, ConstVectorRef qddr,
                                  DynamicsData&, VectorRef torque) const {
+  const JointPair tau = referenceTorque(q, qd, {qdr[0], qdr[1]}, {qddr[0], qddr[1]});
+  torque[0] = tau.first;
+  torque[1] = tau.second;
+}
+
+TwoLinkArm::JointPair TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, JointPair qdr,
+                                                  JointPair qddr) const {
   // G + F, then M q̈_r, then N q̇_r with the Christoffel N (thesis E1), as DynamicsModel::referenceTorque.
   const ArmTerms t = armTerms(lumped_, gravityScale_, q, qd);
-  const double r0 = qdr[0], r1 = qdr[1], a0 = qddr[0], a1 = qddr[1];
+  const double r0 = qdr.first, r1 = qdr.second, a0 = qddr.first, a1 = qddr.second;
   const double n00 = -t.b * qd[1], n01 = -t.b * (qd[0] + qd[1]), n10 = t.b * qd[0], n11 = 0.0;
   double tau0 = t.gravity0 + t.friction0, tau1 = t.gravity1 + t.friction1;
   double mass0 = 0.0, mass1 = 0.0, coriolis0 = 0.0, coriolis1 = 0.0;
@@ -233,8 +244,7 @@ void TwoLinkArm::referenceTorque(ConstVectorRef q, ConstVectorRef qd, ConstVecto
   coriolis0 += n01 * r1;
   coriolis1 += n10 * r0;
   coriolis1 += n11 * r1;
-  torque[0] = tau0 + coriolis0;
-  torque[1] = tau1 + coriolis1;
+  return {tau0 + coriolis0, tau1 + coriolis1};
 }
 
 void TwoLinkArm::forwardDynamics(ConstVectorRef q, ConstVectorRef qd, ConstVectorRef torque,
