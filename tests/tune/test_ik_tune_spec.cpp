@@ -308,7 +308,9 @@ TEST(IkTuning, TheShippedIkSpecsParseAndStartFromTable31) {
     IkTuneSpec spec;
     ASSERT_NO_THROW(spec = loadIkTuneSpec(entry.path().string())) << entry.path();
     for (std::size_t p = 0; p < spec.parameters.size(); ++p) {
-      if (spec.parameters[p].name.rfind("fuzzy.membership.", 0) == 0) EXPECT_EQ(spec.parameters[p].start, 0.5) << entry.path();
+      if (spec.parameters[p].name.rfind("fuzzy.membership.", 0) == 0) {
+        EXPECT_EQ(spec.parameters[p].start, 0.5) << entry.path();
+      }
     }
   }
   EXPECT_GE(count, 1);
