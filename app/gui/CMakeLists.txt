@@ -16,6 +16,7 @@ add_library(armlab_gui STATIC
   frame_profiler.cpp
   ik_tab.cpp
   lmi_tab.cpp
+  factor_table.cpp
   robustness_tab.cpp
   tune_tab.cpp
   urdf_robot.cpp

@@ -50,6 +50,10 @@ struct CommandLine {
   QCommandLineOption tuneIk{"tune-ik",
                             "open the Tune tab on the IK tab's scenario (at first the PD-fuzzy template) and tune its "
                             "membership peaks (100 runs, joint-rate weight 0.05)"};
+  QCommandLineOption tuneRobust{"tune-robust",
+                                "as --tune, robust over the draws of this tuning spec's \"robust\" object "
+                                "(e.g. resources/tuning/s4_14_from_rest_ctc_robust.json)",
+                                "spec"};
   QCommandLineOption scenarioTab{"scenario-tab",
                                  "open the scenario editor on this tab (" +
                                      armlab::gui::ScenarioEditor::tabNames().join(", ") + ")",
@@ -65,7 +69,7 @@ struct CommandLine {
     parser.setApplicationDescription("ArmLab: robotic arm control workbench");
     parser.addHelpOption();
     parser.addPositionalArgument("scenario", "scenario JSON file to open");
-    parser.addOptions({ikPreset, ikDrag, lmi, tune, tuneIk, preset, robot, controllers, disturbance, duration, run, scenarioTab,
+    parser.addOptions({ikPreset, ikDrag, lmi, tune, tuneIk, tuneRobust, preset, robot, controllers, disturbance, duration, run, scenarioTab,
                        no3d, speed, bench, benchReport, benchRepaint});
   }
 };
@@ -105,7 +109,8 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   options.addTo(parser);
   parser.process(app);
-  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, tuneIk, scenarioTab,
+  const auto& [preset, robot, controllers, disturbance, duration, run, ikPreset, ikDrag, lmi, tune, tuneIk, tuneRobust,
+               scenarioTab,
                no3d, speed, bench, benchReport, benchRepaint] = options;
 
   // Every option is checked before the window opens: a bad value is one line on stderr and exit 2 (a negative
@@ -208,10 +213,11 @@ int main(int argc, char** argv) {
   } else if (parser.isSet(lmi)) {
     window.showTab(2);
     window.lmiTab()->compute();
-  } else if (parser.isSet(tune)) {
+  } else if (parser.isSet(tune) || parser.isSet(tuneRobust)) {
     window.showTab(4);
     window.tuneTab()->selectController(static_cast<int>(window.scenario().controllers.size()) - 1);
-    window.tuneTab()->run();
+    // A spec that does not load leaves the tab's message on its status line and nothing running.
+    if (!parser.isSet(tuneRobust) || window.tuneTab()->loadRobustFrom(parser.value(tuneRobust))) window.tuneTab()->run();
   } else if (parser.isSet(tuneIk)) {
     window.showTab(4);  // shown, the tab takes the IK tab's scenario
     window.tuneTab()->setTarget(armlab::gui::TuneTab::Target::Ik);

@@ -34,6 +34,7 @@
 #include "armlab/sweep/sweep_presets.hpp"
 #include "armlab/sweep/sweep_runner.hpp"
 #include "armlab/widgets/compact_combo.hpp"
+#include "factor_table.hpp"
 
 namespace armlab::gui {
 
@@ -109,12 +110,7 @@ RobustnessTab::RobustnessTab(QWidget* parent) : QWidget(parent) {
   bar->addStretch(1);
   layout->addLayout(bar);
 
-  factorTable_ = new QTableWidget(0, 5);
-  factorTable_->setObjectName("robustnessFactors");
-  factorTable_->setHorizontalHeaderLabels({tr("scenario key path"), tr("distribution"), tr("min"), tr("max"), tr("integer")});
-  factorTable_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  factorTable_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::Stretch);
-  factorTable_->verticalHeader()->setVisible(false);
+  factorTable_ = makeFactorTable("robustnessFactors");  // the Tune tab's robust factors too (factor_table.hpp)
   factorTable_->setMaximumHeight(130);
   layout->addWidget(factorTable_);
 
@@ -191,11 +187,7 @@ void RobustnessTab::selectSweep(int index) {
     const QStringList rows[] = {{"perturbations.mass_percent", "uniform", "-20", "20", "no"},
                                 {"perturbations.noise.position", "uniform", "0", "0.03", "no"},
                                 {"seed", "uniform", "1", "2000000000", "yes"}};
-    for (const auto& row : rows) {
-      const int r = factorTable_->rowCount();
-      factorTable_->insertRow(r);
-      for (int c = 0; c < 5; ++c) factorTable_->setItem(r, c, item(row[c]));
-    }
+    for (const auto& row : rows) appendFactorRow(factorTable_, row);
     factorTable_->setEditTriggers(QAbstractItemView::AllEditTriggers);
     return;
   }
@@ -206,15 +198,10 @@ void RobustnessTab::selectSweep(int index) {
 }
 
 void RobustnessTab::fillFactorTable(const sweep::SweepSpec& spec) {
-  for (const auto& factor : spec.factors) {
-    const int r = factorTable_->rowCount();
-    factorTable_->insertRow(r);
-    factorTable_->setItem(r, 0, item(QString::fromStdString(factor.path)));
-    factorTable_->setItem(r, 1, item(QString::fromStdString(factor.distribution.describe())));
-    factorTable_->setItem(r, 2, item(QString::number(factor.distribution.minimum)));
-    factorTable_->setItem(r, 3, item(QString::number(factor.distribution.maximum)));
-    factorTable_->setItem(r, 4, item(factor.integer ? "yes" : "no"));
-  }
+  for (const auto& factor : spec.factors)
+    appendFactorRow(factorTable_, {QString::fromStdString(factor.path), QString::fromStdString(factor.distribution.describe()),
+                                   QString::number(factor.distribution.minimum), QString::number(factor.distribution.maximum),
+                                   factor.integer ? "yes" : "no"});
 }
 
 std::string RobustnessTab::specJson() const {
@@ -226,20 +213,7 @@ std::string RobustnessTab::specJson() const {
     spec["base"] = {{"scenario", nlohmann::json::parse(serializeScenario(scenario_))}};
     spec["seed"] = 1;
     spec["design"] = {{"kind", "monte_carlo"}, {"latin_hypercube", true}};
-    spec["factors"] = nlohmann::json::array();
-    for (int r = 0; r < factorTable_->rowCount(); ++r) {
-      auto text = [&](int c) { return factorTable_->item(r, c) ? factorTable_->item(r, c)->text().trimmed() : QString(); };
-      if (text(0).isEmpty()) continue;
-      nlohmann::json distribution = {{"kind", text(1).toStdString()}};
-      // Numbers that do not parse go to the spec parser as text, which names the factor and the key.
-      bool okMin = false, okMax = false;
-      const double minimum = text(2).toDouble(&okMin), maximum = text(3).toDouble(&okMax);
-      distribution["min"] = okMin ? nlohmann::json(minimum) : nlohmann::json(text(2).toStdString());
-      distribution["max"] = okMax ? nlohmann::json(maximum) : nlohmann::json(text(3).toStdString());
-      spec["factors"].push_back({{"path", text(0).toStdString()},
-                                 {"distribution", distribution},
-                                 {"integer", text(4).startsWith("y", Qt::CaseInsensitive)}});
-    }
+    spec["factors"] = factorsJson(factorTable_);
   }
   if (spec["design"].value("kind", std::string("monte_carlo")) == "monte_carlo") spec["design"]["samples"] = draws_->value();
   return spec.dump();

@@ -6,17 +6,22 @@
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFormLayout>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLegend>
+#include <QMenu>
 #include <QLineSeries>
 #include <QLogValueAxis>
 #include <QPushButton>
 #include <QScatterSeries>
 #include <QSpinBox>
+#include <QTabBar>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTimer>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
@@ -26,11 +31,14 @@
 #include <limits>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "armlab/ik/ik_scenario.hpp"
 #include "armlab/tune/optimiser.hpp"
 #include "armlab/util/atomic_file.hpp"
 #include "armlab/util/error.hpp"
 #include "armlab/widgets/time_series_chart.hpp"
+#include "factor_table.hpp"
 
 namespace armlab::gui {
 
@@ -120,7 +128,118 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   parameterTable_->horizontalHeader()->setStretchLastSection(true);
   parameterTable_->verticalHeader()->hide();
   parameterTable_->setMinimumHeight(120);
-  layout->addWidget(parameterTable_);
+
+  // "Robust over draws": the spec's optional "robust" object (docs/tuning.md). Off, only its title line shows (the
+  // tab is then as it was, a row taller); on, one row of settings and the factor table with its buttons beside it.
+  robustGroup_ = new QGroupBox(tr("Robust over draws"));
+  robustGroup_->setObjectName("tuneRobust");
+  robustGroup_->setCheckable(true);
+  robustGroup_->setChecked(false);
+  robustGroup_->setToolTip(tr("The cost of a point is the mean or a quantile of its costs over a sweep's draws "
+                              "(armlab-cli tune's \"robust\": factors, design, seed; docs/sweeps.md)"));
+  auto* robustOuter = new QVBoxLayout(robustGroup_);
+  robustOuter->setContentsMargins(6, 2, 6, 4);
+  robustBody_ = new QWidget;
+  robustOuter->addWidget(robustBody_);
+  auto* robustLayout = new QVBoxLayout(robustBody_);
+  robustLayout->setContentsMargins(0, 0, 0, 0);
+  // Prefixes and suffixes rather than labels, and the factor buttons beside the table: the tab's width and height
+  // are what a 1280×720 window has least of (the fit test, WorkbenchWindow.EditorAndMiddleTabsFit…).
+  auto* drawRow = new QHBoxLayout;
+  drawRow->setSpacing(4);
+  robustDraws_ = new QSpinBox;
+  robustDraws_->setObjectName("tuneRobustDraws");
+  robustDraws_->setRange(1, 100000);  // the parser's limit per evaluation
+  robustDraws_->setValue(8);
+  robustDraws_->setSuffix(tr(" draws"));
+  robustDraws_->setToolTip(tr("Draws per evaluation (Monte-Carlo): each evaluation runs the scenario this many times"));
+  drawRow->addWidget(robustDraws_);
+  robustDesign_ = new QComboBox;
+  robustDesign_->setObjectName("tuneRobustDesign");
+  robustDesign_->addItem(tr("Monte-Carlo"), "monte_carlo");
+  robustDesign_->addItem(tr("Latin hypercube"), "latin_hypercube");
+  robustDesign_->addItem(tr("factorial"), "factorial");
+  robustDesign_->setToolTip(tr("Factorial: every combination of the grid and list factors (the draw count is theirs)"));
+  drawRow->addWidget(robustDesign_, 1);
+  robustSeed_ = new QSpinBox;
+  robustSeed_->setRange(0, std::numeric_limits<int>::max());
+  robustSeed_->setValue(1);
+  robustSeed_->setPrefix(tr("seed "));
+  robustSeed_->setToolTip(tr("Seed of the draws: draw i depends on (seed, i) only, so every evaluation sees the same draws"));
+  drawRow->addWidget(robustSeed_, 1);
+  robustStatistic_ = new QComboBox;
+  robustStatistic_->setObjectName("tuneRobustStatistic");
+  robustStatistic_->addItem(tr("mean"), "mean");
+  robustStatistic_->addItem(tr("quantile"), "quantile");
+  robustStatistic_->setToolTip(tr("The cost of a point: the mean of its draws' costs, or their quantile at the level beside"));
+  drawRow->addWidget(robustStatistic_);
+  robustQuantile_ = new QDoubleSpinBox;
+  robustQuantile_->setRange(0, 1);
+  robustQuantile_->setDecimals(4);
+  robustQuantile_->setSingleStep(0.05);
+  robustQuantile_->setValue(0.9);
+  robustQuantile_->setToolTip(tr("The quantile's level (type 7, as numpy's default)"));
+  robustQuantile_->setEnabled(false);
+  drawRow->addWidget(robustQuantile_);
+  robustLayout->addLayout(drawRow);
+  // The factors share the parameter table's room, as a second page of it (a tab shown while the group is on): stacked
+  // below it they left the convergence plot no height at 1280×720.
+  auto* factorPage = new QWidget;
+  auto* factorRow = new QHBoxLayout(factorPage);
+  factorRow->setContentsMargins(0, 2, 0, 0);
+  factorTable_ = makeFactorTable("tuneRobustFactors");  // the Robustness tab's table (factor_table.hpp)
+  factorTable_->setToolTip(tr("Factors as a sweep has them: a scenario key path, uniform / log_uniform / grid with min "
+                              "and max (or a whole distribution as JSON), integer for seeds"));
+  factorTable_->setMinimumHeight(84);
+  factorRow->addWidget(factorTable_, 1);
+  auto* factorButtons = new QVBoxLayout;
+  factorButtons->setSpacing(2);
+  // "Add" offers the common keys of the target as a menu (offerRobustKeys); any key path can be typed in the table.
+  addFactorButton_ = new QToolButton;
+  addFactorButton_->setObjectName("tuneRobustAdd");
+  addFactorButton_->setText(tr("Add"));
+  addFactorButton_->setPopupMode(QToolButton::InstantPopup);
+  addFactorButton_->setMenu(new QMenu(addFactorButton_));
+  addFactorButton_->setToolTip(tr("Adds a common factor (any key path can be typed into the table)"));
+  auto* removeFactor = new QToolButton;
+  removeFactor->setText(tr("Remove"));
+  removeFactor->setToolTip(tr("Removes the selected factor"));
+  auto* loadRobust = new QToolButton;
+  loadRobust->setText(tr("Load…"));
+  loadRobust->setToolTip(tr("Takes the \"robust\" object of a tuning spec file (armlab-cli tune SPEC.json)"));
+  for (QToolButton* button : {addFactorButton_, removeFactor, loadRobust}) {
+    button->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Fixed);
+    factorButtons->addWidget(button);
+  }
+  factorButtons->addStretch(1);
+  factorRow->addLayout(factorButtons);
+  robustBody_->setVisible(false);
+  layout->addWidget(robustGroup_);
+  tables_ = new QTabWidget;
+  tables_->setObjectName("tuneTables");
+  tables_->setDocumentMode(true);
+  tables_->addTab(parameterTable_, tr("Parameters"));
+  tables_->addTab(factorPage, tr("Robust factors"));
+  tables_->tabBar()->setVisible(false);
+  layout->addWidget(tables_);
+  connect(robustGroup_, &QGroupBox::toggled, this, [this](bool on) {
+    robustBody_->setVisible(on);
+    // Off: the parameter table alone, as the tab had it; on: the factors a click away, shown first.
+    tables_->tabBar()->setVisible(on);
+    tables_->setCurrentIndex(on ? 1 : 0);
+  });
+  connect(robustStatistic_, &QComboBox::currentIndexChanged, this,
+          [this] { robustQuantile_->setEnabled(robustStatistic_->currentData().toString() == "quantile"); });
+  connect(robustDesign_, &QComboBox::currentIndexChanged, this,
+          [this] { robustDraws_->setEnabled(robustDesign_->currentData().toString() != "factorial"); });
+  connect(removeFactor, &QToolButton::clicked, this, [this] {
+    if (factorTable_->currentRow() >= 0) factorTable_->removeRow(factorTable_->currentRow());
+  });
+  connect(loadRobust, &QToolButton::clicked, this, [this] {
+    const QString path = QFileDialog::getOpenFileName(this, tr("Load robust settings from a tuning spec"), QString(),
+                                                      tr("Tuning spec (*.json)"));
+    if (!path.isEmpty()) loadRobustFrom(path);
+  });
 
   auto* buttons = new QHBoxLayout;
   runButton_ = new QPushButton(tr("Tune"));
@@ -133,7 +252,9 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   saveButton_ = new QPushButton(tr("Save tuned scenario…"));
   saveButton_->setToolTip(tr("The tuned controller alone at its best gains: armlab-cli run reproduces the best cost"));
   saveButton_->setEnabled(false);
-  for (QPushButton* button : {runButton_, stopButton_, applyButton_, saveButton_}) buttons->addWidget(button);
+  saveSpecButton_ = new QPushButton(tr("Save spec…"));
+  saveSpecButton_->setToolTip(tr("The tuning specification of these settings: armlab-cli tune SPEC.json runs the same tuning"));
+  for (QPushButton* button : {runButton_, stopButton_, applyButton_, saveButton_, saveSpecButton_}) buttons->addWidget(button);
   buttons->addStretch(1);
   layout->addLayout(buttons);
   status_ = new QLabel(tr("Pick a controller and the gains to tune."));
@@ -196,6 +317,7 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   connect(targetChoice_, &QComboBox::currentIndexChanged, this, [this] {
     showTarget();
     fillParameters();
+    offerRobustKeys();
   });
   showTarget();
   connect(runButton_, &QPushButton::clicked, this, [this] { run(); });
@@ -205,6 +327,8 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
     if (bestIkScenario_) emit applyIkScenario(QString::fromStdString(*bestIkScenario_));
   });
   connect(saveButton_, &QPushButton::clicked, this, &TuneTab::saveCandidate);
+  connect(saveSpecButton_, &QPushButton::clicked, this, &TuneTab::saveSpec);
+  offerRobustKeys();
 }
 
 TuneTab::~TuneTab() {
@@ -415,18 +539,150 @@ std::string TuneTab::specJson() const {
   if (target() == Target::Ik)
     return "{\"name\":\"workbench\",\"ik\":{\"scenario\":" + (ikScenario_.empty() ? std::string("null") : ikScenario_) +
            "},\"parameters\":" + parametersJson() + ",\"cost\":{\"joint_rate_weight\":" + number(torqueWeight_->value()) +
-           ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":" + optimiserJson() + "}";
+           ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":" + optimiserJson() +
+           robustJson() + "}";
   return "{\"name\":\"workbench\",\"base\":{\"scenario\":" + serializeScenario(scenario_) +
          "},\"controller\":" + std::to_string(controllerChoice_->currentIndex()) + ",\"parameters\":" +
          parametersJson() + ",\"cost\":{\"rms_torque_weight\":" + number(torqueWeight_->value()) +
-         ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":" + optimiserJson() + "}";
+         ",\"chattering_weight\":" + number(chatteringWeight_->value()) + "},\"optimiser\":" + optimiserJson() +
+         robustJson() + "}";
+}
+
+std::string TuneTab::robustJson() const {
+  if (!robustGroup_->isChecked()) return {};  // exactly the spec of a tab without the group
+  // The object armlab-cli tune reads (detail::readRobust); the parser checks it, here it is only written.
+  nlohmann::json robust;
+  robust["factors"] = factorsJson(factorTable_);
+  const QString design = robustDesign_->currentData().toString();
+  if (design == "factorial")
+    robust["design"] = {{"kind", "factorial"}};
+  else
+    robust["design"] = {{"kind", "monte_carlo"}, {"samples", robustDraws_->value()}, {"latin_hypercube", design == "latin_hypercube"}};
+  robust["seed"] = robustSeed_->value();
+  robust["statistic"] = robustStatistic_->currentData().toString().toStdString();
+  if (robust["statistic"] == "quantile") robust["quantile"] = robustQuantile_->value();
+  return ",\"robust\":" + robust.dump();
+}
+
+namespace {
+
+/// The common factors offered for each target, with ranges to start from (the §4.6 masses ±20 %, noise amplitudes,
+/// the noise seed; the IK noise levels and start): path, distribution, min, max, integer — a factor table's row.
+const std::vector<QStringList>& commonFactors(TuneTab::Target target) {
+  static const std::vector<QStringList> window = {
+      {"perturbations.mass_percent", "uniform", "-20", "20", "no"},
+      {"perturbations.viscous_percent", "uniform", "-20", "20", "no"},
+      {"perturbations.coulomb_percent", "uniform", "-20", "20", "no"},
+      {"perturbations.noise.position", "uniform", "0", "0.01", "no"},
+      {"perturbations.noise.velocity", "uniform", "0", "0.1", "no"},
+      {"seed", "uniform", "1", "2000000000", "yes"},
+      {"initial_condition.position[0]", "uniform", "-0.1", "0.1", "no"}};
+  static const std::vector<QStringList> ik = {
+      {"noise.seed", "uniform", "1", "2000000000", "yes"}, {"noise.target", "uniform", "0", "0.01", "no"},
+      {"noise.joints", "uniform", "0", "0.01", "no"},      {"q0[0]", "uniform", "0.4", "0.6", "no"},
+      {"q0[1]", "uniform", "0.4", "0.6", "no"}};
+  return target == TuneTab::Target::Ik ? ik : window;
+}
+
+}  // namespace
+
+void TuneTab::offerRobustKeys() {
+  const std::vector<QStringList>& offered = commonFactors(target());
+  QMenu* menu = addFactorButton_->menu();
+  menu->clear();
+  for (const QStringList& row : offered)
+    connect(menu->addAction(row[0]), &QAction::triggered, this, [this, row] { appendFactorRow(factorTable_, row); });
+  // The other target's keys mean nothing here: start again from the first common factor (IK: the start q0[0], which
+  // every IK scenario has; the window: the masses).
+  factorTable_->setRowCount(0);
+  appendFactorRow(factorTable_, offered[target() == Target::Ik ? 3 : 0]);
+}
+
+void TuneTab::setRobust(bool on) { robustGroup_->setChecked(on); }
+
+bool TuneTab::robust() const { return robustGroup_->isChecked(); }
+
+void TuneTab::setRobustDraws(int draws, const std::string& design, int seed) {
+  robustDraws_->setValue(draws);
+  robustDesign_->setCurrentIndex(std::max(0, robustDesign_->findData(QString::fromStdString(design))));
+  robustSeed_->setValue(seed);
+}
+
+void TuneTab::setRobustStatistic(const std::string& statistic, double quantile) {
+  robustStatistic_->setCurrentIndex(std::max(0, robustStatistic_->findData(QString::fromStdString(statistic))));
+  robustQuantile_->setValue(quantile);
+}
+
+void TuneTab::clearRobustFactors() { factorTable_->setRowCount(0); }
+
+void TuneTab::addRobustFactor(const std::string& path, const std::string& kind, double minimum, double maximum,
+                              bool integer) {
+  appendFactorRow(factorTable_, {QString::fromStdString(path), QString::fromStdString(kind),
+                                 QString::number(minimum, 'g', 17), QString::number(maximum, 'g', 17), integer ? "yes" : "no"});
+}
+
+bool TuneTab::loadRobustFrom(const QString& specPath) {
+  try {
+    const nlohmann::json file = nlohmann::json::parse(readScenarioText(specPath.toStdString()), nullptr, false);
+    require(!file.is_discarded() && file.is_object(), "tune: " + specPath.toStdString() + " is not a JSON object");
+    require(file.contains("robust"), "tune: " + specPath.toStdString() + " has no \"robust\" object");
+    // The object is checked by the CLI's parser on this tab's problem before it is taken: a refused one leaves
+    // the group as it was, with the parser's message.
+    nlohmann::json spec = nlohmann::json::parse(specJson());
+    spec["robust"] = file.at("robust");
+    if (target() == Target::Ik) tune::parseIkTuneSpec(spec.dump());
+    else tune::parseTuneSpec(spec.dump());
+    const nlohmann::json& robust = file.at("robust");
+    const nlohmann::json design = robust.value("design", nlohmann::json::object());
+    const bool factorial = design.value("kind", std::string("monte_carlo")) == "factorial";
+    const std::uint64_t seed = robust.value("seed", std::uint64_t{0});
+    require(seed <= static_cast<std::uint64_t>(robustSeed_->maximum()),
+            "tune: robust.seed " + std::to_string(seed) + " is above the seed box's " +
+                std::to_string(robustSeed_->maximum()) + " (run that spec with armlab-cli tune)");
+    setRobustDraws(factorial ? robustDraws_->value() : design.value("samples", 1),
+                   factorial ? "factorial" : (design.value("latin_hypercube", false) ? "latin_hypercube" : "monte_carlo"),
+                   static_cast<int>(seed));
+    setRobustStatistic(robust.value("statistic", std::string("mean")), robust.value("quantile", robustQuantile_->value()));
+    showFactors(factorTable_, robust.at("factors"));
+    setRobust(true);
+    status_->setText(tr("Robust settings loaded from %1.").arg(specPath));
+    return true;
+  } catch (const std::exception& error) {
+    status_->setText(QString::fromUtf8(error.what()));
+    emit failed(QString::fromUtf8(error.what()));
+    return false;
+  }
+}
+
+void TuneTab::saveSpec() {
+  const QString path = QFileDialog::getSaveFileName(this, tr("Save tuning spec"), QStringLiteral("tune_spec.json"),
+                                                    tr("Tuning spec (*.json)"));
+  if (!path.isEmpty()) saveSpecTo(path);
+}
+
+bool TuneTab::saveSpecTo(const QString& path) {
+  try {
+    const std::string text = specJson();
+    // Only a spec the CLI accepts is written (the same refusal, with its message, as Tune's).
+    if (target() == Target::Ik) tune::parseIkTuneSpec(text);
+    else tune::parseTuneSpec(text);
+    // Ordered: the file lists the keys as the tab wrote them; numbers round-trip (shortest exact form).
+    const std::string pretty = nlohmann::ordered_json::parse(text).dump(2) + "\n";
+    writeFileAtomically(path.toStdString(), [&](std::ostream& out) { out << pretty; });
+    status_->setText(tr("Spec saved to %1: armlab-cli tune runs it.").arg(path));
+    return true;
+  } catch (const std::exception& error) {
+    status_->setText(QString::fromUtf8(error.what()));
+    emit failed(QString::fromUtf8(error.what()));
+    return false;
+  }
 }
 
 bool TuneTab::run() {
   if (busy()) return false;
   // One worker for both problems: the optimiser's settings and the cost of a point.
   tune::OptimiserSettings settings;
-  std::function<double(const std::vector<double>&)> cost;
+  std::function<double(const std::vector<double>&)> cost, nominal;  // nominal: a robust run's single-run cost
   try {
     spec_.reset();
     ikSpec_.reset();
@@ -434,10 +690,18 @@ bool TuneTab::run() {
       ikSpec_ = tune::parseIkTuneSpec(specJson());
       settings = ikSpec_->optimiser;
       cost = [spec = *ikSpec_](const std::vector<double>& values) { return tune::evaluateIkCost(spec, values); };
+      if (ikSpec_->robust.enabled)
+        nominal = [spec = *ikSpec_](const std::vector<double>& values) {
+          return tune::ikScenarioCost(tune::ikCandidateScenario(spec, values), spec.weights).cost;
+        };
     } else {
       spec_ = tune::parseTuneSpec(specJson());
       settings = spec_->optimiser;
       cost = [spec = *spec_](const std::vector<double>& values) { return tune::evaluateCost(spec, values); };
+      if (spec_->robust.enabled)
+        nominal = [spec = *spec_](const std::vector<double>& values) {
+          return tune::scenarioCost(tune::candidateScenario(spec, values), spec.weights).cost;
+        };
     }
   } catch (const std::exception& error) {
     status_->setText(QString::fromUtf8(error.what()));
@@ -458,8 +722,10 @@ bool TuneTab::run() {
   tuned_.reset();
   bestCandidate_.reset();
   bestCost_.reset();
+  nominalBestCost_.reset();
   bestIkScenario_.reset();
   stopReason_.clear();
+  showRobustCostLabels();
   stopRequested_ = false;
   workerDone_ = false;
   runButton_->setEnabled(false);
@@ -469,9 +735,13 @@ bool TuneTab::run() {
   controllerChoice_->setEnabled(false);
   targetChoice_->setEnabled(false);
   status_->setText(tr("Tuning…"));
-  worker_ = std::thread([this, settings = std::move(settings), cost = std::move(cost)] {
+  robustGroup_->setEnabled(false);
+  saveSpecButton_->setEnabled(false);
+  worker_ = std::thread([this, settings = std::move(settings), cost = std::move(cost), nominal = std::move(nominal)] {
     try {
       result_ = tune::minimise(cost, settings);
+      // What the saved scenario runs to (the statistic is over the draws; one run is the nominal one).
+      if (nominal) nominalWorker_ = nominal(result_.best);
     } catch (const std::exception& error) {
       const std::lock_guard lock(mutex_);
       workerError_ = error.what();
@@ -513,6 +783,20 @@ void TuneTab::clearPlot() {
   showCostRange(0.1, 10.0);
   const QRectF plot = chartView_->chart()->plotArea();
   widgets::TimeSeriesChart::setRangeWithReadableTicks(evaluationAxis_, 0, 10, kEvaluationTicks, plot.width(), 1.0);
+}
+
+void TuneTab::showRobustCostLabels() {
+  // The plotted cost is the statistic over the draws when robust: the titles say which.
+  QString cost = tr("cost");
+  QString title = tr("Convergence: cost of each evaluation (dots) and the best so far (line)");
+  if (robustGroup_->isChecked()) {
+    const bool mean = robustStatistic_->currentData().toString() == "mean";
+    cost = mean ? tr("mean cost") : tr("%1-quantile cost").arg(robustQuantile_->value());
+    title = tr("Convergence: %1 over the draws at each evaluation (dots), best so far (line)").arg(cost);
+  }
+  chartView_->chart()->setTitle(title);
+  costAxis_->setTitleText(cost);
+  linearCostAxis_->setTitleText(cost);
 }
 
 void TuneTab::replot(const std::vector<tune::Evaluation>& evaluations) {
@@ -577,6 +861,8 @@ void TuneTab::finish() {
   stopButton_->setEnabled(false);
   controllerChoice_->setEnabled(true);
   targetChoice_->setEnabled(true);
+  robustGroup_->setEnabled(true);
+  saveSpecButton_->setEnabled(true);
   std::string error;
   {
     const std::lock_guard lock(mutex_);
@@ -611,6 +897,16 @@ void TuneTab::finish() {
                        .arg(result_.stopReason == "STOPPED" ? tr("Stopped") : tr("Done"))
                        .arg(result_.evaluations.size())
                        .arg(stopReason_, shortNumber(before), shortNumber(result_.bestCost), gains));
+  const tune::RobustSettings& robust = ikSpec_ ? ikSpec_->robust : spec_->robust;
+  if (robust.enabled) {
+    nominalBestCost_ = nominalWorker_;
+    status_->setText(status_->text() + tr(" (%1 of %2 draws; the nominal run: %3)")
+                                           .arg(robust.statistic == tune::RobustStatistic::Mean
+                                                    ? tr("mean")
+                                                    : tr("%1-quantile").arg(robust.quantile))
+                                           .arg(robust.draws.drawCount())
+                                           .arg(shortNumber(*nominalBestCost_)));
+  }
   applyButton_->setEnabled(true);
   saveButton_->setEnabled(true);
   emit finished();

@@ -9,6 +9,10 @@
 // reads (the fuzzy methods' membership peaks first; ik_tune_spec.hpp) against Σ IAE + joint-rate penalties, with the
 // same plot; the best point can be applied to the IK tab (which runs it) or saved as an IK scenario file that
 // `armlab-cli ik --scenario` runs to the best cost.
+// "Robust over draws" (off by default) adds the spec's "robust" object for either target: a sweep's factors, design
+// and seed with the mean or a quantile of the per-draw costs, read by the CLI's own parser (detail::readRobust) and
+// priced by its own cost (tune::robustCost); the plot then shows that statistic. "Save spec…" writes the
+// specification the tab runs, which `armlab-cli tune` reproduces.
 #include <QWidget>
 #include <atomic>
 #include <mutex>
@@ -23,6 +27,7 @@
 
 class QChartView;
 class QComboBox;
+class QGroupBox;
 class QDoubleSpinBox;
 class QLabel;
 class QLineSeries;
@@ -30,8 +35,10 @@ class QLogValueAxis;
 class QPushButton;
 class QScatterSeries;
 class QSpinBox;
+class QTabWidget;
 class QTableWidget;
 class QTimer;
+class QToolButton;
 class QValueAxis;
 
 namespace armlab::gui {
@@ -74,6 +81,24 @@ class TuneTab : public QWidget {
   void setChatteringWeight(double weight);
   /// Target::Ik: the cost per rad/s of peak joint rate (the first weight box).
   void setJointRateWeight(double weight);
+  /// The specification the tab runs, as `armlab-cli tune` reads it (throws InputError on a setting it cannot write).
+  std::string specJson() const;
+  /// Writes specJson(), checked by the CLI's parser first, to `path` atomically; false (and failed()) on error.
+  bool saveSpecTo(const QString& path);
+  /// "Robust over draws": on or off, and its settings ("monte_carlo", "latin_hypercube" or "factorial"; "mean" or
+  /// "quantile" with its level).
+  void setRobust(bool on);
+  bool robust() const;
+  void setRobustDraws(int draws, const std::string& design, int seed);
+  void setRobustStatistic(const std::string& statistic, double quantile);
+  /// The robust factors: emptied, or one appended (a sweep factor's path, distribution kind, min, max, integer).
+  void clearRobustFactors();
+  void addRobustFactor(const std::string& path, const std::string& kind, double minimum, double maximum, bool integer);
+  /// Takes the "robust" object of a tuning specification file into the group (and turns it on); false (and
+  /// failed()) when the file does not read or has no "robust".
+  bool loadRobustFrom(const QString& specPath);
+  /// After a finished robust tuning: the nominal run's cost at the best point (what the saved scenario runs to).
+  std::optional<double> nominalBestCost() const { return nominalBestCost_; }
   /// Test access: the names the parameter table offers, in order.
   std::vector<std::string> offeredParameters() const;
   /// Test access: the convergence plot as a tuning that recorded `evaluations` leaves it (cleared first; none: the
@@ -96,7 +121,12 @@ class TuneTab : public QWidget {
   void finished();
 
  private:
-  std::string specJson() const;
+  /// `,"robust":{...}` from the group, or nothing when it is off.
+  std::string robustJson() const;
+  /// The factor keys offered for the target (the common ones; any key path may be typed).
+  void offerRobustKeys();
+  void showRobustCostLabels();
+  void saveSpec();
   void fillParameters();
   void fillIkParameters();
   void addParameterRow(const std::string& name, const std::string& unit, const std::string& description, double now,
@@ -128,10 +158,21 @@ class TuneTab : public QWidget {
   QDoubleSpinBox* torqueWeight_;
   QDoubleSpinBox* chatteringWeight_;
   QLabel* firstWeightLabel_;  ///< "torque w_τ" or, for the IK target, "joint rate w_rate"
+  QGroupBox* robustGroup_;
+  QWidget* robustBody_;  ///< hidden while the group is off, so that the off tab is as tall as before
+  QSpinBox* robustDraws_;
+  QComboBox* robustDesign_;
+  QSpinBox* robustSeed_;
+  QComboBox* robustStatistic_;
+  QDoubleSpinBox* robustQuantile_;
+  QTableWidget* factorTable_;
+  QTabWidget* tables_;  ///< the parameter table and, while robust, the factor table
+  QToolButton* addFactorButton_;
   QPushButton* runButton_;
   QPushButton* stopButton_;
   QPushButton* applyButton_;
   QPushButton* saveButton_;
+  QPushButton* saveSpecButton_;
   QLabel* status_;
   QChartView* chartView_;
   QScatterSeries* costSeries_;
@@ -153,7 +194,8 @@ class TuneTab : public QWidget {
   std::size_t drawn_ = 0;    ///< of those, the ones drawn (a finite cost)
   double plottedBest_ = 0, plottedLow_ = 0, plottedHigh_ = 0;
   std::optional<Scenario> tuned_, bestCandidate_;
-  std::optional<double> bestCost_;
+  std::optional<double> bestCost_, nominalBestCost_;
+  double nominalWorker_ = 0;  ///< written by the worker before workerDone_ (robust runs)
   std::optional<std::string> bestIkScenario_;
   QString stopReason_;
 };

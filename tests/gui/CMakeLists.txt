@@ -30,7 +30,13 @@ if(TARGET armlab_gui)
   find_package(Qt6 REQUIRED COMPONENTS Test)
   # window_test reads the MAT-file back through matio itself (the program loads it on demand: util/matio_library).
   armlab_add_test(armlab_window_tests SOURCES window_test.cpp chart_ownership_test.cpp export_test.cpp chart_scope_test.cpp
-                  chart_signals_test.cpp tune_tab_test.cpp axis_ticks_test.cpp LIBS armlab_gui Qt6::Test ${ARMLAB_MATIO_LIBRARY})
+                  chart_signals_test.cpp tune_tab_test.cpp axis_ticks_test.cpp LIBS armlab_gui Qt6::Test ${ARMLAB_MATIO_LIBRARY}
+                  nlohmann_json::nlohmann_json)
+  # tune_tab_test runs armlab-cli tune on the spec the Tune tab saves (its robust tuning against the command's).
+  if(TARGET armlab-cli)
+    target_compile_definitions(armlab_window_tests PRIVATE ARMLAB_CLI_PATH="$<TARGET_FILE:armlab-cli>")
+    add_dependencies(armlab_window_tests armlab-cli)
+  endif()
   # File → Open robot (URDF): no window needed, the scenario it builds.
   armlab_add_test(armlab_open_robot_tests SOURCES urdf_robot_test.cpp LIBS armlab_gui)
   target_compile_definitions(armlab_open_robot_tests PRIVATE

@@ -3,15 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <QChartView>
+#include <QLabel>
+#include <QProcess>
 #include <QScatterSeries>
 #include <QSignalSpy>
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <algorithm>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "armlab/ik/ik_scenario_text.hpp"
 #include "armlab/scenario/scenario.hpp"
 #include "armlab/tune/ik_tune_spec.hpp"
+#include "armlab/tune/optimiser.hpp"
 #include "armlab/tune/tune_spec.hpp"
 #include "gui_test_support.hpp"
 #include "ik_tab.hpp"
@@ -195,6 +201,231 @@ TEST(TuneTab, RefusesAnIkRangeOutsideTheKeysDomainNamingIt) {
   const std::string message = failed.at(0).at(0).toString().toStdString();
   EXPECT_NE(message.find("fuzzy.membership.error_peak = 1 is outside (0, 1)"), std::string::npos) << message;
   EXPECT_FALSE(f.tab->busy());
+}
+
+// --- Robust over draws ---------------------------------------------------------------------------------------------
+
+/// `armlab-cli tune SPEC --json` (the command itself, on the file the tab saved): its summary.
+nlohmann::json cliTune(const QString& spec, const QString& folder) {
+#ifdef ARMLAB_CLI_PATH
+  QProcess cli;
+  cli.start(ARMLAB_CLI_PATH, {"tune", spec, "--json", "--save-scenario", folder + "/cli_tuned.json", "--csv",
+                              folder + "/cli.csv"});
+  EXPECT_TRUE(cli.waitForFinished(300000));
+  EXPECT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  return nlohmann::json::parse(cli.readAllStandardOutput().toStdString(), nullptr, false);
+#else
+  (void)spec, (void)folder;
+  ADD_FAILURE() << "armlab-cli was not built";
+  return {};
+#endif
+}
+
+/// PID's kp over 4 Latin-hypercube draws of the masses and viscous friction, priced at their 0.75-quantile.
+void setRobustPidProblem(TuneTab* tab) {
+  tab->selectController(1);
+  tab->setTuned("kp", true, 10.0, 2000.0);
+  tab->setTuned("kd", false, 1.0, 2.0);
+  tab->setTuned("ki", false, 1.0, 2.0);
+  tab->setBudget(8, "LN_BOBYQA");
+  tab->setRobust(true);
+  tab->setRobustDraws(4, "latin_hypercube", 7);
+  tab->setRobustStatistic("quantile", 0.75);
+  tab->clearRobustFactors();
+  tab->addRobustFactor("perturbations.mass_percent", "uniform", -20, 20, false);
+  tab->addRobustFactor("perturbations.viscous_percent", "uniform", 0, 30, false);
+}
+
+// A robust tuning from the tab is the command's: the spec the tab saves, run by armlab-cli tune, gives the same best
+// cost (the statistic over the draws, within 1e-12) at the same best point, after as many evaluations; the in-process
+// parse of that file (loadTuneSpec + minimise, the command's two calls) gives every evaluation's cost bit for bit.
+// The plotted costs are the statistic, not the nominal run, and the saved scenario runs to the nominal cost.
+TEST(TuneTab, ARobustTuningEqualsTheCommandsOnTheSavedSpec) {
+  Fixture f(pidScenario());
+  setRobustPidProblem(f.tab);
+  QSignalSpy finished(f.tab, &TuneTab::finished);
+  ASSERT_TRUE(f.tab->run());
+  ASSERT_TRUE(finished.wait(300000));
+  const std::vector<armlab::tune::Evaluation> evaluations = f.tab->evaluations();
+  ASSERT_FALSE(evaluations.empty());
+  ASSERT_TRUE(f.tab->bestCost().has_value());
+  ASSERT_TRUE(f.tab->bestCandidate().has_value());
+  auto* points = qobject_cast<QScatterSeries*>(f.tab->chartView()->chart()->series().at(0));
+  ASSERT_NE(points, nullptr);
+  ASSERT_EQ(points->count(), static_cast<int>(evaluations.size()));
+  EXPECT_EQ(points->at(0).y(), evaluations.front().cost) << "the plot shows another cost than the optimiser's";
+
+  QTemporaryDir folder;
+  const QString specPath = folder.filePath("robust_spec.json");
+  ASSERT_TRUE(f.tab->saveSpecTo(specPath));
+  const armlab::tune::TuneSpec spec = armlab::tune::loadTuneSpec(specPath.toStdString());
+  ASSERT_TRUE(spec.robust.enabled);
+  EXPECT_EQ(spec.robust.draws.drawCount(), 4u);
+  EXPECT_EQ(spec.robust.statistic, armlab::tune::RobustStatistic::Quantile);
+  const armlab::tune::OptimiserResult direct =
+      armlab::tune::minimise([&](const std::vector<double>& x) { return armlab::tune::evaluateCost(spec, x); },
+                             spec.optimiser);
+  ASSERT_EQ(direct.evaluations.size(), evaluations.size());
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    EXPECT_EQ(direct.evaluations[i].parameters, evaluations[i].parameters) << "evaluation " << i;
+    EXPECT_EQ(direct.evaluations[i].cost, evaluations[i].cost) << "evaluation " << i;
+  }
+  const double bestKp = f.tab->bestCandidate()->controllers.front().parameters.at("kp").front();
+  EXPECT_EQ(direct.best, std::vector<double>{bestKp});
+
+  const nlohmann::json cli = cliTune(specPath, folder.path());
+  ASSERT_TRUE(cli.is_object());
+  EXPECT_TRUE(cli.at("robust").get<bool>());
+  EXPECT_EQ(cli.at("evaluations").get<std::size_t>(), evaluations.size());
+  EXPECT_NEAR(cli.at("cost_after").get<double>(), *f.tab->bestCost(), 1e-12);
+  EXPECT_NEAR(cli.at("parameters").at("kp").at("after").get<double>(), bestKp, 1e-12 * bestKp);
+
+  // The statistic is not the nominal run's cost (the draws do move it), and the saved scenario is the nominal run.
+  ASSERT_TRUE(f.tab->nominalBestCost().has_value());
+  EXPECT_NE(*f.tab->nominalBestCost(), *f.tab->bestCost());
+  EXPECT_EQ(armlab::tune::scenarioCost(*f.tab->bestCandidate(), {}).cost, *f.tab->nominalBestCost());
+}
+
+// A factor the scenario refuses at an edge of its range is refused with the core's message (sweep::parseDraws through
+// detail::readRobust), on the tab's status line and in failed(); nothing starts. So is an unknown key.
+TEST(TuneTab, ARobustFactorOutOfRangeIsRefusedWithTheCoresMessage) {
+  Fixture f(pidScenario());
+  setRobustPidProblem(f.tab);
+  f.tab->clearRobustFactors();
+  f.tab->addRobustFactor("perturbations.mass_percent", "uniform", -150, 20, false);
+  QSignalSpy failed(f.tab, &TuneTab::failed);
+  EXPECT_FALSE(f.tab->run());
+  EXPECT_FALSE(f.tab->busy());
+  ASSERT_EQ(failed.count(), 1);
+  const std::string message = failed.at(0).at(0).toString().toStdString();
+  // The message armlab-cli tune prints for the same spec (its parser, on the same JSON).
+  std::string expected;
+  try {
+    armlab::tune::parseTuneSpec(f.tab->specJson());
+  } catch (const std::exception& error) {
+    expected = error.what();
+  }
+  EXPECT_EQ(message, expected);
+  EXPECT_NE(message.find("tune: robust: factors[0] (perturbations.mass_percent, uniform [-150, 20]) at -150"),
+            std::string::npos)
+      << message;
+  auto* status = f.tab->findChild<QLabel*>("tuneStatus");
+  ASSERT_NE(status, nullptr);
+  EXPECT_EQ(status->text().toStdString(), message);
+
+  f.tab->clearRobustFactors();
+  f.tab->addRobustFactor("perturbations.mass", "uniform", 0, 10, false);
+  EXPECT_FALSE(f.tab->run());
+  ASSERT_EQ(failed.count(), 2);
+  EXPECT_NE(failed.at(1).at(0).toString().toStdString().find("unknown key"), std::string::npos)
+      << failed.at(1).at(0).toString().toStdString();
+}
+
+// The group off is the tab without it: the spec has no "robust" (bit for bit the spec of the same settings before the
+// group was ever turned on), and the run is the single-run tuning whose saved scenario prices to the best cost.
+TEST(TuneTab, TheRobustGroupOffGivesTheSingleRunTuning) {
+  Fixture f(pidScenario());
+  setRobustPidProblem(f.tab);
+  f.tab->setRobust(false);
+  const std::string off = f.tab->specJson();
+  EXPECT_FALSE(nlohmann::json::parse(off).contains("robust"));
+  Fixture g(pidScenario());  // never robust
+  g.tab->selectController(1);
+  g.tab->setTuned("kp", true, 10.0, 2000.0);
+  g.tab->setTuned("kd", false, 1.0, 2.0);
+  g.tab->setTuned("ki", false, 1.0, 2.0);
+  g.tab->setBudget(8, "LN_BOBYQA");
+  EXPECT_EQ(off, g.tab->specJson());
+  QSignalSpy finished(f.tab, &TuneTab::finished);
+  ASSERT_TRUE(f.tab->run());
+  ASSERT_TRUE(finished.wait(120000));
+  ASSERT_TRUE(f.tab->bestCost().has_value());
+  EXPECT_FALSE(f.tab->nominalBestCost().has_value());
+  EXPECT_EQ(armlab::tune::scenarioCost(*f.tab->bestCandidate(), {}).cost, *f.tab->bestCost());
+}
+
+// "Load…" takes a spec file's "robust" object: the tab then writes an object the parser reads to the same draws
+// (count, design, seed, statistic, factors); a file whose object the parser refuses leaves the group as it was.
+TEST(TuneTab, LoadsTheRobustObjectOfASpecFile) {
+  Fixture f(pidScenario());
+  f.tab->selectController(1);
+  f.tab->setTuned("kp", true, 10.0, 2000.0);
+  f.tab->setTuned("kd", false, 1.0, 2.0);
+  f.tab->setTuned("ki", false, 1.0, 2.0);
+  QTemporaryDir folder;
+  const std::string robust = R"({"factors": [
+      {"path": "perturbations.mass_percent", "distribution": {"kind": "uniform", "min": 0, "max": 30}},
+      {"path": "perturbations.noise.position", "distribution": {"kind": "normal", "mean": 0.01, "sd": 0.002, "min": 0, "max": 0.02}},
+      {"path": "seed", "distribution": {"kind": "uniform", "min": 1, "max": 1000}, "integer": true}],
+    "design": {"samples": 16, "latin_hypercube": true}, "seed": 414, "statistic": "quantile", "quantile": 0.9})";
+  const QString good = folder.filePath("good.json");
+  std::ofstream(good.toStdString()) << R"({"name": "x", "robust": )" << robust << "}";
+  ASSERT_TRUE(f.tab->loadRobustFrom(good));
+  EXPECT_TRUE(f.tab->robust());
+  const armlab::tune::TuneSpec fromTab = armlab::tune::parseTuneSpec(f.tab->specJson());
+  nlohmann::json reference = nlohmann::json::parse(f.tab->specJson());
+  reference["robust"] = nlohmann::json::parse(robust);
+  const armlab::tune::TuneSpec fromFile = armlab::tune::parseTuneSpec(reference.dump());
+  const auto& a = fromTab.robust;
+  const auto& b = fromFile.robust;
+  EXPECT_EQ(a.draws.drawCount(), b.draws.drawCount());
+  EXPECT_EQ(a.draws.latinHypercube, b.draws.latinHypercube);
+  EXPECT_EQ(a.draws.seed, b.draws.seed);
+  EXPECT_EQ(a.statistic, b.statistic);
+  EXPECT_EQ(a.quantile, b.quantile);
+  ASSERT_EQ(a.draws.factors.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.draws.factors[i].path, b.draws.factors[i].path);
+    EXPECT_EQ(a.draws.factors[i].integer, b.draws.factors[i].integer);
+    EXPECT_EQ(a.draws.factors[i].distribution.describe(), b.draws.factors[i].distribution.describe());
+  }
+  EXPECT_EQ(armlab::tune::evaluateCost(fromTab, {40.0}), armlab::tune::evaluateCost(fromFile, {40.0}));
+
+  const QString bad = folder.filePath("bad.json");
+  std::ofstream(bad.toStdString()) << R"({"robust": {"factors": [], "statistic": "median"}})";
+  const std::string before = f.tab->specJson();
+  QSignalSpy failed(f.tab, &TuneTab::failed);
+  EXPECT_FALSE(f.tab->loadRobustFrom(bad));
+  ASSERT_EQ(failed.count(), 1);
+  EXPECT_NE(failed.at(0).at(0).toString().toStdString().find("tune: robust.statistic must be"), std::string::npos)
+      << failed.at(0).at(0).toString().toStdString();
+  EXPECT_EQ(f.tab->specJson(), before);
+}
+
+// The IK target's robust tuning (over draws of the start q0[0]) is the command's too: the same best cost and point.
+TEST(TuneTab, ARobustIkTuningEqualsTheCommandsOnTheSavedSpec) {
+  Fixture f(pidScenario());
+  f.window->ikTab()->setScenarioText(kShortFuzzyPd);
+  f.show();
+  f.tab->setTarget(TuneTab::Target::Ik);
+  f.tab->setTuned("fuzzy.membership.rate_peak", false, 0.3, 0.7);
+  f.tab->setTuned("fuzzy.membership.output_peak", false, 0.3, 0.7);
+  f.tab->setTuned("fuzzy.membership.error_peak", true, 0.3, 0.7);
+  f.tab->setBudget(6, "LN_BOBYQA");
+  f.tab->setJointRateWeight(0.05);
+  f.tab->setRobust(true);
+  f.tab->setRobustDraws(3, "monte_carlo", 5);
+  f.tab->setRobustStatistic("mean", 0.5);
+  f.tab->clearRobustFactors();
+  f.tab->addRobustFactor("q0[0]", "uniform", 0.4, 0.6, false);
+  QSignalSpy finished(f.tab, &TuneTab::finished);
+  ASSERT_TRUE(f.tab->run());
+  ASSERT_TRUE(finished.wait(300000));
+  ASSERT_TRUE(f.tab->bestCost().has_value());
+  QTemporaryDir folder;
+  const QString specPath = folder.filePath("robust_ik_spec.json");
+  ASSERT_TRUE(f.tab->saveSpecTo(specPath));
+  const nlohmann::json cli = cliTune(specPath, folder.path());
+  ASSERT_TRUE(cli.is_object());
+  EXPECT_TRUE(cli.at("robust").get<bool>());
+  EXPECT_EQ(cli.at("evaluations").get<std::size_t>(), f.tab->evaluations().size());
+  EXPECT_NEAR(cli.at("cost_after").get<double>(), *f.tab->bestCost(), 1e-12);
+  const armlab::tune::IkTuneSpec spec = armlab::tune::loadIkTuneSpec(specPath.toStdString());
+  double best = 0;
+  for (const auto& e : f.tab->evaluations())
+    if (e.cost == *f.tab->bestCost()) best = e.parameters.front();
+  EXPECT_NEAR(cli.at("parameters").at("fuzzy.membership.error_peak").at("after").get<double>(), best, 1e-12);
+  EXPECT_NE(*f.tab->nominalBestCost(), *f.tab->bestCost());
 }
 
 }  // namespace

@@ -265,9 +265,14 @@ TEST(WorkbenchWindow, EditorAndMiddleTabsFitTheirColumnsAt1280By720) {
   // had pushed the plot's axis below the window's edge; docs/screenshot-tune-ik-1280x720.png).
   auto* tune = window->tuneTab();
   ASSERT_NE(tune, nullptr);
+  // Then both again with "Robust over draws" on (its row of settings and the factor page; two draws of the offered
+  // first factor).
+  for (const bool robust : {false, true})
   for (const auto target : {armlab::gui::TuneTab::Target::Window, armlab::gui::TuneTab::Target::Ik}) {
     window->showTab(4);
     tune->setTarget(target);
+    tune->setRobust(robust);
+    tune->setRobustDraws(2, "monte_carlo", 1);
     // After a (3-evaluation) tuning: the status then holds the two-line result and the plot its points.
     tune->setBudget(3, "LN_BOBYQA");
     QSignalSpy finished(tune, &armlab::gui::TuneTab::finished);
@@ -277,7 +282,7 @@ TEST(WorkbenchWindow, EditorAndMiddleTabsFitTheirColumnsAt1280By720) {
     QCoreApplication::processEvents();
     auto* scroll = qobject_cast<QScrollArea*>(tune->parentWidget()->parentWidget());
     ASSERT_NE(scroll, nullptr);
-    const int which = static_cast<int>(target);
+    const int which = static_cast<int>(target) + (robust ? 2 : 0);  // 2, 3: robust
     EXPECT_LE(tune->minimumSizeHint().width(), scroll->viewport()->width()) << "target " << which;
     EXPECT_LE(tune->minimumSizeHint().height(), scroll->viewport()->height()) << "target " << which;
     EXPECT_FALSE(scroll->horizontalScrollBar()->isVisible()) << "target " << which;
