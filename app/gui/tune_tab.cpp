@@ -214,6 +214,8 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   factorButtons->addStretch(1);
   factorRow->addLayout(factorButtons);
   robustBody_->setVisible(false);
+  robustGroup_->setFlat(true);
+  robustOuter->setContentsMargins(6, 0, 6, 0);
   layout->addWidget(robustGroup_);
   tables_ = new QTabWidget;
   tables_->setObjectName("tuneTables");
@@ -224,6 +226,9 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   layout->addWidget(tables_);
   connect(robustGroup_, &QGroupBox::toggled, this, [this](bool on) {
     robustBody_->setVisible(on);
+    // Off: a flat title line, no empty frame under it.
+    robustGroup_->setFlat(!on);
+    robustGroup_->layout()->setContentsMargins(6, on ? 2 : 0, 6, on ? 4 : 0);
     // Off: the parameter table alone, as the tab had it; on: the factors a click away, shown first.
     tables_->tabBar()->setVisible(on);
     tables_->setCurrentIndex(on ? 1 : 0);
@@ -735,7 +740,9 @@ bool TuneTab::run() {
   controllerChoice_->setEnabled(false);
   targetChoice_->setEnabled(false);
   status_->setText(tr("Tuning…"));
+  // The draws are read (the spec parsed) already: their settings are not edited under a run that ignores them.
   robustGroup_->setEnabled(false);
+  tables_->widget(1)->setEnabled(false);
   saveSpecButton_->setEnabled(false);
   worker_ = std::thread([this, settings = std::move(settings), cost = std::move(cost), nominal = std::move(nominal)] {
     try {
@@ -791,8 +798,9 @@ void TuneTab::showRobustCostLabels() {
   QString title = tr("Convergence: cost of each evaluation (dots) and the best so far (line)");
   if (robustGroup_->isChecked()) {
     const bool mean = robustStatistic_->currentData().toString() == "mean";
-    cost = mean ? tr("mean cost") : tr("%1-quantile cost").arg(robustQuantile_->value());
-    title = tr("Convergence: %1 over the draws at each evaluation (dots), best so far (line)").arg(cost);
+    // Short: the axis title has the plot's height, which is least with the group on ("0.9-quantile cost" was cut).
+    cost = mean ? tr("mean cost") : tr("q%1 cost").arg(robustQuantile_->value());
+    title = tr("Convergence over the draws: each evaluation (dots), the best so far (line)");
   }
   chartView_->chart()->setTitle(title);
   costAxis_->setTitleText(cost);
@@ -862,6 +870,7 @@ void TuneTab::finish() {
   controllerChoice_->setEnabled(true);
   targetChoice_->setEnabled(true);
   robustGroup_->setEnabled(true);
+  tables_->widget(1)->setEnabled(true);
   saveSpecButton_->setEnabled(true);
   std::string error;
   {

@@ -286,6 +286,24 @@ TEST(TuneTab, ARobustTuningEqualsTheCommandsOnTheSavedSpec) {
   EXPECT_EQ(armlab::tune::scenarioCost(*f.tab->bestCandidate(), {}).cost, *f.tab->nominalBestCost());
 }
 
+// A robust tuning runs on the worker as a single-run one does, and Stop ends it with the best point seen.
+TEST(TuneTab, StopEndsARobustTuningWithTheBestSoFar) {
+  Fixture f(pidScenario());
+  setRobustPidProblem(f.tab);
+  f.tab->setBudget(100000, "GN_CRS2_LM");
+  QSignalSpy finished(f.tab, &TuneTab::finished);
+  ASSERT_TRUE(f.tab->run());
+  EXPECT_TRUE(f.tab->busy());
+  ASSERT_TRUE(armlab::test::waitUntil([&] { return f.tab->evaluations().size() >= 3; }, 60000));
+  f.tab->stop();
+  ASSERT_TRUE(finished.count() > 0 || finished.wait(60000));
+  EXPECT_EQ(f.tab->stopReason(), "STOPPED");
+  const auto evaluations = f.tab->evaluations();
+  double best = evaluations.front().cost;
+  for (const auto& e : evaluations) best = std::min(best, e.cost);
+  EXPECT_EQ(f.tab->bestCost(), best);
+}
+
 // A factor the scenario refuses at an edge of its range is refused with the core's message (sweep::parseDraws through
 // detail::readRobust), on the tab's status line and in failed(); nothing starts. So is an unknown key.
 TEST(TuneTab, ARobustFactorOutOfRangeIsRefusedWithTheCoresMessage) {
