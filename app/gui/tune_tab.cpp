@@ -6,7 +6,7 @@
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFormLayout>
-#include <QGroupBox>
+#include <QCheckBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -129,20 +129,19 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   parameterTable_->verticalHeader()->hide();
   parameterTable_->setMinimumHeight(120);
 
-  // "Robust over draws": the spec's optional "robust" object (docs/tuning.md). Off, only its title line shows (the
-  // tab is then as it was, a row taller); on, one row of settings and the factor table with its buttons beside it.
-  robustGroup_ = new QGroupBox(tr("Robust over draws"));
+  // "Robust over draws": the spec's optional "robust" object (docs/tuning.md). Off, only its check box shows (the tab
+  // is then as it was, a row taller); on, a row of settings below it and the factors as the tables' second page.
+  // A check box over the settings row rather than a checkable QGroupBox: off, a group box still drew its empty frame
+  // under the title (flat or not, in this style).
+  robustGroup_ = new QCheckBox(tr("Robust over draws"));
   robustGroup_->setObjectName("tuneRobust");
-  robustGroup_->setCheckable(true);
   robustGroup_->setChecked(false);
   robustGroup_->setToolTip(tr("The cost of a point is the mean or a quantile of its costs over a sweep's draws "
                               "(armlab-cli tune's \"robust\": factors, design, seed; docs/sweeps.md)"));
-  auto* robustOuter = new QVBoxLayout(robustGroup_);
-  robustOuter->setContentsMargins(6, 2, 6, 4);
+  layout->addWidget(robustGroup_);
   robustBody_ = new QWidget;
-  robustOuter->addWidget(robustBody_);
   auto* robustLayout = new QVBoxLayout(robustBody_);
-  robustLayout->setContentsMargins(0, 0, 0, 0);
+  robustLayout->setContentsMargins(20, 0, 0, 0);  // indented under its check box
   // Prefixes and suffixes rather than labels, and the factor buttons beside the table: the tab's width and height
   // are what a 1280×720 window has least of (the fit test, WorkbenchWindow.EditorAndMiddleTabsFit…).
   auto* drawRow = new QHBoxLayout;
@@ -214,9 +213,7 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   factorButtons->addStretch(1);
   factorRow->addLayout(factorButtons);
   robustBody_->setVisible(false);
-  robustGroup_->setFlat(true);
-  robustOuter->setContentsMargins(6, 0, 6, 0);
-  layout->addWidget(robustGroup_);
+  layout->addWidget(robustBody_);
   tables_ = new QTabWidget;
   tables_->setObjectName("tuneTables");
   tables_->setDocumentMode(true);
@@ -224,11 +221,8 @@ TuneTab::TuneTab(QWidget* parent) : QWidget(parent) {
   tables_->addTab(factorPage, tr("Robust factors"));
   tables_->tabBar()->setVisible(false);
   layout->addWidget(tables_);
-  connect(robustGroup_, &QGroupBox::toggled, this, [this](bool on) {
+  connect(robustGroup_, &QCheckBox::toggled, this, [this](bool on) {
     robustBody_->setVisible(on);
-    // Off: a flat title line, no empty frame under it.
-    robustGroup_->setFlat(!on);
-    robustGroup_->layout()->setContentsMargins(6, on ? 2 : 0, 6, on ? 4 : 0);
     // Off: the parameter table alone, as the tab had it; on: the factors a click away, shown first.
     tables_->tabBar()->setVisible(on);
     tables_->setCurrentIndex(on ? 1 : 0);
@@ -742,6 +736,7 @@ bool TuneTab::run() {
   status_->setText(tr("Tuning…"));
   // The draws are read (the spec parsed) already: their settings are not edited under a run that ignores them.
   robustGroup_->setEnabled(false);
+  robustBody_->setEnabled(false);
   tables_->widget(1)->setEnabled(false);
   saveSpecButton_->setEnabled(false);
   worker_ = std::thread([this, settings = std::move(settings), cost = std::move(cost), nominal = std::move(nominal)] {
@@ -870,6 +865,7 @@ void TuneTab::finish() {
   controllerChoice_->setEnabled(true);
   targetChoice_->setEnabled(true);
   robustGroup_->setEnabled(true);
+  robustBody_->setEnabled(true);
   tables_->widget(1)->setEnabled(true);
   saveSpecButton_->setEnabled(true);
   std::string error;

@@ -27,7 +27,7 @@
 
 class QChartView;
 class QComboBox;
-class QGroupBox;
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QLineSeries;
@@ -158,8 +158,8 @@ class TuneTab : public QWidget {
   QDoubleSpinBox* torqueWeight_;
   QDoubleSpinBox* chatteringWeight_;
   QLabel* firstWeightLabel_;  ///< "torque w_τ" or, for the IK target, "joint rate w_rate"
-  QGroupBox* robustGroup_;
-  QWidget* robustBody_;  ///< hidden while the group is off, so that the off tab is as tall as before
+  QCheckBox* robustGroup_;  ///< "Robust over draws": shows robustBody_ and the factor page
+  QWidget* robustBody_;  ///< the settings row, hidden while off
   QSpinBox* robustDraws_;
   QComboBox* robustDesign_;
   QSpinBox* robustSeed_;
