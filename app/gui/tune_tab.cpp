@@ -629,20 +629,20 @@ bool TuneTab::loadRobustFrom(const QString& specPath) {
     // the group as it was, with the parser's message.
     nlohmann::json spec = nlohmann::json::parse(specJson());
     spec["robust"] = file.at("robust");
-    if (target() == Target::Ik) tune::parseIkTuneSpec(spec.dump());
-    else tune::parseTuneSpec(spec.dump());
+    // The settings as the parser read them (its defaults included: a missing seed is 1), the factors as written.
+    const tune::RobustSettings parsed = target() == Target::Ik ? tune::parseIkTuneSpec(spec.dump()).robust
+                                                               : tune::parseTuneSpec(spec.dump()).robust;
     const nlohmann::json& robust = file.at("robust");
-    const nlohmann::json design = robust.value("design", nlohmann::json::object());
-    const bool factorial = design.value("kind", std::string("monte_carlo")) == "factorial";
-    const std::uint64_t seed = robust.value("seed", std::uint64_t{0});
-    require(seed <= static_cast<std::uint64_t>(robustSeed_->maximum()),
-            "tune: robust.seed " + std::to_string(seed) + " is above the seed box's " +
+    const bool factorial = parsed.draws.design == sweep::Design::Factorial;
+    require(parsed.draws.seed <= static_cast<std::uint64_t>(robustSeed_->maximum()),
+            "tune: robust.seed " + std::to_string(parsed.draws.seed) + " is above the seed box's " +
                 std::to_string(robustSeed_->maximum()) + " (run that spec with armlab-cli tune)");
-    setRobustDraws(factorial ? robustDraws_->value() : design.value("samples", 1),
-                   factorial ? "factorial" : (design.value("latin_hypercube", false) ? "latin_hypercube" : "monte_carlo"),
-                   static_cast<int>(seed));
-    setRobustStatistic(robust.value("statistic", std::string("mean")), robust.value("quantile", robustQuantile_->value()));
-    showFactors(factorTable_, robust.at("factors"));
+    setRobustDraws(factorial ? robustDraws_->value() : static_cast<int>(parsed.draws.samples),
+                   factorial ? "factorial" : (parsed.draws.latinHypercube ? "latin_hypercube" : "monte_carlo"),
+                   static_cast<int>(parsed.draws.seed));
+    setRobustStatistic(parsed.statistic == tune::RobustStatistic::Quantile ? "quantile" : "mean",
+                       parsed.statistic == tune::RobustStatistic::Quantile ? parsed.quantile : robustQuantile_->value());
+    showFactors(factorTable_, robust.value("factors", nlohmann::json::array()));
     setRobust(true);
     status_->setText(tr("Robust settings loaded from %1.").arg(specPath));
     return true;

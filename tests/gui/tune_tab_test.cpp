@@ -399,6 +399,18 @@ TEST(TuneTab, LoadsTheRobustObjectOfASpecFile) {
   }
   EXPECT_EQ(armlab::tune::evaluateCost(fromTab, {40.0}), armlab::tune::evaluateCost(fromFile, {40.0}));
 
+  // The parser's defaults are taken with the rest: no "seed" is seed 1 (docs/sweeps.md), no "statistic" the mean.
+  const QString defaults = folder.filePath("defaults.json");
+  std::ofstream(defaults.toStdString())
+      << R"({"robust": {"factors": [{"path": "perturbations.mass_percent", "distribution": {"kind": "uniform", "min": 0, "max": 30}}],
+                        "design": {"samples": 3}}})";
+  ASSERT_TRUE(f.tab->loadRobustFrom(defaults));
+  const armlab::tune::TuneSpec withDefaults = armlab::tune::parseTuneSpec(f.tab->specJson());
+  EXPECT_EQ(withDefaults.robust.draws.seed, 1u);
+  EXPECT_EQ(withDefaults.robust.draws.drawCount(), 3u);
+  EXPECT_FALSE(withDefaults.robust.draws.latinHypercube);
+  EXPECT_EQ(withDefaults.robust.statistic, armlab::tune::RobustStatistic::Mean);
+
   const QString bad = folder.filePath("bad.json");
   std::ofstream(bad.toStdString()) << R"({"robust": {"factors": [], "statistic": "median"}})";
   const std::string before = f.tab->specJson();
