@@ -42,6 +42,16 @@ TEST(SweepSpec, BadFactorPathIsNamed) {
             std::string::npos);
 }
 
+// Every way the text fails to be a JSON object is bad input with the sweep's prefix: a number beyond double's range
+// (nlohmann's out_of_range, not a parse error) left the CLI before with exit 1 and nlohmann's bare message.
+TEST(SweepSpec, TextThatIsNoJsonObjectIsBadInput) {
+  EXPECT_EQ(errorOf(R"({"seed": )").rfind("sweep: malformed JSON: ", 0), 0u) << errorOf(R"({"seed": )");
+  const std::string overflow = errorOf(R"({"base": {"preset": "s4_6_2_noise"}, "factors": [], "seed": 1e999})");
+  EXPECT_EQ(overflow.rfind("sweep: a number overflows: ", 0), 0u) << overflow;
+  EXPECT_NE(overflow.find("1e999"), std::string::npos) << overflow;
+  EXPECT_EQ(errorOf("[1, 2]"), "sweep: the specification must be a JSON object");
+}
+
 TEST(SweepSpec, BadDistributionIsNamed) {
   const std::string kind =
       errorOf(specWith(R"([{"path": "perturbations.mass_percent", "distribution": {"kind": "gauss", "mean": 0}}])"));

@@ -128,6 +128,10 @@ TEST(IkTuning, BadSpecificationsAreRefusedByTheirKey) {
             std::string::npos);
   EXPECT_NE(errorOf("{" + base + R"(, "parameters": [{"name": "fuzzy.ke", "max": 1}]})").find("min and max are required"),
             std::string::npos);
+  // Text that is no JSON object, and a number beyond double's range, are bad input with the tune prefix.
+  EXPECT_EQ(errorOf("{" + base).rfind("tune: malformed JSON: ", 0), 0u);
+  EXPECT_EQ(errorOf("{" + base + R"(, "optimiser": {"evaluations": 1e999}})").rfind("tune: a number overflows: ", 0), 0u);
+  EXPECT_EQ(errorOf("[]"), "tune: the specification must be a JSON object");
   // δ = 0.1 (the default footprint) needs a in (0.2, 0.8): the corner a = 0.1 is named.
   const std::string corner =
       errorOf("{" + base + R"(, "parameters": [{"name": "fuzzy.membership.error_peak", "min": 0.1, "max": 0.5}]})");

@@ -418,13 +418,7 @@ void parseDraws(const std::string& jsonText, const std::function<void(const std:
 }
 
 SweepSpec parseSweepSpec(const std::string& jsonText, const std::string& baseFolder) {
-  Json json;
-  try {
-    json = Json::parse(jsonText);
-  } catch (const Json::parse_error& error) {
-    throw InputError(std::string("sweep: malformed JSON: ") + error.what());
-  }
-  require(json.is_object(), "sweep: the specification must be a JSON object");
+  const Json json = parseSpecificationObject(jsonText, "sweep");
   rejectUnknownKeys(json, {"name", "description", "base", "factors", "design", "seed"}, "", "sweep");
   SweepSpec spec;
   if (json.contains("name")) {

@@ -106,13 +106,7 @@ bool isIkTuneSpec(const std::string& jsonText) {
 }
 
 IkTuneSpec parseIkTuneSpec(const std::string& jsonText, const std::string& baseFolder) {
-  Json json;
-  try {
-    json = Json::parse(jsonText);
-  } catch (const Json::exception& error) {
-    throw InputError(std::string("tune: malformed JSON: ") + error.what());
-  }
-  require(json.is_object(), "tune: the specification must be a JSON object");
+  const Json json = parseSpecificationObject(jsonText, "tune");
   rejectUnknownKeys(json, {"name", "ik", "parameters", "cost", "optimiser", "robust"}, "", "tune");
   IkTuneSpec spec;
   if (json.contains("name")) {

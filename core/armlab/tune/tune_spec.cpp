@@ -230,16 +230,7 @@ int controllerIndexOf(const Json& selector, const Scenario& base) {
 }  // namespace
 
 TuneSpec parseTuneSpec(const std::string& jsonText, const std::string& baseFolder) {
-  Json json;
-  try {
-    json = Json::parse(jsonText);
-  } catch (const Json::parse_error& error) {
-    throw InputError(std::string("tune: malformed JSON: ") + error.what());
-  } catch (const Json::out_of_range& error) {
-    // e.g. 1e999: a number beyond double's range (which would otherwise read as infinity).
-    throw InputError(std::string("tune: a number overflows: ") + error.what());
-  }
-  require(json.is_object(), "tune: the specification must be a JSON object");
+  const Json json = parseSpecificationObject(jsonText, "tune");
   rejectUnknownKeys(json, {"name", "base", "controller", "parameters", "cost", "optimiser", "robust"}, "", "tune");
   TuneSpec spec;
   if (json.contains("name")) {
