@@ -664,8 +664,7 @@ Scenario ScenarioEditor::edited(const Scenario& base) const {
   p.positionNoise = positionNoise_->value();
   p.velocityNoise = velocityNoise_->value();
   SimulatorConfig& c = s.simulation;
-  for (const IntegratorScheme scheme : kIntegratorSchemes)
-    if (integrator_->currentData().toString() == QLatin1String(integratorKey(scheme))) c.scheme = scheme;
+  c.scheme = integratorFromKey(integrator_->currentData().toString().toStdString()).value_or(c.scheme);
   c.step = number(step_, tr("step"));
   c.duration = duration_->value();
   c.controllerMode = controllerMode_->currentData().toString() == "continuous" ? ControllerMode::Continuous : ControllerMode::Sampled;

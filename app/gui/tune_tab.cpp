@@ -647,10 +647,15 @@ bool TuneTab::loadRobustFrom(const QString& specPath) {
     status_->setText(tr("Robust settings loaded from %1.").arg(specPath));
     return true;
   } catch (const std::exception& error) {
-    status_->setText(QString::fromUtf8(error.what()));
-    emit failed(QString::fromUtf8(error.what()));
-    return false;
+    return refuse(error);
   }
+}
+
+bool TuneTab::refuse(const std::exception& error) {
+  const QString message = QString::fromUtf8(error.what());
+  status_->setText(message);
+  emit failed(message);
+  return false;
 }
 
 void TuneTab::saveSpec() {
@@ -671,9 +676,7 @@ bool TuneTab::saveSpecTo(const QString& path) {
     status_->setText(tr("Spec saved to %1: armlab-cli tune runs it.").arg(path));
     return true;
   } catch (const std::exception& error) {
-    status_->setText(QString::fromUtf8(error.what()));
-    emit failed(QString::fromUtf8(error.what()));
-    return false;
+    return refuse(error);
   }
 }
 
@@ -703,9 +706,7 @@ bool TuneTab::run() {
         };
     }
   } catch (const std::exception& error) {
-    status_->setText(QString::fromUtf8(error.what()));
-    emit failed(QString::fromUtf8(error.what()));
-    return false;
+    return refuse(error);
   }
   settings.stopRequested = [this] { return stopRequested_.load(); };
   settings.onEvaluation = [this](const tune::Evaluation& evaluation) {
@@ -936,9 +937,7 @@ bool TuneTab::saveCandidateTo(const QString& path) {
     status_->setText(status_->text() + tr(" Saved to %1.").arg(path));
     return true;
   } catch (const std::exception& error) {
-    status_->setText(QString::fromUtf8(error.what()));
-    emit failed(QString::fromUtf8(error.what()));
-    return false;
+    return refuse(error);
   }
 }
 

@@ -15,6 +15,7 @@
 // specification the tab runs, which `armlab-cli tune` reproduces.
 #include <QWidget>
 #include <atomic>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -121,6 +122,8 @@ class TuneTab : public QWidget {
   void finished();
 
  private:
+  /// The error's message on the status line and as failed(); returns false (the refused action's result).
+  bool refuse(const std::exception& error);
   /// `,"robust":{...}` from the group, or nothing when it is off.
   std::string robustJson() const;
   /// The factor keys offered for the target (the common ones; any key path may be typed).

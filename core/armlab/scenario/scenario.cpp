@@ -303,9 +303,9 @@ EstimatorSpec parseEstimator(const Json& json) {
 SimulatorConfig parseSimulation(const Json& json) {
   ObjectReader reader(json, "simulation");
   SimulatorConfig config;
-  const std::string integrator = reader.text("integrator", "rk4", {"rk4", "dopri45", "semi_implicit_euler"});
-  for (const IntegratorScheme scheme : kIntegratorSchemes)
-    if (integrator == integratorKey(scheme)) config.scheme = scheme;
+  std::set<std::string> integratorKeys;
+  for (const IntegratorScheme scheme : kIntegratorSchemes) integratorKeys.insert(integratorKey(scheme));
+  config.scheme = *integratorFromKey(reader.text("integrator", integratorKey(config.scheme), integratorKeys));
   // 1 ns at the least: a denormal step would pass "> 0" and fail later, far from its key.
   config.step = reader.number("step", config.step, 1e-9, 1.0);
   config.duration = reader.number("duration", config.duration, 0.0, 1e6, true);

@@ -29,6 +29,12 @@ const char* integratorKey(IntegratorScheme scheme) {
   return "unknown";
 }
 
+std::optional<IntegratorScheme> integratorFromKey(std::string_view key) {
+  for (const IntegratorScheme scheme : kIntegratorSchemes)
+    if (key == integratorKey(scheme)) return scheme;
+  return std::nullopt;
+}
+
 const char* integratorName(IntegratorScheme scheme) {
   switch (scheme) {
     case IntegratorScheme::RungeKutta4: return "RK4";
@@ -169,7 +175,6 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   // desired() before the first step; the first step samples q_d(0) afresh on the grid (desiredHalfStep_ = −1).
   setup_.trajectory->evaluate(0.0, desired_);
 }
-
 
 void Simulator::measure(const Vector& x) {
   // C12: measurement noise sits in the feedback path only; the sample is held over the integrator's stages.

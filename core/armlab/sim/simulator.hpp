@@ -1,13 +1,15 @@
 #pragma once
 // Scenario → Simulator → Recording (style.md §4). Fixed-step RK4 or semi-implicit Euler on t_k = k·dt, or adaptive
-// Dormand–Prince 5(4) between the same output instants; the controller evaluated at every integrator stage (continuous) or at its
-// own period and held (sampled). Divergence is detected every step and stops the run with a message.
+// Dormand–Prince 5(4) between the same output instants; the controller evaluated at every integrator stage
+// (continuous) or at its own period and held (sampled). Divergence is detected every step and stops the run with a
+// message.
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "armlab/control/controller.hpp"
 #include "armlab/estimation/state_estimator.hpp"
@@ -24,10 +26,12 @@ namespace armlab {
 /// energy q̇ᵀM(q)q̇/2 depends on q, so in (q, q̇) the method is not the symplectic Euler of a separable Hamiltonian;
 /// the frictionless 2-link arm swinging from (0.3, 0.5) rad loses 4.4 J of 105 J in 5 s at 1 ms (RK4: 7e-7 J).
 enum class IntegratorScheme { RungeKutta4, DormandPrince45, SemiImplicitEuler };
-/// The scenario key of a scheme ("rk4", "dopri45", "semi_implicit_euler") and its name for people.
-inline constexpr IntegratorScheme kIntegratorSchemes[] = {IntegratorScheme::RungeKutta4, IntegratorScheme::DormandPrince45,
-                                                          IntegratorScheme::SemiImplicitEuler};
+inline constexpr IntegratorScheme kIntegratorSchemes[] = {
+    IntegratorScheme::RungeKutta4, IntegratorScheme::DormandPrince45, IntegratorScheme::SemiImplicitEuler};
+/// The scenario key of a scheme ("rk4", "dopri45", "semi_implicit_euler"), the scheme of a key (nullopt if none),
+/// and its name for people ("RK4", "Dormand–Prince 4(5)", "semi-implicit Euler").
 const char* integratorKey(IntegratorScheme scheme);
+std::optional<IntegratorScheme> integratorFromKey(std::string_view key);
 const char* integratorName(IntegratorScheme scheme);
 enum class ControllerMode { Continuous, Sampled };
 

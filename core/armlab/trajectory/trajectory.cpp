@@ -151,10 +151,9 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
       for (int i = 0; Terms > 0 ? i < Terms : phase != end; ++i, ++phase) {
         Real sin = phase->sin, cos = phase->cos;
         if constexpr (rotate) {
-          const Real s = sin * phase->stepCos + cos * phase->stepSin;
-          const Real c = cos * phase->stepCos - sin * phase->stepSin;
-          phase->sin = sin = s;
-          phase->cos = cos = c;
+          rotateByOneStep(*phase, sin, cos);
+          phase->sin = sin;
+          phase->cos = cos;
         }
         q += phase->amplitude * sin;
         qd += phase->velocityScale * cos;
@@ -172,12 +171,7 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
     return r < 0 ? r + m : r;
   }
   void rotateOnce() {
-    for (Phase& p : phases_) {
-      const Real s = p.sin * p.stepCos + p.cos * p.stepSin;
-      const Real c = p.cos * p.stepCos - p.sin * p.stepSin;
-      p.sin = s;
-      p.cos = c;
-    }
+    for (Phase& p : phases_) rotateByOneStep(p, p.sin, p.cos);
   }
   void setExact(std::int64_t k) {
     for (Phase& p : phases_) {
@@ -196,6 +190,14 @@ class SineSumGridSampler final : public TrajectoryGridSampler {
     Real amplitude, velocityScale, accelerationScale;
     Real frequency, phase;
   };
+  // (sin, cos) of the angle one grid step on: the angle-sum formulas with the phase's step sine and cosine. Both
+  // are computed from the values passed before either is written (they may be the phase's own fields).
+  [[gnu::always_inline]] static void rotateByOneStep(const Phase& p, Real& sin, Real& cos) {
+    const Real s = sin * p.stepCos + cos * p.stepSin;
+    const Real c = cos * p.stepCos - sin * p.stepSin;
+    sin = s;
+    cos = c;
+  }
   double spacing_;
   std::vector<Real> offsets_;          // per group
   std::vector<Phase> phases_;          // group by group
@@ -209,7 +211,7 @@ std::unique_ptr<TrajectoryGridSampler> SineSumTrajectory::gridSampler(double spa
   for (std::size_t j = 0; paired && j < terms_.size(); j += 2) paired = terms_[j].size() == terms_[j + 1].size();
   bool sameCount = true;
   for (const auto& joint : terms_) sameCount = sameCount && joint.size() == terms_.front().size();
-  const std::size_t count = sameCount ? terms_.front().size() : 0;
+  const std::size_t count = sameCount && !terms_.empty() ? terms_.front().size() : 0;
   if (paired && count == 3) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2, 3>>(*this, spacing);
   if (paired && count == 1) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2, 1>>(*this, spacing);
   if (paired) return std::make_unique<SineSumGridSampler<PairOfDoubles, 2, 0>>(*this, spacing);
